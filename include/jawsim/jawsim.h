@@ -1,0 +1,11 @@
+/* jawsim: simulation of the human masticatory system. Include this. */
+#ifndef JAWSIM_H
+#define JAWSIM_H
+#include "error.h"
+#include "mesh.h"
+#include "model.h"
+#include "muscle.h"
+#include "output.h"
+#include "sim.h"
+#define JAWSIM_VERSION "0.1.0"
+#endif

@@ -1,0 +1,245 @@
+/* jawsim: model description (what is simulated). A jaw_model_def is plain
+ * data (filled by the YAML loader or by code); jaw_model_compile() loads
+ * meshes, computes mass properties and fibres, validates, and returns an
+ * immutable jaw_model that any number of simulations can share.
+ *
+ * Units: lengths mm, masses kg, forces N, times s, angles degrees. */
+#ifndef JAWSIM_MODEL_H
+#define JAWSIM_MODEL_H
+
+#include "error.h"
+#include "mesh.h"
+#include "muscle.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define JAW_NAME_LEN 48
+#define JAW_PATH_LEN 512
+#define JAW_MAX_BODIES 8
+#define JAW_MAX_BODY_MESHES 8
+#define JAW_MAX_LANDMARKS 48
+#define JAW_MAX_MUSCLES 64
+#define JAW_MAX_GROUPS 24
+#define JAW_MAX_GROUP_MEMBERS 64
+#define JAW_MAX_CURVE_POINTS 32
+#define JAW_MAX_CONTACTS 16
+#define JAW_MAX_CHANNELS 64
+#define JAW_MAX_CHANNEL_POINTS 256
+
+/* One mesh of a body. */
+typedef struct jaw_mesh_ref_def {
+  char name[JAW_NAME_LEN]; /* unique within the model, e.g. "fossa_left" */
+  char path[JAW_PATH_LEN]; /* file path; relative paths are relative to the model file */
+  jaw_length_unit unit;    /* unit of the file (default mm) */
+} jaw_mesh_ref_def;
+
+typedef enum jaw_body_type { JAW_BODY_STATIC = 0, JAW_BODY_DYNAMIC } jaw_body_type;
+
+/* A rigid body. Static bodies are fixed to the world (skull, hyoid anchor). */
+typedef struct jaw_body_def {
+  char name[JAW_NAME_LEN];
+  jaw_body_type type;
+  int num_meshes;
+  jaw_mesh_ref_def meshes[JAW_MAX_BODY_MESHES];
+  /* Mass properties of a dynamic body: either from `mass_mesh` (name of one
+   * of its meshes, closed) and `density_kg_mm3`, or given explicitly. */
+  char mass_mesh[JAW_NAME_LEN];
+  double density_kg_mm3;    /* default 1.05e-6 (see README) */
+  double mass_kg;           /* > 0: overrides the mesh mass (inertia scaled to match) */
+  int has_inertia;          /* 1: use com_mm and inertia_kg_mm2 as given */
+  double com_mm[3];         /* centre of mass, model frame, mm */
+  double inertia_kg_mm2[3]; /* principal moments about com along model axes, kg mm^2 */
+  double linear_damping;    /* Bullet linear damping, 1/s fraction (default 0) */
+  double angular_damping;   /* Bullet angular damping (default 0) */
+} jaw_body_def;
+
+/* A named point fixed in a body, model frame at rest, mm. */
+typedef struct jaw_landmark_def {
+  char name[JAW_NAME_LEN];
+  char body[JAW_NAME_LEN];
+  double point_mm[3];
+} jaw_landmark_def;
+
+/* A curve of points in a body (given in the model frame at rest, mm). */
+typedef enum jaw_curve_kind { JAW_CURVE_POLYLINE = 0, JAW_CURVE_CATMULL_ROM } jaw_curve_kind;
+typedef struct jaw_curve_def {
+  char body[JAW_NAME_LEN];
+  jaw_curve_kind kind;
+  int num_points; /* >= 1 (one point: every fibre ends there) */
+  double points_mm[JAW_MAX_CURVE_POINTS][3];
+} jaw_curve_def;
+
+/* A muscle: Hill parameters plus origin and insertion curves. */
+typedef struct jaw_muscle_def {
+  char name[JAW_NAME_LEN];  /* e.g. "left_superficial_masseter" */
+  char side[8];             /* "left", "right" or "midline" */
+  char group[JAW_NAME_LEN]; /* anatomical group tag, e.g. "masseter" (informative) */
+  jaw_hill_params hill;     /* model and parameters (muscle.h) */
+  jaw_curve_def origin;     /* usually on the skull */
+  jaw_curve_def insertion;  /* usually on the mandible */
+  int num_fibres;           /* >= 1 */
+} jaw_muscle_def;
+
+/* A named group of muscles (openers, closers, ...), for activation programs. */
+typedef struct jaw_group_def {
+  char name[JAW_NAME_LEN];
+  int num_members;
+  char members[JAW_MAX_GROUP_MEMBERS][JAW_NAME_LEN]; /* muscle or group names */
+} jaw_group_def;
+
+/* What a contact pair is, for reporting. */
+typedef enum jaw_contact_kind {
+  JAW_CONTACT_TMJ_LEFT = 0,
+  JAW_CONTACT_TMJ_RIGHT,
+  JAW_CONTACT_OCCLUSION,
+  JAW_CONTACT_OTHER
+} jaw_contact_kind;
+
+/* Mesh-mesh contact between a mesh of the dynamic body and a mesh of a static body. */
+typedef struct jaw_contact_def {
+  char name[JAW_NAME_LEN];
+  jaw_contact_kind kind;
+  char moving_mesh[JAW_NAME_LEN]; /* mesh on the dynamic body */
+  char fixed_mesh[JAW_NAME_LEN];  /* mesh on a static body */
+  /* Optional region of the moving mesh that can touch: within region_radius_mm
+   * of landmark `region_landmark` (empty/0: the whole mesh). */
+  char region_landmark[JAW_NAME_LEN];
+  double region_radius_mm;
+  double friction;  /* Coulomb coefficient (default 0: cartilage and enamel are slippery) */
+  double margin_mm; /* contacts are created below this gap (default 0.5) */
+} jaw_contact_def;
+
+/* Global contact solver settings. */
+typedef struct jaw_contact_settings {
+  double grid_cell_mm;       /* signed-distance grid cell of the fixed meshes (default 0.25) */
+  double max_penetration_mm; /* deeper penetration stops the run (default 2.0) */
+  int solver_iterations;     /* Bullet solver iterations (default 50) */
+  double erp;                /* error reduction parameter (default 0.2) */
+} jaw_contact_settings;
+
+/* An activation channel: a time function that adds excitation to its target. */
+typedef enum jaw_channel_kind { JAW_CHANNEL_KEYFRAMES = 0, JAW_CHANNEL_BSPLINE } jaw_channel_kind;
+typedef struct jaw_channel_def {
+  char target[JAW_NAME_LEN]; /* muscle or group name */
+  jaw_channel_kind kind;
+  int num_points;
+  /* KEYFRAMES: (time s, excitation 0..1) pairs, strictly increasing times,
+   * piecewise-linear, held constant outside. BSPLINE: control values in
+   * points[i][1] (points[i][0] unused), uniform clamped knots over
+   * [start_s, end_s], value 0 outside. */
+  double points[JAW_MAX_CHANNEL_POINTS][2];
+  int degree;      /* B-spline degree (default 3) */
+  double start_s;  /* B-spline start time */
+  double end_s;    /* B-spline end time */
+  int repeat;      /* number of repetitions (default 1) */
+  double period_s; /* repetition period (default: end_s - start_s or last key time) */
+} jaw_channel_def;
+
+/* Simulation settings. */
+typedef struct jaw_sim_settings {
+  double step_s;           /* output sample interval (default 0.001) */
+  int substeps;            /* physics substeps per step (default 2) */
+  double duration_s;       /* simulated time (default 1) */
+  double gravity_mm_s2[3]; /* default (0, 0, -9810) */
+  double max_speed_mm_s;   /* runaway guard: faster stops the run (default 5000) */
+} jaw_sim_settings;
+
+/* The whole description. Fill with jaw_model_def_default(), then set fields. */
+typedef struct jaw_model_def {
+  char name[JAW_NAME_LEN];
+  char source_file[JAW_PATH_LEN]; /* model file this came from ("" if built in code) */
+  char base_dir[JAW_PATH_LEN];    /* relative mesh paths resolve against this ("" = cwd) */
+  int num_bodies;
+  jaw_body_def bodies[JAW_MAX_BODIES];
+  int num_landmarks;
+  jaw_landmark_def landmarks[JAW_MAX_LANDMARKS];
+  int num_muscles;
+  jaw_muscle_def muscles[JAW_MAX_MUSCLES];
+  int num_groups;
+  jaw_group_def groups[JAW_MAX_GROUPS];
+  int num_contacts;
+  jaw_contact_def contacts[JAW_MAX_CONTACTS];
+  jaw_contact_settings contact;
+  int num_channels;
+  jaw_channel_def channels[JAW_MAX_CHANNELS];
+  jaw_sim_settings sim;
+} jaw_model_def;
+
+/* Defaults for every def struct. */
+jaw_model_def *jaw_model_def_create(void); /* heap-allocated, filled with defaults; free() it */
+void jaw_model_def_init(jaw_model_def *def);
+jaw_body_def jaw_body_def_default(void);
+jaw_muscle_def jaw_muscle_def_default(void);
+jaw_contact_def jaw_contact_def_default(void);
+jaw_channel_def jaw_channel_def_default(void);
+jaw_sim_settings jaw_sim_settings_default(void);
+jaw_contact_settings jaw_contact_settings_default(void);
+
+/* Parse a YAML model file into a def. Every problem found is reported: the
+ * first in `err` (file, line, column, key), all of them in `problems` (may be
+ * NULL) as "file:line:col: message". Unknown keys are errors that list the
+ * keys allowed there. */
+jaw_status jaw_model_def_load(const char *path, jaw_model_def *def, jaw_warnings *problems,
+                              jaw_error *err);
+
+/* ---- Compiled model ---------------------------------------------------- */
+
+/* A fibre of a muscle: its end points in their bodies' rest frames. */
+typedef struct jaw_fibre {
+  int origin_body, insertion_body; /* body indices */
+  double origin_mm[3];             /* model frame at rest */
+  double insertion_mm[3];          /* model frame at rest */
+  double rest_length_mm;           /* length in the rest pose */
+  double force_share;              /* fraction of the muscle's force (sums to 1) */
+} jaw_fibre;
+
+typedef struct jaw_model_body {
+  jaw_body_def def;
+  int mesh_index[JAW_MAX_BODY_MESHES]; /* into jaw_model.meshes */
+  jaw_mass_props mass;                 /* dynamic bodies: used mass properties */
+} jaw_model_body;
+
+typedef struct jaw_model_mesh {
+  char name[JAW_NAME_LEN];
+  int body;       /* owning body index */
+  jaw_mesh *mesh; /* model frame at rest, mm */
+  jaw_mesh_report report;
+} jaw_model_mesh;
+
+/* The immutable compiled model. Read its fields; do not modify them. */
+typedef struct jaw_model {
+  jaw_model_def def; /* the description it was compiled from */
+  int num_bodies;
+  jaw_model_body bodies[JAW_MAX_BODIES];
+  int dynamic_body; /* index of the (one) dynamic body */
+  int num_meshes;
+  jaw_model_mesh meshes[JAW_MAX_BODIES * JAW_MAX_BODY_MESHES];
+  int num_fibres;
+  jaw_fibre *fibres;                    /* all fibres, muscle by muscle */
+  int fibre_start[JAW_MAX_MUSCLES + 1]; /* fibres of muscle m: [fibre_start[m], fibre_start[m+1]) */
+  int landmark_incisal, landmark_condyle_left, landmark_condyle_right; /* indices or -1 */
+  /* Group membership resolved to muscles: group_muscles[g][m] = 1 if member. */
+  unsigned char group_muscles[JAW_MAX_GROUPS][JAW_MAX_MUSCLES];
+  jaw_warnings warnings; /* from loading and compiling */
+} jaw_model;
+
+/* Compile a def: load meshes, compute mass properties, fibres, groups; check
+ * every reference. */
+jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_error *err);
+/* Load + compile a YAML model file. */
+jaw_status jaw_model_load(const char *path, jaw_model **out, jaw_error *err);
+void jaw_model_destroy(jaw_model *m);
+
+/* Lookups; return index or -1. */
+int jaw_model_find_body(const jaw_model *m, const char *name);
+int jaw_model_find_mesh(const jaw_model *m, const char *name);
+int jaw_model_find_muscle(const jaw_model *m, const char *name);
+int jaw_model_find_landmark(const jaw_model *m, const char *name);
+int jaw_model_find_group(const jaw_model *m, const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,53 @@
+/* jawsim: running a model to result files (CSV, JSON summary). */
+#ifndef JAWSIM_OUTPUT_H
+#define JAWSIM_OUTPUT_H
+
+#include "error.h"
+#include "model.h"
+#include "sim.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Progress report: called about every 1 % of the run, and at the end. */
+typedef void (*jaw_progress_fn)(void *user, double sim_time_s, double duration_s, double wall_s);
+
+typedef struct jaw_run_def {
+  const char *out_dir;      /* results directory (created if missing) */
+  jaw_progress_fn progress; /* may be NULL */
+  void *progress_user;
+  int write_files; /* 1 (default): write trace/muscles/contacts/summary */
+} jaw_run_def;
+
+jaw_run_def jaw_run_def_default(void);
+
+/* What a run measured (also written as summary.json). */
+typedef struct jaw_run_summary {
+  double max_opening_mm; /* maximum inter-incisal opening (incisal point distance from start) */
+  double max_lateral_mm; /* maximum |y| displacement of the incisal point */
+  double max_condyle_translation_mm; /* max displacement of either condyle landmark */
+  double max_condyle_forward_mm;     /* max forward (x) translation of either condyle */
+  double peak_tmj_force_left_N;
+  double peak_tmj_force_right_N;
+  double peak_occlusal_force_N;
+  double max_penetration_mm;      /* deepest anywhere, any time */
+  double final_incisal_offset_mm; /* |incisal(end) - incisal(start)| */
+  double final_occlusal_force_N;
+  int final_occlusal_contacts;
+  double sim_time_s;
+  double wall_time_s;
+  double real_time_factor; /* sim_time_s / wall_time_s */
+  long substeps;
+  jaw_warnings warnings;
+} jaw_run_summary;
+
+/* Run a model for its duration. Files are written to temporary names and
+ * renamed only when the run completes; a failed run leaves none. */
+jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summary *summary,
+                   jaw_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

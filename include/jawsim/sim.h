@@ -1,0 +1,82 @@
+/* jawsim: a simulation of a compiled model (all mutable state lives here).
+ * Units at this API: mm, N, s; internally the engine uses mm, kg, s
+ * (force unit mN), converted in src/physics only. */
+#ifndef JAWSIM_SIM_H
+#define JAWSIM_SIM_H
+
+#include "error.h"
+#include "model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct jaw_sim jaw_sim;
+
+/* Options of one simulation (the model's settings are the defaults). */
+typedef struct jaw_sim_def {
+  int use_program;           /* 1 (default): excitations from the model's activation program */
+  int record_contact_timing; /* 1: time the contact phase of every substep (bench) */
+} jaw_sim_def;
+
+jaw_sim_def jaw_sim_def_default(void);
+
+/* Contact totals of one contact kind at the last substep. */
+typedef struct jaw_contact_probe {
+  double force_N[3];         /* total force on the moving (mandible) side, world frame, N */
+  int count;                 /* active contact points (applied impulse > 0) */
+  double max_penetration_mm; /* deepest penetration among its points, mm (>= 0) */
+} jaw_contact_probe;
+
+/* Per-muscle readout at the last substep. */
+typedef struct jaw_muscle_probe {
+  double excitation; /* 0..1 */
+  double activation; /* 0..1 */
+  double length_mm;  /* mean fibre length */
+  double speed_mm_s; /* mean fibre lengthening speed */
+  double force_N;    /* total tension over its fibres */
+} jaw_muscle_probe;
+
+/* A snapshot of the state. */
+typedef struct jaw_sim_state {
+  double time_s;
+  double position_mm[3];   /* dynamic body frame origin (model frame at rest maps to identity) */
+  double orientation[4];   /* unit quaternion (w, x, y, z), body to world */
+  double velocity_mm_s[3]; /* linear velocity of the body origin */
+  double angular_velocity_deg_s[3];
+  double incisal_mm[3];      /* incisal landmark, world */
+  double condyle_left_mm[3]; /* left condyle landmark, world */
+  double condyle_right_mm[3];
+  jaw_contact_probe contact[4]; /* indexed by jaw_contact_kind */
+  double max_penetration_mm;    /* deepest penetration anywhere at the last substep */
+  double skull_reaction_N[3];   /* sum of muscle reactions on static bodies */
+} jaw_sim_state;
+
+/* Create a simulation (builds the Bullet world and contact data; all
+ * allocation happens here). */
+jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_sim **out,
+                          jaw_error *err);
+void jaw_sim_destroy(jaw_sim *sim);
+
+/* Advance by one output step (model sim.step_s) made of sim.substeps
+ * substeps. Returns JAW_ERR_NUMERIC with a diagnosis on blow-up; the
+ * simulation cannot continue after that. */
+jaw_status jaw_sim_step(jaw_sim *sim, jaw_error *err);
+
+double jaw_sim_time(const jaw_sim *sim);
+void jaw_sim_get_state(const jaw_sim *sim, jaw_sim_state *out);
+/* Per-muscle readout; `out` has model->def.num_muscles entries. */
+void jaw_sim_get_muscles(const jaw_sim *sim, jaw_muscle_probe *out);
+/* Override the excitation of muscle `m` (0..1) from now on (use_program=0 or on top). */
+void jaw_sim_set_excitation(jaw_sim *sim, int m, double excitation);
+/* Warnings raised while running (numerical counters, etc.). */
+const jaw_warnings *jaw_sim_warnings(const jaw_sim *sim);
+
+/* Contact timing collected when record_contact_timing = 1: wall seconds of
+ * the contact phase (detection + solve) of each substep so far. */
+int jaw_sim_contact_timings(const jaw_sim *sim, const double **seconds);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,18 @@
+#!/bin/sh
+# Install jawsim's build and test dependencies from Debian packages.
+# Idempotent: does nothing when everything is installed.
+set -eu
+PKGS="build-essential cmake pkg-config clang-format libbullet-dev libassimp-dev libfcl-dev libccd-dev libyaml-dev libcmocka-dev"
+missing=""
+for p in $PKGS; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing="$missing $p"
+  fi
+done
+if [ -n "$missing" ]; then
+  echo "jawsim: installing:$missing"
+  SUDO=""
+  if [ "$(id -u)" != "0" ]; then SUDO="sudo"; fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing
+fi

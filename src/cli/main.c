@@ -1,0 +1,226 @@
+/* The jawsim command: run, validate, phantom. Uses only the public API. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "jawsim/jawsim.h"
+
+static void usage(FILE *f) {
+  fprintf(
+      f,
+      "jawsim %s - simulation of the human jaw\n\n"
+      "usage:\n"
+      "  jawsim run MODEL.yaml -o DIR     run a model; writes DIR/trace.csv, muscles.csv,\n"
+      "                                   contacts.csv, summary.json\n"
+      "  jawsim validate MODEL.yaml       check a model file and its meshes; lists every problem\n"
+      "  jawsim phantom -o DIR [--triangles N] [--slope RG|CG|TG]\n"
+      "                                   write the default anatomy meshes (PLY)\n"
+      "  jawsim --version | --help\n",
+      JAWSIM_VERSION);
+}
+
+static void log_to_stderr(void *user, jaw_log_level level, const char *msg) {
+  int *verbose = user;
+  if (level >= JAW_LOG_WARN || (verbose && *verbose)) fprintf(stderr, "jawsim: %s\n", msg);
+}
+
+static void print_error(const jaw_error *err) {
+  char buf[2048];
+  jaw_error_format(err, buf, sizeof(buf));
+  fprintf(stderr, "jawsim: error: %s\n", buf);
+}
+
+typedef struct progress_state {
+  int tty;
+} progress_state;
+
+static void progress(void *user, double t, double duration, double wall) {
+  progress_state *ps = user;
+  if (!ps->tty) return;
+  double pct = duration > 0 ? 100.0 * t / duration : 100.0;
+  fprintf(stderr, "\r  simulating %6.3f / %.3f s  %3.0f %%  wall %.1f s  (%.2fx real time) ", t,
+          duration, pct, wall, wall > 0 ? t / wall : 0.0);
+  if (t >= duration - 1e-9) fputc('\n', stderr);
+  fflush(stderr);
+}
+
+static int cmd_run(int argc, char **argv) {
+  const char *model_path = NULL, *out = NULL;
+  for (int i = 0; i < argc; ++i) {
+    if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
+      out = argv[++i];
+    else if (argv[i][0] == '-') {
+      fprintf(stderr, "jawsim run: unknown option '%s'\n", argv[i]);
+      return 2;
+    } else if (!model_path)
+      model_path = argv[i];
+    else {
+      fprintf(stderr, "jawsim run: unexpected argument '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  if (!model_path || !out) {
+    fprintf(stderr, "usage: jawsim run MODEL.yaml -o DIR\n");
+    return 2;
+  }
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_model *model = NULL;
+  fprintf(stderr, "jawsim: loading %s\n", model_path);
+  if (jaw_model_load(model_path, &model, &err) != JAW_OK) {
+    print_error(&err);
+    return 1;
+  }
+  for (int i = 0; i < model->warnings.count; ++i)
+    fprintf(stderr, "jawsim: warning: %s\n", model->warnings.msg[i]);
+  progress_state ps = {isatty(fileno(stderr))};
+  jaw_run_def rd = jaw_run_def_default();
+  rd.out_dir = out;
+  rd.progress = progress;
+  rd.progress_user = &ps;
+  jaw_run_summary s;
+  jaw_status st = jaw_run(model, &rd, &s, &err);
+  if (st != JAW_OK) {
+    if (ps.tty) fputc('\n', stderr);
+    print_error(&err);
+    fprintf(stderr, "jawsim: no results were written\n");
+    jaw_model_destroy(model);
+    return 1;
+  }
+  printf("jawsim: %s: %.3f s simulated in %.2f s wall (%.2fx real time, %ld substeps)\n",
+         model->def.name, s.sim_time_s, s.wall_time_s, s.real_time_factor, s.substeps);
+  printf("  max inter-incisal opening   %8.2f mm\n", s.max_opening_mm);
+  printf("  max lateral excursion       %8.2f mm\n", s.max_lateral_mm);
+  printf("  max condyle translation     %8.2f mm (forward %.2f mm)\n", s.max_condyle_translation_mm,
+         s.max_condyle_forward_mm);
+  printf("  peak TMJ force left/right   %8.2f / %.2f N\n", s.peak_tmj_force_left_N,
+         s.peak_tmj_force_right_N);
+  printf("  peak occlusal force         %8.2f N\n", s.peak_occlusal_force_N);
+  printf("  max penetration             %8.3f mm\n", s.max_penetration_mm);
+  printf("  warnings                    %8d\n", s.warnings.count);
+  for (int i = 0; i < s.warnings.count; ++i)
+    printf("    - %s\n", s.warnings.msg[i]);
+  printf("results: %s/trace.csv, muscles.csv, contacts.csv, summary.json\n", out);
+  jaw_model_destroy(model);
+  return 0;
+}
+
+static int cmd_validate(int argc, char **argv) {
+  if (argc != 1) {
+    fprintf(stderr, "usage: jawsim validate MODEL.yaml\n");
+    return 2;
+  }
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_model_def *def = jaw_model_def_create();
+  jaw_warnings *problems = calloc(1, sizeof(*problems));
+  if (!def || !problems) {
+    fprintf(stderr, "jawsim: out of memory\n");
+    return 1;
+  }
+  int rc = 0;
+  if (jaw_model_def_load(argv[0], def, problems, &err) != JAW_OK) {
+    for (int i = 0; i < problems->count; ++i)
+      fprintf(stderr, "%s\n", problems->msg[i]);
+    if (problems->count == 0) print_error(&err);
+    if (problems->dropped) fprintf(stderr, "... and %d more problems\n", problems->dropped);
+    fprintf(stderr, "jawsim: %s: %d problem(s)\n", argv[0], problems->count + problems->dropped);
+    rc = 1;
+  } else {
+    jaw_model *model = NULL;
+    if (jaw_model_compile(def, &model, &err) != JAW_OK) {
+      print_error(&err);
+      rc = 1;
+    } else {
+      for (int i = 0; i < model->warnings.count; ++i)
+        fprintf(stderr, "jawsim: warning: %s\n", model->warnings.msg[i]);
+      printf("%s: ok (%d bodies, %d meshes, %d muscles, %d fibres, %d contact pairs)\n", argv[0],
+             model->num_bodies, model->num_meshes, model->def.num_muscles, model->num_fibres,
+             model->def.num_contacts);
+      for (int i = 0; i < model->num_meshes; ++i)
+        printf("  mesh %-12s %7d triangles %s\n", model->meshes[i].name,
+               model->meshes[i].mesh->num_triangles,
+               model->meshes[i].report.closed ? "closed" : "OPEN");
+      jaw_model_destroy(model);
+    }
+  }
+  free(def);
+  free(problems);
+  return rc;
+}
+
+static int cmd_phantom(int argc, char **argv) {
+  jaw_phantom_def pd = jaw_phantom_def_default();
+  const char *out = NULL;
+  for (int i = 0; i < argc; ++i) {
+    if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
+      out = argv[++i];
+    else if (!strcmp(argv[i], "--triangles") && i + 1 < argc) {
+      char *end;
+      long n = strtol(argv[++i], &end, 10);
+      if (*end || n < 1000 || n > 20000000) {
+        fprintf(stderr,
+                "jawsim phantom: --triangles wants an integer in 1000..20000000, got '%s'\n",
+                argv[i]);
+        return 2;
+      }
+      pd.triangles = (int)n;
+    } else if (!strcmp(argv[i], "--slope") && i + 1 < argc) {
+      if (jaw_slope_group_parse(argv[++i], &pd.slope) != 0) {
+        fprintf(stderr, "jawsim phantom: --slope wants RG, CG or TG, got '%s'\n", argv[i]);
+        return 2;
+      }
+    } else {
+      fprintf(stderr, "jawsim phantom: unknown argument '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  if (!out) {
+    fprintf(stderr, "usage: jawsim phantom -o DIR [--triangles N] [--slope RG|CG|TG]\n");
+    return 2;
+  }
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_phantom p;
+  memset(&p, 0, sizeof(p));
+  if (jaw_phantom_generate(&pd, &p, &err) != JAW_OK || jaw_phantom_write(&p, out, &err) != JAW_OK) {
+    print_error(&err);
+    jaw_phantom_free(&p);
+    return 1;
+  }
+  jaw_mesh *parts[JAW_PHANTOM_PARTS] = {p.mandible,    p.lower_teeth, p.maxilla,
+                                        p.upper_teeth, p.fossa_left,  p.fossa_right};
+  long total = 0;
+  for (int i = 0; i < JAW_PHANTOM_PARTS; ++i) {
+    printf("  %s/%s.ply  %8d triangles\n", out, jaw_phantom_part_name(i), parts[i]->num_triangles);
+    total += parts[i]->num_triangles;
+  }
+  printf("phantom: %ld triangles in total\n", total);
+  jaw_phantom_free(&p);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  int verbose = 0;
+  jaw_log_set_callback(log_to_stderr, &verbose);
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const char *cmd = argv[1];
+  if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+    usage(stdout);
+    return 0;
+  }
+  if (!strcmp(cmd, "--version")) {
+    printf("jawsim %s\n", JAWSIM_VERSION);
+    return 0;
+  }
+  if (!strcmp(cmd, "run")) return cmd_run(argc - 2, argv + 2);
+  if (!strcmp(cmd, "validate")) return cmd_validate(argc - 2, argv + 2);
+  if (!strcmp(cmd, "phantom")) return cmd_phantom(argc - 2, argv + 2);
+  fprintf(stderr, "jawsim: unknown command '%s'\n\n", cmd);
+  usage(stderr);
+  return 2;
+}

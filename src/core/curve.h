@@ -1,0 +1,39 @@
+/* Private curve helpers: polylines and centripetal Catmull-Rom splines through
+ * 3-D points, parametrised by arc length (mm), plus the scalar B-spline that
+ * muscle.h declares (jaw_bspline_eval). All functions are pure, allocate
+ * nothing and are deterministic. */
+#ifndef JAW_CORE_CURVE_H
+#define JAW_CORE_CURVE_H
+
+/* Curve kinds, equal to jaw_curve_kind values; other values act as polyline. */
+#define JAW_CURVE_KIND_POLYLINE 0
+#define JAW_CURVE_KIND_CATMULL_ROM 1
+
+/* Chords per Catmull-Rom segment used to measure arc length. */
+#define JAW_CURVE_CR_SAMPLES 128
+
+/* Highest B-spline degree evaluated; higher degrees are reduced to this. */
+#define JAW_BSPLINE_MAX_DEGREE 15
+
+/* Point on the centripetal (alpha = 0.5) Catmull-Rom segment `seg` (0 ..
+ * num_points - 2) between points[seg] and points[seg + 1], at curve
+ * parameter u in [0,1] (not arc length). The end tangents use reflected
+ * phantom points (2 P0 - P1 and 2 Pn-1 - Pn-2). */
+void jaw_catmull_rom_point(int num_points, const double (*points)[3], int seg, double u,
+                           double out[3]);
+
+/* Arc length (mm) of a curve through `num_points` points: exact for a
+ * polyline, JAW_CURVE_CR_SAMPLES chords per segment for Catmull-Rom. */
+double jaw_curve_length(int kind, int num_points, const double (*points)[3]);
+
+/* Point at arc length s_mm from the first point (clamped to [0, length]).
+ * One point: that point; no points: the origin. */
+void jaw_curve_point_at_length(int kind, int num_points, const double (*points)[3], double s_mm,
+                               double out[3]);
+
+/* Points at `count` arc lengths s_mm[0..count) (non-decreasing, each clamped to
+ * [0, length]) in one pass along the curve; out holds 3 * count doubles. */
+void jaw_curve_points_at_lengths(int kind, int num_points, const double (*points)[3], int count,
+                                 const double *s_mm, double *out);
+
+#endif

@@ -1,0 +1,194 @@
+/* Mesh export: binary PLY, binary STL, OBJ; written to a temporary name and renamed. */
+#define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "jawsim/mesh.h"
+
+/* Output formats chosen by extension. */
+typedef enum jaw_export_format {
+  JAW_EXPORT_NONE,
+  JAW_EXPORT_PLY,
+  JAW_EXPORT_STL,
+  JAW_EXPORT_OBJ
+} jaw_export_format;
+
+/* Format from the file name's extension (case-insensitive). */
+static jaw_export_format export_format(const char *path) {
+  const char *dot = strrchr(path, '.');
+  const char *slash = strrchr(path, '/');
+  if (!dot || (slash && dot < slash)) return JAW_EXPORT_NONE;
+  char ext[8] = {0};
+  size_t n = strlen(dot + 1);
+  if (n == 0 || n >= sizeof(ext)) return JAW_EXPORT_NONE;
+  for (size_t i = 0; i < n && i < sizeof(ext) - 1; ++i)
+    ext[i] = (char)tolower((unsigned char)dot[1 + i]);
+  if (!strcmp(ext, "ply")) return JAW_EXPORT_PLY;
+  if (!strcmp(ext, "stl")) return JAW_EXPORT_STL;
+  if (!strcmp(ext, "obj")) return JAW_EXPORT_OBJ;
+  return JAW_EXPORT_NONE;
+}
+
+/* A buffered writer that remembers the first I/O failure. */
+typedef struct jaw_writer {
+  FILE *f;
+  unsigned char buf[1 << 16];
+  size_t used;
+  int failed;
+} jaw_writer;
+
+static void writer_flush(jaw_writer *w) {
+  if (w->used && !w->failed && fwrite(w->buf, 1, w->used, w->f) != w->used) w->failed = 1;
+  w->used = 0;
+}
+
+static void writer_bytes(jaw_writer *w, const void *p, size_t n) {
+  const unsigned char *c = p;
+  while (n) {
+    if (w->used == sizeof(w->buf)) writer_flush(w);
+    size_t k = sizeof(w->buf) - w->used;
+    if (k > n) k = n;
+    memcpy(w->buf + w->used, c, k);
+    w->used += k;
+    c += k;
+    n -= k;
+  }
+}
+
+/* Little-endian scalars, independent of the host byte order. */
+static void writer_u32(jaw_writer *w, uint32_t v) {
+  unsigned char b[4] = {(unsigned char)v, (unsigned char)(v >> 8), (unsigned char)(v >> 16),
+                        (unsigned char)(v >> 24)};
+  writer_bytes(w, b, 4);
+}
+static void writer_u16(jaw_writer *w, uint16_t v) {
+  unsigned char b[2] = {(unsigned char)v, (unsigned char)(v >> 8)};
+  writer_bytes(w, b, 2);
+}
+static void writer_f32(jaw_writer *w, double v) {
+  float f = (float)v;
+  uint32_t u;
+  memcpy(&u, &f, 4);
+  writer_u32(w, u);
+}
+static void writer_i32(jaw_writer *w, int v) { writer_u32(w, (uint32_t)v); }
+
+static void writer_str(jaw_writer *w, const char *s) { writer_bytes(w, s, strlen(s)); }
+
+/* Binary little-endian PLY; labels become an extra face property "label". */
+static void write_ply(jaw_writer *w, const jaw_mesh *m) {
+  char head[512];
+  snprintf(head, sizeof(head),
+           "ply\nformat binary_little_endian 1.0\ncomment jawsim\nelement vertex %d\n"
+           "property float x\nproperty float y\nproperty float z\nelement face %d\n"
+           "property list uchar int vertex_indices\n%send_header\n",
+           m->num_vertices, m->num_triangles, m->labels ? "property int label\n" : "");
+  writer_str(w, head);
+  for (int i = 0; i < 3 * m->num_vertices; ++i)
+    writer_f32(w, m->vertices[i]);
+  for (int t = 0; t < m->num_triangles; ++t) {
+    unsigned char three = 3;
+    writer_bytes(w, &three, 1);
+    for (int k = 0; k < 3; ++k)
+      writer_i32(w, m->triangles[3 * t + k]);
+    if (m->labels) writer_i32(w, m->labels[t]);
+  }
+}
+
+/* Binary STL with a fixed 80-byte header and per-facet unit normals. */
+static void write_stl(jaw_writer *w, const jaw_mesh *m) {
+  unsigned char head[80];
+  memset(head, 0, sizeof(head));
+  memcpy(head, "jawsim", 6);
+  writer_bytes(w, head, sizeof(head));
+  writer_u32(w, (uint32_t)m->num_triangles);
+  for (int t = 0; t < m->num_triangles; ++t) {
+    const double *p[3];
+    for (int k = 0; k < 3; ++k)
+      p[k] = &m->vertices[3 * m->triangles[3 * t + k]];
+    double u[3], v[3], n[3];
+    for (int k = 0; k < 3; ++k) {
+      u[k] = p[1][k] - p[0][k];
+      v[k] = p[2][k] - p[0][k];
+    }
+    n[0] = u[1] * v[2] - u[2] * v[1];
+    n[1] = u[2] * v[0] - u[0] * v[2];
+    n[2] = u[0] * v[1] - u[1] * v[0];
+    double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int k = 0; k < 3; ++k)
+      writer_f32(w, len > 0 ? n[k] / len : 0.0);
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k)
+        writer_f32(w, p[j][k]);
+    writer_u16(w, 0);
+  }
+}
+
+/* Wavefront OBJ text, 9 significant digits, 1-based indices. */
+static void write_obj(jaw_writer *w, const jaw_mesh *m) {
+  char line[128];
+  writer_str(w, "# jawsim\n");
+  for (int i = 0; i < m->num_vertices; ++i) {
+    const double *v = &m->vertices[3 * i];
+    snprintf(line, sizeof(line), "v %.9g %.9g %.9g\n", v[0], v[1], v[2]);
+    writer_str(w, line);
+  }
+  for (int t = 0; t < m->num_triangles; ++t) {
+    const int *f = &m->triangles[3 * t];
+    snprintf(line, sizeof(line), "f %d %d %d\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    writer_str(w, line);
+  }
+}
+
+jaw_status jaw_mesh_write(const jaw_mesh *m, const char *path, jaw_error *err) {
+  if (!m || !path || !path[0])
+    return jaw_error_set(err, JAW_ERR_INVALID, path, -1, -1, "mesh write: no mesh or no path");
+  if (m->num_vertices < 0 || m->num_triangles < 0 || (m->num_vertices && !m->vertices) ||
+      (m->num_triangles && !m->triangles))
+    return jaw_error_set(err, JAW_ERR_INVALID, path, -1, -1, "mesh write: invalid mesh arrays");
+  jaw_export_format fmt = export_format(path);
+  if (fmt == JAW_EXPORT_NONE)
+    return jaw_error_set(err, JAW_ERR_FORMAT, path, -1, -1,
+                         "mesh write: unknown extension of '%s' (use .ply, .stl or .obj)", path);
+  /* Temporary name beside the target so rename() stays on one file system. */
+  size_t len = strlen(path) + 32;
+  char *tmp = malloc(len);
+  jaw_writer *w = calloc(1, sizeof(*w));
+  if (!tmp || !w) {
+    free(tmp);
+    free(w);
+    return jaw_error_set(err, JAW_ERR_NOMEM, path, -1, -1, "mesh write: out of memory");
+  }
+  snprintf(tmp, len, "%s.tmp.%ld", path, (long)getpid());
+  w->f = fopen(tmp, "wb");
+  if (!w->f) {
+    int e = errno;
+    jaw_error_set(err, JAW_ERR_IO, path, -1, -1, "cannot write '%s': %s", path, strerror(e));
+    free(tmp);
+    free(w);
+    return JAW_ERR_IO;
+  }
+  switch (fmt) {
+  case JAW_EXPORT_PLY: write_ply(w, m); break;
+  case JAW_EXPORT_STL: write_stl(w, m); break;
+  case JAW_EXPORT_OBJ: write_obj(w, m); break;
+  case JAW_EXPORT_NONE: break;
+  }
+  writer_flush(w);
+  int e = w->failed ? (errno ? errno : EIO) : 0;
+  if (fclose(w->f) != 0 && !e) e = errno ? errno : EIO;
+  if (!e && rename(tmp, path) != 0) e = errno ? errno : EIO;
+  if (e) {
+    remove(tmp);
+    jaw_error_set(err, JAW_ERR_IO, path, -1, -1, "cannot write '%s': %s", path, strerror(e));
+  }
+  free(tmp);
+  free(w);
+  return e ? JAW_ERR_IO : JAW_OK;
+}

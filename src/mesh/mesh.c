@@ -1,0 +1,108 @@
+/* Mesh containers: create, clone, destroy, bounds, transform, units. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "jawsim/mesh.h"
+
+int jaw_length_unit_parse(const char *s, jaw_length_unit *out) {
+  if (!s || !out) return -1;
+  if (strcmp(s, "mm") == 0)
+    *out = JAW_UNIT_MM;
+  else if (strcmp(s, "cm") == 0)
+    *out = JAW_UNIT_CM;
+  else if (strcmp(s, "m") == 0)
+    *out = JAW_UNIT_M;
+  else
+    return -1;
+  return 0;
+}
+
+double jaw_length_unit_scale(jaw_length_unit u) {
+  switch (u) {
+  case JAW_UNIT_MM: return 1.0;
+  case JAW_UNIT_CM: return 10.0;
+  case JAW_UNIT_M: return 1000.0;
+  }
+  return 1.0;
+}
+
+jaw_status jaw_mesh_create(int num_vertices, const double *vertices, int num_triangles,
+                           const int *triangles, jaw_mesh **out, jaw_error *err) {
+  *out = NULL;
+  if (num_vertices < 0 || num_triangles < 0 || (num_vertices && !vertices) ||
+      (num_triangles && !triangles))
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1, "mesh: invalid array sizes");
+  for (int i = 0; i < 3 * num_triangles; ++i) {
+    if (triangles[i] < 0 || triangles[i] >= num_vertices) {
+      jaw_error_set(err, JAW_ERR_MESH, NULL, -1, -1,
+                    "mesh: triangle %d refers to vertex %d, but there are %d vertices", i / 3,
+                    triangles[i], num_vertices);
+      if (err) err->index = i / 3;
+      return JAW_ERR_MESH;
+    }
+  }
+  jaw_mesh *m = calloc(1, sizeof(*m));
+  if (!m) return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "mesh: out of memory");
+  m->num_vertices = num_vertices;
+  m->num_triangles = num_triangles;
+  m->vertices = malloc(sizeof(double) * 3 * (size_t)(num_vertices ? num_vertices : 1));
+  m->triangles = malloc(sizeof(int) * 3 * (size_t)(num_triangles ? num_triangles : 1));
+  if (!m->vertices || !m->triangles) {
+    jaw_mesh_destroy(m);
+    return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "mesh: out of memory");
+  }
+  if (num_vertices) memcpy(m->vertices, vertices, sizeof(double) * 3 * (size_t)num_vertices);
+  if (num_triangles) memcpy(m->triangles, triangles, sizeof(int) * 3 * (size_t)num_triangles);
+  *out = m;
+  return JAW_OK;
+}
+
+jaw_mesh *jaw_mesh_clone(const jaw_mesh *src) {
+  if (!src) return NULL;
+  jaw_mesh *m = NULL;
+  if (jaw_mesh_create(src->num_vertices, src->vertices, src->num_triangles, src->triangles, &m,
+                      NULL) != JAW_OK)
+    return NULL;
+  if (src->labels) {
+    m->labels = malloc(sizeof(int) * (size_t)(src->num_triangles ? src->num_triangles : 1));
+    if (!m->labels) {
+      jaw_mesh_destroy(m);
+      return NULL;
+    }
+    memcpy(m->labels, src->labels, sizeof(int) * (size_t)src->num_triangles);
+  }
+  return m;
+}
+
+void jaw_mesh_destroy(jaw_mesh *m) {
+  if (!m) return;
+  free(m->vertices);
+  free(m->triangles);
+  free(m->labels);
+  free(m);
+}
+
+void jaw_mesh_bounds(const jaw_mesh *m, double lo[3], double hi[3]) {
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = INFINITY;
+    hi[k] = -INFINITY;
+  }
+  if (!m) return;
+  for (int i = 0; i < m->num_vertices; ++i)
+    for (int k = 0; k < 3; ++k) {
+      double v = m->vertices[3 * i + k];
+      if (v < lo[k]) lo[k] = v;
+      if (v > hi[k]) hi[k] = v;
+    }
+}
+
+void jaw_mesh_transform(jaw_mesh *m, const double R[9], const double t[3]) {
+  if (!m) return;
+  for (int i = 0; i < m->num_vertices; ++i) {
+    double *v = &m->vertices[3 * i];
+    double x = v[0], y = v[1], z = v[2];
+    for (int k = 0; k < 3; ++k)
+      v[k] = R[3 * k] * x + R[3 * k + 1] * y + R[3 * k + 2] * z + t[k];
+  }
+}

@@ -1,0 +1,354 @@
+/* jaw_model_compile: def -> immutable model (meshes, mass properties,
+ * landmarks, fibres, groups, references); load, destroy. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/vec.h"
+#include "model/model_internal.h"
+
+/* Set err (file: the model file, if any); returns status. */
+static jaw_status fail(const jaw_model *m, jaw_error *err, jaw_status st, const char *key,
+                       long index, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+static jaw_status fail(const jaw_model *m, jaw_error *err, jaw_status st, const char *key,
+                       long index, const char *fmt, ...) {
+  char msg[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof(msg), fmt, ap);
+  va_end(ap);
+  const char *file = m->def.source_file[0] ? m->def.source_file : NULL;
+  jaw_error_set(err, st, file, -1, -1, "model: %s", msg);
+  if (err) {
+    snprintf(err->key, sizeof(err->key), "%s", key ? key : "");
+    err->index = index;
+  }
+  return st;
+}
+
+/* Exactly one dynamic body. */
+static jaw_status find_dynamic(jaw_model *m, jaw_error *err) {
+  m->dynamic_body = -1;
+  for (int b = 0; b < m->def.num_bodies; ++b) {
+    if (m->def.bodies[b].type != JAW_BODY_DYNAMIC) continue;
+    if (m->dynamic_body >= 0)
+      return fail(m, err, JAW_ERR_INVALID, "bodies.type", b,
+                  "bodies '%s' and '%s' are both dynamic; exactly one body must be dynamic",
+                  m->def.bodies[m->dynamic_body].name, m->def.bodies[b].name);
+    m->dynamic_body = b;
+  }
+  if (m->dynamic_body < 0)
+    return fail(m, err, JAW_ERR_INVALID, "bodies.type", -1,
+                "no dynamic body: exactly one body must be dynamic (the mandible)");
+  return JAW_OK;
+}
+
+/* Load every mesh of every body; warnings go to the model. */
+static jaw_status load_meshes(jaw_model *m, jaw_error *err) {
+  for (int b = 0; b < m->def.num_bodies; ++b) {
+    jaw_model_body *mb = &m->bodies[b];
+    mb->def = m->def.bodies[b];
+    for (int k = 0; k < mb->def.num_meshes; ++k) {
+      const jaw_mesh_ref_def *r = &mb->def.meshes[k];
+      char path[2 * JAW_PATH_LEN];
+      if (r->path[0] != '/' && m->def.base_dir[0])
+        snprintf(path, sizeof(path), "%s/%s", m->def.base_dir, r->path);
+      else
+        snprintf(path, sizeof(path), "%s", r->path);
+      jaw_model_mesh *mm = &m->meshes[m->num_meshes];
+      snprintf(mm->name, sizeof(mm->name), "%s", r->name);
+      mm->body = b;
+      jaw_mesh_load_def ld = jaw_mesh_load_def_default();
+      ld.unit = r->unit;
+      ld.label = r->name;
+      jaw_error e;
+      jaw_error_clear(&e);
+      jaw_status st = jaw_mesh_load(path, &ld, &mm->mesh, &mm->report, &m->warnings, &e);
+      if (st != JAW_OK) {
+        char key[64];
+        snprintf(key, sizeof(key), "bodies.meshes.%s", r->name);
+        fail(m, err, st, key, b, "mesh '%s' of body '%s' (%s): %s", r->name, mb->def.name, path,
+             e.message);
+        if (err) snprintf(err->file, sizeof(err->file), "%s", path);
+        return st;
+      }
+      mb->mesh_index[k] = m->num_meshes++;
+    }
+  }
+  return JAW_OK;
+}
+
+/* Mass properties of the dynamic body (from a mesh or given). */
+static jaw_status compute_mass(jaw_model *m, jaw_error *err) {
+  int b = m->dynamic_body;
+  jaw_model_body *mb = &m->bodies[b];
+  const jaw_body_def *bd = &mb->def;
+  jaw_mass_props *mp = &mb->mass;
+  memset(mp, 0, sizeof(*mp));
+  if (bd->has_inertia) {
+    mp->mass_kg = bd->mass_kg;
+    for (int a = 0; a < 3; ++a) {
+      mp->com_mm[a] = bd->com_mm[a];
+      mp->inertia_kg_mm2[a][a] = bd->inertia_kg_mm2[a];
+    }
+    return JAW_OK;
+  }
+  if (bd->num_meshes == 0)
+    return fail(m, err, JAW_ERR_INVALID, "bodies.mass", b,
+                "dynamic body '%s' has no meshes and no explicit mass_kg, com_mm and "
+                "inertia_kg_mm2",
+                bd->name);
+  const char *name = bd->mass_mesh[0] ? bd->mass_mesh : bd->meshes[0].name;
+  int k = -1;
+  for (int i = 0; i < bd->num_meshes; ++i)
+    if (strcmp(bd->meshes[i].name, name) == 0) k = i;
+  if (k < 0)
+    return fail(m, err, JAW_ERR_INVALID, "bodies.mass.mesh", b,
+                "mass mesh '%s' is not a mesh of body '%s'", name, bd->name);
+  const jaw_model_mesh *mm = &m->meshes[mb->mesh_index[k]];
+  if (!mm->report.closed)
+    return fail(m, err, JAW_ERR_MESH, "bodies.mass.mesh", b,
+                "mass mesh '%s' of body '%s' is not closed (%d boundary edges, %d non-manifold "
+                "edges): its volume and inertia are undefined; give mass_kg, com_mm and "
+                "inertia_kg_mm2 explicitly",
+                name, bd->name, mm->report.boundary_edges, mm->report.nonmanifold_edges);
+  jaw_error e;
+  jaw_error_clear(&e);
+  jaw_status st = jaw_mesh_mass_properties(mm->mesh, bd->density_kg_mm3, mp, &e);
+  if (st != JAW_OK)
+    return fail(m, err, st, "bodies.mass.mesh", b, "mass mesh '%s' of body '%s': %s", name,
+                bd->name, e.message);
+  if (!(mp->mass_kg > 0) || !isfinite(mp->mass_kg))
+    return fail(m, err, JAW_ERR_MESH, "bodies.mass.mesh", b,
+                "mass mesh '%s' of body '%s' gives mass %g kg (volume %g mm^3)", name, bd->name,
+                mp->mass_kg, mp->volume_mm3);
+  if (bd->mass_kg > 0) {
+    /* Same shape, given mass: inertia scales with mass. */
+    double s = bd->mass_kg / mp->mass_kg;
+    mp->mass_kg = bd->mass_kg;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        mp->inertia_kg_mm2[i][j] *= s;
+  }
+  return JAW_OK;
+}
+
+/* Landmark bodies and the well-known landmarks. */
+static jaw_status resolve_landmarks(jaw_model *m, jaw_error *err) {
+  m->landmark_incisal = m->landmark_condyle_left = m->landmark_condyle_right = -1;
+  for (int i = 0; i < m->def.num_landmarks; ++i) {
+    const jaw_landmark_def *l = &m->def.landmarks[i];
+    if (jaw_model_def_find_body(&m->def, l->body) < 0)
+      return fail(m, err, JAW_ERR_INVALID, "landmarks.body", i,
+                  "landmark '%s' refers to unknown body '%s'", l->name, l->body);
+    if (!strcmp(l->name, "incisal_point")) m->landmark_incisal = i;
+    if (!strcmp(l->name, "condyle_left")) m->landmark_condyle_left = i;
+    if (!strcmp(l->name, "condyle_right")) m->landmark_condyle_right = i;
+  }
+  return JAW_OK;
+}
+
+/* Fibres of every muscle by arc length along its curves. */
+static jaw_status build_fibres(jaw_model *m, jaw_error *err) {
+  long total = 0;
+  int most = 1;
+  for (int i = 0; i < m->def.num_muscles; ++i) {
+    total += m->def.muscles[i].num_fibres;
+    if (m->def.muscles[i].num_fibres > most) most = m->def.muscles[i].num_fibres;
+  }
+  if (total > 1000000)
+    return fail(m, err, JAW_ERR_INVALID, "muscles.fibres", -1,
+                "%ld fibres in total (limit 1000000)", total);
+  m->fibres = calloc((size_t)(total ? total : 1), sizeof(jaw_fibre));
+  double *o = malloc(sizeof(double) * 3 * (size_t)most);
+  double *in = malloc(sizeof(double) * 3 * (size_t)most);
+  if (!m->fibres || !o || !in) {
+    free(o);
+    free(in);
+    return fail(m, err, JAW_ERR_NOMEM, NULL, -1, "out of memory for %ld fibres", total);
+  }
+  jaw_status st = JAW_OK;
+  int f = 0;
+  for (int i = 0; i < m->def.num_muscles && st == JAW_OK; ++i) {
+    const jaw_muscle_def *mu = &m->def.muscles[i];
+    int ob = jaw_model_def_find_body(&m->def, mu->origin.body);
+    int ib = jaw_model_def_find_body(&m->def, mu->insertion.body);
+    if (ob < 0 || ib < 0) {
+      st = fail(m, err, JAW_ERR_INVALID, ob < 0 ? "muscles.origin.body" : "muscles.insertion.body",
+                i, "muscle '%s' %s refers to unknown body '%s'", mu->name,
+                ob < 0 ? "origin" : "insertion", ob < 0 ? mu->origin.body : mu->insertion.body);
+      break;
+    }
+    if (ob == ib)
+      jaw_warnings_add(&m->warnings,
+                       "muscle '%s': origin and insertion are on the same body '%s' (no effect)",
+                       mu->name, mu->origin.body);
+    int n = mu->num_fibres;
+    jaw_curve_sample_by_arclength((int)mu->origin.kind, mu->origin.num_points,
+                                  (const double(*)[3])mu->origin.points_mm, n, o);
+    jaw_curve_sample_by_arclength((int)mu->insertion.kind, mu->insertion.num_points,
+                                  (const double(*)[3])mu->insertion.points_mm, n, in);
+    m->fibre_start[i] = f;
+    double lmin = INFINITY, lmax = 0.0;
+    for (int k = 0; k < n; ++k, ++f) {
+      jaw_fibre *fb = &m->fibres[f];
+      fb->origin_body = ob;
+      fb->insertion_body = ib;
+      memcpy(fb->origin_mm, o + 3 * k, sizeof(fb->origin_mm));
+      memcpy(fb->insertion_mm, in + 3 * k, sizeof(fb->insertion_mm));
+      fb->rest_length_mm = jaw_v3_dist(jaw_v3_load(fb->origin_mm), jaw_v3_load(fb->insertion_mm));
+      fb->force_share = 1.0 / (double)n;
+      if (!(fb->rest_length_mm > 1e-9) || !isfinite(fb->rest_length_mm)) {
+        st = fail(m, err, JAW_ERR_INVALID, "muscles.origin", i,
+                  "muscle '%s' fibre %d has zero length (origin and insertion meet at %g, %g, %g "
+                  "mm)",
+                  mu->name, k, fb->origin_mm[0], fb->origin_mm[1], fb->origin_mm[2]);
+        break;
+      }
+      if (fb->rest_length_mm < lmin) lmin = fb->rest_length_mm;
+      if (fb->rest_length_mm > lmax) lmax = fb->rest_length_mm;
+    }
+    if (st != JAW_OK) break;
+    /* Rest lengths outside the Peck active window usually mean a unit or point mistake. */
+    const jaw_hill_params *h = &mu->hill;
+    double lt = h->tendon_ratio * h->opt_length_mm, lf0 = h->opt_length_mm - lt;
+    if (lmax > h->max_length_mm)
+      jaw_warnings_add(&m->warnings,
+                       "muscle '%s': rest length %.1f mm exceeds max_length_mm %.1f (stretched "
+                       "beyond its passive limit at rest)",
+                       mu->name, lmax, h->max_length_mm);
+    else if (lmin <= lt + 0.5 * lf0)
+      jaw_warnings_add(&m->warnings,
+                       "muscle '%s': rest length %.1f mm is below the active range (> %.1f mm): "
+                       "it cannot pull at rest",
+                       mu->name, lmin, lt + 0.5 * lf0);
+  }
+  free(o);
+  free(in);
+  if (st != JAW_OK) return st;
+  for (int i = m->def.num_muscles; i <= JAW_MAX_MUSCLES; ++i)
+    m->fibre_start[i] = f;
+  m->num_fibres = f;
+  return JAW_OK;
+}
+
+/* Groups resolved to muscles; channel targets; default channel periods. */
+static jaw_status resolve_groups(jaw_model *m, jaw_error *err) {
+  for (int g = 0; g < m->def.num_groups; ++g) {
+    int bg, bm;
+    jaw_group_resolve r = jaw_model_def_resolve_group(&m->def, g, m->group_muscles[g], &bg, &bm);
+    if (r == JAW_GROUP_UNKNOWN_MEMBER)
+      return fail(m, err, JAW_ERR_INVALID, "groups", bg,
+                  "group '%s' member '%s' is neither a muscle nor a group", m->def.groups[bg].name,
+                  m->def.groups[bg].members[bm]);
+    if (r == JAW_GROUP_CYCLE)
+      return fail(m, err, JAW_ERR_INVALID, "groups", bg,
+                  "group '%s' contains itself through member '%s'", m->def.groups[bg].name,
+                  m->def.groups[bg].members[bm]);
+  }
+  for (int i = 0; i < m->def.num_channels; ++i) {
+    jaw_channel_def *ch = &m->def.channels[i];
+    if (jaw_model_def_find_muscle(&m->def, ch->target) < 0 &&
+        jaw_model_def_find_group(&m->def, ch->target) < 0)
+      return fail(m, err, JAW_ERR_INVALID, "program.target", i,
+                  "program channel %d target '%s' is neither a muscle nor a group", i, ch->target);
+    if (ch->period_s <= 0.0)
+      ch->period_s = ch->kind == JAW_CHANNEL_BSPLINE ? ch->end_s - ch->start_s
+                                                     : ch->points[ch->num_points - 1][0];
+  }
+  return JAW_OK;
+}
+
+/* Contact pairs: moving mesh on the dynamic body, fixed mesh on a static body. */
+static jaw_status resolve_contacts(jaw_model *m, jaw_error *err) {
+  for (int i = 0; i < m->def.num_contacts; ++i) {
+    const jaw_contact_def *c = &m->def.contacts[i];
+    int mb = jaw_model_def_find_mesh(&m->def, c->moving_mesh, NULL);
+    int fb = jaw_model_def_find_mesh(&m->def, c->fixed_mesh, NULL);
+    if (mb < 0 || fb < 0)
+      return fail(m, err, JAW_ERR_INVALID, mb < 0 ? "contact.pairs.moving" : "contact.pairs.fixed",
+                  i, "contact '%s' refers to unknown mesh '%s'", c->name,
+                  mb < 0 ? c->moving_mesh : c->fixed_mesh);
+    if (mb != m->dynamic_body)
+      return fail(m, err, JAW_ERR_INVALID, "contact.pairs.moving", i,
+                  "contact '%s': moving mesh '%s' belongs to body '%s', not to the dynamic body "
+                  "'%s'",
+                  c->name, c->moving_mesh, m->def.bodies[mb].name,
+                  m->def.bodies[m->dynamic_body].name);
+    if (m->def.bodies[fb].type != JAW_BODY_STATIC)
+      return fail(m, err, JAW_ERR_INVALID, "contact.pairs.fixed", i,
+                  "contact '%s': fixed mesh '%s' must belong to a static body", c->name,
+                  c->fixed_mesh);
+    if (c->region_landmark[0] && jaw_model_def_find_landmark(&m->def, c->region_landmark) < 0)
+      return fail(m, err, JAW_ERR_INVALID, "contact.pairs.region.landmark", i,
+                  "contact '%s': unknown region landmark '%s'", c->name, c->region_landmark);
+  }
+  return JAW_OK;
+}
+
+/* Public: compile a def. */
+jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_error *err) {
+  jaw_error_clear(err);
+  if (!out) return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1, "model: NULL output");
+  *out = NULL;
+  if (!def) return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1, "model: NULL def");
+  jaw_model *m = calloc(1, sizeof(*m));
+  if (!m) return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "model: out of memory");
+  m->def = *def;
+  m->def.source_file[JAW_PATH_LEN - 1] = 0;
+  m->def.base_dir[JAW_PATH_LEN - 1] = 0;
+  m->dynamic_body = -1;
+  m->landmark_incisal = m->landmark_condyle_left = m->landmark_condyle_right = -1;
+  jaw_status st = jaw_model_def_validate(&m->def, err);
+  if (st == JAW_OK) st = find_dynamic(m, err);
+  m->num_bodies = st == JAW_OK ? m->def.num_bodies : 0;
+  if (st == JAW_OK) st = load_meshes(m, err);
+  if (st == JAW_OK) st = compute_mass(m, err);
+  if (st == JAW_OK) st = resolve_landmarks(m, err);
+  if (st == JAW_OK) st = build_fibres(m, err);
+  if (st == JAW_OK) st = resolve_groups(m, err);
+  if (st == JAW_OK) st = resolve_contacts(m, err);
+  if (st != JAW_OK) {
+    jaw_model_destroy(m);
+    return st;
+  }
+  *out = m;
+  return JAW_OK;
+}
+
+/* Public: load a model file and compile it. */
+jaw_status jaw_model_load(const char *path, jaw_model **out, jaw_error *err) {
+  if (out) *out = NULL;
+  jaw_model_def *def = jaw_model_def_create();
+  jaw_warnings *w = calloc(1, sizeof(*w));
+  if (!def || !w) {
+    free(def);
+    free(w);
+    return jaw_error_set(err, JAW_ERR_NOMEM, path, -1, -1, "model: out of memory");
+  }
+  jaw_status st = jaw_model_def_load(path, def, w, err);
+  if (st == JAW_OK) st = jaw_model_compile(def, out, err);
+  if (st == JAW_OK && w->count) {
+    jaw_warnings merged = *w;
+    jaw_warnings_merge(&merged, &(*out)->warnings);
+    (*out)->warnings = merged;
+  }
+  free(def);
+  free(w);
+  return st;
+}
+
+/* Public: free a model and its meshes. */
+void jaw_model_destroy(jaw_model *m) {
+  if (!m) return;
+  for (int i = 0; i < m->num_meshes; ++i)
+    jaw_mesh_destroy(m->meshes[i].mesh);
+  free(m->fibres);
+  free(m);
+}

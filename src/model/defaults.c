@@ -1,0 +1,99 @@
+/* Default values of every model description struct (see model.h and
+ * notes/model_reference.md for the reasoning behind each number). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "jawsim/model.h"
+
+/* Whole-bone mean density 1.1e-6 kg/mm^3 (1.1 g/cm^3): the phantom mandible
+ * is one solid volume without a marrow cavity, so cortical-bone density
+ * (~1.9e-6) would make it far too heavy. On the current phantom (~70,400 mm^3)
+ * this gives ~0.077 kg; the example model sets mass_kg 0.1 (seed 003). */
+#define JAW_DEFAULT_DENSITY_KG_MM3 1.1e-6
+
+/* A static body with no meshes; dynamic bodies take mass from their meshes. */
+jaw_body_def jaw_body_def_default(void) {
+  jaw_body_def b;
+  memset(&b, 0, sizeof(b));
+  b.type = JAW_BODY_STATIC;
+  b.density_kg_mm3 = JAW_DEFAULT_DENSITY_KG_MM3;
+  b.mass_kg = 0.0;
+  b.has_inertia = 0;
+  b.linear_damping = 0.0;
+  b.angular_damping = 0.0;
+  return b;
+}
+
+/* One fibre, Hill defaults from the muscle layer, polyline curves. */
+jaw_muscle_def jaw_muscle_def_default(void) {
+  jaw_muscle_def m;
+  memset(&m, 0, sizeof(m));
+  strcpy(m.side, "midline");
+  m.hill = jaw_hill_params_default();
+  m.origin.kind = JAW_CURVE_POLYLINE;
+  m.insertion.kind = JAW_CURVE_POLYLINE;
+  m.num_fibres = 1;
+  return m;
+}
+
+/* Frictionless contact created below a 0.5 mm gap, whole moving mesh. */
+jaw_contact_def jaw_contact_def_default(void) {
+  jaw_contact_def c;
+  memset(&c, 0, sizeof(c));
+  c.kind = JAW_CONTACT_OTHER;
+  c.region_radius_mm = 0.0;
+  c.friction = 0.0;
+  c.margin_mm = 0.5;
+  return c;
+}
+
+/* Empty keyframe channel; cubic B-spline degree, one repetition. */
+jaw_channel_def jaw_channel_def_default(void) {
+  jaw_channel_def ch;
+  memset(&ch, 0, sizeof(ch));
+  ch.kind = JAW_CHANNEL_KEYFRAMES;
+  ch.degree = 3;
+  ch.repeat = 1;
+  ch.period_s = 0.0;
+  return ch;
+}
+
+/* 1 ms output steps, 2 substeps, 1 s, gravity along -z, 5 m/s runaway guard. */
+jaw_sim_settings jaw_sim_settings_default(void) {
+  jaw_sim_settings s;
+  memset(&s, 0, sizeof(s));
+  s.step_s = 0.001;
+  s.substeps = 2;
+  s.duration_s = 1.0;
+  s.gravity_mm_s2[0] = 0.0;
+  s.gravity_mm_s2[1] = 0.0;
+  s.gravity_mm_s2[2] = -9810.0;
+  s.max_speed_mm_s = 5000.0;
+  return s;
+}
+
+/* 0.25 mm distance grid, 2 mm penetration stop, 50 iterations, ERP 0.2. */
+jaw_contact_settings jaw_contact_settings_default(void) {
+  jaw_contact_settings c;
+  memset(&c, 0, sizeof(c));
+  c.grid_cell_mm = 0.25;
+  c.max_penetration_mm = 2.0;
+  c.solver_iterations = 50;
+  c.erp = 0.2;
+  return c;
+}
+
+/* An empty model with default settings. */
+void jaw_model_def_init(jaw_model_def *def) {
+  if (!def) return;
+  memset(def, 0, sizeof(*def));
+  def->contact = jaw_contact_settings_default();
+  def->sim = jaw_sim_settings_default();
+}
+
+/* Heap-allocated empty model (the struct is large: keep it off the stack). */
+jaw_model_def *jaw_model_def_create(void) {
+  jaw_model_def *def = malloc(sizeof(*def));
+  if (def) jaw_model_def_init(def);
+  return def;
+}

@@ -1,0 +1,274 @@
+/* Validation of a model description built in code (the YAML loader checks
+ * the same rules with file positions): counts, names, ranges. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "model/model_internal.h"
+
+/* Set err for element `index` of field `key`; returns JAW_ERR_INVALID. */
+static jaw_status bad(const jaw_model_def *def, jaw_error *err, const char *key, long index,
+                      const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+static jaw_status bad(const jaw_model_def *def, jaw_error *err, const char *key, long index,
+                      const char *fmt, ...) {
+  char msg[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof(msg), fmt, ap);
+  va_end(ap);
+  jaw_error_set(err, JAW_ERR_INVALID, def->source_file[0] ? def->source_file : NULL, -1, -1,
+                "model: %s", msg);
+  if (err) {
+    snprintf(err->key, sizeof(err->key), "%s", key);
+    err->index = index;
+  }
+  return JAW_ERR_INVALID;
+}
+
+/* Finite and inside [lo, hi] (open ends by flag). */
+static int in_range(double v, double lo, int lo_open, double hi, int hi_open) {
+  if (!isfinite(v)) return 0;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return 0;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return 0;
+  return 1;
+}
+
+/* A count within 0..max. */
+#define CHECK_COUNT(n, max, key)                                                                   \
+  do {                                                                                             \
+    if ((n) < 0 || (n) > (max))                                                                    \
+      return bad(def, err, key, -1, "%s = %d is outside 0..%d (limit %s)", key, (n), (max), #max); \
+  } while (0)
+
+/* Name validity and uniqueness in a namespace of `count` names `stride` bytes apart. */
+static jaw_status check_names(const jaw_model_def *def, jaw_error *err, const char *what,
+                              const char *key, const char *base, size_t stride, int count) {
+  for (int i = 0; i < count; ++i) {
+    const char *a = base + stride * (size_t)i;
+    if (memchr(a, 0, JAW_NAME_LEN) == NULL || !jaw_model_name_valid(a))
+      return bad(def, err, key, i,
+                 "%s %d has an invalid name (non-empty, letters, digits, '_', '-', '.', shorter "
+                 "than JAW_NAME_LEN)",
+                 what, i);
+    for (int j = 0; j < i; ++j)
+      if (strcmp(a, base + stride * (size_t)j) == 0)
+        return bad(def, err, key, i, "duplicate %s name '%s'", what, a);
+  }
+  return JAW_OK;
+}
+
+/* Bodies and their meshes. */
+static jaw_status check_bodies(const jaw_model_def *def, jaw_error *err) {
+  jaw_status st = check_names(def, err, "body", "bodies.name", def->bodies[0].name,
+                              sizeof(jaw_body_def), def->num_bodies);
+  if (st) return st;
+  for (int b = 0; b < def->num_bodies; ++b) {
+    const jaw_body_def *bd = &def->bodies[b];
+    if (bd->type != JAW_BODY_STATIC && bd->type != JAW_BODY_DYNAMIC)
+      return bad(def, err, "bodies.type", b, "body '%s' has an invalid type %d", bd->name,
+                 (int)bd->type);
+    if (bd->num_meshes < 0 || bd->num_meshes > JAW_MAX_BODY_MESHES)
+      return bad(def, err, "bodies.meshes", b,
+                 "body '%s' has %d meshes (limit JAW_MAX_BODY_MESHES = %d)", bd->name,
+                 bd->num_meshes, JAW_MAX_BODY_MESHES);
+    for (int k = 0; k < bd->num_meshes; ++k) {
+      const jaw_mesh_ref_def *r = &bd->meshes[k];
+      if (!jaw_model_name_valid(r->name))
+        return bad(def, err, "bodies.meshes.name", b, "body '%s' mesh %d has an invalid name",
+                   bd->name, k);
+      if (!r->path[0] || memchr(r->path, 0, JAW_PATH_LEN) == NULL)
+        return bad(def, err, "bodies.meshes.file", b, "mesh '%s' has no file path", r->name);
+      if (r->unit != JAW_UNIT_MM && r->unit != JAW_UNIT_CM && r->unit != JAW_UNIT_M)
+        return bad(def, err, "bodies.meshes.unit", b, "mesh '%s' has an invalid unit %d", r->name,
+                   (int)r->unit);
+      /* Mesh names are unique over the whole model. */
+      for (int b2 = 0; b2 <= b; ++b2)
+        for (int k2 = 0; k2 < (b2 == b ? k : def->bodies[b2].num_meshes); ++k2)
+          if (strcmp(def->bodies[b2].meshes[k2].name, r->name) == 0)
+            return bad(def, err, "bodies.meshes.name", b, "duplicate mesh name '%s'", r->name);
+    }
+    if (!in_range(bd->linear_damping, 0, 0, 1, 0) || !in_range(bd->angular_damping, 0, 0, 1, 0))
+      return bad(def, err, "bodies.damping", b, "body '%s': damping must be in [0, 1]", bd->name);
+    if (bd->type != JAW_BODY_DYNAMIC) continue;
+    if (!in_range(bd->mass_kg, 0, 0, INFINITY, 1))
+      return bad(def, err, "bodies.mass.mass_kg", b,
+                 "body '%s': mass_kg must be >= 0 (0: from mesh)", bd->name);
+    if (bd->has_inertia) {
+      if (!(bd->mass_kg > 0))
+        return bad(def, err, "bodies.mass.mass_kg", b,
+                   "body '%s': explicit inertia needs mass_kg > 0", bd->name);
+      for (int a = 0; a < 3; ++a) {
+        if (!in_range(bd->inertia_kg_mm2[a], 0, 1, INFINITY, 1) || !isfinite(bd->com_mm[a]))
+          return bad(def, err, "bodies.mass.inertia_kg_mm2", b,
+                     "body '%s': inertia moments must be finite and > 0, com finite", bd->name);
+      }
+    } else if (!in_range(bd->density_kg_mm3, 0, 1, INFINITY, 1)) {
+      return bad(def, err, "bodies.mass.density_kg_mm3", b, "body '%s': density must be > 0",
+                 bd->name);
+    }
+  }
+  return JAW_OK;
+}
+
+/* A curve: body name, kind, 1..JAW_MAX_CURVE_POINTS finite points. */
+static jaw_status check_curve(const jaw_model_def *def, jaw_error *err, int mi, const char *key,
+                              const jaw_curve_def *cv) {
+  const char *mn = def->muscles[mi].name;
+  if (cv->kind != JAW_CURVE_POLYLINE && cv->kind != JAW_CURVE_CATMULL_ROM)
+    return bad(def, err, key, mi, "muscle '%s' %s: invalid curve kind %d", mn, key, (int)cv->kind);
+  if (cv->num_points < 1 || cv->num_points > JAW_MAX_CURVE_POINTS)
+    return bad(def, err, key, mi,
+               "muscle '%s' %s: %d points (need 1..%d, limit JAW_MAX_CURVE_POINTS)", mn, key,
+               cv->num_points, JAW_MAX_CURVE_POINTS);
+  for (int k = 0; k < cv->num_points; ++k)
+    for (int a = 0; a < 3; ++a)
+      if (!isfinite(cv->points_mm[k][a]))
+        return bad(def, err, key, mi, "muscle '%s' %s: point %d is not finite", mn, key, k);
+  return JAW_OK;
+}
+
+/* Muscles: Hill parameters, fibres, curves. */
+static jaw_status check_muscles(const jaw_model_def *def, jaw_error *err) {
+  jaw_status st = check_names(def, err, "muscle", "muscles.name", def->muscles[0].name,
+                              sizeof(jaw_muscle_def), def->num_muscles);
+  if (st) return st;
+  for (int i = 0; i < def->num_muscles; ++i) {
+    const jaw_muscle_def *mu = &def->muscles[i];
+    const jaw_hill_params *h = &mu->hill;
+    if (h->kind != JAW_HILL_PECK)
+      return bad(def, err, "muscles.model", i, "muscle '%s': unknown model %d", mu->name,
+                 (int)h->kind);
+    if (!in_range(h->max_force_N, 0, 1, INFINITY, 1))
+      return bad(def, err, "muscles.max_force_N", i, "muscle '%s': max_force_N must be > 0",
+                 mu->name);
+    if (!in_range(h->opt_length_mm, 0, 1, INFINITY, 1))
+      return bad(def, err, "muscles.opt_length_mm", i, "muscle '%s': opt_length_mm must be > 0",
+                 mu->name);
+    if (!in_range(h->max_length_mm, h->opt_length_mm, 1, INFINITY, 1))
+      return bad(def, err, "muscles.max_length_mm", i,
+                 "muscle '%s': max_length_mm must be > opt_length_mm", mu->name);
+    if (!in_range(h->tendon_ratio, 0, 0, 1, 1))
+      return bad(def, err, "muscles.tendon_ratio", i, "muscle '%s': tendon_ratio must be in [0, 1)",
+                 mu->name);
+    if (!in_range(h->passive_fraction, 0, 0, INFINITY, 1) ||
+        !in_range(h->damping_N_s_mm, 0, 0, INFINITY, 1))
+      return bad(def, err, "muscles.passive_fraction", i,
+                 "muscle '%s': passive_fraction and damping_N_s_mm must be >= 0", mu->name);
+    if (mu->num_fibres < 1)
+      return bad(def, err, "muscles.fibres", i, "muscle '%s': fibres must be >= 1", mu->name);
+    if ((st = check_curve(def, err, i, "origin", &mu->origin))) return st;
+    if ((st = check_curve(def, err, i, "insertion", &mu->insertion))) return st;
+  }
+  return JAW_OK;
+}
+
+/* One channel's time function. */
+static jaw_status check_channel(const jaw_model_def *def, jaw_error *err, int i) {
+  const jaw_channel_def *ch = &def->channels[i];
+  if (ch->num_points < 1 || ch->num_points > JAW_MAX_CHANNEL_POINTS)
+    return bad(def, err, "program.points", i,
+               "channel %d: %d points (need 1..%d, limit JAW_MAX_CHANNEL_POINTS)", i,
+               ch->num_points, JAW_MAX_CHANNEL_POINTS);
+  for (int k = 0; k < ch->num_points; ++k)
+    if (!in_range(ch->points[k][1], 0, 0, 1, 0))
+      return bad(def, err, "program.points", i, "channel %d: excitation %d not in [0, 1]", i, k);
+  if (ch->kind == JAW_CHANNEL_KEYFRAMES) {
+    for (int k = 0; k < ch->num_points; ++k) {
+      if (!in_range(ch->points[k][0], 0, 0, INFINITY, 1))
+        return bad(def, err, "program.keyframes", i, "channel %d: keyframe %d time must be >= 0", i,
+                   k);
+      if (k > 0 && !(ch->points[k][0] > ch->points[k - 1][0]))
+        return bad(def, err, "program.keyframes", i,
+                   "channel %d: keyframe times must increase strictly (keyframe %d)", i, k);
+    }
+  } else if (ch->kind == JAW_CHANNEL_BSPLINE) {
+    if (ch->degree < 1 || ch->num_points <= ch->degree)
+      return bad(def, err, "program.bspline.degree", i,
+                 "channel %d: a degree-%d B-spline needs more than %d points (has %d)", i,
+                 ch->degree, ch->degree, ch->num_points);
+    if (!in_range(ch->start_s, 0, 0, INFINITY, 1) ||
+        !in_range(ch->end_s, ch->start_s, 1, INFINITY, 1))
+      return bad(def, err, "program.bspline.end_s", i, "channel %d: need 0 <= start_s < end_s", i);
+  } else {
+    return bad(def, err, "program", i, "channel %d: invalid kind %d", i, (int)ch->kind);
+  }
+  if (ch->repeat < 1 || !in_range(ch->period_s, 0, 0, INFINITY, 1))
+    return bad(def, err, "program.repeat", i, "channel %d: repeat must be >= 1 and period_s >= 0",
+               i);
+  return JAW_OK;
+}
+
+/* Settings, contacts, channels. */
+static jaw_status check_settings(const jaw_model_def *def, jaw_error *err) {
+  const jaw_sim_settings *s = &def->sim;
+  if (!in_range(s->step_s, 0, 1, INFINITY, 1) || s->substeps < 1 ||
+      !in_range(s->duration_s, 0, 1, INFINITY, 1) ||
+      !in_range(s->max_speed_mm_s, 0, 1, INFINITY, 1))
+    return bad(def, err, "simulation", -1,
+               "simulation: step_s, duration_s and max_speed_mm_s must be > 0, substeps >= 1");
+  for (int a = 0; a < 3; ++a)
+    if (!isfinite(s->gravity_mm_s2[a]))
+      return bad(def, err, "simulation.gravity_mm_s2", -1, "simulation: gravity must be finite");
+  const jaw_contact_settings *cs = &def->contact;
+  if (!in_range(cs->grid_cell_mm, 0, 1, INFINITY, 1) ||
+      !in_range(cs->max_penetration_mm, 0, 1, INFINITY, 1) || cs->solver_iterations < 1 ||
+      !in_range(cs->erp, 0, 1, 1, 0))
+    return bad(def, err, "contact", -1,
+               "contact: grid_cell_mm and max_penetration_mm must be > 0, solver_iterations >= 1, "
+               "erp in (0, 1]");
+  jaw_status st = check_names(def, err, "contact", "contact.pairs.name", def->contacts[0].name,
+                              sizeof(jaw_contact_def), def->num_contacts);
+  if (st) return st;
+  for (int i = 0; i < def->num_contacts; ++i) {
+    const jaw_contact_def *c = &def->contacts[i];
+    if (c->kind < JAW_CONTACT_TMJ_LEFT || c->kind > JAW_CONTACT_OTHER)
+      return bad(def, err, "contact.pairs.kind", i, "contact '%s': invalid kind", c->name);
+    if (!in_range(c->friction, 0, 0, INFINITY, 1) || !in_range(c->margin_mm, 0, 0, INFINITY, 1))
+      return bad(def, err, "contact.pairs.friction", i,
+                 "contact '%s': friction and margin_mm must be >= 0", c->name);
+    if (c->region_landmark[0] && !in_range(c->region_radius_mm, 0, 1, INFINITY, 1))
+      return bad(def, err, "contact.pairs.region.radius_mm", i,
+                 "contact '%s': region radius_mm must be > 0", c->name);
+  }
+  for (int i = 0; i < def->num_channels; ++i)
+    if ((st = check_channel(def, err, i))) return st;
+  return JAW_OK;
+}
+
+/* Public-to-the-layer entry: every rule that does not need meshes. */
+jaw_status jaw_model_def_validate(const jaw_model_def *def, jaw_error *err) {
+  CHECK_COUNT(def->num_bodies, JAW_MAX_BODIES, "num_bodies");
+  CHECK_COUNT(def->num_landmarks, JAW_MAX_LANDMARKS, "num_landmarks");
+  CHECK_COUNT(def->num_muscles, JAW_MAX_MUSCLES, "num_muscles");
+  CHECK_COUNT(def->num_groups, JAW_MAX_GROUPS, "num_groups");
+  CHECK_COUNT(def->num_contacts, JAW_MAX_CONTACTS, "num_contacts");
+  CHECK_COUNT(def->num_channels, JAW_MAX_CHANNELS, "num_channels");
+  jaw_status st;
+  if ((st = check_bodies(def, err))) return st;
+  if ((st = check_names(def, err, "landmark", "landmarks", def->landmarks[0].name,
+                        sizeof(jaw_landmark_def), def->num_landmarks)))
+    return st;
+  for (int i = 0; i < def->num_landmarks; ++i)
+    for (int a = 0; a < 3; ++a)
+      if (!isfinite(def->landmarks[i].point_mm[a]))
+        return bad(def, err, "landmarks.point_mm", i, "landmark '%s' is not finite",
+                   def->landmarks[i].name);
+  if ((st = check_muscles(def, err))) return st;
+  if ((st = check_names(def, err, "group", "groups", def->groups[0].name, sizeof(jaw_group_def),
+                        def->num_groups)))
+    return st;
+  for (int g = 0; g < def->num_groups; ++g) {
+    if (def->groups[g].num_members < 1 || def->groups[g].num_members > JAW_MAX_GROUP_MEMBERS)
+      return bad(def, err, "groups", g, "group '%s' has %d members (need 1..%d, limit %s)",
+                 def->groups[g].name, def->groups[g].num_members, JAW_MAX_GROUP_MEMBERS,
+                 "JAW_MAX_GROUP_MEMBERS");
+    if (jaw_model_def_find_muscle(def, def->groups[g].name) >= 0)
+      return bad(def, err, "groups", g, "group '%s' has the name of a muscle", def->groups[g].name);
+  }
+  return check_settings(def, err);
+}

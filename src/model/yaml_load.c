@@ -1,0 +1,360 @@
+/* jaw_model_def_load: model files, includes, the top level, and the checks
+ * that need every file loaded (references, dynamic body, group cycles). */
+#define _XOPEN_SOURCE 700
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model/model_internal.h"
+#include "model/yaml_doc.h"
+#include "model/yaml_schema.h"
+
+#ifndef PATH_MAX
+#define PATH_MAX 4096
+#endif
+
+static const char *const top_keys[] = {"name",       "include", "templates", "bodies",
+                                       "landmarks",  "muscles", "groups",    "contact",
+                                       "simulation", "program", NULL};
+
+static void load_file(jaw_yctx *c, const char *path, jaw_yloc from);
+
+/* Directory part of a path ("" when there is none). */
+static void dir_of(const char *path, char *out, size_t size) {
+  const char *slash = strrchr(path, '/');
+  if (!slash)
+    snprintf(out, size, "%s", "");
+  else if (slash == path)
+    snprintf(out, size, "/");
+  else
+    snprintf(out, size, "%.*s", (int)(slash - path), path);
+}
+
+/* One include: relative to the including file. */
+static void load_include(jaw_yctx *c, yaml_node_t *v) {
+  char inc[JAW_PATH_LEN], dir[JAW_PATH_LEN], path[JAW_PATH_LEN + 8];
+  if (!jaw_y_string(c, v, "include", inc, sizeof(inc), "JAW_PATH_LEN")) return;
+  dir_of(c->files[c->cur], dir, sizeof(dir));
+  if (inc[0] == '/' || !dir[0])
+    snprintf(path, sizeof(path), "%s", inc);
+  else
+    snprintf(path, sizeof(path), "%s%s%s", dir, strcmp(dir, "/") ? "/" : "", inc);
+  if (strlen(path) >= JAW_PATH_LEN) {
+    jaw_y_error(c, v, "include", "included path '%s' is too long (limit JAW_PATH_LEN = %d)", inc,
+                JAW_PATH_LEN);
+    return;
+  }
+  /* The included document is walked with its own state; restore ours after. */
+  yaml_document_t *doc = c->doc;
+  int cur = c->cur;
+  char saved[JAW_Y_KEY_LEN];
+  memcpy(saved, c->path, sizeof(saved));
+  load_file(c, path, jaw_y_loc(c, v));
+  c->doc = doc;
+  c->cur = cur;
+  memcpy(c->path, saved, sizeof(saved));
+}
+
+/* The top-level mapping of one file: includes first, then the sections. */
+static void load_root(jaw_yctx *c, yaml_node_t *root) {
+  jaw_ymap *m = malloc(sizeof(*m));
+  if (!m) {
+    jaw_y_report(c, JAW_ERR_NOMEM, jaw_y_loc(c, root), NULL, "out of memory");
+    return;
+  }
+  if (!jaw_ymap_open(c, root, "the top level", top_keys, m)) {
+    c->fatal = 1; /* nothing was read: whole-model checks would only add noise */
+    free(m);
+    return;
+  }
+  yaml_node_t *v = jaw_ymap_get(m, "include");
+  if (v && v->type == YAML_SEQUENCE_NODE) {
+    for (yaml_node_item_t *it = v->data.sequence.items.start; it < v->data.sequence.items.top; ++it)
+      load_include(c, jaw_y_node(c, *it));
+  } else if (v && !jaw_y_is_null(v)) {
+    load_include(c, v);
+  }
+  for (int i = 0; i < m->n; ++i) {
+    const char *k = jaw_y_text(m->key[i]);
+    yaml_node_t *val = m->val[i];
+    if (!strcmp(k, "name")) {
+      char name[JAW_NAME_LEN];
+      if (jaw_y_name(c, val, "name", name)) memcpy(c->def->name, name, sizeof(name));
+    } else if (!strcmp(k, "bodies")) {
+      jaw_yload_bodies(c, val);
+    } else if (!strcmp(k, "landmarks")) {
+      jaw_yload_landmarks(c, val);
+    } else if (!strcmp(k, "muscles")) {
+      jaw_yload_muscles(c, val);
+    } else if (!strcmp(k, "groups")) {
+      jaw_yload_groups(c, val);
+    } else if (!strcmp(k, "contact")) {
+      jaw_yload_contact(c, val);
+    } else if (!strcmp(k, "simulation")) {
+      jaw_yload_simulation(c, val);
+    } else if (!strcmp(k, "program")) {
+      jaw_yload_program(c, val);
+    }
+    /* "include" was handled first; "templates" only holds anchors. */
+  }
+  free(m);
+}
+
+/* Report a libyaml parser failure at its problem mark. */
+static void report_parse_error(jaw_yctx *c, int idx, const yaml_parser_t *p) {
+  jaw_yloc loc = {idx, -1, -1};
+  const char *problem = p->problem ? p->problem : "unknown problem";
+  if (p->error == YAML_READER_ERROR) {
+    jaw_y_report(c, JAW_ERR_PARSE, loc, NULL, "YAML syntax error: %s (byte offset %zu)", problem,
+                 p->problem_offset);
+    return;
+  }
+  loc.line = (int)p->problem_mark.line + 1;
+  loc.col = (int)p->problem_mark.column + 1;
+  if (p->context)
+    jaw_y_report(c, JAW_ERR_PARSE, loc, NULL, "YAML syntax error: %s (%s started at line %d)",
+                 problem, p->context, (int)p->context_mark.line + 1);
+  else
+    jaw_y_report(c, JAW_ERR_PARSE, loc, NULL, "YAML syntax error: %s", problem);
+}
+
+/* Parse one file and walk it; `from` is the include value (file -1 for the top). */
+static void load_file(jaw_yctx *c, const char *path, jaw_yloc from) {
+  if (c->num_files >= JAW_Y_MAX_FILES) {
+    jaw_y_report(c, JAW_ERR_INVALID, from, "include", "too many model files (limit %d)",
+                 JAW_Y_MAX_FILES);
+    return;
+  }
+  if (c->depth >= JAW_Y_MAX_DEPTH) {
+    jaw_y_report(c, JAW_ERR_INVALID, from, "include", "includes nested deeper than %d levels",
+                 JAW_Y_MAX_DEPTH);
+    return;
+  }
+  int idx = c->num_files++;
+  snprintf(c->files[idx], sizeof(c->files[idx]), "%s", path);
+  jaw_yloc here = {idx, -1, -1};
+  jaw_yloc at = from.file >= 0 ? from : here;
+  const char *what = from.file >= 0 ? "included file" : "model file";
+  char real[PATH_MAX];
+  FILE *f = NULL;
+  if (!realpath(path, real) || !(f = fopen(real, "rb"))) {
+    jaw_y_report(c, JAW_ERR_IO, at, from.file >= 0 ? "include" : NULL, "cannot open %s '%s': %s",
+                 what, path, strerror(errno));
+    c->fatal = 1;
+    return;
+  }
+  if (strlen(real) >= JAW_PATH_LEN) {
+    jaw_y_report(c, JAW_ERR_IO, at, NULL, "path of '%s' is too long (limit JAW_PATH_LEN = %d)",
+                 path, JAW_PATH_LEN);
+    c->fatal = 1;
+    fclose(f);
+    return;
+  }
+  for (int s = 0; s < c->depth; ++s) {
+    if (strcmp(c->real[c->stack[s]], real) == 0) {
+      jaw_y_report(c, JAW_ERR_INVALID, at, "include", "include cycle: '%s' includes itself", path);
+      fclose(f);
+      return;
+    }
+  }
+  snprintf(c->real[idx], sizeof(c->real[idx]), "%s", real);
+  dir_of(real, c->dirs[idx], sizeof(c->dirs[idx]));
+
+  yaml_parser_t parser;
+  yaml_document_t doc;
+  if (!yaml_parser_initialize(&parser)) {
+    jaw_y_report(c, JAW_ERR_NOMEM, here, NULL, "cannot initialise the YAML parser");
+    fclose(f);
+    return;
+  }
+  yaml_parser_set_input_file(&parser, f);
+  if (!yaml_parser_load(&parser, &doc)) {
+    report_parse_error(c, idx, &parser);
+    c->fatal = 1;
+    yaml_parser_delete(&parser);
+    fclose(f);
+    return;
+  }
+  yaml_node_t *root = yaml_document_get_root_node(&doc);
+  if (!root) {
+    jaw_y_report(c, JAW_ERR_INVALID, here, NULL, "%s is empty", what);
+  } else {
+    /* A second document in the stream is a mistake ("---" inside the file). */
+    yaml_document_t extra;
+    if (yaml_parser_load(&parser, &extra)) {
+      yaml_node_t *r2 = yaml_document_get_root_node(&extra);
+      if (r2) {
+        jaw_yloc l2 = {idx, (int)r2->start_mark.line + 1, (int)r2->start_mark.column + 1};
+        jaw_y_report(c, JAW_ERR_INVALID, l2, NULL,
+                     "a model file holds one YAML document; found another one here");
+      }
+      yaml_document_delete(&extra);
+    } else {
+      report_parse_error(c, idx, &parser);
+      c->fatal = 1;
+    }
+    c->stack[c->depth++] = idx;
+    c->doc = &doc;
+    c->cur = idx;
+    c->path[0] = 0;
+    load_root(c, root);
+    c->depth--;
+  }
+  yaml_document_delete(&doc);
+  yaml_parser_delete(&parser);
+  fclose(f);
+}
+
+/* Comma-separated names of a namespace, for "unknown name" messages. */
+static void names_of(const jaw_yctx *c, jaw_ycat cat, int aux, char *buf, size_t size) {
+  size_t len = 0;
+  buf[0] = 0;
+  for (int i = 0; i < c->num_names && len + 8 < size; ++i) {
+    if (c->names[i].cat != cat || (aux >= 0 && c->names[i].aux != aux)) continue;
+    len += (size_t)snprintf(buf + len, size - len, "%s%s", len ? ", " : "", c->names[i].name);
+  }
+  if (len >= size) snprintf(buf + size - 5, 5, "...");
+  if (!buf[0]) snprintf(buf, size, "(none)");
+}
+
+/* Every queued reference must name something of the right kind. */
+static void check_refs(jaw_yctx *c) {
+  char list[200];
+  for (int i = 0; i < c->num_refs; ++i) {
+    const jaw_yref *r = &c->refs[i];
+    const jaw_yname *n;
+    switch (r->kind) {
+    case JAW_YREF_BODY:
+      if (jaw_y_lookup(c, JAW_YCAT_BODY, r->name)) break;
+      names_of(c, JAW_YCAT_BODY, -1, list, sizeof(list));
+      jaw_y_report(c, JAW_ERR_INVALID, r->loc, r->key, "unknown body '%s' in %s; bodies: %s",
+                   r->name, r->what, list);
+      break;
+    case JAW_YREF_LANDMARK:
+      if (jaw_y_lookup(c, JAW_YCAT_LANDMARK, r->name)) break;
+      names_of(c, JAW_YCAT_LANDMARK, -1, list, sizeof(list));
+      jaw_y_report(c, JAW_ERR_INVALID, r->loc, r->key, "unknown landmark '%s' in %s; landmarks: %s",
+                   r->name, r->what, list);
+      break;
+    case JAW_YREF_MESH_MOVING:
+    case JAW_YREF_MESH_FIXED: {
+      int want = r->kind == JAW_YREF_MESH_MOVING ? JAW_BODY_DYNAMIC : JAW_BODY_STATIC;
+      const char *role = want == JAW_BODY_DYNAMIC ? "the dynamic body" : "a static body";
+      n = jaw_y_lookup(c, JAW_YCAT_MESH, r->name);
+      if (n && n->aux == want) break;
+      names_of(c, JAW_YCAT_MESH, want, list, sizeof(list));
+      if (n)
+        jaw_y_report(c, JAW_ERR_INVALID, r->loc, r->key,
+                     "mesh '%s' in %s must be a mesh of %s; those are: %s", r->name, r->what, role,
+                     list);
+      else
+        jaw_y_report(c, JAW_ERR_INVALID, r->loc, r->key,
+                     "unknown mesh '%s' in %s; meshes of %s: %s", r->name, r->what, role, list);
+      break;
+    }
+    case JAW_YREF_MUSCLE_OR_GROUP:
+      if (jaw_y_lookup(c, JAW_YCAT_MUSCLE, r->name) || jaw_y_lookup(c, JAW_YCAT_GROUP, r->name))
+        break;
+      {
+        char groups[200];
+        names_of(c, JAW_YCAT_MUSCLE, -1, list, sizeof(list));
+        names_of(c, JAW_YCAT_GROUP, -1, groups, sizeof(groups));
+        jaw_y_report(c, JAW_ERR_INVALID, r->loc, r->key,
+                     "unknown muscle or group '%s' in %s; groups: %s; muscles: %s", r->name,
+                     r->what, groups, list);
+      }
+      break;
+    }
+  }
+}
+
+/* Whole-model checks: one dynamic body, group names, group cycles. */
+static void check_model(jaw_yctx *c) {
+  const jaw_yname *first_dyn = NULL;
+  int any_body = 0;
+  for (int i = 0; i < c->num_names; ++i) {
+    const jaw_yname *n = &c->names[i];
+    if (n->cat == JAW_YCAT_BODY) {
+      any_body = 1;
+      if (n->aux != JAW_BODY_DYNAMIC) continue;
+      if (!first_dyn) {
+        first_dyn = n;
+        continue;
+      }
+      jaw_y_report(c, JAW_ERR_INVALID, n->loc, "type",
+                   "body '%s' is a second dynamic body ('%s' at %s:%d:%d is the first); exactly "
+                   "one body must be dynamic",
+                   n->name, first_dyn->name, c->files[first_dyn->loc.file], first_dyn->loc.line,
+                   first_dyn->loc.col);
+    } else if (n->cat == JAW_YCAT_GROUP && jaw_y_lookup(c, JAW_YCAT_MUSCLE, n->name)) {
+      jaw_y_report(c, JAW_ERR_INVALID, n->loc, NULL,
+                   "group '%s' has the name of a muscle; program targets would be ambiguous",
+                   n->name);
+    }
+  }
+  if (!first_dyn) {
+    jaw_yloc top = {0, -1, -1};
+    jaw_y_report(c, JAW_ERR_INVALID, top, "bodies",
+                 any_body ? "no dynamic body: exactly one body must have 'type: dynamic'"
+                          : "no bodies: the model needs 'bodies' with exactly one dynamic body");
+  }
+  const jaw_model_def *def = c->def;
+  unsigned char reported[JAW_MAX_GROUPS] = {0};
+  for (int g = 0; g < def->num_groups; ++g) {
+    unsigned char mus[JAW_MAX_MUSCLES] = {0};
+    int bad_g, bad_m;
+    if (reported[g]) continue;
+    if (jaw_model_def_resolve_group(def, g, mus, &bad_g, &bad_m) != JAW_GROUP_CYCLE) continue;
+    /* Report at the group that closes the cycle, once for both ends. */
+    if (reported[bad_g]) continue;
+    reported[g] = reported[bad_g] = 1;
+    const jaw_yname *n = jaw_y_lookup(c, JAW_YCAT_GROUP, def->groups[bad_g].name);
+    jaw_yloc loc = n ? n->loc : (jaw_yloc){0, -1, -1};
+    jaw_y_report(c, JAW_ERR_INVALID, loc, NULL, "group '%s' contains itself through member '%s'",
+                 def->groups[bad_g].name, def->groups[bad_g].members[bad_m]);
+  }
+}
+
+/* Public: parse a model file (and its includes) into a def. */
+jaw_status jaw_model_def_load(const char *path, jaw_model_def *def, jaw_warnings *problems,
+                              jaw_error *err) {
+  jaw_error_clear(err);
+  if (!path || !def)
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1, "model: NULL path or def");
+  jaw_model_def_init(def);
+  if (strlen(path) >= JAW_PATH_LEN)
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
+                         "model: path too long (limit JAW_PATH_LEN = %d)", JAW_PATH_LEN);
+  snprintf(def->source_file, sizeof(def->source_file), "%s", path);
+  jaw_yctx *c = calloc(1, sizeof(*c));
+  if (!c) return jaw_error_set(err, JAW_ERR_NOMEM, path, -1, -1, "model: out of memory");
+  c->def = def;
+  c->problems = problems;
+  c->err = err;
+  c->first_status = JAW_OK;
+  jaw_yloc none = {-1, -1, -1};
+  load_file(c, path, none);
+  if (c->num_files > 0) snprintf(def->base_dir, sizeof(def->base_dir), "%s", c->dirs[0]);
+  if (!c->fatal) {
+    check_refs(c);
+    check_model(c);
+  }
+  jaw_y_finish(c);
+  if (!def->name[0]) {
+    /* Default model name: the file name without extension. */
+    const char *base = strrchr(path, '/');
+    char stem[JAW_NAME_LEN];
+    snprintf(stem, sizeof(stem), "%s", base ? base + 1 : path);
+    char *dot = strrchr(stem, '.');
+    if (dot && dot != stem) *dot = 0;
+    snprintf(def->name, sizeof(def->name), "%s", jaw_model_name_valid(stem) ? stem : "model");
+  }
+  jaw_status st = c->num_problems ? c->first_status : JAW_OK;
+  free(c->names);
+  free(c->refs);
+  free(c->probs);
+  free(c);
+  return st;
+}

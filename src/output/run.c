@@ -1,0 +1,281 @@
+/* jaw_run: run a model for its duration and write trace.csv, muscles.csv,
+ * contacts.csv and summary.json atomically (temporary names, then rename). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "jawsim/output.h"
+#include "output/json.h"
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+jaw_run_def jaw_run_def_default(void) {
+  jaw_run_def d;
+  memset(&d, 0, sizeof(d));
+  d.write_files = 1;
+  return d;
+}
+
+#define NFILES 4
+static const char *k_files[NFILES] = {"trace.csv", "muscles.csv", "contacts.csv", "summary.json"};
+
+typedef struct run_files {
+  char tmp[NFILES][1200];
+  char final[NFILES][1200];
+  FILE *fp[NFILES];
+} run_files;
+
+static void files_abort(run_files *rf) {
+  for (int i = 0; i < NFILES; ++i) {
+    if (rf->fp[i]) fclose(rf->fp[i]);
+    rf->fp[i] = NULL;
+    if (rf->tmp[i][0]) unlink(rf->tmp[i]);
+  }
+}
+
+static int mkdir_p(const char *dir) {
+  char buf[1024];
+  snprintf(buf, sizeof(buf), "%s", dir);
+  for (char *p = buf + 1; *p; ++p)
+    if (*p == '/') {
+      *p = 0;
+      if (mkdir(buf, 0755) != 0 && errno != EEXIST) return -1;
+      *p = '/';
+    }
+  if (mkdir(buf, 0755) != 0 && errno != EEXIST) return -1;
+  return 0;
+}
+
+static double dist3(const double *a, const double *b) {
+  double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return sqrt(dx * dx + dy * dy + dz * dz);
+}
+static double norm3(const double *a) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+/* Shortest round-trip decimal of a double, for bit-faithful CSV. */
+static void put_num(FILE *f, double v) { fprintf(f, ",%.17g", v); }
+
+static void write_headers(run_files *rf, const jaw_model *model) {
+  fprintf(rf->fp[0], "time_s,incisal_x_mm,incisal_y_mm,incisal_z_mm,"
+                     "condyle_left_x_mm,condyle_left_y_mm,condyle_left_z_mm,"
+                     "condyle_right_x_mm,condyle_right_y_mm,condyle_right_z_mm,"
+                     "mandible_x_mm,mandible_y_mm,mandible_z_mm,"
+                     "mandible_qw,mandible_qx,mandible_qy,mandible_qz\n");
+  fprintf(rf->fp[1], "time_s");
+  for (int m = 0; m < model->def.num_muscles; ++m) {
+    const char *n = model->def.muscles[m].name;
+    fprintf(rf->fp[1], ",%s_excitation,%s_activation,%s_length_mm,%s_speed_mm_s,%s_force_N", n, n,
+            n, n, n);
+  }
+  fprintf(rf->fp[1], "\n");
+  fprintf(rf->fp[2], "time_s,tmj_left_fx_N,tmj_left_fy_N,tmj_left_fz_N,tmj_left_count,"
+                     "tmj_right_fx_N,tmj_right_fy_N,tmj_right_fz_N,tmj_right_count,"
+                     "occlusal_fx_N,occlusal_fy_N,occlusal_fz_N,occlusal_count,"
+                     "other_fx_N,other_fy_N,other_fz_N,other_count,max_penetration_mm\n");
+}
+
+static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_probe *mp, int nm) {
+  FILE *f = rf->fp[0];
+  fprintf(f, "%.6f", st->time_s);
+  for (int k = 0; k < 3; ++k)
+    put_num(f, st->incisal_mm[k]);
+  for (int k = 0; k < 3; ++k)
+    put_num(f, st->condyle_left_mm[k]);
+  for (int k = 0; k < 3; ++k)
+    put_num(f, st->condyle_right_mm[k]);
+  for (int k = 0; k < 3; ++k)
+    put_num(f, st->position_mm[k]);
+  for (int k = 0; k < 4; ++k)
+    put_num(f, st->orientation[k]);
+  fputc('\n', f);
+  f = rf->fp[1];
+  fprintf(f, "%.6f", st->time_s);
+  for (int m = 0; m < nm; ++m) {
+    put_num(f, mp[m].excitation);
+    put_num(f, mp[m].activation);
+    put_num(f, mp[m].length_mm);
+    put_num(f, mp[m].speed_mm_s);
+    put_num(f, mp[m].force_N);
+  }
+  fputc('\n', f);
+  f = rf->fp[2];
+  fprintf(f, "%.6f", st->time_s);
+  for (int c = 0; c < 4; ++c) {
+    for (int k = 0; k < 3; ++k)
+      put_num(f, st->contact[c].force_N[k]);
+    fprintf(f, ",%d", st->contact[c].count);
+  }
+  put_num(f, st->max_penetration_mm);
+  fputc('\n', f);
+}
+
+static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary *s) {
+  jaw_json j;
+  jaw_json_begin(&j, f);
+  jaw_json_object_open(&j, NULL);
+  jaw_json_string(&j, "model", model->def.name);
+  jaw_json_number(&j, "max_opening_mm", s->max_opening_mm);
+  jaw_json_number(&j, "max_lateral_mm", s->max_lateral_mm);
+  jaw_json_number(&j, "max_condyle_translation_mm", s->max_condyle_translation_mm);
+  jaw_json_number(&j, "max_condyle_forward_mm", s->max_condyle_forward_mm);
+  jaw_json_number(&j, "peak_tmj_force_left_N", s->peak_tmj_force_left_N);
+  jaw_json_number(&j, "peak_tmj_force_right_N", s->peak_tmj_force_right_N);
+  jaw_json_number(&j, "peak_occlusal_force_N", s->peak_occlusal_force_N);
+  jaw_json_number(&j, "max_penetration_mm", s->max_penetration_mm);
+  jaw_json_number(&j, "final_incisal_offset_mm", s->final_incisal_offset_mm);
+  jaw_json_number(&j, "final_occlusal_force_N", s->final_occlusal_force_N);
+  jaw_json_int(&j, "final_occlusal_contacts", s->final_occlusal_contacts);
+  jaw_json_number(&j, "sim_time_s", s->sim_time_s);
+  jaw_json_number(&j, "wall_time_s", s->wall_time_s);
+  jaw_json_number(&j, "real_time_factor", s->real_time_factor);
+  jaw_json_int(&j, "substeps", s->substeps);
+  jaw_json_array_open(&j, "warnings");
+  for (int i = 0; i < s->warnings.count; ++i)
+    jaw_json_string(&j, NULL, s->warnings.msg[i]);
+  jaw_json_array_close(&j);
+  jaw_json_object_close(&j);
+  jaw_json_end(&j);
+}
+
+jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summary *summary,
+                   jaw_error *err) {
+  jaw_run_def d = def ? *def : jaw_run_def_default();
+  jaw_run_summary sum;
+  memset(&sum, 0, sizeof(sum));
+  jaw_warnings_merge(&sum.warnings, &model->warnings);
+  run_files rf;
+  memset(&rf, 0, sizeof(rf));
+  int write = d.write_files && d.out_dir;
+  if (write) {
+    if (mkdir_p(d.out_dir) != 0)
+      return jaw_error_set(err, JAW_ERR_IO, d.out_dir, -1, -1, "cannot create output directory: %s",
+                           strerror(errno));
+    for (int i = 0; i < NFILES; ++i) {
+      snprintf(rf.final[i], sizeof(rf.final[i]), "%s/%s", d.out_dir, k_files[i]);
+      snprintf(rf.tmp[i], sizeof(rf.tmp[i]), "%s/.%s.tmp.%ld", d.out_dir, k_files[i],
+               (long)getpid());
+      if (i < 3) {
+        rf.fp[i] = fopen(rf.tmp[i], "w");
+        if (!rf.fp[i]) {
+          jaw_error_set(err, JAW_ERR_IO, rf.tmp[i], -1, -1, "cannot write: %s", strerror(errno));
+          files_abort(&rf);
+          return JAW_ERR_IO;
+        }
+      }
+    }
+    write_headers(&rf, model);
+  }
+  jaw_sim *sim = NULL;
+  double wall0 = now_s();
+  jaw_status st = jaw_sim_create(model, NULL, &sim, err);
+  if (st != JAW_OK) {
+    files_abort(&rf);
+    return st;
+  }
+  int nm = model->def.num_muscles;
+  jaw_muscle_probe *mp = calloc((size_t)(nm ? nm : 1), sizeof(*mp));
+  if (!mp) {
+    jaw_sim_destroy(sim);
+    files_abort(&rf);
+    return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "run: out of memory");
+  }
+  jaw_sim_state s0, s;
+  jaw_sim_get_state(sim, &s0);
+  jaw_sim_get_muscles(sim, mp);
+  if (write) write_rows(&rf, &s0, mp, nm);
+  double duration = model->def.sim.duration_s;
+  long nsteps = (long)floor(duration / model->def.sim.step_s + 0.5);
+  long report_every = nsteps / 100 > 0 ? nsteps / 100 : 1;
+  s = s0;
+  for (long i = 0; i < nsteps; ++i) {
+    st = jaw_sim_step(sim, err);
+    if (st != JAW_OK) break;
+    jaw_sim_get_state(sim, &s);
+    jaw_sim_get_muscles(sim, mp);
+    if (write) write_rows(&rf, &s, mp, nm);
+    /* summary extrema */
+    double open = dist3(s.incisal_mm, s0.incisal_mm);
+    if (open > sum.max_opening_mm) sum.max_opening_mm = open;
+    double lat = fabs(s.incisal_mm[1] - s0.incisal_mm[1]);
+    if (lat > sum.max_lateral_mm) sum.max_lateral_mm = lat;
+    double cl = dist3(s.condyle_left_mm, s0.condyle_left_mm);
+    double cr = dist3(s.condyle_right_mm, s0.condyle_right_mm);
+    double ct = cl > cr ? cl : cr;
+    if (ct > sum.max_condyle_translation_mm) sum.max_condyle_translation_mm = ct;
+    double fl = s.condyle_left_mm[0] - s0.condyle_left_mm[0];
+    double fr = s.condyle_right_mm[0] - s0.condyle_right_mm[0];
+    double cf = fl > fr ? fl : fr;
+    if (cf > sum.max_condyle_forward_mm) sum.max_condyle_forward_mm = cf;
+    double tl = norm3(s.contact[JAW_CONTACT_TMJ_LEFT].force_N);
+    double tr = norm3(s.contact[JAW_CONTACT_TMJ_RIGHT].force_N);
+    double oc = norm3(s.contact[JAW_CONTACT_OCCLUSION].force_N);
+    if (tl > sum.peak_tmj_force_left_N) sum.peak_tmj_force_left_N = tl;
+    if (tr > sum.peak_tmj_force_right_N) sum.peak_tmj_force_right_N = tr;
+    if (oc > sum.peak_occlusal_force_N) sum.peak_occlusal_force_N = oc;
+    if (s.max_penetration_mm > sum.max_penetration_mm)
+      sum.max_penetration_mm = s.max_penetration_mm;
+    if (d.progress && (i % report_every == 0 || i == nsteps - 1))
+      d.progress(d.progress_user, s.time_s, duration, now_s() - wall0);
+  }
+  if (st == JAW_OK && write) {
+    for (int i = 0; i < 3; ++i)
+      if (ferror(rf.fp[i])) st = jaw_error_set(err, JAW_ERR_IO, rf.tmp[i], -1, -1, "write failed");
+  }
+  sum.wall_time_s = now_s() - wall0;
+  sum.sim_time_s = jaw_sim_time(sim);
+  sum.real_time_factor = sum.wall_time_s > 0 ? sum.sim_time_s / sum.wall_time_s : 0;
+  sum.final_incisal_offset_mm = dist3(s.incisal_mm, s0.incisal_mm);
+  sum.final_occlusal_force_N = norm3(s.contact[JAW_CONTACT_OCCLUSION].force_N);
+  sum.final_occlusal_contacts = s.contact[JAW_CONTACT_OCCLUSION].count;
+  jaw_sim_get_state(sim, &s);
+  {
+    const double *tm;
+    (void)jaw_sim_contact_timings(sim, &tm);
+  }
+  sum.substeps =
+      (long)floor(sum.sim_time_s / (model->def.sim.step_s / model->def.sim.substeps) + 0.5);
+  jaw_warnings_merge(&sum.warnings, jaw_sim_warnings(sim));
+  jaw_sim_destroy(sim);
+  free(mp);
+  if (st != JAW_OK) {
+    files_abort(&rf);
+    if (summary) *summary = sum;
+    return st;
+  }
+  if (write) {
+    rf.fp[3] = fopen(rf.tmp[3], "w");
+    if (!rf.fp[3]) {
+      jaw_error_set(err, JAW_ERR_IO, rf.tmp[3], -1, -1, "cannot write: %s", strerror(errno));
+      files_abort(&rf);
+      return JAW_ERR_IO;
+    }
+    write_summary(rf.fp[3], model, &sum);
+    for (int i = 0; i < NFILES; ++i) {
+      int bad = ferror(rf.fp[i]) != 0;
+      bad |= fclose(rf.fp[i]) != 0;
+      rf.fp[i] = NULL;
+      if (bad) {
+        jaw_error_set(err, JAW_ERR_IO, rf.tmp[i], -1, -1, "write failed");
+        files_abort(&rf);
+        return JAW_ERR_IO;
+      }
+    }
+    for (int i = 0; i < NFILES; ++i)
+      if (rename(rf.tmp[i], rf.final[i]) != 0) {
+        jaw_error_set(err, JAW_ERR_IO, rf.final[i], -1, -1, "cannot rename: %s", strerror(errno));
+        files_abort(&rf);
+        return JAW_ERR_IO;
+      }
+  }
+  if (summary) *summary = sum;
+  return JAW_OK;
+}

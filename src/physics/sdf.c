@@ -1,0 +1,327 @@
+/* Narrow-band signed-distance grids of triangle meshes. */
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/vec.h"
+#include "physics/sdf.h"
+
+/* Feature of a triangle nearest to a point: 0..2 vertices, 3..5 edges (ab, bc, ca), 6 face. */
+enum { FEAT_A = 0, FEAT_B, FEAT_C, FEAT_AB, FEAT_BC, FEAT_CA, FEAT_FACE };
+
+/* Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5). */
+static jaw_v3 closest_on_triangle(jaw_v3 p, jaw_v3 a, jaw_v3 b, jaw_v3 c, int *feat) {
+  jaw_v3 ab = jaw_v3_sub(b, a), ac = jaw_v3_sub(c, a), ap = jaw_v3_sub(p, a);
+  double d1 = jaw_v3_dot(ab, ap), d2 = jaw_v3_dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) {
+    *feat = FEAT_A;
+    return a;
+  }
+  jaw_v3 bp = jaw_v3_sub(p, b);
+  double d3 = jaw_v3_dot(ab, bp), d4 = jaw_v3_dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) {
+    *feat = FEAT_B;
+    return b;
+  }
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    double v = d1 / (d1 - d3);
+    *feat = FEAT_AB;
+    return jaw_v3_add(a, jaw_v3_scale(ab, v));
+  }
+  jaw_v3 cp = jaw_v3_sub(p, c);
+  double d5 = jaw_v3_dot(ab, cp), d6 = jaw_v3_dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) {
+    *feat = FEAT_C;
+    return c;
+  }
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    double w = d2 / (d2 - d6);
+    *feat = FEAT_CA;
+    return jaw_v3_add(a, jaw_v3_scale(ac, w));
+  }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    *feat = FEAT_BC;
+    return jaw_v3_add(b, jaw_v3_scale(jaw_v3_sub(c, b), w));
+  }
+  double denom = 1.0 / (va + vb + vc);
+  double v = vb * denom, w = vc * denom;
+  *feat = FEAT_FACE;
+  return jaw_v3_add(a, jaw_v3_add(jaw_v3_scale(ab, v), jaw_v3_scale(ac, w)));
+}
+
+/* Pseudo-normals of a mesh: per face, per vertex (angle-weighted), per triangle edge. */
+typedef struct pseudo_normals {
+  jaw_v3 *face;
+  jaw_v3 *vert;
+  jaw_v3 *edge; /* 3 per triangle: ab, bc, ca */
+} pseudo_normals;
+
+static int cmp_u64(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+static int build_normals(const jaw_mesh *m, pseudo_normals *pn) {
+  int nt = m->num_triangles, nv = m->num_vertices;
+  pn->face = calloc((size_t)nt, sizeof(jaw_v3));
+  pn->vert = calloc((size_t)nv, sizeof(jaw_v3));
+  pn->edge = calloc((size_t)nt * 3, sizeof(jaw_v3));
+  /* key = (min vertex, max vertex) << 22 bits of slot would overflow; sort (edge key, slot) pairs
+   */
+  uint64_t *keys = malloc(sizeof(uint64_t) * 2 * (size_t)nt * 3);
+  if (!pn->face || !pn->vert || !pn->edge || !keys) {
+    free(keys);
+    return -1;
+  }
+  const double *V = m->vertices;
+  for (int t = 0; t < nt; ++t) {
+    const int *T = &m->triangles[3 * t];
+    jaw_v3 p[3];
+    for (int k = 0; k < 3; ++k)
+      p[k] = jaw_v3_load(&V[3 * T[k]]);
+    jaw_v3 n = jaw_v3_normalize(jaw_v3_cross(jaw_v3_sub(p[1], p[0]), jaw_v3_sub(p[2], p[0])));
+    pn->face[t] = n;
+    for (int k = 0; k < 3; ++k) {
+      jaw_v3 e1 = jaw_v3_normalize(jaw_v3_sub(p[(k + 1) % 3], p[k]));
+      jaw_v3 e2 = jaw_v3_normalize(jaw_v3_sub(p[(k + 2) % 3], p[k]));
+      double c = jaw_v3_dot(e1, e2);
+      c = c > 1 ? 1 : (c < -1 ? -1 : c);
+      pn->vert[T[k]] = jaw_v3_add(pn->vert[T[k]], jaw_v3_scale(n, acos(c)));
+      uint32_t a = (uint32_t)T[k], b = (uint32_t)T[(k + 1) % 3];
+      uint64_t key = a < b ? ((uint64_t)a << 32 | b) : ((uint64_t)b << 32 | a);
+      keys[2 * (3 * t + k)] = key;
+      keys[2 * (3 * t + k) + 1] = (uint64_t)(3 * t + k);
+    }
+  }
+  /* sort (key, slot) pairs by key then slot: pack into a struct-like array of pairs */
+  typedef struct {
+    uint64_t key, slot;
+  } pair;
+  pair *pairs = (pair *)keys;
+  qsort(pairs, (size_t)nt * 3, sizeof(pair), cmp_u64); /* key is the first member */
+  size_t n = (size_t)nt * 3;
+  for (size_t i = 0; i < n;) {
+    size_t j = i;
+    jaw_v3 sum = {0, 0, 0};
+    while (j < n && pairs[j].key == pairs[i].key) {
+      sum = jaw_v3_add(sum, pn->face[pairs[j].slot / 3]);
+      ++j;
+    }
+    for (size_t k = i; k < j; ++k)
+      pn->edge[pairs[k].slot] = sum;
+    i = j;
+  }
+  free(keys);
+  return 0;
+}
+
+static jaw_v3 feature_normal(const pseudo_normals *pn, const int *T, int t, int feat) {
+  switch (feat) {
+  case FEAT_A: return pn->vert[T[0]];
+  case FEAT_B: return pn->vert[T[1]];
+  case FEAT_C: return pn->vert[T[2]];
+  case FEAT_AB: return pn->edge[3 * t + 0];
+  case FEAT_BC: return pn->edge[3 * t + 1];
+  case FEAT_CA: return pn->edge[3 * t + 2];
+  default: return pn->face[t];
+  }
+}
+
+/* Signed distance from p to triangle t. */
+static double tri_signed_distance(const jaw_mesh *m, const pseudo_normals *pn, int t, jaw_v3 p) {
+  const int *T = &m->triangles[3 * t];
+  jaw_v3 a = jaw_v3_load(&m->vertices[3 * T[0]]);
+  jaw_v3 b = jaw_v3_load(&m->vertices[3 * T[1]]);
+  jaw_v3 c = jaw_v3_load(&m->vertices[3 * T[2]]);
+  int feat;
+  jaw_v3 q = closest_on_triangle(p, a, b, c, &feat);
+  jaw_v3 d = jaw_v3_sub(p, q);
+  double dist = jaw_v3_norm(d);
+  jaw_v3 n = feature_normal(pn, T, t, feat);
+  return jaw_v3_dot(d, n) < 0 ? -dist : dist;
+}
+
+void jaw_sdf_destroy(jaw_sdf *s) {
+  if (!s) return;
+  free(s->d);
+  free(s);
+}
+
+jaw_status jaw_sdf_build(const jaw_mesh *m, double cell, double band, jaw_sdf **out,
+                         jaw_error *err) {
+  *out = NULL;
+  if (!m || m->num_triangles == 0)
+    return jaw_error_set(err, JAW_ERR_MESH, NULL, -1, -1, "distance grid: empty mesh");
+  if (!(cell > 0) || !(band >= 2 * cell))
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
+                         "distance grid: cell %g mm and band %g mm (band must be >= 2 cells)", cell,
+                         band);
+  double lo[3], hi[3];
+  jaw_mesh_bounds(m, lo, hi);
+  jaw_sdf *s = calloc(1, sizeof(*s));
+  if (!s) return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "distance grid: out of memory");
+  s->cell = cell;
+  s->band = band;
+  int dims[3];
+  for (int k = 0; k < 3; ++k) {
+    s->origin[k] = lo[k] - band - cell;
+    dims[k] = (int)ceil((hi[k] - lo[k] + 2 * (band + cell)) / cell) + 1;
+  }
+  s->nx = dims[0];
+  s->ny = dims[1];
+  s->nz = dims[2];
+  double nodes = (double)s->nx * s->ny * s->nz;
+  if (nodes > 6e8) {
+    jaw_sdf_destroy(s);
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
+                         "distance grid of %.0f nodes is too large: use a larger grid_cell_mm",
+                         nodes);
+  }
+  size_t N = (size_t)nodes;
+  s->d = malloc(sizeof(float) * N);
+  int *tri = malloc(sizeof(int) * N);
+  pseudo_normals pn = {0};
+  int *queue = NULL;
+  if (!s->d || !tri || build_normals(m, &pn) != 0) goto nomem;
+  for (size_t i = 0; i < N; ++i) {
+    s->d[i] = FLT_MAX;
+    tri[i] = -1;
+  }
+  long sy = s->nx, sz = (long)s->nx * s->ny;
+
+  /* Seed: exact distances to each triangle at nodes within 1.5 cells of it. */
+  for (int t = 0; t < m->num_triangles; ++t) {
+    const int *T = &m->triangles[3 * t];
+    double tlo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, thi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j) {
+        double v = m->vertices[3 * T[k] + j];
+        if (v < tlo[j]) tlo[j] = v;
+        if (v > thi[j]) thi[j] = v;
+      }
+    int i0[3], i1[3];
+    for (int j = 0; j < 3; ++j) {
+      i0[j] = (int)floor((tlo[j] - 1.5 * cell - s->origin[j]) / cell);
+      i1[j] = (int)ceil((thi[j] + 1.5 * cell - s->origin[j]) / cell);
+      if (i0[j] < 0) i0[j] = 0;
+      if (i1[j] > dims[j] - 1) i1[j] = dims[j] - 1;
+    }
+    for (int z = i0[2]; z <= i1[2]; ++z)
+      for (int y = i0[1]; y <= i1[1]; ++y)
+        for (int x = i0[0]; x <= i1[0]; ++x) {
+          jaw_v3 p = {s->origin[0] + x * cell, s->origin[1] + y * cell, s->origin[2] + z * cell};
+          double d = tri_signed_distance(m, &pn, t, p);
+          size_t idx = (size_t)x + (size_t)sy * y + (size_t)sz * z;
+          if (fabs(d) < fabs((double)s->d[idx])) {
+            s->d[idx] = (float)d;
+            tri[idx] = t;
+          }
+        }
+  }
+
+  /* Propagate nearest triangles outwards to the band (breadth-first wavefront). */
+  queue = malloc(sizeof(int) * (N + 1));
+  if (!queue) goto nomem;
+  size_t qh = 0, qt = 0;
+  unsigned char *inq = calloc(N, 1);
+  if (!inq) goto nomem;
+  for (size_t i = 0; i < N; ++i)
+    if (tri[i] >= 0) {
+      queue[qt++] = (int)i;
+      inq[i] = 1;
+    }
+  /* circular queue of N + 1 slots: every node is in it at most once */
+  while (qh != qt) {
+    size_t i = (size_t)queue[qh];
+    qh = (qh + 1) % (N + 1);
+    inq[i] = 0;
+    int x = (int)(i % (size_t)sy), y = (int)((i / (size_t)sy) % (size_t)s->ny),
+        z = (int)(i / (size_t)sz);
+    int t = tri[i];
+    static const int off[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+    for (int k = 0; k < 6; ++k) {
+      int X = x + off[k][0], Y = y + off[k][1], Z = z + off[k][2];
+      if (X < 0 || Y < 0 || Z < 0 || X >= dims[0] || Y >= dims[1] || Z >= dims[2]) continue;
+      size_t j = (size_t)X + (size_t)sy * Y + (size_t)sz * Z;
+      if (tri[j] == t) continue;
+      jaw_v3 p = {s->origin[0] + X * cell, s->origin[1] + Y * cell, s->origin[2] + Z * cell};
+      double d = tri_signed_distance(m, &pn, t, p);
+      /* strict improvement beyond float rounding, or two triangles sharing the
+       * nearest edge would hand a node back and forth forever */
+      if (fabs(d) < fabs((double)s->d[j]) - 1e-6 && fabs(d) <= band) {
+        s->d[j] = (float)d;
+        tri[j] = t;
+        if (!inq[j]) {
+          queue[qt] = (int)j;
+          qt = (qt + 1) % (N + 1);
+          inq[j] = 1;
+        }
+      }
+    }
+  }
+  free(inq);
+
+  /* Beyond the band: flood fill "outside" from the grid boundary through
+   * unreached or positive nodes; unreached nodes not reached by it are inside. */
+  unsigned char *outside = calloc(N, 1);
+  if (!outside) goto nomem;
+  qh = qt = 0;
+  for (int z = 0; z < dims[2]; ++z)
+    for (int y = 0; y < dims[1]; ++y)
+      for (int x = 0; x < dims[0]; ++x) {
+        if (!(x == 0 || y == 0 || z == 0 || x == dims[0] - 1 || y == dims[1] - 1 ||
+              z == dims[2] - 1))
+          continue;
+        size_t i = (size_t)x + (size_t)sy * y + (size_t)sz * z;
+        if (tri[i] < 0 || s->d[i] > 0) {
+          outside[i] = 1;
+          queue[qt++] = (int)i;
+        }
+      }
+  while (qh < qt) {
+    size_t i = (size_t)queue[qh++];
+    int x = (int)(i % (size_t)sy), y = (int)((i / (size_t)sy) % (size_t)s->ny),
+        z = (int)(i / (size_t)sz);
+    static const int off[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+    for (int k = 0; k < 6; ++k) {
+      int X = x + off[k][0], Y = y + off[k][1], Z = z + off[k][2];
+      if (X < 0 || Y < 0 || Z < 0 || X >= dims[0] || Y >= dims[1] || Z >= dims[2]) continue;
+      size_t j = (size_t)X + (size_t)sy * Y + (size_t)sz * Z;
+      if (outside[j] || tri[j] >= 0) continue; /* the band stops the fill */
+      outside[j] = 1;
+      queue[qt++] = (int)j;
+    }
+  }
+  for (size_t i = 0; i < N; ++i) {
+    if (tri[i] < 0)
+      s->d[i] = (float)(outside[i] ? band : -band);
+    else if (s->d[i] > band)
+      s->d[i] = (float)band;
+    else if (s->d[i] < -band)
+      s->d[i] = (float)-band;
+  }
+  free(outside);
+  free(queue);
+  free(tri);
+  free(pn.face);
+  free(pn.vert);
+  free(pn.edge);
+  *out = s;
+  return JAW_OK;
+nomem:
+  free(queue);
+  free(tri);
+  free(pn.face);
+  free(pn.vert);
+  free(pn.edge);
+  jaw_sdf_destroy(s);
+  return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "distance grid: out of memory");
+}

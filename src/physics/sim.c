@@ -1,0 +1,421 @@
+/* jaw_sim: the mutable simulation of a compiled model. One substep runs, in
+ * order: program excitations -> activations -> fibre end points from body
+ * poses -> Hill forces -> forces on the mandible (reactions recorded) ->
+ * Bullet contact detection and solve -> probes. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "control/program.h"
+#include "core/mat3.h"
+#include "core/vec.h"
+#include "jawsim/sim.h"
+#include "physics/contact.h"
+#include "physics/world.h"
+
+/* Newton per engine force unit (kg mm/s^2 = mN). */
+#define JAW_N_PER_MN 1e-3
+
+typedef struct sim_fibre {
+  int origin_dynamic, insertion_dynamic; /* 1 if on the dynamic body */
+  jaw_v3 origin;                         /* body-local (principal frame) if dynamic, else world */
+  jaw_v3 insertion;                      /* same */
+  jaw_hill_params hill;                  /* lengths scaled to this fibre */
+  double share;
+} sim_fibre;
+
+struct jaw_sim {
+  const jaw_model *model;
+  jaw_sim_def def;
+  jaw_contact_data *contacts;
+  jaw_world *world;
+  jaw_program *program;
+  int nm, nf;
+  sim_fibre *fibres;
+  double *excitation, *override_exc, *activation;
+  jaw_muscle_probe *muscle_probe;
+  double *local_points[JAW_MAX_CONTACTS];
+  /* body frame: model point x maps to local R_p^T (x - com) */
+  double Rp[9];
+  jaw_v3 com;
+  jaw_v3 lm_local[3]; /* incisal, condyle left, condyle right */
+  double t;           /* simulated time, s */
+  double h;           /* substep, s */
+  long substeps_done;
+  double *timings;
+  long timings_cap, timings_n;
+  int failed;
+  jaw_sim_state state;
+  jaw_v3 skull_reaction_mN;
+  jaw_warnings warnings;
+};
+
+jaw_sim_def jaw_sim_def_default(void) {
+  jaw_sim_def d;
+  memset(&d, 0, sizeof(d));
+  d.use_program = 1;
+  return d;
+}
+
+static void sim_pretick(void *user, double dt);
+
+void jaw_sim_destroy(jaw_sim *s) {
+  if (!s) return;
+  jaw_world_destroy(s->world);
+  jaw_contact_data_destroy(s->contacts);
+  jaw_program_destroy(s->program);
+  for (int i = 0; i < JAW_MAX_CONTACTS; ++i)
+    free(s->local_points[i]);
+  free(s->fibres);
+  free(s->excitation);
+  free(s->override_exc);
+  free(s->activation);
+  free(s->muscle_probe);
+  free(s->timings);
+  free(s);
+}
+
+static jaw_v3 to_local(const jaw_sim *s, jaw_v3 x) {
+  return jaw_mat3_apply_t(s->Rp, jaw_v3_sub(x, s->com));
+}
+
+jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_sim **out,
+                          jaw_error *err) {
+  *out = NULL;
+  if (!model || model->dynamic_body < 0)
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
+                         "simulation: model has no dynamic body");
+  jaw_sim *s = calloc(1, sizeof(*s));
+  if (!s) return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
+  s->model = model;
+  s->def = def ? *def : jaw_sim_def_default();
+  const jaw_model_body *b = &model->bodies[model->dynamic_body];
+  const jaw_sim_settings *ss = &model->def.sim;
+  s->h = ss->step_s / ss->substeps;
+
+  /* principal frame of the dynamic body */
+  double w[3], I[9];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      I[3 * i + j] = b->mass.inertia_kg_mm2[i][j];
+  jaw_mat3_sym_eigen(I, w, s->Rp);
+  s->com = jaw_v3_load(b->mass.com_mm);
+  if (!(b->mass.mass_kg > 0) || !(w[0] > 0)) {
+    jaw_sim_destroy(s);
+    return jaw_error_set(err, JAW_ERR_INVALID, model->def.source_file, -1, -1,
+                         "body '%s': mass %g kg and inertia (%g, %g, %g) kg mm^2 must be positive",
+                         b->def.name, b->mass.mass_kg, w[0], w[1], w[2]);
+  }
+
+  jaw_status st = jaw_contact_data_build(model, &s->contacts, err);
+  if (st != JAW_OK) {
+    jaw_sim_destroy(s);
+    return st;
+  }
+  jaw_world_def wd;
+  memset(&wd, 0, sizeof(wd));
+  wd.mass_kg = b->mass.mass_kg;
+  for (int k = 0; k < 3; ++k) {
+    wd.inertia_kg_mm2[k] = w[k];
+    wd.gravity_mm_s2[k] = ss->gravity_mm_s2[k];
+  }
+  jaw_v3_store(s->com, wd.com_pos_mm);
+  jaw_quat q = jaw_mat3_to_quat(s->Rp);
+  wd.com_quat[0] = q.w;
+  wd.com_quat[1] = q.x;
+  wd.com_quat[2] = q.y;
+  wd.com_quat[3] = q.z;
+  wd.linear_damping = b->def.linear_damping;
+  wd.angular_damping = b->def.angular_damping;
+  wd.solver_iterations = model->def.contact.solver_iterations;
+  wd.erp = model->def.contact.erp;
+  wd.contacts = s->contacts;
+  for (int i = 0; i < s->contacts->num_pairs; ++i) {
+    const jaw_contact_pair_data *pd = &s->contacts->pairs[i];
+    s->local_points[i] = malloc(sizeof(double) * 3 * (size_t)pd->num_points);
+    if (!s->local_points[i]) {
+      jaw_sim_destroy(s);
+      return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
+    }
+    for (int k = 0; k < pd->num_points; ++k)
+      jaw_v3_store(to_local(s, jaw_v3_load(&pd->points_mm[3 * k])), &s->local_points[i][3 * k]);
+    wd.local_points[i] = s->local_points[i];
+  }
+  st = jaw_world_create(&wd, &s->world, err);
+  if (st != JAW_OK) {
+    jaw_sim_destroy(s);
+    return st;
+  }
+  jaw_world_set_pretick(s->world, sim_pretick, s);
+
+  /* muscles and fibres */
+  s->nm = model->def.num_muscles;
+  s->nf = model->num_fibres;
+  s->fibres = calloc((size_t)(s->nf ? s->nf : 1), sizeof(sim_fibre));
+  s->excitation = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
+  s->override_exc = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
+  s->activation = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
+  s->muscle_probe = calloc((size_t)(s->nm ? s->nm : 1), sizeof(jaw_muscle_probe));
+  if (!s->fibres || !s->excitation || !s->override_exc || !s->activation || !s->muscle_probe) {
+    jaw_sim_destroy(s);
+    return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
+  }
+  for (int m = 0; m < s->nm; ++m) {
+    s->override_exc[m] = -1;
+    const jaw_muscle_def *md = &model->def.muscles[m];
+    int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
+    double mean_rest = 0;
+    for (int f = f0; f < f1; ++f)
+      mean_rest += model->fibres[f].rest_length_mm;
+    mean_rest /= (f1 > f0 ? f1 - f0 : 1);
+    for (int f = f0; f < f1; ++f) {
+      const jaw_fibre *mf = &model->fibres[f];
+      sim_fibre *sf = &s->fibres[f];
+      int od = mf->origin_body == model->dynamic_body,
+          id = mf->insertion_body == model->dynamic_body;
+      if (od == id) {
+        jaw_sim_destroy(s);
+        return jaw_error_set(err, JAW_ERR_INVALID, model->def.source_file, -1, -1,
+                             "muscle '%s': one end must be on the dynamic body and the other on a "
+                             "static body",
+                             md->name);
+      }
+      sf->origin_dynamic = od;
+      sf->insertion_dynamic = id;
+      jaw_v3 o = jaw_v3_load(mf->origin_mm), in = jaw_v3_load(mf->insertion_mm);
+      sf->origin = od ? to_local(s, o) : o;
+      sf->insertion = id ? to_local(s, in) : in;
+      /* each fibre's lengths scale with its rest length relative to the muscle's mean */
+      double scale = mf->rest_length_mm / mean_rest;
+      sf->hill = md->hill;
+      sf->hill.opt_length_mm *= scale;
+      sf->hill.max_length_mm *= scale;
+      sf->share = mf->force_share;
+    }
+  }
+  if (s->def.use_program) {
+    st = jaw_program_create(model, &s->program, err);
+    if (st != JAW_OK) {
+      jaw_sim_destroy(s);
+      return st;
+    }
+  }
+  int lms[3] = {model->landmark_incisal, model->landmark_condyle_left,
+                model->landmark_condyle_right};
+  for (int k = 0; k < 3; ++k)
+    s->lm_local[k] = lms[k] >= 0 ? to_local(s, jaw_v3_load(model->def.landmarks[lms[k]].point_mm))
+                                 : to_local(s, s->com);
+  if (s->def.record_contact_timing) {
+    s->timings_cap = (long)ceil(ss->duration_s / s->h) + 16;
+    s->timings = malloc(sizeof(double) * (size_t)s->timings_cap);
+    if (!s->timings) {
+      jaw_sim_destroy(s);
+      return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
+    }
+  }
+  jaw_sim_get_state(s, &s->state);
+  *out = s;
+  return JAW_OK;
+}
+
+/* Pose of the dynamic body's principal frame. */
+typedef struct body_pose {
+  double R[9];
+  jaw_v3 p, v, w; /* position mm, velocity mm/s, angular velocity rad/s */
+} body_pose;
+
+static void get_pose(const jaw_sim *s, body_pose *bp) {
+  double pos[3], quat[4], vel[3], om[3];
+  jaw_world_get_state(s->world, pos, quat, vel, om);
+  jaw_quat q = {quat[0], quat[1], quat[2], quat[3]};
+  jaw_quat_to_mat3(q, bp->R);
+  bp->p = jaw_v3_load(pos);
+  bp->v = jaw_v3_load(vel);
+  bp->w = jaw_v3_load(om);
+}
+
+/* Muscle forces of one substep (Bullet pre-tick). */
+static void sim_pretick(void *user, double dt) {
+  (void)dt;
+  jaw_sim *s = user;
+  const jaw_model *model = s->model;
+  /* 1. excitations at the start of the substep */
+  if (s->program)
+    jaw_program_eval(s->program, s->t, s->excitation);
+  else
+    for (int m = 0; m < s->nm; ++m)
+      s->excitation[m] = 0;
+  for (int m = 0; m < s->nm; ++m) {
+    if (s->override_exc[m] >= 0) s->excitation[m] = s->override_exc[m];
+    /* 2. activation dynamics: instantaneous in this model family */
+    s->activation[m] = s->excitation[m];
+  }
+  body_pose bp;
+  get_pose(s, &bp);
+  jaw_v3 reaction = {0, 0, 0};
+  for (int m = 0; m < s->nm; ++m) {
+    int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
+    double len = 0, spd = 0, force = 0;
+    for (int f = f0; f < f1; ++f) {
+      const sim_fibre *sf = &s->fibres[f];
+      /* 3. fibre end points and velocities from the current pose */
+      jaw_v3 o, ov = {0, 0, 0}, in, iv = {0, 0, 0}, r = {0, 0, 0};
+      if (sf->origin_dynamic) {
+        r = jaw_mat3_apply(bp.R, sf->origin);
+        o = jaw_v3_add(bp.p, r);
+        ov = jaw_v3_add(bp.v, jaw_v3_cross(bp.w, r));
+      } else {
+        o = sf->origin;
+      }
+      if (sf->insertion_dynamic) {
+        r = jaw_mat3_apply(bp.R, sf->insertion);
+        in = jaw_v3_add(bp.p, r);
+        iv = jaw_v3_add(bp.v, jaw_v3_cross(bp.w, r));
+      } else {
+        in = sf->insertion;
+      }
+      jaw_v3 d = jaw_v3_sub(in, o);
+      double L = jaw_v3_norm(d);
+      if (!(L > 1e-9)) continue;
+      jaw_v3 u = jaw_v3_scale(d, 1.0 / L);
+      double v = jaw_v3_dot(jaw_v3_sub(iv, ov), u);
+      /* 4. Hill force of the fibre */
+      double F = sf->share * jaw_hill_force(&sf->hill, s->activation[m], L, v);
+      len += L;
+      spd += v;
+      force += F;
+      /* 5. tension pulls the insertion toward the origin and vice versa */
+      jaw_v3 f_ins = jaw_v3_scale(u, -F / JAW_N_PER_MN);
+      double fv[3], rv[3];
+      if (sf->insertion_dynamic) {
+        jaw_v3_store(f_ins, fv);
+        jaw_v3_store(r, rv);
+        jaw_world_apply_force(s->world, fv, rv);
+        reaction = jaw_v3_sub(reaction, f_ins);
+      } else {
+        jaw_v3 f_or = jaw_v3_scale(f_ins, -1);
+        jaw_v3 ro = jaw_v3_sub(o, bp.p);
+        jaw_v3_store(f_or, fv);
+        jaw_v3_store(ro, rv);
+        jaw_world_apply_force(s->world, fv, rv);
+        reaction = jaw_v3_sub(reaction, f_or);
+      }
+    }
+    int n = f1 - f0 > 0 ? f1 - f0 : 1;
+    jaw_muscle_probe *mp = &s->muscle_probe[m];
+    mp->excitation = s->excitation[m];
+    mp->activation = s->activation[m];
+    mp->length_mm = len / n;
+    mp->speed_mm_s = spd / n;
+    mp->force_N = force;
+  }
+  s->skull_reaction_mN = reaction;
+}
+
+static int finite3(jaw_v3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
+
+jaw_status jaw_sim_step(jaw_sim *s, jaw_error *err) {
+  if (s->failed)
+    return jaw_error_set(err, JAW_ERR_NUMERIC, NULL, -1, -1,
+                         "simulation stopped earlier after a numerical failure");
+  const jaw_model *model = s->model;
+  const jaw_sim_settings *ss = &model->def.sim;
+  for (int k = 0; k < ss->substeps; ++k) {
+    jaw_status st = jaw_world_substep(s->world, s->h, err);
+    if (st != JAW_OK) {
+      s->failed = 1;
+      return st;
+    }
+    s->t += s->h;
+    s->substeps_done++;
+    if (s->timings && s->timings_n < s->timings_cap) {
+      double dd, ds;
+      jaw_world_last_timing(s->world, &dd, &ds);
+      s->timings[s->timings_n++] = dd + ds;
+    }
+    /* 7. probes and numerical checks */
+    body_pose bp;
+    get_pose(s, &bp);
+    if (!finite3(bp.p) || !finite3(bp.v) || !finite3(bp.w)) {
+      s->failed = 1;
+      return jaw_error_set(err, JAW_ERR_NUMERIC, model->def.source_file, -1, -1,
+                           "numerical blow-up at t = %.4f s: the mandible state became NaN/Inf "
+                           "(try a smaller step_s or more substeps)",
+                           s->t);
+    }
+    double speed = jaw_v3_norm(bp.v) + jaw_v3_norm(bp.w) * 100.0;
+    if (speed > ss->max_speed_mm_s) {
+      s->failed = 1;
+      return jaw_error_set(err, JAW_ERR_NUMERIC, model->def.source_file, -1, -1,
+                           "runaway velocity at t = %.4f s: %.0f mm/s (limit max_speed_mm_s = %g); "
+                           "check muscle forces and contact settings",
+                           s->t, speed, ss->max_speed_mm_s);
+    }
+    const jaw_world_pair_result *pr = jaw_world_pair_results(s->world);
+    for (int i = 0; i < s->contacts->num_pairs; ++i)
+      if (pr[i].max_penetration_mm > model->def.contact.max_penetration_mm) {
+        s->failed = 1;
+        return jaw_error_set(err, JAW_ERR_NUMERIC, model->def.source_file, -1, -1,
+                             "deep penetration at t = %.4f s: %.3f mm in contact '%s' (limit "
+                             "max_penetration_mm = %g)",
+                             s->t, pr[i].max_penetration_mm, model->def.contacts[i].name,
+                             model->def.contact.max_penetration_mm);
+      }
+  }
+  jaw_sim_get_state(s, &s->state);
+  return JAW_OK;
+}
+
+double jaw_sim_time(const jaw_sim *s) { return s->t; }
+
+void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
+  memset(out, 0, sizeof(*out));
+  body_pose bp;
+  get_pose(s, &bp);
+  out->time_s = s->t;
+  /* model frame pose: Q = R Rp^T, translation p - Q com */
+  double RpT[9], Q[9];
+  jaw_mat3_transpose(s->Rp, RpT);
+  jaw_mat3_mul(bp.R, RpT, Q);
+  jaw_v3 t = jaw_v3_sub(bp.p, jaw_mat3_apply(Q, s->com));
+  jaw_v3_store(t, out->position_mm);
+  jaw_quat q = jaw_mat3_to_quat(Q);
+  out->orientation[0] = q.w;
+  out->orientation[1] = q.x;
+  out->orientation[2] = q.y;
+  out->orientation[3] = q.z;
+  jaw_v3_store(bp.v, out->velocity_mm_s);
+  jaw_v3_store(jaw_v3_scale(bp.w, 180.0 / JAW_PI), out->angular_velocity_deg_s);
+  double *lm[3] = {out->incisal_mm, out->condyle_left_mm, out->condyle_right_mm};
+  for (int k = 0; k < 3; ++k)
+    jaw_v3_store(jaw_v3_add(bp.p, jaw_mat3_apply(bp.R, s->lm_local[k])), lm[k]);
+  const jaw_world_pair_result *pr = jaw_world_pair_results(s->world);
+  for (int i = 0; i < s->contacts->num_pairs; ++i) {
+    jaw_contact_probe *cp = &out->contact[s->contacts->pairs[i].kind];
+    for (int k = 0; k < 3; ++k)
+      cp->force_N[k] += pr[i].force_mN[k] * JAW_N_PER_MN;
+    cp->count += pr[i].active;
+    if (pr[i].max_penetration_mm > cp->max_penetration_mm)
+      cp->max_penetration_mm = pr[i].max_penetration_mm;
+    if (pr[i].max_penetration_mm > out->max_penetration_mm)
+      out->max_penetration_mm = pr[i].max_penetration_mm;
+  }
+  jaw_v3_store(jaw_v3_scale(s->skull_reaction_mN, JAW_N_PER_MN), out->skull_reaction_N);
+}
+
+void jaw_sim_get_muscles(const jaw_sim *s, jaw_muscle_probe *out) {
+  memcpy(out, s->muscle_probe, sizeof(jaw_muscle_probe) * (size_t)s->nm);
+}
+
+void jaw_sim_set_excitation(jaw_sim *s, int m, double e) {
+  if (m < 0 || m >= s->nm) return;
+  s->override_exc[m] = e < 0 ? 0 : (e > 1 ? 1 : e);
+}
+
+const jaw_warnings *jaw_sim_warnings(const jaw_sim *s) { return &s->warnings; }
+
+int jaw_sim_contact_timings(const jaw_sim *s, const double **seconds) {
+  *seconds = s->timings;
+  return (int)s->timings_n;
+}

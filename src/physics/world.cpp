@@ -1,0 +1,334 @@
+// Bullet adapter: the only code here that includes Bullet headers. A
+// btDiscreteDynamicsWorld whose collision phase is replaced by sampling the
+// fixed meshes' distance grids at the moving mesh's points; the contacts go
+// to Bullet's sequential-impulse solver through persistent manifolds.
+#include <btBulletDynamicsCommon.h>
+
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <exception>
+#include <new>
+#include <vector>
+
+extern "C" {
+#include "physics/world.h"
+}
+
+static_assert(sizeof(btScalar) == sizeof(double),
+              "jawsim needs the double-precision Bullet build (pkg-config bullet-float64)");
+
+namespace {
+
+double now_s() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+// Bullet keeps at most 4 points per manifold; a pair gets as many manifolds as it needs.
+constexpr int kPointsPerManifold = 4;
+
+struct PairState {
+  const jaw_contact_pair_data *data = nullptr;
+  const double *local = nullptr; // body-frame sample points
+  std::vector<btPersistentManifold *> manifolds;
+  std::vector<double> prev_impulse; // warm start per sample point
+  int used = 0;                     // slots filled this substep
+};
+
+class JawWorld;
+
+} // namespace
+
+struct jaw_world {
+  btDefaultCollisionConfiguration *config = nullptr;
+  btCollisionDispatcher *dispatcher = nullptr;
+  btBroadphaseInterface *broadphase = nullptr;
+  btSequentialImpulseConstraintSolver *solver = nullptr;
+  JawWorld *world = nullptr;
+  btEmptyShape *shape = nullptr;
+  btRigidBody *body = nullptr;
+  btRigidBody *ground = nullptr;
+  btDefaultMotionState *motion = nullptr;
+  std::vector<PairState> pairs;
+  std::vector<btPersistentManifold *> active; // manifolds handed to the solver
+  jaw_world_pair_result results[JAW_MAX_CONTACTS];
+  jaw_world_pretick_fn pretick = nullptr;
+  void *pretick_user = nullptr;
+  double detect_s = 0, solve_s = 0;
+  double dt = 0;
+};
+
+namespace {
+
+class JawWorld : public btDiscreteDynamicsWorld {
+public:
+  JawWorld(jaw_world *owner, btDispatcher *d, btBroadphaseInterface *b, btConstraintSolver *s,
+           btCollisionConfiguration *c)
+      : btDiscreteDynamicsWorld(d, b, s, c), owner_(owner) {}
+
+  void performDiscreteCollisionDetection() override {
+    double t0 = now_s();
+    btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
+    generateContacts();
+    owner_->detect_s = now_s() - t0;
+  }
+
+protected:
+  // Only our contact manifolds and the one dynamic body take part: hand the
+  // used manifolds straight to the sequential-impulse solver.
+  void solveConstraints(btContactSolverInfo &info) override {
+    double t0 = now_s();
+    jaw_world *w = owner_;
+    int n = 0;
+    for (auto &ps : w->pairs) {
+      int nm = (ps.used + kPointsPerManifold - 1) / kPointsPerManifold;
+      for (int k = 0; k < nm; ++k)
+        w->active[(size_t)n++] = ps.manifolds[(size_t)k];
+    }
+    btCollisionObject *bodies[1] = {w->body};
+    m_constraintSolver->prepareSolve(1, n);
+    m_constraintSolver->solveGroup(bodies, 1, n ? w->active.data() : nullptr, n, nullptr, 0, info,
+                                   m_debugDrawer, m_dispatcher1);
+    m_constraintSolver->allSolved(info, m_debugDrawer);
+    owner_->solve_s = now_s() - t0;
+  }
+
+private:
+  void generateContacts() {
+    jaw_world *w = owner_;
+    const btTransform &T = w->body->getWorldTransform();
+    const btMatrix3x3 &R = T.getBasis();
+    const btVector3 &o = T.getOrigin();
+    for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
+      PairState &ps = w->pairs[pi];
+      jaw_world_pair_result &res = w->results[pi];
+      res.points = 0;
+      res.max_penetration_mm = 0;
+      int nm = (ps.used + kPointsPerManifold - 1) / kPointsPerManifold;
+      for (int k = 0; k < nm; ++k)
+        ps.manifolds[(size_t)k]->clearManifold();
+      ps.used = 0;
+      const jaw_contact_pair_data *pd = ps.data;
+      const jaw_sdf *sdf = pd->sdf;
+      const int n = pd->num_points;
+      const int capacity = (int)ps.manifolds.size() * kPointsPerManifold;
+      for (int i = 0; i < n; ++i) {
+        const double *l = &ps.local[3 * i];
+        btVector3 local(l[0], l[1], l[2]);
+        btVector3 p = R * local + o;
+        double pw[3] = {p.x(), p.y(), p.z()};
+        double d, g[3];
+        if (!jaw_sdf_sample(sdf, pw, &d, g)) continue;
+        if (d > pd->margin_mm) continue;
+        double gn = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        if (!(gn > 1e-9)) continue;
+        btVector3 normal(g[0] / gn, g[1] / gn, g[2] / gn); // out of the fixed solid
+        if (-d > res.max_penetration_mm) res.max_penetration_mm = -d;
+        if (ps.used >= capacity) continue; // pool full: keep the deepest already found
+        btVector3 onB = p - normal * d;
+        btManifoldPoint cp(local, onB, normal, d);
+        cp.m_positionWorldOnA = p;
+        cp.m_positionWorldOnB = onB;
+        cp.m_combinedFriction = pd->friction;
+        cp.m_combinedRestitution = 0;
+        cp.m_appliedImpulse = ps.prev_impulse[i];
+        cp.m_index0 = i;
+        btPersistentManifold *m = ps.manifolds[ps.used / kPointsPerManifold];
+        m->addManifoldPoint(cp, false);
+        ps.used++;
+        res.points++;
+      }
+    }
+  }
+
+  jaw_world *owner_;
+};
+
+void pretick_cb(btDynamicsWorld *world, btScalar dt) {
+  jaw_world *w = static_cast<jaw_world *>(world->getWorldUserInfo());
+  if (w && w->pretick) w->pretick(w->pretick_user, dt);
+}
+
+void destroy_all(jaw_world *w) {
+  if (!w) return;
+  if (w->world) {
+    if (w->body) w->world->removeRigidBody(w->body);
+    if (w->ground) w->world->removeRigidBody(w->ground);
+  }
+  for (auto &ps : w->pairs)
+    for (btPersistentManifold *m : ps.manifolds)
+      delete m;
+  delete w->body;
+  delete w->ground;
+  delete w->motion;
+  delete w->shape;
+  delete w->world;
+  delete w->solver;
+  delete w->broadphase;
+  delete w->dispatcher;
+  delete w->config;
+  delete w;
+}
+
+} // namespace
+
+extern "C" jaw_status jaw_world_create(const jaw_world_def *def, jaw_world **out, jaw_error *err) {
+  *out = nullptr;
+  jaw_world *w = nullptr;
+  try {
+    w = new jaw_world();
+    std::memset(w->results, 0, sizeof(w->results));
+    w->config = new btDefaultCollisionConfiguration();
+    w->dispatcher = new btCollisionDispatcher(w->config);
+    w->broadphase = new btDbvtBroadphase();
+    w->solver = new btSequentialImpulseConstraintSolver();
+    w->world = new JawWorld(w, w->dispatcher, w->broadphase, w->solver, w->config);
+    w->world->setGravity(
+        btVector3(def->gravity_mm_s2[0], def->gravity_mm_s2[1], def->gravity_mm_s2[2]));
+    w->world->setWorldUserInfo(w);
+    w->world->setInternalTickCallback(pretick_cb, w, true);
+    btContactSolverInfo &si = w->world->getSolverInfo();
+    si.m_numIterations = def->solver_iterations;
+    si.m_erp = def->erp;
+    si.m_erp2 = def->erp;
+    si.m_splitImpulse = 1;
+    si.m_splitImpulsePenetrationThreshold =
+        -0.02; // mm: deeper is corrected without adding velocity
+    si.m_restitution = 0;
+    si.m_solverMode |= SOLVER_USE_WARMSTARTING;
+
+    w->shape = new btEmptyShape();
+    btTransform T;
+    T.setIdentity();
+    T.setOrigin(btVector3(def->com_pos_mm[0], def->com_pos_mm[1], def->com_pos_mm[2]));
+    T.setRotation(
+        btQuaternion(def->com_quat[1], def->com_quat[2], def->com_quat[3], def->com_quat[0]));
+    w->motion = new btDefaultMotionState(T);
+    btVector3 I(def->inertia_kg_mm2[0], def->inertia_kg_mm2[1], def->inertia_kg_mm2[2]);
+    btRigidBody::btRigidBodyConstructionInfo ci(def->mass_kg, w->motion, w->shape, I);
+    ci.m_linearDamping = def->linear_damping;
+    ci.m_angularDamping = def->angular_damping;
+    ci.m_friction = 0;
+    ci.m_restitution = 0;
+    w->body = new btRigidBody(ci);
+    w->body->setActivationState(DISABLE_DEACTIVATION);
+    w->body->setSleepingThresholds(0, 0);
+    // No broadphase pairs: contacts come only from the distance grids.
+    w->world->addRigidBody(w->body, 1, 0);
+
+    btRigidBody::btRigidBodyConstructionInfo gi(0, nullptr, w->shape, btVector3(0, 0, 0));
+    w->ground = new btRigidBody(gi);
+    w->world->addRigidBody(w->ground, 2, 0);
+
+    const jaw_contact_data *cd = def->contacts;
+    int npairs = cd ? cd->num_pairs : 0;
+    size_t total_manifolds = 0;
+    w->pairs.resize((size_t)npairs);
+    for (int i = 0; i < npairs; ++i) {
+      PairState &ps = w->pairs[(size_t)i];
+      ps.data = &cd->pairs[i];
+      ps.local = def->local_points[i];
+      int n = ps.data->num_points;
+      int nman = (n + kPointsPerManifold - 1) / kPointsPerManifold;
+      ps.manifolds.reserve((size_t)nman);
+      for (int k = 0; k < nman; ++k)
+        ps.manifolds.push_back(
+            new btPersistentManifold(w->body, w->ground, 0, BT_LARGE_FLOAT, BT_LARGE_FLOAT));
+      total_manifolds += nman;
+      ps.prev_impulse.assign((size_t)n, 0.0);
+    }
+    w->active.assign(total_manifolds, nullptr);
+    *out = w;
+    return JAW_OK;
+  } catch (const std::bad_alloc &) {
+    destroy_all(w);
+    return jaw_error_set(err, JAW_ERR_NOMEM, nullptr, -1, -1, "physics: out of memory");
+  } catch (const std::exception &e) {
+    destroy_all(w);
+    return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "physics: %s", e.what());
+  } catch (...) {
+    destroy_all(w);
+    return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "physics: unknown exception");
+  }
+}
+
+extern "C" void jaw_world_destroy(jaw_world *w) { destroy_all(w); }
+
+extern "C" void jaw_world_set_pretick(jaw_world *w, jaw_world_pretick_fn fn, void *user) {
+  w->pretick = fn;
+  w->pretick_user = user;
+}
+
+extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err) {
+  try {
+    w->dt = dt;
+    w->world->stepSimulation(dt, 0);
+    // Read the solver's impulses back: forces on the mandible per pair.
+    const btVector3 com = w->body->getCenterOfMassPosition();
+    for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
+      PairState &ps = w->pairs[pi];
+      jaw_world_pair_result &res = w->results[pi];
+      btVector3 F(0, 0, 0), M(0, 0, 0);
+      int active = 0;
+      std::fill(ps.prev_impulse.begin(), ps.prev_impulse.end(), 0.0);
+      int nm = (ps.used + kPointsPerManifold - 1) / kPointsPerManifold;
+      for (int mi = 0; mi < nm; ++mi) {
+        const btPersistentManifold *m = ps.manifolds[(size_t)mi];
+        int np = m->getNumContacts();
+        for (int k = 0; k < np; ++k) {
+          const btManifoldPoint &cp = m->getContactPoint(k);
+          double j = cp.getAppliedImpulse();
+          btVector3 f = cp.m_normalWorldOnB * j +
+                        cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
+                        cp.m_lateralFrictionDir2 * cp.m_appliedImpulseLateral2;
+          F += f;
+          M += (cp.m_positionWorldOnA - com).cross(f);
+          if (j > 0) active++;
+          ps.prev_impulse[(size_t)cp.m_index0] = j;
+        }
+      }
+      F /= dt;
+      M /= dt;
+      for (int k = 0; k < 3; ++k) {
+        res.force_mN[k] = F[k];
+        res.torque_mN_mm[k] = M[k];
+      }
+      res.active = active;
+    }
+    return JAW_OK;
+  } catch (const std::exception &e) {
+    return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "physics: %s", e.what());
+  } catch (...) {
+    return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "physics: unknown exception");
+  }
+}
+
+extern "C" void jaw_world_get_state(const jaw_world *w, double pos[3], double quat[4],
+                                    double vel[3], double omega[3]) {
+  const btTransform &T = w->body->getWorldTransform();
+  btQuaternion q = T.getRotation();
+  for (int k = 0; k < 3; ++k) {
+    pos[k] = T.getOrigin()[k];
+    vel[k] = w->body->getLinearVelocity()[k];
+    omega[k] = w->body->getAngularVelocity()[k];
+  }
+  quat[0] = q.w();
+  quat[1] = q.x();
+  quat[2] = q.y();
+  quat[3] = q.z();
+}
+
+extern "C" void jaw_world_apply_force(jaw_world *w, const double force[3], const double rel[3]) {
+  w->body->applyForce(btVector3(force[0], force[1], force[2]), btVector3(rel[0], rel[1], rel[2]));
+}
+
+extern "C" const jaw_world_pair_result *jaw_world_pair_results(const jaw_world *w) {
+  return w->results;
+}
+
+extern "C" void jaw_world_last_timing(const jaw_world *w, double *detect_s, double *solve_s) {
+  *detect_s = w->detect_s;
+  *solve_s = w->solve_s;
+}

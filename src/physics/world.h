@@ -1,0 +1,59 @@
+/* Private C interface to the Bullet adapter (world.cpp). Engine units:
+ * mm, kg, s; forces in kg mm/s^2 (= mN); impulses in kg mm/s. */
+#ifndef JAW_PHYSICS_WORLD_H
+#define JAW_PHYSICS_WORLD_H
+
+#include "jawsim/error.h"
+#include "physics/contact.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct jaw_world jaw_world;
+
+typedef struct jaw_world_def {
+  double mass_kg;
+  double inertia_kg_mm2[3]; /* principal moments */
+  double com_pos_mm[3];     /* initial centre-of-mass position, world */
+  double com_quat[4];       /* initial principal-frame orientation (w, x, y, z) */
+  double linear_damping, angular_damping;
+  double gravity_mm_s2[3];
+  int solver_iterations;
+  double erp;
+  const jaw_contact_data *contacts;
+  /* Sample points of each pair in the principal (body) frame, 3 per point. */
+  const double *local_points[JAW_MAX_CONTACTS];
+} jaw_world_def;
+
+/* Contact totals of one pair after the last substep. */
+typedef struct jaw_world_pair_result {
+  double force_mN[3];        /* total on the moving body, world */
+  double torque_mN_mm[3];    /* about the centre of mass, world */
+  int points;                /* contact points created (gap below margin) */
+  int active;                /* points with positive normal impulse */
+  double max_penetration_mm; /* deepest sample point (>= 0) */
+} jaw_world_pair_result;
+
+typedef void (*jaw_world_pretick_fn)(void *user, double dt);
+
+jaw_status jaw_world_create(const jaw_world_def *def, jaw_world **out, jaw_error *err);
+void jaw_world_destroy(jaw_world *w);
+/* Called inside each substep before contact detection (Bullet pre-tick). */
+void jaw_world_set_pretick(jaw_world *w, jaw_world_pretick_fn fn, void *user);
+/* One substep of dt seconds. */
+jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err);
+/* Centre-of-mass frame state (world): position mm, quaternion (w,x,y,z),
+ * linear velocity mm/s, angular velocity rad/s. */
+void jaw_world_get_state(const jaw_world *w, double pos[3], double quat[4], double vel[3],
+                         double omega[3]);
+/* Add a force (kg mm/s^2) at a point given relative to the centre of mass (mm, world axes). */
+void jaw_world_apply_force(jaw_world *w, const double force[3], const double rel_point[3]);
+const jaw_world_pair_result *jaw_world_pair_results(const jaw_world *w);
+/* Seconds spent in contact detection and in the solver during the last substep. */
+void jaw_world_last_timing(const jaw_world *w, double *detect_s, double *solve_s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,164 @@
+/* The public C API alone: generate the phantom, build a model in code (no
+ * YAML), simulate it and read results. Includes only <jawsim/jawsim.h>. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include <jawsim/jawsim.h>
+
+static char g_dir[64];
+
+static void add_mesh(jaw_body_def *b, const char *name) {
+  jaw_mesh_ref_def *r = &b->meshes[b->num_meshes++];
+  snprintf(r->name, sizeof(r->name), "%s", name);
+  snprintf(r->path, sizeof(r->path), "%s/%s.ply", g_dir, name);
+  r->unit = JAW_UNIT_MM;
+}
+
+static void test_build_and_step(void **state) {
+  (void)state;
+  snprintf(g_dir, sizeof(g_dir), "/tmp/jawsim-api-XXXXXX");
+  assert_non_null(mkdtemp(g_dir));
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_phantom_def pd = jaw_phantom_def_default();
+  pd.triangles = 15000;
+  jaw_phantom ph;
+  memset(&ph, 0, sizeof(ph));
+  assert_int_equal(jaw_phantom_generate(&pd, &ph, &err), JAW_OK);
+  assert_int_equal(jaw_phantom_write(&ph, g_dir, &err), JAW_OK);
+  jaw_phantom_free(&ph);
+
+  jaw_model_def *def = jaw_model_def_create();
+  assert_non_null(def);
+  snprintf(def->name, sizeof(def->name), "api_test");
+  jaw_body_def *skull = &def->bodies[def->num_bodies++];
+  *skull = jaw_body_def_default();
+  snprintf(skull->name, sizeof(skull->name), "skull");
+  skull->type = JAW_BODY_STATIC;
+  add_mesh(skull, "upper_teeth");
+  add_mesh(skull, "fossa_left");
+  add_mesh(skull, "fossa_right");
+  jaw_body_def *mand = &def->bodies[def->num_bodies++];
+  *mand = jaw_body_def_default();
+  snprintf(mand->name, sizeof(mand->name), "mandible");
+  mand->type = JAW_BODY_DYNAMIC;
+  add_mesh(mand, "mandible");
+  add_mesh(mand, "lower_teeth");
+  snprintf(mand->mass_mesh, sizeof(mand->mass_mesh), "mandible");
+  mand->mass_kg = 0.1;
+  const char *lm_names[3] = {"incisal_point", "condyle_left", "condyle_right"};
+  const double lm_pts[3][3] = {{84.058, 0, -42.117}, {0, 45.425, 0}, {0, -45.425, 0}};
+  for (int i = 0; i < 3; ++i) {
+    jaw_landmark_def *l = &def->landmarks[def->num_landmarks++];
+    snprintf(l->name, sizeof(l->name), "%s", lm_names[i]);
+    snprintf(l->body, sizeof(l->body), "mandible");
+    memcpy(l->point_mm, lm_pts[i], sizeof(l->point_mm));
+  }
+  /* one pair of elevators: anterior temporalis (seed 003 points, Peck parameters) */
+  for (int side = 0; side < 2; ++side) {
+    jaw_muscle_def *m = &def->muscles[def->num_muscles++];
+    *m = jaw_muscle_def_default();
+    double s = side ? 1 : -1;
+    snprintf(m->name, sizeof(m->name), "%s_anterior_temporalis", side ? "left" : "right");
+    snprintf(m->side, sizeof(m->side), "%s", side ? "left" : "right");
+    m->hill.max_force_N = 158.0;
+    m->hill.opt_length_mm = 75.54;
+    m->hill.max_length_mm = 95.92;
+    m->hill.tendon_ratio = 0.50;
+    m->num_fibres = 2;
+    snprintf(m->origin.body, sizeof(m->origin.body), "skull");
+    m->origin.num_points = 2;
+    double o[2][3] = {{37.0, 48.5 * s, 41.6}, {49.0, 48.5 * s, 41.6}};
+    memcpy(m->origin.points_mm, o, sizeof(o));
+    snprintf(m->insertion.body, sizeof(m->insertion.body), "mandible");
+    m->insertion.num_points = 2;
+    double in[2][3] = {{27.8, 37.4 * s, -37.1}, {30.2, 37.4 * s, -25.3}};
+    memcpy(m->insertion.points_mm, in, sizeof(in));
+  }
+  const char *pair_names[3] = {"tmj_left", "tmj_right", "occlusion"};
+  const char *moving[3] = {"mandible", "mandible", "lower_teeth"};
+  const char *fixed[3] = {"fossa_left", "fossa_right", "upper_teeth"};
+  const char *region[3] = {"condyle_left", "condyle_right", ""};
+  jaw_contact_kind kinds[3] = {JAW_CONTACT_TMJ_LEFT, JAW_CONTACT_TMJ_RIGHT, JAW_CONTACT_OCCLUSION};
+  for (int i = 0; i < 3; ++i) {
+    jaw_contact_def *c = &def->contacts[def->num_contacts++];
+    *c = jaw_contact_def_default();
+    snprintf(c->name, sizeof(c->name), "%s", pair_names[i]);
+    c->kind = kinds[i];
+    snprintf(c->moving_mesh, sizeof(c->moving_mesh), "%s", moving[i]);
+    snprintf(c->fixed_mesh, sizeof(c->fixed_mesh), "%s", fixed[i]);
+    snprintf(c->region_landmark, sizeof(c->region_landmark), "%s", region[i]);
+    c->region_radius_mm = region[i][0] ? 12 : 0;
+  }
+  def->sim.duration_s = 0.3;
+
+  jaw_model *model = NULL;
+  jaw_status st = jaw_model_compile(def, &model, &err);
+  if (st != JAW_OK) print_error("%s\n", err.message);
+  assert_int_equal(st, JAW_OK);
+  free(def);
+  assert_int_equal(model->num_fibres, 4);
+  assert_true(model->bodies[model->dynamic_body].mass.mass_kg > 0.099);
+
+  jaw_sim_def sd = jaw_sim_def_default();
+  jaw_sim *sim = NULL;
+  assert_int_equal(jaw_sim_create(model, &sd, &sim, &err), JAW_OK);
+  /* clench with the temporales: the teeth meet and carry the load */
+  jaw_sim_set_excitation(sim, 0, 0.2);
+  jaw_sim_set_excitation(sim, 1, 0.2);
+  for (int i = 0; i < 300; ++i) {
+    st = jaw_sim_step(sim, &err);
+    if (getenv("JAW_TRACE")) {
+      jaw_sim_state t;
+      jaw_sim_get_state(sim, &t);
+      print_message("%d inc %.3f %.3f %.3f  cl %.3f %.3f  v %.1f %.1f %.1f w %.1f %.1f %.1f occl "
+                    "%d tl %d tr %d pen %.3f\n",
+                    i, t.incisal_mm[0], t.incisal_mm[1], t.incisal_mm[2], t.condyle_left_mm[0],
+                    t.condyle_left_mm[2], t.velocity_mm_s[0], t.velocity_mm_s[1],
+                    t.velocity_mm_s[2], t.angular_velocity_deg_s[0], t.angular_velocity_deg_s[1],
+                    t.angular_velocity_deg_s[2], t.contact[2].count, t.contact[0].count,
+                    t.contact[1].count, t.max_penetration_mm);
+    }
+    if (st != JAW_OK) print_error("step %d: %s\n", i, err.message);
+    assert_int_equal(st, JAW_OK);
+  }
+  jaw_sim_state s;
+  jaw_sim_get_state(sim, &s);
+  assert_true(fabs(s.time_s - 0.3) < 1e-9);
+  jaw_muscle_probe mp[2];
+  jaw_sim_get_muscles(sim, mp);
+  double occl = sqrt(
+      s.contact[JAW_CONTACT_OCCLUSION].force_N[0] * s.contact[JAW_CONTACT_OCCLUSION].force_N[0] +
+      s.contact[JAW_CONTACT_OCCLUSION].force_N[1] * s.contact[JAW_CONTACT_OCCLUSION].force_N[1] +
+      s.contact[JAW_CONTACT_OCCLUSION].force_N[2] * s.contact[JAW_CONTACT_OCCLUSION].force_N[2]);
+  print_message("api: temporalis forces %.2f / %.2f N, occlusal force %.2f N (%d points), "
+                "penetration %.4f mm, reaction z %.2f N\n",
+                mp[0].force_N, mp[1].force_N, occl, s.contact[JAW_CONTACT_OCCLUSION].count,
+                s.max_penetration_mm, s.skull_reaction_N[2]);
+  assert_true(mp[0].force_N > 5 && mp[1].force_N > 5);
+  assert_true(mp[0].activation == 0.2);
+  assert_true(occl > 5);
+  /* teeth push the mandible down, so the occlusal force on it points down */
+  assert_true(s.contact[JAW_CONTACT_OCCLUSION].force_N[2] < 0);
+  assert_true(s.max_penetration_mm < 0.3);
+  /* the skull takes the muscles' reaction: downward pull on the origins */
+  assert_true(s.skull_reaction_N[2] < 0);
+  jaw_sim_destroy(sim);
+  jaw_model_destroy(model);
+  char cmd[128];
+  snprintf(cmd, sizeof(cmd), "rm -rf %s", g_dir);
+  assert_int_equal(system(cmd), 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_build_and_step)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

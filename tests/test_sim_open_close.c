@@ -1,0 +1,140 @@
+/* examples/open_close.yaml on the default anatomy: rest, opening, closing
+ * outcomes; and the rest pose with no activation. Real Bullet world, real
+ * meshes from meshes/. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "jawsim/jawsim.h"
+#include "sim_util.h"
+
+static jaw_model *load(const char *rel) {
+  char path[1024];
+  snprintf(path, sizeof(path), "%s/%s", JAW_SOURCE_DIR, rel);
+  jaw_model *m = NULL;
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_status st = jaw_model_load(path, &m, &err);
+  if (st != JAW_OK) print_error("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
+  assert_int_equal(st, JAW_OK);
+  return m;
+}
+
+/* No activation: the jaw settles with the condyles seated, nothing penetrates. */
+static void test_rest(void **state) {
+  (void)state;
+  jaw_model *m = load("examples/open_close.yaml");
+  jaw_sim_def sd = jaw_sim_def_default();
+  sd.use_program = 0;
+  jaw_sim *sim = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_sim_create(m, &sd, &sim, &err), JAW_OK);
+  jaw_sim_state s0, s;
+  jaw_sim_get_state(sim, &s0);
+  double max_pen = 0;
+  int steps = (int)(0.6 / m->def.sim.step_s);
+  for (int i = 0; i < steps; ++i) {
+    jaw_status st = jaw_sim_step(sim, &err);
+    if (st != JAW_OK) print_error("%s\n", err.message);
+    assert_int_equal(st, JAW_OK);
+    jaw_sim_get_state(sim, &s);
+    if (s.max_penetration_mm > max_pen) max_pen = s.max_penetration_mm;
+  }
+  double dl = 0, dr = 0;
+  for (int k = 0; k < 3; ++k) {
+    dl += pow(s.condyle_left_mm[k] - s0.condyle_left_mm[k], 2);
+    dr += pow(s.condyle_right_mm[k] - s0.condyle_right_mm[k], 2);
+  }
+  print_message("rest: condyle displacement left %.3f right %.3f mm, tmj contacts %d/%d, "
+                "incisal z %.3f -> %.3f, max penetration %.4f mm, speed %.4f mm/s\n",
+                sqrt(dl), sqrt(dr), s.contact[JAW_CONTACT_TMJ_LEFT].count,
+                s.contact[JAW_CONTACT_TMJ_RIGHT].count, s0.incisal_mm[2], s.incisal_mm[2], max_pen,
+                sqrt(s.velocity_mm_s[0] * s.velocity_mm_s[0] +
+                     s.velocity_mm_s[1] * s.velocity_mm_s[1] +
+                     s.velocity_mm_s[2] * s.velocity_mm_s[2]));
+  /* seated: condyles in contact with their fossae and within 1 mm of the rest position */
+  assert_true(s.contact[JAW_CONTACT_TMJ_LEFT].count > 0);
+  assert_true(s.contact[JAW_CONTACT_TMJ_RIGHT].count > 0);
+  assert_true(sqrt(dl) < 1.0 && sqrt(dr) < 1.0);
+  /* settled: slow */
+  double v =
+      sqrt(s.velocity_mm_s[0] * s.velocity_mm_s[0] + s.velocity_mm_s[1] * s.velocity_mm_s[1] +
+           s.velocity_mm_s[2] * s.velocity_mm_s[2]);
+  assert_true(v < 5.0);
+  assert_true(max_pen <= 0.2);
+  jaw_sim_destroy(sim);
+  jaw_model_destroy(m);
+}
+
+/* Openers to a plateau, then closers. */
+static void test_open_close(void **state) {
+  (void)state;
+  jaw_model *m = load("examples/open_close.yaml");
+  char dir[] = "/tmp/jawsim-oc-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  jaw_run_def rd = jaw_run_def_default();
+  rd.out_dir = dir;
+  jaw_run_summary s;
+  jaw_error err;
+  jaw_status st = jaw_run(m, &rd, &s, &err);
+  if (st != JAW_OK) print_error("%s\n", err.message);
+  assert_int_equal(st, JAW_OK);
+  print_message("open_close: opening %.2f mm, condyle forward %.2f mm (translation %.2f), final "
+                "incisal offset %.3f mm, final occlusal force %.2f N (%d contacts), peak occlusal "
+                "%.1f N, peak TMJ %.1f/%.1f N, max penetration %.4f mm, rtf %.2f, warnings %d\n",
+                s.max_opening_mm, s.max_condyle_forward_mm, s.max_condyle_translation_mm,
+                s.final_incisal_offset_mm, s.final_occlusal_force_N, s.final_occlusal_contacts,
+                s.peak_occlusal_force_N, s.peak_tmj_force_left_N, s.peak_tmj_force_right_N,
+                s.max_penetration_mm, s.real_time_factor, s.warnings.count);
+  for (int i = 0; i < s.warnings.count; ++i)
+    print_message("warning: %s\n", s.warnings.msg[i]);
+  assert_true(s.max_opening_mm >= 35.0 && s.max_opening_mm <= 55.0);
+  assert_true(s.max_condyle_forward_mm >= 8.0 && s.max_condyle_forward_mm <= 20.0);
+  assert_true(s.final_incisal_offset_mm <= 0.5);
+  assert_true(s.final_occlusal_contacts > 0);
+  assert_true(s.final_occlusal_force_N > 0.0);
+  assert_true(s.max_penetration_mm <= 0.3);
+  assert_int_equal(s.warnings.count, 0);
+  /* the files are there and the summary agrees */
+  char p[1200];
+  const char *files[] = {"trace.csv", "muscles.csv", "contacts.csv", "summary.json"};
+  for (int i = 0; i < 4; ++i) {
+    snprintf(p, sizeof(p), "%s/%s", dir, files[i]);
+    assert_true(file_exists(p));
+  }
+  snprintf(p, sizeof(p), "%s/summary.json", dir);
+  char *json = read_all(p, NULL);
+  assert_non_null(json);
+  assert_true(fabs(json_number(json, "max_opening_mm") - s.max_opening_mm) < 1e-6);
+  const char *keys[] = {"max_lateral_mm",
+                        "max_condyle_translation_mm",
+                        "peak_tmj_force_left_N",
+                        "peak_tmj_force_right_N",
+                        "peak_occlusal_force_N",
+                        "max_penetration_mm",
+                        "sim_time_s",
+                        "wall_time_s",
+                        "real_time_factor"};
+  for (int i = 0; i < 9; ++i)
+    assert_false(isnan(json_number(json, keys[i])));
+  assert_non_null(strstr(json, "\"warnings\": ["));
+  free(json);
+  snprintf(p, sizeof(p), "%s/trace.csv", dir);
+  char *trace = read_all(p, NULL);
+  assert_non_null(strstr(trace, "time_s,incisal_x_mm,incisal_y_mm,incisal_z_mm"));
+  free(trace);
+  rm_rf(dir);
+  jaw_model_destroy(m);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_rest),
+      cmocka_unit_test(test_open_close),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
