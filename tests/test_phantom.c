@@ -19,6 +19,7 @@
 
 #include "jawsim/mesh.h"
 #include "mesh/phantom.h"
+#include "mesh/phantom_mtet.h"
 
 /* Values fixed by the specification (not taken from the generator). */
 #define SPEC_CONDYLE_Y 45.425
@@ -804,6 +805,7 @@ static int high_part_ok(const double *p) {
   return condyle || coronoid;
 }
 static int coronoid_part(const double *p) { return p[0] > 20 && p[2] > -20; }
+static int fossa_front(const double *p) { return p[0] > 15; }
 static int not_condyle(const double *p) { return !(fabs(p[0]) < 6 && p[2] > -6); }
 
 /* Inferior border, angle, rami, coronoids and muscle insertions where specified. */
@@ -851,6 +853,8 @@ static void test_clearances(void **state) {
   assert_true(mesh_mesh_dist(g_ph.mandible, g_ph.fossa_left, 3.0, coronoid_part) >= 3.0);
   assert_true(mesh_mesh_dist(g_ph.mandible, g_ph.fossa_right, 3.0, coronoid_part) >= 3.0);
   assert_true(mesh_mesh_dist(g_ph.mandible, g_ph.maxilla, 3.0, coronoid_part) >= 3.0);
+  assert_true(mesh_mesh_dist(g_ph.fossa_left, g_ph.mandible, 3.0, fossa_front) >= 3.0);
+  assert_true(mesh_mesh_dist(g_ph.fossa_right, g_ph.mandible, 3.0, fossa_front) >= 3.0);
   /* Maxilla at least 2 mm from the mandible and the lower teeth (both ways). */
   assert_true(mesh_mesh_dist(g_ph.maxilla, g_ph.mandible, 2.0, NULL) >= 2.0);
   assert_true(mesh_mesh_dist(g_ph.mandible, g_ph.maxilla, 2.0, NULL) >= 2.0);
@@ -876,6 +880,40 @@ static void test_clearances(void **state) {
     crown_top(g_ph.upper_teeth, fdi < 40 ? fdi - 10 : fdi - 30, 0, bot);
     assert_true(jaw_phantom_maxilla_value(bot[0], bot[1], bot[2]) < 0);
   }
+}
+
+static double mandible_fn(const void *u, const double p[3]) {
+  (void)u;
+  return jaw_phantom_mandible_value(p[0], p[1], p[2]);
+}
+
+/* Skipping blocks by the distance bound loses nothing: the same mesh as
+ * evaluating every grid point. */
+static void test_mtet_skip_exact(void **state) {
+  (void)state;
+  jaw_mtet_def d;
+  memset(&d, 0, sizeof(d));
+  d.f = mandible_fn;
+  const double lo[3] = {-10, -57, -76}, hi[3] = {92, 57, 7};
+  memcpy(d.lo, lo, sizeof(lo));
+  memcpy(d.hi, hi, sizeof(hi));
+  d.mirror_y = 1;
+  jaw_mesh *a = NULL, *b = NULL;
+  jaw_mtet_stats sa, sb;
+  d.lipschitz = 1.5;
+  assert_int_equal(jaw_mtet_mesh(&d, 4.0, &a, &sa, NULL), JAW_OK);
+  d.lipschitz = 1e9; /* never skip */
+  assert_int_equal(jaw_mtet_mesh(&d, 4.0, &b, &sb, NULL), JAW_OK);
+  assert_true(sa.blocks_visited < sb.blocks_visited);
+  assert_int_equal(sb.blocks_visited, sb.blocks_total);
+  assert_int_equal(a->num_triangles, b->num_triangles);
+  assert_int_equal(a->num_vertices, b->num_vertices);
+  assert_int_equal(sa.components_dropped, 0);
+  jaw_mesh_report r;
+  jaw_mesh_analyze(a, &r);
+  assert_true(r.closed && r.oriented && !r.inverted && r.components == 1);
+  jaw_mesh_destroy(a);
+  jaw_mesh_destroy(b);
 }
 
 /* ---- phantom: budget, determinism, committed files ----------------------- */
@@ -976,14 +1014,15 @@ static void test_committed_meshes(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_write_formats),  cmocka_unit_test(test_write_errors),
-      cmocka_unit_test(test_parts_valid),    cmocka_unit_test(test_mirror_symmetry),
-      cmocka_unit_test(test_bite_points),    cmocka_unit_test(test_crowns_disjoint),
-      cmocka_unit_test(test_condyles_exact), cmocka_unit_test(test_condyle_path),
-      cmocka_unit_test(test_fossa_cg),       cmocka_unit_test(test_fossa_rg),
-      cmocka_unit_test(test_fossa_tg),       cmocka_unit_test(test_mandible_landmarks),
-      cmocka_unit_test(test_clearances),     cmocka_unit_test(test_budget),
-      cmocka_unit_test(test_determinism),    cmocka_unit_test(test_committed_meshes),
+      cmocka_unit_test(test_write_formats),    cmocka_unit_test(test_write_errors),
+      cmocka_unit_test(test_parts_valid),      cmocka_unit_test(test_mirror_symmetry),
+      cmocka_unit_test(test_bite_points),      cmocka_unit_test(test_crowns_disjoint),
+      cmocka_unit_test(test_condyles_exact),   cmocka_unit_test(test_condyle_path),
+      cmocka_unit_test(test_fossa_cg),         cmocka_unit_test(test_fossa_rg),
+      cmocka_unit_test(test_fossa_tg),         cmocka_unit_test(test_mandible_landmarks),
+      cmocka_unit_test(test_clearances),       cmocka_unit_test(test_mtet_skip_exact),
+      cmocka_unit_test(test_budget),           cmocka_unit_test(test_determinism),
+      cmocka_unit_test(test_committed_meshes),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

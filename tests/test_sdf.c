@@ -11,7 +11,7 @@
 
 #include "core/vec.h"
 #include "jawsim/mesh.h"
-#include "physics/sdf.h"
+#include "mesh/sdf.h"
 
 static jaw_mesh *uv_sphere(double r, int nu, int nv) {
   int nvert = 2 + (nv - 1) * nu, ntri = 2 * nu * (nv - 1);

@@ -1,6 +1,7 @@
 /* jawsim: simulation of the human masticatory system. Include this. */
 #ifndef JAWSIM_H
 #define JAWSIM_H
+#include "collide.h"
 #include "error.h"
 #include "mesh.h"
 #include "model.h"

@@ -46,7 +46,7 @@ typedef struct jaw_body_def {
   /* Mass properties of a dynamic body: either from `mass_mesh` (name of one
    * of its meshes, closed) and `density_kg_mm3`, or given explicitly. */
   char mass_mesh[JAW_NAME_LEN];
-  double density_kg_mm3;    /* default 1.05e-6 (see README) */
+  double density_kg_mm3;    /* default 1.1e-6 kg/mm^3 (see README) */
   double mass_kg;           /* > 0: overrides the mesh mass (inertia scaled to match) */
   int has_inertia;          /* 1: use com_mm and inertia_kg_mm2 as given */
   double com_mm[3];         /* centre of mass, model frame, mm */
@@ -223,6 +223,9 @@ typedef struct jaw_model {
   /* Group membership resolved to muscles: group_muscles[g][m] = 1 if member. */
   unsigned char group_muscles[JAW_MAX_GROUPS][JAW_MAX_MUSCLES];
   jaw_warnings warnings; /* from loading and compiling */
+  /* Contact geometry (distance grids of fixed meshes, sample patches of
+   * moving meshes), built once at compile time and shared by simulations. */
+  struct jaw_contact_data *contact_data;
 } jaw_model;
 
 /* Compile a def: load meshes, compute mass properties, fibres, groups; check

@@ -47,6 +47,15 @@ typedef struct jaw_run_summary {
 jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summary *summary,
                    jaw_error *err);
 
+/* ---- Plots (src/output/plot.c) ---- */
+
+/* Read DIR/trace.csv and DIR/contacts.csv (as written by jaw_run) and write
+ * DIR/incisal_path.svg (sagittal x-z and frontal y-z paths of the incisal
+ * point and both condyles, mm, equal axis scales, start marked) and
+ * DIR/forces.svg (TMJ left/right and occlusal force magnitude vs time, N;
+ * incisal opening vs time, mm). Written atomically (temp name + rename). */
+jaw_status jaw_plot_results(const char *dir, jaw_error *err);
+
 #ifdef __cplusplus
 }
 #endif

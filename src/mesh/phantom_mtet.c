@@ -502,42 +502,6 @@ double jaw_mtet_spacing_for(const jaw_mtet_def *d, int target) {
   return h;
 }
 
-jaw_status jaw_mtet_mesh_budget(const jaw_mtet_def *d, int target, jaw_mesh **out,
-                                jaw_mtet_stats *stats, jaw_error *err) {
-  *out = NULL;
-  if (target < 16) target = 16;
-  long evals = 0;
-  /* Coarse calibration: triangle count scales like 1 / h^2. */
-  double ext = 0;
-  for (int k = 0; k < 3; ++k)
-    ext = fmax(ext, d->hi[k] - d->lo[k]);
-  double hc = ext / 40;
-  long n = mtet_count(d, hc, &evals);
-  double h = n > 0 ? hc * sqrt((double)n / target) : hc / 4;
-  for (int pass = 0; pass < 3 && h < 0.5 * hc; ++pass) {
-    hc = 1.6 * h;
-    n = mtet_count(d, hc, &evals);
-    h = n > 0 ? hc * sqrt((double)n / target) : hc / 4;
-  }
-  n = mtet_count(d, h, &evals);
-  if (n > 0 && fabs((double)n / target - 1) > 0.08) h *= sqrt((double)n / target);
-  if (d->max_spacing > 0 && h > d->max_spacing) h = d->max_spacing;
-  jaw_mtet_stats st;
-  jaw_status s = jaw_mtet_mesh(d, h, out, &st, err);
-  /* A grid too coarse for thin parts splits the solid: refine. */
-  for (int it = 0; it < 8 && s == JAW_OK && st.triangles_dropped > 0.002 * (*out)->num_triangles;
-       ++it) {
-    evals += st.evaluations;
-    jaw_mesh_destroy(*out);
-    *out = NULL;
-    h *= 0.85;
-    s = jaw_mtet_mesh(d, h, out, &st, err);
-  }
-  st.evaluations += evals;
-  if (stats) *stats = st;
-  return s;
-}
-
 jaw_status jaw_mesh_half_y(const jaw_mesh *m, jaw_mesh **half, jaw_error *err) {
   *half = NULL;
   int *map = malloc(sizeof(int) * (size_t)(m->num_vertices ? m->num_vertices : 1));

@@ -13,7 +13,6 @@ typedef struct jaw_mtet_def {
   const void *user;
   double lo[3], hi[3]; /* box containing the solid, mm (f > 0 on and outside it) */
   double lipschitz;    /* bound on |grad f| used to skip empty blocks (>= 1) */
-  double max_spacing;  /* budget meshing never uses a coarser grid (mm; 0 = no limit) */
   int mirror_y;        /* f(x, -y, z) == f(x, y, z): mesh mirror-symmetric about y = 0 */
 } jaw_mtet_def;
 
@@ -30,11 +29,6 @@ typedef struct jaw_mtet_stats {
 /* Mesh {f < 0} on a grid of spacing h (mm); keeps the largest connected component. */
 jaw_status jaw_mtet_mesh(const jaw_mtet_def *d, double h, jaw_mesh **out, jaw_mtet_stats *stats,
                          jaw_error *err);
-
-/* Same, with the spacing chosen so the mesh has about `target` triangles
- * (calibrated on coarse passes), refined while pieces of the solid fall apart. */
-jaw_status jaw_mtet_mesh_budget(const jaw_mtet_def *d, int target, jaw_mesh **out,
-                                jaw_mtet_stats *stats, jaw_error *err);
 
 /* Grid spacing (mm) at which marching tetrahedra give about `target`
  * triangles, from coarse counting passes (no mesh is built). */

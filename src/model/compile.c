@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/contact_data.h"
 #include "core/vec.h"
 #include "model/model_internal.h"
 
@@ -314,6 +315,7 @@ jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_erro
   if (st == JAW_OK) st = build_fibres(m, err);
   if (st == JAW_OK) st = resolve_groups(m, err);
   if (st == JAW_OK) st = resolve_contacts(m, err);
+  if (st == JAW_OK) st = jaw_contact_data_build(m, &m->contact_data, &m->warnings, err);
   if (st != JAW_OK) {
     jaw_model_destroy(m);
     return st;
@@ -350,5 +352,6 @@ void jaw_model_destroy(jaw_model *m) {
   for (int i = 0; i < m->num_meshes; ++i)
     jaw_mesh_destroy(m->meshes[i].mesh);
   free(m->fibres);
+  jaw_contact_data_destroy(m->contact_data);
   free(m);
 }

@@ -11,7 +11,7 @@
 #include "core/mat3.h"
 #include "core/vec.h"
 #include "jawsim/sim.h"
-#include "physics/contact.h"
+#include "model/contact_data.h"
 #include "physics/world.h"
 
 /* Newton per engine force unit (kg mm/s^2 = mN). */
@@ -28,7 +28,7 @@ typedef struct sim_fibre {
 struct jaw_sim {
   const jaw_model *model;
   jaw_sim_def def;
-  jaw_contact_data *contacts;
+  const jaw_contact_data *contacts; /* the model's */
   jaw_world *world;
   jaw_program *program;
   int nm, nf;
@@ -59,11 +59,11 @@ jaw_sim_def jaw_sim_def_default(void) {
 }
 
 static void sim_pretick(void *user, double dt);
+static void sim_muscles(jaw_sim *s, int apply);
 
 void jaw_sim_destroy(jaw_sim *s) {
   if (!s) return;
   jaw_world_destroy(s->world);
-  jaw_contact_data_destroy(s->contacts);
   jaw_program_destroy(s->program);
   for (int i = 0; i < JAW_MAX_CONTACTS; ++i)
     free(s->local_points[i]);
@@ -108,11 +108,8 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
                          b->def.name, b->mass.mass_kg, w[0], w[1], w[2]);
   }
 
-  jaw_status st = jaw_contact_data_build(model, &s->contacts, err);
-  if (st != JAW_OK) {
-    jaw_sim_destroy(s);
-    return st;
-  }
+  s->contacts = model->contact_data;
+  jaw_status st;
   jaw_world_def wd;
   memset(&wd, 0, sizeof(wd));
   wd.mass_kg = b->mass.mass_kg;
@@ -133,7 +130,7 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   wd.contacts = s->contacts;
   for (int i = 0; i < s->contacts->num_pairs; ++i) {
     const jaw_contact_pair_data *pd = &s->contacts->pairs[i];
-    s->local_points[i] = malloc(sizeof(double) * 3 * (size_t)pd->num_points);
+    s->local_points[i] = malloc(sizeof(double) * 3 * (size_t)(pd->num_points ? pd->num_points : 1));
     if (!s->local_points[i]) {
       jaw_sim_destroy(s);
       return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
@@ -214,6 +211,7 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
       return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
     }
   }
+  sim_muscles(s, 0);
   jaw_sim_get_state(s, &s->state);
   *out = s;
   return JAW_OK;
@@ -235,10 +233,9 @@ static void get_pose(const jaw_sim *s, body_pose *bp) {
   bp->w = jaw_v3_load(om);
 }
 
-/* Muscle forces of one substep (Bullet pre-tick). */
-static void sim_pretick(void *user, double dt) {
-  (void)dt;
-  jaw_sim *s = user;
+/* Muscle states and forces at the current time and pose; applied to the
+ * bodies when `apply` (the substep's pre-tick), probes only otherwise. */
+static void sim_muscles(jaw_sim *s, int apply) {
   const jaw_model *model = s->model;
   /* 1. excitations at the start of the substep */
   if (s->program)
@@ -291,14 +288,14 @@ static void sim_pretick(void *user, double dt) {
       if (sf->insertion_dynamic) {
         jaw_v3_store(f_ins, fv);
         jaw_v3_store(r, rv);
-        jaw_world_apply_force(s->world, fv, rv);
+        if (apply) jaw_world_apply_force(s->world, fv, rv);
         reaction = jaw_v3_sub(reaction, f_ins);
       } else {
         jaw_v3 f_or = jaw_v3_scale(f_ins, -1);
         jaw_v3 ro = jaw_v3_sub(o, bp.p);
         jaw_v3_store(f_or, fv);
         jaw_v3_store(ro, rv);
-        jaw_world_apply_force(s->world, fv, rv);
+        if (apply) jaw_world_apply_force(s->world, fv, rv);
         reaction = jaw_v3_sub(reaction, f_or);
       }
     }
@@ -311,6 +308,12 @@ static void sim_pretick(void *user, double dt) {
     mp->force_N = force;
   }
   s->skull_reaction_mN = reaction;
+}
+
+/* Bullet pre-tick: steps 1-5 of the substep. */
+static void sim_pretick(void *user, double dt) {
+  (void)dt;
+  sim_muscles(user, 1);
 }
 
 static int finite3(jaw_v3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }

@@ -32,6 +32,7 @@ constexpr int kPointsPerManifold = 4;
 struct PairState {
   const jaw_contact_pair_data *data = nullptr;
   const double *local = nullptr; // body-frame sample points
+  std::vector<double> centres;   // body-frame patch centres
   std::vector<btPersistentManifold *> manifolds;
   std::vector<double> prev_impulse; // warm start per sample point
   int used = 0;                     // slots filled this substep
@@ -112,30 +113,52 @@ private:
       ps.used = 0;
       const jaw_contact_pair_data *pd = ps.data;
       const jaw_sdf *sdf = pd->sdf;
-      const int n = pd->num_points;
       const int capacity = (int)ps.manifolds.size() * kPointsPerManifold;
-      for (int i = 0; i < n; ++i) {
-        const double *l = &ps.local[3 * i];
-        btVector3 local(l[0], l[1], l[2]);
-        btVector3 p = R * local + o;
-        double pw[3] = {p.x(), p.y(), p.z()};
-        double d, g[3];
-        if (!jaw_sdf_sample(sdf, pw, &d, g)) continue;
-        if (d > pd->margin_mm) continue;
-        double gn = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+      for (int b = 0; b < pd->num_patches; ++b) {
+        // cull the whole patch when its bounding sphere is clear of the margin
+        const double *cl = &ps.centres[3 * (size_t)b];
+        btVector3 cw = R * btVector3(cl[0], cl[1], cl[2]) + o;
+        double cpw[3] = {cw.x(), cw.y(), cw.z()};
+        double dc;
+        if (!jaw_sdf_sample(sdf, cpw, &dc, nullptr)) continue;
+        if (dc > pd->margin_mm + pd->patch_radius_mm[b] + sdf->cell) continue;
+        // the deepest point of the patch carries its contact
+        int best = -1;
+        double best_d = pd->margin_mm, best_g[3] = {0, 0, 0};
+        btVector3 best_p, best_local;
+        for (int i = pd->patch_start[b]; i < pd->patch_start[b + 1]; ++i) {
+          const double *l = &ps.local[3 * (size_t)i];
+          btVector3 local(l[0], l[1], l[2]);
+          btVector3 p = R * local + o;
+          double pw[3] = {p.x(), p.y(), p.z()};
+          double d, g[3];
+          if (!jaw_sdf_sample(sdf, pw, &d, g)) continue;
+          if (d < best_d) {
+            best_d = d;
+            best = i;
+            best_p = p;
+            best_local = local;
+            best_g[0] = g[0];
+            best_g[1] = g[1];
+            best_g[2] = g[2];
+          }
+        }
+        if (best < 0) continue;
+        double gn =
+            std::sqrt(best_g[0] * best_g[0] + best_g[1] * best_g[1] + best_g[2] * best_g[2]);
         if (!(gn > 1e-9)) continue;
-        btVector3 normal(g[0] / gn, g[1] / gn, g[2] / gn); // out of the fixed solid
-        if (-d > res.max_penetration_mm) res.max_penetration_mm = -d;
-        if (ps.used >= capacity) continue; // pool full: keep the deepest already found
-        btVector3 onB = p - normal * d;
-        btManifoldPoint cp(local, onB, normal, d);
-        cp.m_positionWorldOnA = p;
+        btVector3 normal(best_g[0] / gn, best_g[1] / gn, best_g[2] / gn); // out of the fixed solid
+        if (-best_d > res.max_penetration_mm) res.max_penetration_mm = -best_d;
+        if (ps.used >= capacity) continue;
+        btVector3 onB = best_p - normal * best_d;
+        btManifoldPoint cp(best_local, onB, normal, best_d);
+        cp.m_positionWorldOnA = best_p;
         cp.m_positionWorldOnB = onB;
         cp.m_combinedFriction = pd->friction;
         cp.m_combinedRestitution = 0;
-        cp.m_appliedImpulse = ps.prev_impulse[i];
-        cp.m_index0 = i;
-        btPersistentManifold *m = ps.manifolds[ps.used / kPointsPerManifold];
+        cp.m_appliedImpulse = ps.prev_impulse[(size_t)b];
+        cp.m_index0 = b;
+        btPersistentManifold *m = ps.manifolds[(size_t)(ps.used / kPointsPerManifold)];
         m->addManifoldPoint(cp, false);
         ps.used++;
         res.points++;
@@ -230,8 +253,18 @@ extern "C" jaw_status jaw_world_create(const jaw_world_def *def, jaw_world **out
       PairState &ps = w->pairs[(size_t)i];
       ps.data = &cd->pairs[i];
       ps.local = def->local_points[i];
-      int n = ps.data->num_points;
+      int n = ps.data->num_patches;
       int nman = (n + kPointsPerManifold - 1) / kPointsPerManifold;
+      // patch centres in the body frame: the centroid of their body-frame points
+      ps.centres.assign(3 * (size_t)n, 0.0);
+      for (int b = 0; b < n; ++b) {
+        int i0 = ps.data->patch_start[b], i1 = ps.data->patch_start[b + 1];
+        for (int i = i0; i < i1; ++i)
+          for (int k = 0; k < 3; ++k)
+            ps.centres[3 * (size_t)b + k] += ps.local[3 * (size_t)i + k];
+        for (int k = 0; k < 3; ++k)
+          ps.centres[3 * (size_t)b + k] /= (i1 - i0);
+      }
       ps.manifolds.reserve((size_t)nman);
       for (int k = 0; k < nman; ++k)
         ps.manifolds.push_back(

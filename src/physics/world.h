@@ -4,7 +4,7 @@
 #define JAW_PHYSICS_WORLD_H
 
 #include "jawsim/error.h"
-#include "physics/contact.h"
+#include "model/contact_data.h"
 
 #ifdef __cplusplus
 extern "C" {

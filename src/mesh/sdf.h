@@ -1,7 +1,7 @@
 /* Signed-distance grids of fixed meshes, sampled at moving-mesh points to
  * generate contacts. Distances in mm, positive outside the solid. */
-#ifndef JAW_PHYSICS_SDF_H
-#define JAW_PHYSICS_SDF_H
+#ifndef JAW_MESH_SDF_H
+#define JAW_MESH_SDF_H
 
 #include "jawsim/error.h"
 #include "jawsim/mesh.h"

@@ -6,7 +6,7 @@
 #include <time.h>
 
 #include "core/vec.h"
-#include "physics/contact.h"
+#include "model/contact_data.h"
 
 static double now_s(void) {
   struct timespec ts;
@@ -19,11 +19,75 @@ void jaw_contact_data_destroy(jaw_contact_data *c) {
   for (int i = 0; i < c->num_pairs; ++i) {
     jaw_sdf_destroy(c->pairs[i].sdf);
     free(c->pairs[i].points_mm);
+    free(c->pairs[i].patch_start);
+    free(c->pairs[i].patch_centre_mm);
+    free(c->pairs[i].patch_radius_mm);
   }
   free(c);
 }
 
-jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out, jaw_error *err) {
+typedef struct binned_point {
+  long long key[3];
+  int index;
+} binned_point;
+
+static int cmp_binned(const void *a, const void *b) {
+  const binned_point *x = a, *y = b;
+  for (int k = 0; k < 3; ++k)
+    if (x->key[k] != y->key[k]) return x->key[k] < y->key[k] ? -1 : 1;
+  return x->index < y->index ? -1 : x->index > y->index;
+}
+
+/* Sort the pair's points into cubic patches; fill the patch arrays. */
+static int build_patches(jaw_contact_pair_data *p) {
+  int n = p->num_points;
+  binned_point *bp = malloc(sizeof(*bp) * (size_t)n);
+  double *sorted = malloc(sizeof(double) * 3 * (size_t)n);
+  p->patch_start = malloc(sizeof(int) * (size_t)(n + 1));
+  p->patch_centre_mm = malloc(sizeof(double) * 3 * (size_t)n);
+  p->patch_radius_mm = malloc(sizeof(double) * (size_t)n);
+  if (!bp || !sorted || !p->patch_start || !p->patch_centre_mm || !p->patch_radius_mm) {
+    free(bp);
+    free(sorted);
+    return -1;
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k)
+      bp[i].key[k] = (long long)floor(p->points_mm[3 * i + k] / JAW_CONTACT_PATCH_MM);
+    bp[i].index = i;
+  }
+  qsort(bp, (size_t)n, sizeof(*bp), cmp_binned);
+  int np = 0;
+  for (int i = 0; i < n; ++i) {
+    memcpy(&sorted[3 * i], &p->points_mm[3 * bp[i].index], sizeof(double) * 3);
+    if (i == 0 || bp[i].key[0] != bp[i - 1].key[0] || bp[i].key[1] != bp[i - 1].key[1] ||
+        bp[i].key[2] != bp[i - 1].key[2])
+      p->patch_start[np++] = i;
+  }
+  p->patch_start[np] = n;
+  p->num_patches = np;
+  for (int b = 0; b < np; ++b) {
+    jaw_v3 c = {0, 0, 0};
+    int i0 = p->patch_start[b], i1 = p->patch_start[b + 1];
+    for (int i = i0; i < i1; ++i)
+      c = jaw_v3_add(c, jaw_v3_load(&sorted[3 * i]));
+    c = jaw_v3_scale(c, 1.0 / (i1 - i0));
+    double r = 0;
+    for (int i = i0; i < i1; ++i) {
+      double d = jaw_v3_dist(c, jaw_v3_load(&sorted[3 * i]));
+      if (d > r) r = d;
+    }
+    jaw_v3_store(c, &p->patch_centre_mm[3 * b]);
+    p->patch_radius_mm[b] = r;
+  }
+  memcpy(p->points_mm, sorted, sizeof(double) * 3 * (size_t)n);
+  free(sorted);
+  free(bp);
+  return 0;
+}
+
+jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out,
+                                  jaw_warnings *warnings, jaw_error *err) {
   double t0 = now_s();
   *out = NULL;
   jaw_contact_data *c = calloc(1, sizeof(*c));
@@ -79,12 +143,15 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
       memcpy(&p->points_mm[3 * p->num_points], &mm->vertices[3 * v], sizeof(double) * 3);
       p->num_points++;
     }
-    if (p->num_points == 0) {
+    if (p->num_points > 0 && build_patches(p) != 0) {
       jaw_contact_data_destroy(c);
-      return jaw_error_set(err, JAW_ERR_INVALID, model->def.source_file, -1, -1,
-                           "contact '%s': no vertex of mesh '%s' lies within %g mm of '%s'",
-                           cd->name, cd->moving_mesh, cd->region_radius_mm, cd->region_landmark);
+      return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "contact: out of memory");
     }
+    if (p->num_points == 0)
+      jaw_warnings_add(warnings,
+                       "contact '%s': no vertex of mesh '%s' lies within %g mm of '%s'; the pair "
+                       "can never touch",
+                       cd->name, cd->moving_mesh, cd->region_radius_mm, cd->region_landmark);
   }
   c->build_seconds = now_s() - t0;
   *out = c;

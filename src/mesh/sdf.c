@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "core/vec.h"
-#include "physics/sdf.h"
+#include "mesh/sdf.h"
 
 /* Feature of a triangle nearest to a point: 0..2 vertices, 3..5 edges (ab, bc, ca), 6 face. */
 enum { FEAT_A = 0, FEAT_B, FEAT_C, FEAT_AB, FEAT_BC, FEAT_CA, FEAT_FACE };

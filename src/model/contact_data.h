@@ -1,0 +1,43 @@
+/* Contact data of a model: for each contact pair, the distance grid of its
+ * fixed mesh and the sample points of its moving mesh. Read-only once built. */
+#ifndef JAW_MODEL_CONTACT_DATA_H
+#define JAW_MODEL_CONTACT_DATA_H
+
+#include "jawsim/model.h"
+#include "mesh/sdf.h"
+
+/* Edge of a contact patch, mm: one contact per patch and time step. */
+#define JAW_CONTACT_PATCH_MM 1.0
+
+/* Edge of a contact patch, mm: one contact per patch and substep. */
+#define JAW_CONTACT_PATCH_MM 1.0
+
+typedef struct jaw_contact_pair_data {
+  jaw_contact_kind kind;
+  jaw_sdf *sdf;      /* fixed mesh distance grid, world = model frame */
+  int num_points;    /* sample points on the moving mesh */
+  double *points_mm; /* 3 * num_points, model frame at rest */
+  /* Points are grouped into patches (cubic bins of JAW_CONTACT_PATCH_MM in the
+   * moving body's rest frame); each patch gives at most one contact, at its
+   * deepest point, and is skipped whole when its bounding sphere is clear. */
+  int num_patches;
+  int *patch_start;        /* num_patches + 1 offsets into the points */
+  double *patch_centre_mm; /* 3 * num_patches, model frame at rest */
+  double *patch_radius_mm; /* bounding-sphere radius of each patch */
+  double friction;         /* Coulomb coefficient */
+  double margin_mm;        /* contacts are created at gaps below this */
+} jaw_contact_pair_data;
+
+typedef struct jaw_contact_data {
+  int num_pairs;
+  jaw_contact_pair_data pairs[JAW_MAX_CONTACTS];
+  double build_seconds; /* wall time spent building */
+} jaw_contact_data;
+
+/* Build grids and sample points for every contact pair of a compiled model. */
+/* Problems that do not stop the build (a region with no points) go to `warnings`. */
+jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out,
+                                  jaw_warnings *warnings, jaw_error *err);
+void jaw_contact_data_destroy(jaw_contact_data *c);
+
+#endif

@@ -1,0 +1,851 @@
+/* jaw_plot_results: read trace.csv and contacts.csv of a results directory
+ * and write self-contained SVG plots (incisal_path.svg, forces.svg). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "jawsim/output.h"
+
+/* Polylines with more points than this are decimated in pixel space. */
+#define PLOT_MAX_POINTS 2000
+#define PLOT_MAX_SERIES 4
+#define PLOT_PATH_LEN 1200
+
+/* ---------------------------------------------------------------- CSV */
+
+/* Selected numeric columns of a CSV file, row-major (rows x ncols). */
+typedef struct csv_table {
+  int ncols;
+  long rows, cap;
+  double *data;
+} csv_table;
+
+static void csv_free(csv_table *t) {
+  free(t->data);
+  memset(t, 0, sizeof(*t));
+}
+
+/* Value of requested column c in row r. */
+static double csv_at(const csv_table *t, long r, int c) { return t->data[r * t->ncols + c]; }
+
+/* Split the header line into fields and map each requested name to its
+ * field index (want[field] = requested slot, or -1). Returns the field count. */
+static int csv_header(char *line, const char *const *names, int ncols, int **want_out,
+                      int *missing) {
+  int nf = 1;
+  for (const char *p = line; *p; ++p)
+    if (*p == ',') ++nf;
+  int *want = malloc((size_t)nf * sizeof(*want));
+  if (!want) return -1;
+  for (int i = 0; i < nf; ++i)
+    want[i] = -1;
+  int *found = calloc((size_t)ncols, sizeof(*found));
+  if (!found) {
+    free(want);
+    return -1;
+  }
+  char *p = line;
+  for (int i = 0; i < nf; ++i) {
+    char *e = strchr(p, ',');
+    if (e) *e = 0;
+    while (*p == ' ')
+      ++p;
+    size_t len = strlen(p);
+    while (len > 0 && p[len - 1] == ' ')
+      p[--len] = 0;
+    for (int c = 0; c < ncols; ++c)
+      if (!found[c] && strcmp(p, names[c]) == 0) {
+        found[c] = 1;
+        want[i] = c;
+        break;
+      }
+    p = e ? e + 1 : p + len;
+  }
+  *missing = -1;
+  for (int c = 0; c < ncols && *missing < 0; ++c)
+    if (!found[c]) *missing = c;
+  free(found);
+  *want_out = want;
+  return nf;
+}
+
+/* Append one row of ncols values to the table. */
+static int csv_push(csv_table *t, const double *row) {
+  if (t->rows == t->cap) {
+    long cap = t->cap ? 2 * t->cap : 1024;
+    double *d = realloc(t->data, (size_t)cap * (size_t)t->ncols * sizeof(*d));
+    if (!d) return -1;
+    t->data = d;
+    t->cap = cap;
+  }
+  memcpy(t->data + t->rows * t->ncols, row, (size_t)t->ncols * sizeof(*row));
+  t->rows++;
+  return 0;
+}
+
+/* Parse one data line; fills row[] for the requested columns. Returns
+ * JAW_OK or a JAW_ERR_FORMAT describing the first problem. */
+static jaw_status csv_row(const char *path, int lineno, const char *line, int nf, const int *want,
+                          const char *const *names, double *row, jaw_error *err) {
+  const char *p = line;
+  int i = 0;
+  for (;;) {
+    const char *e = strchr(p, ',');
+    if (!e) e = p + strlen(p);
+    if (i < nf && want[i] >= 0) {
+      char buf[128];
+      size_t len = (size_t)(e - p);
+      const char *q = p;
+      while (len > 0 && *q == ' ') {
+        ++q;
+        --len;
+      }
+      while (len > 0 && q[len - 1] == ' ')
+        --len;
+      char *end = NULL;
+      double v = 0;
+      int ok = len > 0 && len < sizeof(buf);
+      if (ok) {
+        memcpy(buf, q, len);
+        buf[len] = 0;
+        v = strtod(buf, &end);
+        ok = end == buf + len && isfinite(v);
+      }
+      if (!ok) {
+        jaw_error_set(err, JAW_ERR_FORMAT, path, lineno, (int)(p - line) + 1,
+                      "column '%s': '%.*s' is not a finite number", names[want[i]],
+                      (int)(e - p > 40 ? 40 : e - p), p);
+        if (err) snprintf(err->key, sizeof(err->key), "%s", names[want[i]]);
+        return JAW_ERR_FORMAT;
+      }
+      row[want[i]] = v;
+    }
+    ++i;
+    if (!*e) break;
+    p = e + 1;
+  }
+  if (i != nf)
+    return jaw_error_set(err, JAW_ERR_FORMAT, path, lineno, -1,
+                         "expected %d comma-separated fields (as in the header), found %d", nf, i);
+  return JAW_OK;
+}
+
+/* Read the named columns of a CSV file with a header line. Blank lines are
+ * skipped; every other line must have the header's field count and finite
+ * numbers in the requested columns. */
+static jaw_status csv_read(const char *path, const char *const *names, int ncols, csv_table *t,
+                           jaw_error *err) {
+  memset(t, 0, sizeof(*t));
+  t->ncols = ncols;
+  FILE *f = fopen(path, "r");
+  if (!f) return jaw_error_set(err, JAW_ERR_IO, path, -1, -1, "cannot open: %s", strerror(errno));
+  char *line = NULL;
+  size_t lcap = 0;
+  int lineno = 0, nf = -1;
+  int *want = NULL;
+  double row[32];
+  jaw_status st = JAW_OK;
+  ssize_t got;
+  while ((got = getline(&line, &lcap, f)) >= 0) {
+    ++lineno;
+    size_t len = (size_t)got;
+    while (len > 0 && (line[len - 1] == '\n' || line[len - 1] == '\r'))
+      line[--len] = 0;
+    if (strlen(line) != len) {
+      st = jaw_error_set(err, JAW_ERR_FORMAT, path, lineno, -1, "NUL byte in line");
+      break;
+    }
+    if (nf < 0) {
+      char *h = line;
+      if ((unsigned char)h[0] == 0xEF && (unsigned char)h[1] == 0xBB && (unsigned char)h[2] == 0xBF)
+        h += 3;
+      int missing = -1;
+      nf = csv_header(h, names, ncols, &want, &missing);
+      if (nf < 0) {
+        st = jaw_error_set(err, JAW_ERR_NOMEM, path, -1, -1, "out of memory reading CSV");
+        break;
+      }
+      if (missing >= 0) {
+        st =
+            jaw_error_set(err, JAW_ERR_FORMAT, path, lineno, -1,
+                          "header has no column '%s' (not a jawsim results file?)", names[missing]);
+        if (err) snprintf(err->key, sizeof(err->key), "%s", names[missing]);
+        break;
+      }
+      continue;
+    }
+    if (len == 0) continue;
+    st = csv_row(path, lineno, line, nf, want, names, row, err);
+    if (st != JAW_OK) break;
+    if (csv_push(t, row) != 0) {
+      st = jaw_error_set(err, JAW_ERR_NOMEM, path, -1, -1, "out of memory reading CSV");
+      break;
+    }
+  }
+  if (st == JAW_OK && ferror(f))
+    st = jaw_error_set(err, JAW_ERR_IO, path, -1, -1, "read failed: %s", strerror(errno));
+  if (st == JAW_OK && nf < 0) st = jaw_error_set(err, JAW_ERR_FORMAT, path, 1, -1, "empty file");
+  if (st == JAW_OK && t->rows == 0)
+    st = jaw_error_set(err, JAW_ERR_FORMAT, path, -1, -1, "no data rows after the header");
+  free(line);
+  free(want);
+  fclose(f);
+  if (st != JAW_OK) csv_free(t);
+  return st;
+}
+
+/* ---------------------------------------------------------------- text */
+
+/* Fixed-point decimal text of v with dec (0..6) decimals, independent of
+ * the C locale. `minus` is the sign text for negative values. */
+static void fmt_fixed(char *buf, size_t size, double v, int dec, const char *minus) {
+  static const double p10[] = {1, 10, 100, 1e3, 1e4, 1e5, 1e6};
+  if (dec < 0) dec = 0;
+  if (dec > 6) dec = 6;
+  double s = v * p10[dec];
+  if (!isfinite(s) || fabs(s) > 9e15) {
+    snprintf(buf, size, "%.6e", v);
+    return;
+  }
+  long long q = llround(s);
+  int neg = q < 0;
+  unsigned long long a = (unsigned long long)(neg ? -q : q);
+  unsigned long long div = (unsigned long long)p10[dec];
+  if (dec > 0)
+    snprintf(buf, size, "%s%llu.%0*llu", neg ? minus : "", a / div, dec, a % div);
+  else
+    snprintf(buf, size, "%s%llu", neg ? minus : "", a);
+}
+
+/* Write a pixel coordinate (2 decimals). */
+static void put_px(FILE *f, double v) {
+  char b[40];
+  fmt_fixed(b, sizeof(b), v, 2, "-");
+  fputs(b, f);
+}
+
+/* Write text with XML special characters escaped. */
+static void put_text(FILE *f, const char *s) {
+  for (; *s; ++s)
+    switch (*s) {
+    case '<': fputs("&lt;", f); break;
+    case '>': fputs("&gt;", f); break;
+    case '&': fputs("&amp;", f); break;
+    case '"': fputs("&quot;", f); break;
+    default: fputc(*s, f);
+    }
+}
+
+/* Approximate rendered width of UTF-8 text in px at a font size. */
+static double text_width(const char *s, double size) {
+  int n = 0;
+  for (; *s; ++s)
+    if (((unsigned char)*s & 0xC0) != 0x80) ++n;
+  return 0.58 * size * n;
+}
+
+/* <text> element; anchor is "start", "middle" or "end"; rot in degrees. */
+static void put_label(FILE *f, double x, double y, const char *anchor, double size, int bold,
+                      double rot, const char *s) {
+  fputs("<text x=\"", f);
+  put_px(f, x);
+  fputs("\" y=\"", f);
+  put_px(f, y);
+  fprintf(f, "\" text-anchor=\"%s\" font-size=\"%d\"%s", anchor, (int)size,
+          bold ? " font-weight=\"bold\"" : "");
+  if (rot != 0) {
+    fprintf(f, " transform=\"rotate(%d ", (int)rot);
+    put_px(f, x);
+    fputc(' ', f);
+    put_px(f, y);
+    fputs(")\"", f);
+  }
+  fputc('>', f);
+  put_text(f, s);
+  fputs("</text>\n", f);
+}
+
+/* ---------------------------------------------------------------- axes */
+
+/* 1-2-5 step near range/target. */
+static double nice_step(double range, double target) {
+  if (!(range > 0)) return 1;
+  double raw = range / target;
+  double mag = pow(10, floor(log10(raw)));
+  double fr = raw / mag;
+  double m = fr < 1.5 ? 1 : fr < 3.5 ? 2 : fr < 7.5 ? 5 : 10;
+  return m * mag;
+}
+
+/* Decimals needed to print multiples of step exactly. */
+static int step_decimals(double step) {
+  int d = (int)-floor(log10(step) + 1e-9);
+  return d < 0 ? 0 : d > 6 ? 6 : d;
+}
+
+/* One data series: points (x[i], y[i]), drawn as a polyline. */
+typedef struct plot_series {
+  const char *label;
+  const char *color;
+  const char *dash; /* stroke-dasharray or NULL */
+  const double *x, *y;
+  long n;
+  double width; /* stroke width, px; 0 = 1.8 */
+} plot_series;
+
+/* One panel: plot area in px, data window, ticks, labels, series. */
+typedef struct plot_panel {
+  double left, top, width, height;
+  double x0, x1, y0, y1;
+  double xstep, ystep;
+  const char *title, *xlabel, *ylabel;
+  int mark_start; /* mark the first (dot) and last (square) point of each series */
+  int nseries;
+  plot_series s[PLOT_MAX_SERIES];
+} plot_panel;
+
+static double panel_px(const plot_panel *p, double x) {
+  return p->left + (x - p->x0) / (p->x1 - p->x0) * p->width;
+}
+static double panel_py(const plot_panel *p, double y) {
+  return p->top + (p->y1 - y) / (p->y1 - p->y0) * p->height;
+}
+
+/* Data bounds of all series of a panel. */
+static void panel_bounds(const plot_panel *p, double b[4]) {
+  b[0] = b[2] = INFINITY;
+  b[1] = b[3] = -INFINITY;
+  for (int k = 0; k < p->nseries; ++k)
+    for (long i = 0; i < p->s[k].n; ++i) {
+      double x = p->s[k].x[i], y = p->s[k].y[i];
+      if (x < b[0]) b[0] = x;
+      if (x > b[1]) b[1] = x;
+      if (y < b[2]) b[2] = y;
+      if (y > b[3]) b[3] = y;
+    }
+}
+
+/* Window of a time-series panel: x = [t0, t1] snapped to ticks; y from
+ * min(0, data) to the data maximum plus headroom, snapped to ticks. */
+static void panel_fit_timeseries(plot_panel *p, double t0, double t1) {
+  double b[4];
+  panel_bounds(p, b);
+  if (!(t1 > t0)) t1 = t0 + 1;
+  p->xstep = nice_step(t1 - t0, 8);
+  p->x0 = floor(t0 / p->xstep + 1e-9) * p->xstep;
+  p->x1 = ceil(t1 / p->xstep - 1e-9) * p->xstep;
+  double lo = b[2] < 0 ? b[2] : 0, hi = b[3] > 0 ? b[3] : 0;
+  if (hi - lo < 1e-9) hi = lo + 1;
+  if (hi > 0) hi += 0.04 * (hi - lo);
+  if (b[2] < 0) lo -= 0.04 * (hi - lo);
+  p->ystep = nice_step(hi - lo, 6);
+  p->y0 = floor(lo / p->ystep + 1e-9) * p->ystep;
+  p->y1 = ceil(hi / p->ystep - 1e-9) * p->ystep;
+}
+
+/* Windows of equal-scale panels (mm per px the same on both axes of all
+ * panels), each centred on its data with a margin. */
+static void panels_fit_equal(plot_panel *p, int np) {
+  double scale = 0, c[8][2];
+  for (int i = 0; i < np; ++i) {
+    double b[4];
+    panel_bounds(&p[i], b);
+    double pad = 0.06 * fmax(b[1] - b[0], b[3] - b[2]);
+    if (pad < 1) pad = 1;
+    c[i][0] = 0.5 * (b[0] + b[1]);
+    c[i][1] = 0.5 * (b[2] + b[3]);
+    scale = fmax(scale, (b[1] - b[0] + 2 * pad) / p[i].width);
+    scale = fmax(scale, (b[3] - b[2] + 2 * pad) / p[i].height);
+  }
+  double step = nice_step(scale * fmax(p[0].width, p[0].height), 8);
+  for (int i = 0; i < np; ++i) {
+    p[i].x0 = c[i][0] - 0.5 * scale * p[i].width;
+    p[i].x1 = c[i][0] + 0.5 * scale * p[i].width;
+    p[i].y0 = c[i][1] - 0.5 * scale * p[i].height;
+    p[i].y1 = c[i][1] + 0.5 * scale * p[i].height;
+    p[i].xstep = p[i].ystep = step;
+  }
+}
+
+/* Grid lines, frame, tick labels, axis titles and panel title. */
+static void panel_axes(FILE *f, const plot_panel *p) {
+  char b[64];
+  double L = p->left, T = p->top, R = L + p->width, B = T + p->height;
+  fputs("<g stroke=\"#e3e3e3\" stroke-width=\"1\">\n", f);
+  int xd = step_decimals(p->xstep), yd = step_decimals(p->ystep);
+  long i0 = (long)ceil(p->x0 / p->xstep - 1e-6), i1 = (long)floor(p->x1 / p->xstep + 1e-6);
+  for (long i = i0; i <= i1; ++i) {
+    double x = panel_px(p, (double)i * p->xstep);
+    fputs("<line x1=\"", f);
+    put_px(f, x);
+    fputs("\" y1=\"", f);
+    put_px(f, T);
+    fputs("\" x2=\"", f);
+    put_px(f, x);
+    fputs("\" y2=\"", f);
+    put_px(f, B);
+    fputs("\"/>\n", f);
+  }
+  long j0 = (long)ceil(p->y0 / p->ystep - 1e-6), j1 = (long)floor(p->y1 / p->ystep + 1e-6);
+  for (long j = j0; j <= j1; ++j) {
+    double y = panel_py(p, (double)j * p->ystep);
+    fputs("<line x1=\"", f);
+    put_px(f, L);
+    fputs("\" y1=\"", f);
+    put_px(f, y);
+    fputs("\" x2=\"", f);
+    put_px(f, R);
+    fputs("\" y2=\"", f);
+    put_px(f, y);
+    fputs("\"/>\n", f);
+  }
+  fputs("</g>\n<rect x=\"", f);
+  put_px(f, L);
+  fputs("\" y=\"", f);
+  put_px(f, T);
+  fputs("\" width=\"", f);
+  put_px(f, p->width);
+  fputs("\" height=\"", f);
+  put_px(f, p->height);
+  fputs("\" fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>\n", f);
+  /* tick marks and labels */
+  fputs("<g stroke=\"#444\" stroke-width=\"1\">\n", f);
+  for (long i = i0; i <= i1; ++i) {
+    double x = panel_px(p, (double)i * p->xstep);
+    fputs("<line x1=\"", f);
+    put_px(f, x);
+    fputs("\" y1=\"", f);
+    put_px(f, B);
+    fputs("\" x2=\"", f);
+    put_px(f, x);
+    fputs("\" y2=\"", f);
+    put_px(f, B + 5);
+    fputs("\"/>\n", f);
+  }
+  for (long j = j0; j <= j1; ++j) {
+    double y = panel_py(p, (double)j * p->ystep);
+    fputs("<line x1=\"", f);
+    put_px(f, L - 5);
+    fputs("\" y1=\"", f);
+    put_px(f, y);
+    fputs("\" x2=\"", f);
+    put_px(f, L);
+    fputs("\" y2=\"", f);
+    put_px(f, y);
+    fputs("\"/>\n", f);
+  }
+  fputs("</g>\n<g fill=\"#222\">\n", f);
+  for (long i = i0; i <= i1; ++i) {
+    fmt_fixed(b, sizeof(b), (double)i * p->xstep, xd, "\xe2\x88\x92");
+    put_label(f, panel_px(p, (double)i * p->xstep), B + 19, "middle", 12, 0, 0, b);
+  }
+  double ylab_w = 0;
+  for (long j = j0; j <= j1; ++j) {
+    fmt_fixed(b, sizeof(b), (double)j * p->ystep, yd, "\xe2\x88\x92");
+    ylab_w = fmax(ylab_w, text_width(b, 12));
+    put_label(f, L - 8, panel_py(p, (double)j * p->ystep) + 4, "end", 12, 0, 0, b);
+  }
+  put_label(f, L + 0.5 * p->width, B + 40, "middle", 13, 0, 0, p->xlabel);
+  put_label(f, L - 16 - ylab_w, T + 0.5 * p->height, "middle", 13, 0, -90, p->ylabel);
+  put_label(f, L + 0.5 * p->width, T - 10, "middle", 14, 1, 0, p->title);
+  fputs("</g>\n", f);
+}
+
+/* Pixel points of a series; when there are more than PLOT_MAX_POINTS,
+ * points closer than a tolerance to the last kept point are dropped
+ * (tolerance doubling from 0.25 px until the count fits; first and last
+ * points always kept). Returns the number of points in (px, py). */
+static long series_pixels(const plot_panel *p, const plot_series *s, double *px, double *py) {
+  for (long i = 0; i < s->n; ++i) {
+    px[i] = panel_px(p, s->x[i]);
+    py[i] = panel_py(p, s->y[i]);
+  }
+  long n = s->n;
+  for (double tol = 0.25; n > PLOT_MAX_POINTS; tol *= 2) {
+    long m = 1;
+    for (long i = 1; i < n - 1; ++i) {
+      double dx = px[i] - px[m - 1], dy = py[i] - py[m - 1];
+      if (dx * dx + dy * dy >= tol * tol) {
+        px[m] = px[i];
+        py[m] = py[i];
+        ++m;
+      }
+    }
+    px[m] = px[n - 1];
+    py[m] = py[n - 1];
+    n = m + 1;
+  }
+  return n;
+}
+
+/* Series polylines (clipped to the plot area) and start markers. */
+static jaw_status panel_series(FILE *f, const plot_panel *p, int clip_id) {
+  long nmax = 1;
+  for (int k = 0; k < p->nseries; ++k)
+    if (p->s[k].n > nmax) nmax = p->s[k].n;
+  double *px = malloc((size_t)nmax * 2 * sizeof(double));
+  if (!px) return JAW_ERR_NOMEM;
+  double *py = px + nmax;
+  fprintf(f, "<clipPath id=\"clip%d\"><rect x=\"", clip_id);
+  put_px(f, p->left);
+  fputs("\" y=\"", f);
+  put_px(f, p->top);
+  fputs("\" width=\"", f);
+  put_px(f, p->width);
+  fputs("\" height=\"", f);
+  put_px(f, p->height);
+  fprintf(f,
+          "\"/></clipPath>\n<g clip-path=\"url(#clip%d)\" fill=\"none\" stroke-width=\"1.8\" "
+          "stroke-linejoin=\"round\" stroke-linecap=\"round\">\n",
+          clip_id);
+  for (int k = 0; k < p->nseries; ++k) {
+    const plot_series *s = &p->s[k];
+    long n = series_pixels(p, s, px, py);
+    fprintf(f, "<polyline stroke=\"%s\"", s->color);
+    if (s->width > 0) {
+      fputs(" stroke-width=\"", f);
+      put_px(f, s->width);
+      fputc('"', f);
+    }
+    if (s->dash) fprintf(f, " stroke-dasharray=\"%s\" stroke-linecap=\"butt\"", s->dash);
+    fputs(" points=\"", f);
+    for (long i = 0; i < n; ++i) {
+      if (i > 0) fputc(i % 12 == 0 ? '\n' : ' ', f);
+      put_px(f, px[i]);
+      fputc(',', f);
+      put_px(f, py[i]);
+    }
+    fputs("\"/>\n", f);
+  }
+  if (p->mark_start)
+    for (int k = 0; k < p->nseries; ++k) {
+      if (p->s[k].n < 1) continue;
+      fputs("<rect x=\"", f);
+      put_px(f, panel_px(p, p->s[k].x[p->s[k].n - 1]) - 4);
+      fputs("\" y=\"", f);
+      put_px(f, panel_py(p, p->s[k].y[p->s[k].n - 1]) - 4);
+      fprintf(f, "\" width=\"8\" height=\"8\" fill=\"#fff\" stroke=\"%s\" stroke-width=\"1.8\"/>\n",
+              p->s[k].color);
+    }
+  if (p->mark_start)
+    for (int k = 0; k < p->nseries; ++k) {
+      if (p->s[k].n < 1) continue;
+      fputs("<circle cx=\"", f);
+      put_px(f, panel_px(p, p->s[k].x[0]));
+      fputs("\" cy=\"", f);
+      put_px(f, panel_py(p, p->s[k].y[0]));
+      fprintf(f, "\" r=\"4.5\" fill=\"%s\" stroke=\"#fff\" stroke-width=\"1.2\"/>\n",
+              p->s[k].color);
+    }
+  fputs("</g>\n", f);
+  free(px);
+  return JAW_OK;
+}
+
+/* Legend box in the corner of the plot area covering the fewest points. */
+static void panel_legend(FILE *f, const plot_panel *p) {
+  const double fs = 12, row = 18, pad = 8, sample = 26;
+  double w = 0;
+  int rows = p->nseries + (p->mark_start ? 2 : 0);
+  for (int k = 0; k < p->nseries; ++k)
+    w = fmax(w, text_width(p->s[k].label, fs));
+  if (p->mark_start) w = fmax(w, text_width("start", fs));
+  w += 2 * pad + sample + 6;
+  double h = rows * row + pad;
+  double corner[4][2] = {{p->left + p->width - w - 8, p->top + 8},
+                         {p->left + 8, p->top + 8},
+                         {p->left + p->width - w - 8, p->top + p->height - h - 8},
+                         {p->left + 8, p->top + p->height - h - 8}};
+  long best = -1;
+  int bi = 0;
+  for (int c = 0; c < 4; ++c) {
+    long cnt = 0;
+    for (int k = 0; k < p->nseries; ++k)
+      for (long i = 0; i < p->s[k].n; ++i) {
+        double x = panel_px(p, p->s[k].x[i]), y = panel_py(p, p->s[k].y[i]);
+        if (x >= corner[c][0] - 4 && x <= corner[c][0] + w + 4 && y >= corner[c][1] - 4 &&
+            y <= corner[c][1] + h + 4)
+          ++cnt;
+      }
+    if (best < 0 || cnt < best) {
+      best = cnt;
+      bi = c;
+    }
+  }
+  double x = corner[bi][0], y = corner[bi][1];
+  fputs("<g>\n<rect x=\"", f);
+  put_px(f, x);
+  fputs("\" y=\"", f);
+  put_px(f, y);
+  fputs("\" width=\"", f);
+  put_px(f, w);
+  fputs("\" height=\"", f);
+  put_px(f, h);
+  fputs("\" rx=\"3\" fill=\"#fff\" fill-opacity=\"0.9\" stroke=\"#bbb\"/>\n", f);
+  for (int r = 0; r < rows; ++r) {
+    double cy = y + pad + row * r + 0.5 * row - 4;
+    double sx = x + pad;
+    if (r < p->nseries) {
+      const plot_series *s = &p->s[r];
+      fputs("<line x1=\"", f);
+      put_px(f, sx);
+      fputs("\" y1=\"", f);
+      put_px(f, cy);
+      fputs("\" x2=\"", f);
+      put_px(f, sx + sample);
+      fputs("\" y2=\"", f);
+      put_px(f, cy);
+      fprintf(f, "\" stroke=\"%s\" stroke-width=\"", s->color);
+      put_px(f, s->width > 0 ? fmin(s->width, 3.5) : 2.2);
+      fputc('"', f);
+      if (s->dash) fprintf(f, " stroke-dasharray=\"%s\"", s->dash);
+      fputs("/>\n", f);
+      put_label(f, sx + sample + 6, cy + 4, "start", fs, 0, 0, s->label);
+    } else if (r == p->nseries) {
+      fputs("<circle cx=\"", f);
+      put_px(f, sx + 0.5 * sample);
+      fputs("\" cy=\"", f);
+      put_px(f, cy);
+      fputs("\" r=\"4.5\" fill=\"#777\" stroke=\"#fff\" stroke-width=\"1.2\"/>\n", f);
+      put_label(f, sx + sample + 6, cy + 4, "start", fs, 0, 0, "start");
+    } else {
+      fputs("<rect x=\"", f);
+      put_px(f, sx + 0.5 * sample - 4);
+      fputs("\" y=\"", f);
+      put_px(f, cy - 4);
+      fputs("\" width=\"8\" height=\"8\" fill=\"#fff\" stroke=\"#777\" stroke-width=\"1.8\"/>\n",
+            f);
+      put_label(f, sx + sample + 6, cy + 4, "start", fs, 0, 0, "end");
+    }
+  }
+  fputs("</g>\n", f);
+}
+
+/* Whole SVG document: background, title, panels. */
+static jaw_status svg_write(FILE *f, double width, double height, const char *title,
+                            const plot_panel *p, int np) {
+  fprintf(f,
+          "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
+          "viewBox=\"0 0 %d %d\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n",
+          (int)width, (int)height, (int)width, (int)height);
+  fputs("<title>", f);
+  put_text(f, title);
+  fprintf(f, "</title>\n<rect width=\"%d\" height=\"%d\" fill=\"#fff\"/>\n", (int)width,
+          (int)height);
+  put_label(f, 0.5 * width, 28, "middle", 18, 1, 0, title);
+  for (int i = 0; i < np; ++i) {
+    panel_axes(f, &p[i]);
+    if (panel_series(f, &p[i], i) != JAW_OK) return JAW_ERR_NOMEM;
+    panel_legend(f, &p[i]);
+  }
+  fputs("</svg>\n", f);
+  return JAW_OK;
+}
+
+/* ---------------------------------------------------------------- plots */
+
+static const char *const k_trace_cols[] = {"time_s",
+                                           "incisal_x_mm",
+                                           "incisal_y_mm",
+                                           "incisal_z_mm",
+                                           "condyle_left_x_mm",
+                                           "condyle_left_y_mm",
+                                           "condyle_left_z_mm",
+                                           "condyle_right_x_mm",
+                                           "condyle_right_y_mm",
+                                           "condyle_right_z_mm"};
+enum { TR_T, TR_IX, TR_IY, TR_IZ, TR_LX, TR_LY, TR_LZ, TR_RX, TR_RY, TR_RZ, TR_N };
+
+static const char *const k_contact_cols[] = {
+    "time_s",         "tmj_left_fx_N",  "tmj_left_fy_N", "tmj_left_fz_N", "tmj_right_fx_N",
+    "tmj_right_fy_N", "tmj_right_fz_N", "occlusal_fx_N", "occlusal_fy_N", "occlusal_fz_N"};
+enum { CT_T, CT_LX, CT_LY, CT_LZ, CT_RX, CT_RY, CT_RZ, CT_OX, CT_OY, CT_OZ, CT_N };
+
+#define C_INCISAL "#0072B2"
+#define C_LEFT "#D55E00"
+#define C_RIGHT "#009E73"
+#define C_OPEN "#6A3D9A"
+
+/* Column c of a table copied into a new array (NULL on no memory). */
+static double *table_column(const csv_table *t, int c) {
+  double *v = malloc((size_t)t->rows * sizeof(*v));
+  if (v)
+    for (long r = 0; r < t->rows; ++r)
+      v[r] = csv_at(t, r, c);
+  return v;
+}
+
+/* Per-row magnitude of the 3-vector in columns c, c+1, c+2; *peak gets the max. */
+static double *table_norm(const csv_table *t, int c, double *peak) {
+  double *v = malloc((size_t)t->rows * sizeof(*v));
+  *peak = 0;
+  if (v)
+    for (long r = 0; r < t->rows; ++r) {
+      double a = csv_at(t, r, c), b = csv_at(t, r, c + 1), d = csv_at(t, r, c + 2);
+      v[r] = sqrt(a * a + b * b + d * d);
+      if (v[r] > *peak) *peak = v[r];
+    }
+  return v;
+}
+
+/* Panels of incisal_path.svg: sagittal (x-z) and frontal (y-z). */
+static jaw_status plot_paths(FILE *f, const csv_table *tr) {
+  enum { NCOL = 9 };
+  double *col[NCOL];
+  int ok = 1;
+  for (int i = 0; i < NCOL; ++i)
+    ok &= (col[i] = table_column(tr, TR_IX + i)) != NULL;
+  jaw_status st = JAW_ERR_NOMEM;
+  if (ok) {
+    const double W = 1100, H = 560;
+    plot_panel p[2];
+    memset(p, 0, sizeof(p));
+    static const char *names[3] = {"incisal point", "left condyle", "right condyle"};
+    static const char *colors[3] = {C_INCISAL, C_LEFT, C_RIGHT};
+    static const char *dashes[3] = {NULL, NULL, "8 5"};
+    /* a wide left and a narrow right condyle stay visible where they overlap */
+    static const double widths[3] = {0, 4.2, 1.6};
+    for (int i = 0; i < 2; ++i) {
+      p[i].left = 80 + i * (457 + 80);
+      p[i].top = 76;
+      p[i].width = 457;
+      p[i].height = H - 76 - 64;
+      p[i].mark_start = 1;
+      p[i].nseries = 3;
+      p[i].ylabel = "z, superior (mm)";
+      for (int k = 0; k < 3; ++k) {
+        p[i].s[k].label = names[k];
+        p[i].s[k].color = colors[k];
+        p[i].s[k].dash = dashes[k];
+        p[i].s[k].width = widths[k];
+        p[i].s[k].x = col[3 * k + (i == 0 ? 0 : 1)];
+        p[i].s[k].y = col[3 * k + 2];
+        p[i].s[k].n = tr->rows;
+      }
+    }
+    p[0].title = "Sagittal view (x\xe2\x80\x93z)";
+    p[0].xlabel = "x, anterior (mm)";
+    p[1].title = "Frontal view (y\xe2\x80\x93z)";
+    p[1].xlabel = "y, subject\xe2\x80\x99s left (mm)";
+    panels_fit_equal(p, 2);
+    st = svg_write(f, W, H, "Incisal point and condyle paths", p, 2);
+  }
+  for (int i = 0; i < NCOL; ++i)
+    free(col[i]);
+  return st;
+}
+
+/* Panels of forces.svg: contact force magnitudes and incisal opening vs time. */
+static jaw_status plot_forces(FILE *f, const csv_table *tr, const csv_table *ct) {
+  double pl, pr, po, pmax = 0;
+  double *tc = table_column(ct, CT_T), *tt = table_column(tr, TR_T);
+  double *fl = table_norm(ct, CT_LX, &pl), *fr = table_norm(ct, CT_RX, &pr);
+  double *fo = table_norm(ct, CT_OX, &po);
+  double *open = malloc((size_t)tr->rows * sizeof(*open));
+  jaw_status st = JAW_ERR_NOMEM;
+  if (tc && tt && fl && fr && fo && open) {
+    for (long r = 0; r < tr->rows; ++r) {
+      double d[3];
+      for (int k = 0; k < 3; ++k)
+        d[k] = csv_at(tr, r, TR_IX + k) - csv_at(tr, 0, TR_IX + k);
+      open[r] = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      if (open[r] > pmax) pmax = open[r];
+    }
+    double t0 = fmin(tc[0], tt[0]), t1 = fmax(tc[0], tt[0]);
+    for (long r = 0; r < ct->rows; ++r)
+      t0 = fmin(t0, tc[r]), t1 = fmax(t1, tc[r]);
+    for (long r = 0; r < tr->rows; ++r)
+      t0 = fmin(t0, tt[r]), t1 = fmax(t1, tt[r]);
+    char lab[4][96], num[48];
+    fmt_fixed(num, sizeof(num), pl, 1, "-");
+    snprintf(lab[0], sizeof(lab[0]), "TMJ left (peak %s N)", num);
+    fmt_fixed(num, sizeof(num), pr, 1, "-");
+    snprintf(lab[1], sizeof(lab[1]), "TMJ right (peak %s N)", num);
+    fmt_fixed(num, sizeof(num), po, 1, "-");
+    snprintf(lab[2], sizeof(lab[2]), "occlusal (peak %s N)", num);
+    fmt_fixed(num, sizeof(num), pmax, 1, "-");
+    snprintf(lab[3], sizeof(lab[3]), "incisal opening (max %s mm)", num);
+    const double W = 1100, H = 500;
+    plot_panel p[2];
+    memset(p, 0, sizeof(p));
+    for (int i = 0; i < 2; ++i) {
+      p[i].left = 80 + i * (457 + 80);
+      p[i].top = 76;
+      p[i].width = 457;
+      p[i].height = H - 76 - 64;
+      p[i].xlabel = "time (s)";
+    }
+    p[0].title = "Contact force magnitudes";
+    p[0].ylabel = "force (N)";
+    p[0].nseries = 3;
+    p[0].s[0] = (plot_series){lab[0], C_LEFT, NULL, tc, fl, ct->rows, 3.6};
+    p[0].s[1] = (plot_series){lab[1], C_RIGHT, "8 5", tc, fr, ct->rows, 1.5};
+    p[0].s[2] = (plot_series){lab[2], C_INCISAL, NULL, tc, fo, ct->rows, 0};
+    p[1].title = "Incisal opening (distance from start)";
+    p[1].ylabel = "incisal opening (mm)";
+    p[1].nseries = 1;
+    p[1].s[0] = (plot_series){lab[3], C_OPEN, NULL, tt, open, tr->rows, 0};
+    panel_fit_timeseries(&p[0], t0, t1);
+    panel_fit_timeseries(&p[1], t0, t1);
+    st = svg_write(f, W, H, "Joint and occlusal forces, incisal opening", p, 2);
+  }
+  free(tc);
+  free(tt);
+  free(fl);
+  free(fr);
+  free(fo);
+  free(open);
+  return st;
+}
+
+/* ---------------------------------------------------------------- entry */
+
+jaw_status jaw_plot_results(const char *dir, jaw_error *err) {
+  if (!dir || !dir[0])
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1, "plot: no results directory");
+  char in_trace[PLOT_PATH_LEN], in_contacts[PLOT_PATH_LEN];
+  char out[2][PLOT_PATH_LEN], tmp[2][PLOT_PATH_LEN];
+  static const char *names[2] = {"incisal_path.svg", "forces.svg"};
+  int n = snprintf(in_trace, sizeof(in_trace), "%s/trace.csv", dir);
+  if (n < 0 || n >= (int)sizeof(in_trace) - 32)
+    return jaw_error_set(err, JAW_ERR_INVALID, dir, -1, -1, "plot: directory path too long");
+  snprintf(in_contacts, sizeof(in_contacts), "%s/contacts.csv", dir);
+  for (int i = 0; i < 2; ++i) {
+    snprintf(out[i], sizeof(out[i]), "%s/%s", dir, names[i]);
+    snprintf(tmp[i], sizeof(tmp[i]), "%s/.%s.tmp.%ld", dir, names[i], (long)getpid());
+  }
+  csv_table tr, ct;
+  jaw_status st = csv_read(in_trace, k_trace_cols, TR_N, &tr, err);
+  if (st != JAW_OK) return st;
+  st = csv_read(in_contacts, k_contact_cols, CT_N, &ct, err);
+  if (st != JAW_OK) {
+    csv_free(&tr);
+    return st;
+  }
+  int written = 0;
+  for (int i = 0; i < 2 && st == JAW_OK; ++i) {
+    FILE *f = fopen(tmp[i], "w");
+    if (!f) {
+      st = jaw_error_set(err, JAW_ERR_IO, tmp[i], -1, -1, "cannot write: %s", strerror(errno));
+      break;
+    }
+    written = i + 1;
+    st = i == 0 ? plot_paths(f, &tr) : plot_forces(f, &tr, &ct);
+    if (st != JAW_OK) jaw_error_set(err, st, out[i], -1, -1, "plot: out of memory");
+    int bad = ferror(f) != 0;
+    bad |= fclose(f) != 0;
+    if (st == JAW_OK && bad) st = jaw_error_set(err, JAW_ERR_IO, tmp[i], -1, -1, "write failed");
+  }
+  for (int i = 0; i < written && st == JAW_OK; ++i)
+    if (rename(tmp[i], out[i]) != 0)
+      st = jaw_error_set(err, JAW_ERR_IO, out[i], -1, -1, "cannot rename: %s", strerror(errno));
+  if (st != JAW_OK)
+    for (int i = 0; i < written; ++i)
+      unlink(tmp[i]);
+  csv_free(&tr);
+  csv_free(&ct);
+  return st;
+}
