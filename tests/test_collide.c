@@ -154,6 +154,20 @@ static int triangles_intersect(double a[3][3], double b[3][3]) {
   return 0;
 }
 
+/* An intersecting result: one point, on both reported (crossing) triangles. */
+static void check_crossing(const jaw_mesh *a, const jaw_pose *pa, const jaw_mesh *b,
+                           const jaw_pose *pb, const jaw_collide_distance_result *r) {
+  assert_int_equal(r->intersecting, 1);
+  assert_true(r->distance_mm == 0.0);
+  assert_true(dist3(r->point_a_mm, r->point_b_mm) == 0.0);
+  assert_true(point_on_triangle(a, pa, r->triangle_a, r->point_a_mm, 1e-9));
+  assert_true(point_on_triangle(b, pb, r->triangle_b, r->point_b_mm, 1e-9));
+  double ta[3][3], tb[3][3];
+  posed_triangle(a, pa, r->triangle_a, ta);
+  posed_triangle(b, pb, r->triangle_b, tb);
+  assert_true(triangles_intersect(ta, tb));
+}
+
 /* Monotonic clock, seconds. */
 static double now_s(void) {
   struct timespec ts;
@@ -300,6 +314,7 @@ static void test_cubes_overlap(void **state) {
   assert_true(r.distance_mm == 0.0);
   assert_true(r.triangle_a >= 0 && r.triangle_a < 12);
   assert_true(r.triangle_b >= 0 && r.triangle_b < 12);
+  check_crossing(g_cube, &pa, g_cube, &pb, &r);
   /* Brute-force set of intersecting pairs. */
   int expect[12][12], nexpect = 0;
   for (int i = 0; i < 12; ++i) {
@@ -333,6 +348,8 @@ static void test_cubes_overlap(void **state) {
                    JAW_OK);
   assert_int_equal(n, 1);
   assert_int_equal(expect[pairs[0]][pairs[1]], 1);
+  assert_int_equal(pairs[0], r.triangle_a); /* the distance query's crossing pair */
+  assert_int_equal(pairs[1], r.triangle_b);
   assert_int_equal(jaw_collide_intersections(g_ccube, &pa, g_ccube, &pb, 3, &n, pairs, &err),
                    JAW_OK);
   assert_int_equal(n, 3);
@@ -345,6 +362,7 @@ static void test_cubes_overlap(void **state) {
   r = cube_distance(&pa, &pb);
   assert_int_equal(r.intersecting, 1);
   assert_true(r.distance_mm == 0.0);
+  check_crossing(g_cube, &pa, g_cube, &pb, &r);
   /* Turned 45 deg at 1.15 mm its edge reaches 0.057 mm past a's face (overlap);
    * at 1.25 mm it stops 0.043 mm short (apart). */
   pb = pose_axis_angle(zax, PI / 4, 1.15, 0, 0);
@@ -472,7 +490,9 @@ static jaw_collide_distance_result anat_distance(int a, const jaw_pose *pa, int 
                 g_anat_names[a], pa->t_mm[2], g_anat_names[b], r.distance_mm, r.intersecting,
                 r.point_a_mm[0], r.point_a_mm[1], r.point_a_mm[2], r.point_b_mm[0], r.point_b_mm[1],
                 r.point_b_mm[2], ms);
-  if (!r.intersecting) {
+  if (r.intersecting) {
+    check_crossing(g_anat[a], pa, g_anat[b], &pb, &r);
+  } else {
     assert_true(point_on_triangle(g_anat[a], pa, r.triangle_a, r.point_a_mm, 1e-6));
     assert_true(point_on_triangle(g_anat[b], &pb, r.triangle_b, r.point_b_mm, 1e-6));
     assert_true(fabs(dist3(r.point_a_mm, r.point_b_mm) - r.distance_mm) < 1e-9);
@@ -537,6 +557,12 @@ static void test_anatomy_closed_up(void **state) {
   assert_int_equal(r.intersecting, 1);
   assert_true(r.distance_mm == 0.0);
   assert_true(anat_intersections(A_LOWER, &up, A_UPPER, 1 << 16) > 0);
+  /* The condyles rise into the fossae as well. */
+  for (int f = A_FOSSA_L; f <= A_FOSSA_R; ++f) {
+    r = anat_distance(A_MANDIBLE, &up, f);
+    assert_int_equal(r.intersecting, 1);
+    assert_true(anat_intersections(A_MANDIBLE, &up, f, 1 << 16) > 0);
+  }
   /* A smaller lift than the clearance keeps them apart: 0.05 - 0.03 left. */
   jaw_pose up_small = pose_t(0, 0, 0.03);
   r = anat_distance(A_LOWER, &up_small, A_UPPER);

@@ -39,16 +39,21 @@ typedef struct jaw_pose {
 /* R = identity, t = 0. */
 jaw_pose jaw_pose_identity(void);
 
-/* Result of a distance query between two posed meshes. */
+/* Result of a distance query between two posed meshes.
+ * Apart: the nearest points and the triangles holding them.
+ * Intersecting: triangle_a/triangle_b are one crossing pair (the first that
+ * jaw_collide_intersections would report) and point_a_mm = point_b_mm is a
+ * point common to both triangles (where an edge of one pierces the other;
+ * in the rare case none is found, e.g. coplanar overlap, FCL's point pair).
+ * Touching without crossing (distance 0, e.g. coplanar faces): intersecting
+ * is 0 and the points are FCL's closest pair. */
 typedef struct jaw_collide_distance_result {
-  double distance_mm;   /* minimum surface distance, mm (> 0) when apart; 0 when intersecting */
-  int intersecting;     /* 1 if the surfaces intersect (some triangle pair crosses), else 0 */
-  double point_a_mm[3]; /* nearest point on mesh a, world frame, mm (when apart; when
-                           intersecting, a point where FCL found the surfaces overlap) */
-  double point_b_mm[3]; /* nearest point on mesh b, world frame, mm (same remark) */
-  int triangle_a;       /* triangle of mesh a holding point_a (when intersecting: the
-                           triangle of a of one intersecting pair) */
-  int triangle_b;       /* triangle of mesh b holding point_b (same remark) */
+  double distance_mm;   /* minimum surface distance, mm (>= 0); 0 when intersecting */
+  int intersecting;     /* 1 if the surfaces cross (some triangle pair intersects), else 0 */
+  double point_a_mm[3]; /* nearest point on mesh a, world frame, mm */
+  double point_b_mm[3]; /* nearest point on mesh b, world frame, mm */
+  int triangle_a;       /* triangle index in mesh a holding point_a */
+  int triangle_b;       /* triangle index in mesh b holding point_b */
 } jaw_collide_distance_result;
 
 /* Exact minimum distance between the surfaces of mesh a at pose pa and mesh

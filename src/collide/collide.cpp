@@ -91,6 +91,48 @@ int first_intersection(const jaw_collide_mesh *a, const fcl::Transform3d &tfa,
   return 1;
 }
 
+// World corners of triangle t of a collide mesh at pose tf.
+void posed_triangle(const jaw_collide_mesh *c, const fcl::Transform3d &tf, int t,
+                    fcl::Vector3d v[3]) {
+  const fcl::Triangle &tri = c->model.tri_indices[t];
+  for (int i = 0; i < 3; ++i)
+    v[i] = tf * c->model.vertices[tri[i]];
+}
+
+// Where segment [p, q] crosses triangle v (Moller-Trumbore); false if it does not.
+bool segment_triangle_point(const fcl::Vector3d &p, const fcl::Vector3d &q,
+                            const fcl::Vector3d v[3], fcl::Vector3d *x) {
+  const fcl::Vector3d d = q - p, e1 = v[1] - v[0], e2 = v[2] - v[0];
+  const fcl::Vector3d h = d.cross(e2);
+  const double a = e1.dot(h);
+  if (!(std::fabs(a) > 1e-300)) return false;
+  const fcl::Vector3d s = p - v[0];
+  const double u = s.dot(h) / a;
+  if (u < 0 || u > 1) return false;
+  const fcl::Vector3d r = s.cross(e1);
+  const double w = d.dot(r) / a;
+  if (w < 0 || u + w > 1) return false;
+  const double t = e2.dot(r) / a;
+  if (t < 0 || t > 1) return false;
+  *x = p + t * d;
+  return true;
+}
+
+// A point common to two crossing triangles: where an edge of one pierces the
+// other. False when none is found (e.g. coplanar overlap).
+bool crossing_point(const jaw_collide_mesh *a, const fcl::Transform3d &tfa, int ta,
+                    const jaw_collide_mesh *b, const fcl::Transform3d &tfb, int tb,
+                    fcl::Vector3d *x) {
+  fcl::Vector3d va[3], vb[3];
+  posed_triangle(a, tfa, ta, va);
+  posed_triangle(b, tfb, tb, vb);
+  for (int i = 0; i < 3; ++i) {
+    if (segment_triangle_point(va[i], va[(i + 1) % 3], vb, x)) return true;
+    if (segment_triangle_point(vb[i], vb[(i + 1) % 3], va, x)) return true;
+  }
+  return false;
+}
+
 } // namespace
 
 // Identity pose.
@@ -199,6 +241,11 @@ extern "C" jaw_status jaw_collide_distance(const jaw_collide_mesh *a, const jaw_
         out->intersecting = 1;
         out->triangle_a = ta;
         out->triangle_b = tb;
+        fcl::Vector3d x;
+        if (crossing_point(a, tfa, ta, b, tfb, tb, &x)) {
+          for (int k = 0; k < 3; ++k)
+            out->point_a_mm[k] = out->point_b_mm[k] = x[k];
+        }
       }
     }
   } catch (...) {

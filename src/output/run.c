@@ -76,7 +76,7 @@ static void write_headers(run_files *rf, const jaw_model *model) {
     fprintf(rf->fp[1], ",%s_excitation,%s_activation,%s_length_mm,%s_speed_mm_s,%s_force_N", n, n,
             n, n, n);
   }
-  fprintf(rf->fp[1], "\n");
+  fprintf(rf->fp[1], ",skull_reaction_fx_N,skull_reaction_fy_N,skull_reaction_fz_N\n");
   fprintf(rf->fp[2], "time_s,tmj_left_fx_N,tmj_left_fy_N,tmj_left_fz_N,tmj_left_count,"
                      "tmj_right_fx_N,tmj_right_fy_N,tmj_right_fz_N,tmj_right_count,"
                      "occlusal_fx_N,occlusal_fy_N,occlusal_fz_N,occlusal_count,"
@@ -106,6 +106,7 @@ static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_
     put_num(f, mp[m].speed_mm_s);
     put_num(f, mp[m].force_N);
   }
+  for (int k = 0; k < 3; ++k) put_num(f, st->skull_reaction_N[k]);
   fputc('\n', f);
   f = rf->fp[2];
   fprintf(f, "%.6f", st->time_s);

@@ -82,11 +82,19 @@ protected:
   void solveConstraints(btContactSolverInfo &info) override {
     double t0 = now_s();
     jaw_world *w = owner_;
+    // Interleave the pairs' manifolds (left TMJ, right TMJ, teeth, ...) so the
+    // sequential solver does not favour the pair that comes first.
     int n = 0;
-    for (auto &ps : w->pairs) {
-      int nm = (ps.used + kPointsPerManifold - 1) / kPointsPerManifold;
-      for (int k = 0; k < nm; ++k)
-        w->active[(size_t)n++] = ps.manifolds[(size_t)k];
+    for (int k = 0;; ++k) {
+      bool any = false;
+      for (auto &ps : w->pairs) {
+        int nm = (ps.used + kPointsPerManifold - 1) / kPointsPerManifold;
+        if (k < nm) {
+          w->active[(size_t)n++] = ps.manifolds[(size_t)k];
+          any = true;
+        }
+      }
+      if (!any) break;
     }
     btCollisionObject *bodies[1] = {w->body};
     m_constraintSolver->prepareSolve(1, n);
