@@ -10,7 +10,9 @@ simulation:
   duration_s: 2.1
   gravity_mm_s2: [0, 0, -9810]
 program:
-  - {target: digastrics, bspline: {degree: 3, start_s: 0.0, end_s: 0.7, points: [0, 0.7, 0.4, 0, 0]}, repeat: 3, period_s: 0.7}
-  - {target: lateral_pterygoids, bspline: {degree: 3, start_s: 0.0, end_s: 0.7, points: [0, 0.25, 0.15, 0, 0]}, repeat: 3, period_s: 0.7}
-  - {target: closers, bspline: {degree: 3, start_s: 0.0, end_s: 0.7, points: [0, 0, 0.05, 0.2, 0]}, repeat: 3, period_s: 0.7}
-  - {target: posterior_temporalis, bspline: {degree: 3, start_s: 0.0, end_s: 0.7, points: [0, 0, 0.05, 0.2, 0]}, repeat: 3, period_s: 0.7}
+  # opening stroke: openers over the first 450 ms of each cycle
+  - {target: digastrics, bspline: {degree: 3, start_s: 0.0, end_s: 0.45, points: [0, 0.35, 0.6, 0.2, 0]}, repeat: 3, period_s: 0.7}
+  - {target: lateral_pterygoids, bspline: {degree: 3, start_s: 0.0, end_s: 0.45, points: [0, 0.08, 0.15, 0.05, 0]}, repeat: 3, period_s: 0.7}
+  # closing stroke and occlusal phase: closers (posterior temporalis retracting) from 300 to 700 ms
+  - {target: closers, bspline: {degree: 3, start_s: 0.3, end_s: 0.7, points: [0, 0.2, 0.3, 0.25, 0]}, repeat: 3, period_s: 0.7}
+  - {target: posterior_temporalis, bspline: {degree: 3, start_s: 0.3, end_s: 0.7, points: [0, 0.2, 0.3, 0.25, 0]}, repeat: 3, period_s: 0.7}

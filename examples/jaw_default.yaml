@@ -52,7 +52,7 @@ muscles:
     group: superficial_masseter
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 190.4
     opt_length_mm: 51.46
     max_length_mm: 66.88
@@ -65,7 +65,7 @@ muscles:
     group: deep_masseter
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 81.6
     opt_length_mm: 29.07
     max_length_mm: 44.85
@@ -78,7 +78,7 @@ muscles:
     group: medial_pterygoid
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 174.8
     opt_length_mm: 40.51
     max_length_mm: 50.63
@@ -91,7 +91,7 @@ muscles:
     group: anterior_temporalis
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 158.0
     opt_length_mm: 75.54
     max_length_mm: 95.92
@@ -104,7 +104,7 @@ muscles:
     group: middle_temporalis
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 95.6
     opt_length_mm: 65.81
     max_length_mm: 93.36
@@ -117,7 +117,7 @@ muscles:
     group: posterior_temporalis
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 75.6
     opt_length_mm: 77.11
     max_length_mm: 101.08
@@ -130,7 +130,7 @@ muscles:
     group: inferior_lateral_pterygoid
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 66.9
     opt_length_mm: 31.5
     max_length_mm: 41.5
@@ -143,7 +143,7 @@ muscles:
     group: superior_lateral_pterygoid
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 28.67
     opt_length_mm: 27.7
     max_length_mm: 37.7
@@ -156,7 +156,7 @@ muscles:
     group: anterior_digastric
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 40.0
     opt_length_mm: 35.1
     max_length_mm: 45.1
@@ -169,7 +169,7 @@ muscles:
     group: superficial_masseter
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 190.4
     opt_length_mm: 51.46
     max_length_mm: 66.88
@@ -182,7 +182,7 @@ muscles:
     group: deep_masseter
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 81.6
     opt_length_mm: 29.07
     max_length_mm: 44.85
@@ -195,7 +195,7 @@ muscles:
     group: medial_pterygoid
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 174.8
     opt_length_mm: 40.51
     max_length_mm: 50.63
@@ -208,7 +208,7 @@ muscles:
     group: anterior_temporalis
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 158.0
     opt_length_mm: 75.54
     max_length_mm: 95.92
@@ -221,7 +221,7 @@ muscles:
     group: middle_temporalis
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 95.6
     opt_length_mm: 65.81
     max_length_mm: 93.36
@@ -234,7 +234,7 @@ muscles:
     group: posterior_temporalis
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 75.6
     opt_length_mm: 77.11
     max_length_mm: 101.08
@@ -247,7 +247,7 @@ muscles:
     group: inferior_lateral_pterygoid
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 66.9
     opt_length_mm: 31.5
     max_length_mm: 41.5
@@ -260,7 +260,7 @@ muscles:
     group: superior_lateral_pterygoid
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 28.67
     opt_length_mm: 27.7
     max_length_mm: 37.7
@@ -273,7 +273,7 @@ muscles:
     group: anterior_digastric
     model: peck
     passive_fraction: 0.015
-    damping_N_s_mm: 0.001
+    damping_N_s_mm: 0.01
     max_force_N: 40.0
     opt_length_mm: 35.1
     max_length_mm: 45.1

@@ -10,7 +10,7 @@ simulation:
   duration_s: 1.6
   gravity_mm_s2: [0, 0, -9810]
 program:
-  - {target: digastrics, keyframes: [[0.1, 0.0], [0.3, 0.8], [0.7, 0.8], [0.8, 0.0]]}
-  - {target: lateral_pterygoids, keyframes: [[0.1, 0.0], [0.3, 0.3], [0.7, 0.3], [0.8, 0.0]]}
+  - {target: digastrics, keyframes: [[0.1, 0.0], [0.3, 1.0], [0.7, 1.0], [0.8, 0.0]]}
+  - {target: lateral_pterygoids, keyframes: [[0.1, 0.0], [0.3, 0.4], [0.7, 0.4], [0.8, 0.0]]}
   - {target: closers, keyframes: [[0.8, 0.0], [1.0, 0.08], [1.6, 0.08]]}
   - {target: posterior_temporalis, keyframes: [[0.8, 0.0], [1.0, 0.15], [1.6, 0.15]]}

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Install dependencies, build jawsim, and run the whole test suite: the
-# Release build (all tests), then an ASan/UBSan build of the unit tests.
+# Release build, then the same tests in an ASan/UBSan build.
 set -eu
 cd "$(dirname "$0")/.."
 sh scripts/deps.sh
@@ -11,4 +11,4 @@ cmake --build build -j"$jobs"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DJAW_SANITIZE=ON >/dev/null
 cmake --build build-asan -j"$jobs"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --output-on-failure -j"$jobs" -L unit)
+  ctest --output-on-failure -j"$jobs")

@@ -36,7 +36,7 @@ static void test_rest(void **state) {
   jaw_sim_state s0, s;
   jaw_sim_get_state(sim, &s0);
   double max_pen = 0;
-  int steps = (int)(0.6 / m->def.sim.step_s);
+  int steps = (int)(2.0 / m->def.sim.step_s);
   for (int i = 0; i < steps; ++i) {
     jaw_status st = jaw_sim_step(sim, &err);
     if (st != JAW_OK) print_error("%s\n", err.message);

@@ -102,6 +102,10 @@ static int cmd_run(int argc, char **argv) {
   for (int i = 0; i < s.warnings.count; ++i)
     printf("    - %s\n", s.warnings.msg[i]);
   printf("results: %s/trace.csv, muscles.csv, contacts.csv, summary.json\n", out);
+  if (jaw_plot_results(out, &err) == JAW_OK)
+    printf("plots:   %s/incisal_path.svg, forces.svg\n", out);
+  else
+    print_error(&err);
   jaw_model_destroy(model);
   return 0;
 }
@@ -148,6 +152,21 @@ static int cmd_validate(int argc, char **argv) {
   free(def);
   free(problems);
   return rc;
+}
+
+static int cmd_plot(int argc, char **argv) {
+  if (argc != 1) {
+    fprintf(stderr, "usage: jawsim plot DIR\n");
+    return 2;
+  }
+  jaw_error err;
+  jaw_error_clear(&err);
+  if (jaw_plot_results(argv[0], &err) != JAW_OK) {
+    print_error(&err);
+    return 1;
+  }
+  printf("plots: %s/incisal_path.svg, %s/forces.svg\n", argv[0], argv[0]);
+  return 0;
 }
 
 static int cmd_phantom(int argc, char **argv) {
@@ -220,6 +239,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "run")) return cmd_run(argc - 2, argv + 2);
   if (!strcmp(cmd, "validate")) return cmd_validate(argc - 2, argv + 2);
   if (!strcmp(cmd, "phantom")) return cmd_phantom(argc - 2, argv + 2);
+  if (!strcmp(cmd, "plot")) return cmd_plot(argc - 2, argv + 2);
   fprintf(stderr, "jawsim: unknown command '%s'\n\n", cmd);
   usage(stderr);
   return 2;

@@ -545,8 +545,10 @@ static jaw_status panel_series(FILE *f, const plot_panel *p, int clip_id) {
   return JAW_OK;
 }
 
-/* Legend box in the corner of the plot area covering the fewest points. */
-static void panel_legend(FILE *f, const plot_panel *p) {
+/* Legend size and the corner of the plot area where it covers the fewest
+ * points (top right, top left, bottom right, bottom left on ties). Returns
+ * the number of covered points. */
+static long legend_place(const plot_panel *p, double *lx, double *ly, double *lw, double *lh) {
   const double fs = 12, row = 18, pad = 8, sample = 26;
   double w = 0;
   int rows = p->nseries + (p->mark_start ? 2 : 0);
@@ -575,7 +577,33 @@ static void panel_legend(FILE *f, const plot_panel *p) {
       bi = c;
     }
   }
-  double x = corner[bi][0], y = corner[bi][1];
+  *lx = corner[bi][0];
+  *ly = corner[bi][1];
+  *lw = w;
+  *lh = h;
+  return best;
+}
+
+/* Time-series panel: if the legend would cover data in every corner, raise
+ * the top of the y window so that a strip above the data holds it. */
+static void panel_room_for_legend(plot_panel *p) {
+  double x, y, w, h, b[4];
+  if (legend_place(p, &x, &y, &w, &h) == 0) return;
+  panel_bounds(p, b);
+  double f = (h + 20) / p->height;
+  if (f > 0.5) return;
+  double need = (b[3] - f * p->y0) / (1 - f);
+  p->ystep = nice_step(need - p->y0, 6);
+  p->y0 = floor(p->y0 / p->ystep + 1e-9) * p->ystep;
+  p->y1 = ceil(need / p->ystep - 1e-9) * p->ystep;
+}
+
+/* Legend box: a line sample per series, then the start/end markers. */
+static void panel_legend(FILE *f, const plot_panel *p) {
+  const double fs = 12, row = 18, pad = 8, sample = 26;
+  int rows = p->nseries + (p->mark_start ? 2 : 0);
+  double x, y, w, h;
+  legend_place(p, &x, &y, &w, &h);
   fputs("<g>\n<rect x=\"", f);
   put_px(f, x);
   fputs("\" y=\"", f);
@@ -788,8 +816,10 @@ static jaw_status plot_forces(FILE *f, const csv_table *tr, const csv_table *ct)
     p[1].ylabel = "incisal opening (mm)";
     p[1].nseries = 1;
     p[1].s[0] = (plot_series){lab[3], C_OPEN, NULL, tt, open, tr->rows, 0};
-    panel_fit_timeseries(&p[0], t0, t1);
-    panel_fit_timeseries(&p[1], t0, t1);
+    for (int i = 0; i < 2; ++i) {
+      panel_fit_timeseries(&p[i], t0, t1);
+      panel_room_for_legend(&p[i]);
+    }
     st = svg_write(f, W, H, "Joint and occlusal forces, incisal opening", p, 2);
   }
   free(tc);
