@@ -3,7 +3,7 @@
  * generates the phantom into a temporary directory, points the model's
  * meshes there, runs the whole simulation and prints:
  *   triangles, real-time factor, contact mean and 95th-percentile wall time
- *   per substep (detection + solve), grid build time.
+ *   per substep (detection + solve), model compile time (meshes + grids).
  * Usage: bench_realtime [MODEL.yaml] [N1 N2 ...]   (default 20000 200000)
  * Output: a table on stdout and CSV lines prefixed "csv," for scripts. */
 #include <stdio.h>
@@ -49,7 +49,7 @@ int main(int argc, char **argv) {
   }
   printf("bench_realtime: %s\n", model_path);
   printf("%10s %10s %10s %12s %12s %12s %10s %10s\n", "requested", "triangles", "rtf",
-         "contact_mean_us", "contact_p95_us", "substep_us", "grid_s", "max_pen_mm");
+         "contact_mean_us", "contact_p95_us", "substep_us", "compile_s", "max_pen_mm");
   for (int c = 0; c < nc; ++c) {
     char dir[] = "/tmp/jawsim-bench-XXXXXX";
     if (!mkdtemp(dir)) return 1;
@@ -88,6 +88,7 @@ int main(int argc, char **argv) {
         snprintf(mr->path, sizeof(mr->path), "%s", np);
       }
     jaw_model *model = NULL;
+    double g0 = now_s();
     if (jaw_model_compile(def, &model, &err) != JAW_OK) {
       fprintf(stderr, "compile: %s\n", err.message);
       return 1;
@@ -95,13 +96,12 @@ int main(int argc, char **argv) {
     free(def);
     jaw_sim_def sd = jaw_sim_def_default();
     sd.record_contact_timing = 1;
+    double compile_s = now_s() - g0; /* mesh loading and distance grids */
     jaw_sim *sim = NULL;
-    double g0 = now_s();
     if (jaw_sim_create(model, &sd, &sim, &err) != JAW_OK) {
       fprintf(stderr, "sim: %s\n", err.message);
       return 1;
     }
-    double grid_s = now_s() - g0;
     long nsteps = (long)(model->def.sim.duration_s / model->def.sim.step_s + 0.5);
     double max_pen = 0;
     double w0 = now_s();
@@ -128,9 +128,9 @@ int main(int argc, char **argv) {
     double p95 = n ? sorted[(int)(0.95 * (n - 1))] : 0;
     double simt = jaw_sim_time(sim);
     printf("%10d %10ld %10.3f %12.1f %12.1f %12.1f %10.2f %10.3f\n", counts[c], tris, simt / wall,
-           mean * 1e6, p95 * 1e6, n ? wall / n * 1e6 : 0, grid_s, max_pen);
+           mean * 1e6, p95 * 1e6, n ? wall / n * 1e6 : 0, compile_s, max_pen);
     printf("csv,%d,%ld,%.4f,%.2f,%.2f,%.2f,%.3f,%.4f\n", counts[c], tris, simt / wall, mean * 1e6,
-           p95 * 1e6, n ? wall / n * 1e6 : 0, grid_s, max_pen);
+           p95 * 1e6, n ? wall / n * 1e6 : 0, compile_s, max_pen);
     fflush(stdout);
     free(sorted);
     jaw_sim_destroy(sim);
