@@ -31,6 +31,7 @@ typedef struct jaw_run_summary {
   double peak_tmj_force_left_N;
   double peak_tmj_force_right_N;
   double peak_occlusal_force_N;
+  double peak_other_force_N;        /* pairs of kind "other" (e.g. a bite-force probe) */
   double max_penetration_mm;      /* deepest anywhere, any time */
   double final_incisal_offset_mm; /* |incisal(end) - incisal(start)| */
   double final_occlusal_force_N;
@@ -55,6 +56,29 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
  * DIR/forces.svg (TMJ left/right and occlusal force magnitude vs time, N;
  * incisal opening vs time, mm). Written atomically (temp name + rename). */
 jaw_status jaw_plot_results(const char *dir, jaw_error *err);
+
+/* ---- Strength sweeps (src/output/sweep.c) ---- */
+
+#define JAW_SWEEP_MAX_VALUES 64
+
+/* Run a model once per strength factor of one muscle or group (its members'
+ * max_force_N multiplied by the factor), as in TMD studies (001 Sec. 4.3).
+ * Each run's files go to OUT_DIR/run_<k>/ and one row per run to
+ * OUT_DIR/sweep.csv: factor, the summary's key outcomes. */
+typedef struct jaw_sweep_def {
+  const char *target;   /* muscle or group name */
+  int num_factors;
+  double factors[JAW_SWEEP_MAX_VALUES]; /* dimensionless, >= 0 (1 = as in the model) */
+  const char *out_dir;
+  jaw_progress_fn progress; /* per run, may be NULL */
+  void *progress_user;
+} jaw_sweep_def;
+
+jaw_sweep_def jaw_sweep_def_default(void);
+
+/* `summaries` (may be NULL) gets num_factors entries. */
+jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sweep,
+                              jaw_run_summary *summaries, jaw_error *err);
 
 #ifdef __cplusplus
 }

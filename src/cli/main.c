@@ -169,6 +169,92 @@ static int cmd_plot(int argc, char **argv) {
   return 0;
 }
 
+static void sweep_progress(void *user, double k, double n, double wall) {
+  (void)user;
+  (void)wall;
+  fprintf(stderr, "jawsim sweep: run %.0f of %.0f done\n", k, n);
+}
+
+/* jawsim sweep MODEL.yaml --strength TARGET=f1,f2,... -o DIR */
+static int cmd_sweep(int argc, char **argv) {
+  const char *model_path = NULL, *out = NULL, *spec = NULL;
+  for (int i = 0; i < argc; ++i) {
+    if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
+      out = argv[++i];
+    else if (!strcmp(argv[i], "--strength") && i + 1 < argc)
+      spec = argv[++i];
+    else if (argv[i][0] == '-') {
+      fprintf(stderr, "jawsim sweep: unknown option '%s'\n", argv[i]);
+      return 2;
+    } else if (!model_path)
+      model_path = argv[i];
+    else {
+      fprintf(stderr, "jawsim sweep: unexpected argument '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  if (!model_path || !out || !spec) {
+    fprintf(stderr, "usage: jawsim sweep MODEL.yaml --strength TARGET=F1,F2,... -o DIR\n");
+    return 2;
+  }
+  jaw_sweep_def sw = jaw_sweep_def_default();
+  char target[JAW_NAME_LEN];
+  const char *eq = strchr(spec, '=');
+  if (!eq || eq == spec || (size_t)(eq - spec) >= sizeof(target)) {
+    fprintf(stderr, "jawsim sweep: --strength wants TARGET=F1,F2,..., got '%s'\n", spec);
+    return 2;
+  }
+  memcpy(target, spec, (size_t)(eq - spec));
+  target[eq - spec] = 0;
+  sw.target = target;
+  for (const char *p = eq + 1; *p;) {
+    char *end;
+    double v = strtod(p, &end);
+    if (end == p || (*end && *end != ',') || sw.num_factors >= JAW_SWEEP_MAX_VALUES || v < 0) {
+      fprintf(stderr,
+              "jawsim sweep: bad strength factor list '%s' (numbers >= 0, commas, at most %d)\n",
+              eq + 1, JAW_SWEEP_MAX_VALUES);
+      return 2;
+    }
+    sw.factors[sw.num_factors++] = v;
+    p = *end ? end + 1 : end;
+  }
+  sw.out_dir = out;
+  sw.progress = sweep_progress;
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_model_def *def = jaw_model_def_create();
+  jaw_warnings *problems = calloc(1, sizeof(*problems));
+  jaw_run_summary *sum = calloc(JAW_SWEEP_MAX_VALUES, sizeof(*sum));
+  if (!def || !problems || !sum) {
+    fprintf(stderr, "jawsim: out of memory\n");
+    return 1;
+  }
+  int rc = 0;
+  if (jaw_model_def_load(model_path, def, problems, &err) != JAW_OK) {
+    for (int i = 0; i < problems->count; ++i)
+      fprintf(stderr, "%s\n", problems->msg[i]);
+    if (problems->count == 0) print_error(&err);
+    rc = 1;
+  } else if (jaw_sweep_strength(def, &sw, sum, &err) != JAW_OK) {
+    print_error(&err);
+    rc = 1;
+  } else {
+    printf("jawsim sweep: %s strength of '%s'\n", def->name, target);
+    printf("  %8s %12s %14s %14s %12s\n", "factor", "opening_mm", "condyle_fw_mm", "occlusal_N",
+           "probe_N");
+    for (int k = 0; k < sw.num_factors; ++k)
+      printf("  %8.3g %12.2f %14.2f %14.1f %12.1f\n", sw.factors[k], sum[k].max_opening_mm,
+             sum[k].max_condyle_forward_mm, sum[k].peak_occlusal_force_N,
+             sum[k].peak_other_force_N);
+    printf("results: %s/sweep.csv and %s/run_*/\n", out, out);
+  }
+  free(def);
+  free(problems);
+  free(sum);
+  return rc;
+}
+
 static int cmd_phantom(int argc, char **argv) {
   jaw_phantom_def pd = jaw_phantom_def_default();
   const char *out = NULL;
@@ -240,6 +326,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "validate")) return cmd_validate(argc - 2, argv + 2);
   if (!strcmp(cmd, "phantom")) return cmd_phantom(argc - 2, argv + 2);
   if (!strcmp(cmd, "plot")) return cmd_plot(argc - 2, argv + 2);
+  if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 2, argv + 2);
   fprintf(stderr, "jawsim: unknown command '%s'\n\n", cmd);
   usage(stderr);
   return 2;

@@ -143,8 +143,9 @@ static jaw_status check_muscles(const jaw_model_def *def, jaw_error *err) {
     if (h->kind != JAW_HILL_PECK)
       return bad(def, err, "muscles.model", i, "muscle '%s': unknown model %d", mu->name,
                  (int)h->kind);
-    if (!in_range(h->max_force_N, 0, 1, INFINITY, 1))
-      return bad(def, err, "muscles.max_force_N", i, "muscle '%s': max_force_N must be > 0",
+    /* 0 is a paralysed muscle (strength factor 0) */
+    if (!in_range(h->max_force_N, 0, 0, INFINITY, 1))
+      return bad(def, err, "muscles.max_force_N", i, "muscle '%s': max_force_N must be >= 0",
                  mu->name);
     if (!in_range(h->opt_length_mm, 0, 1, INFINITY, 1))
       return bad(def, err, "muscles.opt_length_mm", i, "muscle '%s': opt_length_mm must be > 0",

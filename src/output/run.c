@@ -106,7 +106,8 @@ static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_
     put_num(f, mp[m].speed_mm_s);
     put_num(f, mp[m].force_N);
   }
-  for (int k = 0; k < 3; ++k) put_num(f, st->skull_reaction_N[k]);
+  for (int k = 0; k < 3; ++k)
+    put_num(f, st->skull_reaction_N[k]);
   fputc('\n', f);
   f = rf->fp[2];
   fprintf(f, "%.6f", st->time_s);
@@ -131,6 +132,7 @@ static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary
   jaw_json_number(&j, "peak_tmj_force_left_N", s->peak_tmj_force_left_N);
   jaw_json_number(&j, "peak_tmj_force_right_N", s->peak_tmj_force_right_N);
   jaw_json_number(&j, "peak_occlusal_force_N", s->peak_occlusal_force_N);
+  jaw_json_number(&j, "peak_other_force_N", s->peak_other_force_N);
   jaw_json_number(&j, "max_penetration_mm", s->max_penetration_mm);
   jaw_json_number(&j, "final_incisal_offset_mm", s->final_incisal_offset_mm);
   jaw_json_number(&j, "final_occlusal_force_N", s->final_occlusal_force_N);
@@ -222,6 +224,8 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     if (tl > sum.peak_tmj_force_left_N) sum.peak_tmj_force_left_N = tl;
     if (tr > sum.peak_tmj_force_right_N) sum.peak_tmj_force_right_N = tr;
     if (oc > sum.peak_occlusal_force_N) sum.peak_occlusal_force_N = oc;
+    double ot = norm3(s.contact[JAW_CONTACT_OTHER].force_N);
+    if (ot > sum.peak_other_force_N) sum.peak_other_force_N = ot;
     if (s.max_penetration_mm > sum.max_penetration_mm)
       sum.max_penetration_mm = s.max_penetration_mm;
     if (d.progress && (i % report_every == 0 || i == nsteps - 1))
