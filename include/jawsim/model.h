@@ -27,6 +27,10 @@ extern "C" {
 #define JAW_MAX_CONTACTS 16
 #define JAW_MAX_CHANNELS 64
 #define JAW_MAX_CHANNEL_POINTS 256
+/* Added with the input channels and strength factors (issue 3). */
+#define JAW_MAX_CHANNEL_SEGMENTS 16 /* B-spline segments of one channel */
+#define JAW_MAX_CHANNEL_COLUMNS 64  /* data columns of one CSV or EMG file (time excluded) */
+#define JAW_MAX_STRENGTH 64         /* strength entries of a model */
 
 /* One mesh of a body. */
 typedef struct jaw_mesh_ref_def {
@@ -111,6 +115,17 @@ typedef struct jaw_contact_def {
   double margin_mm; /* contacts are created below this gap (default 0.5) */
 } jaw_contact_def;
 
+/* A force probe: the contact force of one pair's patches within radius_mm of
+ * a landmark (e.g. the bite force on the first molar), reported separately
+ * (the pair's total still includes it). */
+#define JAW_MAX_PROBES 16
+typedef struct jaw_force_probe_def {
+  char name[JAW_NAME_LEN];
+  char pair[JAW_NAME_LEN];     /* contact pair name */
+  char landmark[JAW_NAME_LEN]; /* a landmark of the dynamic body */
+  double radius_mm;            /* patches whose centre is within this distance, mm */
+} jaw_force_probe_def;
+
 /* Global contact solver settings. */
 typedef struct jaw_contact_settings {
   double grid_cell_mm;       /* signed-distance grid cell of the fixed meshes (default 0.25) */
@@ -120,7 +135,37 @@ typedef struct jaw_contact_settings {
 } jaw_contact_settings;
 
 /* An activation channel: a time function that adds excitation to its target. */
-typedef enum jaw_channel_kind { JAW_CHANNEL_KEYFRAMES = 0, JAW_CHANNEL_BSPLINE } jaw_channel_kind;
+typedef enum jaw_channel_kind {
+  JAW_CHANNEL_KEYFRAMES = 0,
+  JAW_CHANNEL_BSPLINE,
+  JAW_CHANNEL_CATMULL_ROM, /* (time s, excitation) points, interpolated through them */
+  JAW_CHANNEL_CSV,         /* excitation time series from a CSV file, one column per target */
+  JAW_CHANNEL_EMG          /* raw EMG from a CSV file -> envelope -> excitation */
+} jaw_channel_kind;
+
+/* One segment of a joined B-spline channel: a clamped uniform B-spline of
+ * control values points[first_point .. first_point + num_points)[1] over
+ * [start_s, end_s]. */
+typedef struct jaw_bspline_segment_def {
+  int degree;      /* >= 1 */
+  double start_s;  /* s, >= the previous segment's end_s */
+  double end_s;    /* s, > start_s */
+  int first_point; /* index into the channel's points[] */
+  int num_points;  /* control values, > degree */
+} jaw_bspline_segment_def;
+
+/* Reference of excitation 1 for EMG channels. */
+typedef enum jaw_emg_normalise {
+  JAW_EMG_COLUMN_MAX = 0, /* the maximum of each column's filtered envelope */
+  JAW_EMG_MVC             /* the envelope value at maximal voluntary contraction, per column */
+} jaw_emg_normalise;
+
+/* MVC envelope value of one EMG column (same units as the raw EMG). */
+typedef struct jaw_emg_mvc_def {
+  char target[JAW_NAME_LEN]; /* column name: a muscle or group */
+  double value;              /* > 0 */
+} jaw_emg_mvc_def;
+
 typedef struct jaw_channel_def {
   char target[JAW_NAME_LEN]; /* muscle or group name */
   jaw_channel_kind kind;
@@ -135,7 +180,29 @@ typedef struct jaw_channel_def {
   double end_s;    /* B-spline end time */
   int repeat;      /* number of repetitions (default 1) */
   double period_s; /* repetition period (default: end_s - start_s or last key time) */
+  /* ---- Added (issue 3): joined B-splines, Catmull-Rom, CSV and EMG inputs ----
+   * CATMULL_ROM: (time s, excitation) in points[] like KEYFRAMES, strictly
+   * increasing times, interpolated through the points (C1), held outside.
+   * CSV / EMG: `target` is unused; the file's columns name the targets (muscles
+   * or groups); the series is read at compile time and linearly interpolated
+   * at each substep, held at its first/last sample outside its time range. */
+  int num_segments; /* BSPLINE: 0 = one segment (degree, start_s, end_s, points
+                       above); >= 1: segments[] evaluated back to back, each
+                       segment's values in points[], start_s/end_s the whole span */
+  jaw_bspline_segment_def segments[JAW_MAX_CHANNEL_SEGMENTS];
+  char file[JAW_PATH_LEN];        /* CSV, EMG: data file; relative: to the def's base_dir */
+  char time_column[JAW_NAME_LEN]; /* CSV, EMG: header of the time column, s ("" = "time_s") */
+  double cutoff_hz;               /* EMG: envelope low-pass cutoff, Hz (0 = 6 Hz) */
+  jaw_emg_normalise normalise;    /* EMG: reference of excitation 1 (default column max) */
+  int num_mvc;                    /* EMG with JAW_EMG_MVC: one entry per data column */
+  jaw_emg_mvc_def mvc[JAW_MAX_CHANNEL_COLUMNS];
 } jaw_channel_def;
+
+/* A strength factor of a muscle or group (personalisation). */
+typedef struct jaw_strength_def {
+  char target[JAW_NAME_LEN]; /* muscle or group name */
+  double factor;             /* multiplies max_force_N; >= 0 (0 = paralysed) */
+} jaw_strength_def;
 
 /* Simulation settings. */
 typedef struct jaw_sim_settings {
@@ -162,9 +229,21 @@ typedef struct jaw_model_def {
   int num_contacts;
   jaw_contact_def contacts[JAW_MAX_CONTACTS];
   jaw_contact_settings contact;
+  int num_probes;
+  jaw_force_probe_def probes[JAW_MAX_PROBES];
   int num_channels;
   jaw_channel_def channels[JAW_MAX_CHANNELS];
   jaw_sim_settings sim;
+  /* ---- Added (issue 3): personalised strength ----
+   * Each entry multiplies max_force_N of its target (a muscle, or every
+   * member of a group) by factor (>= 0; 0 = paralysed); a muscle named by
+   * several entries gets the product. Applied by jaw_model_compile, which
+   * sets strength_applied in the compiled model's def (its max_force_N
+   * already include the factors, so compiling that def again does not
+   * apply them twice). */
+  int num_strength;
+  jaw_strength_def strength[JAW_MAX_STRENGTH];
+  int strength_applied; /* 0 in a def to be compiled */
 } jaw_model_def;
 
 /* Defaults for every def struct. */
@@ -226,6 +305,9 @@ typedef struct jaw_model {
   /* Contact geometry (distance grids of fixed meshes, sample patches of
    * moving meshes), built once at compile time and shared by simulations. */
   struct jaw_contact_data *contact_data;
+  /* ---- Added (issue 3): CSV / EMG input series of the program, read and
+   * processed at compile time (private; NULL when there are none). */
+  struct jaw_inputs *inputs;
 } jaw_model;
 
 /* Compile a def: load meshes, compute mass properties, fibres, groups; check

@@ -32,6 +32,8 @@ typedef struct jaw_run_summary {
   double peak_tmj_force_right_N;
   double peak_occlusal_force_N;
   double peak_other_force_N;        /* pairs of kind "other" (e.g. a bite-force probe) */
+  int num_probes;
+  double peak_probe_force_N[JAW_MAX_PROBES]; /* peak force magnitude of each force probe, N */
   double max_penetration_mm;      /* deepest anywhere, any time */
   double final_incisal_offset_mm; /* |incisal(end) - incisal(start)| */
   double final_occlusal_force_N;

@@ -50,6 +50,8 @@ typedef struct jaw_sim_state {
   jaw_contact_probe contact[4]; /* indexed by jaw_contact_kind */
   double max_penetration_mm;    /* deepest penetration anywhere at the last substep */
   double skull_reaction_N[3];   /* sum of muscle reactions on static bodies */
+  int num_probes;               /* force probes of the model (contact.probes) */
+  double probe_force_N[JAW_MAX_PROBES][3]; /* force on the mandible from each probe's patches, N */
 } jaw_sim_state;
 
 /* Create a simulation (builds the Bullet world and contact data; all

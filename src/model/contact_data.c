@@ -22,6 +22,7 @@ void jaw_contact_data_destroy(jaw_contact_data *c) {
     free(c->pairs[i].patch_start);
     free(c->pairs[i].patch_centre_mm);
     free(c->pairs[i].patch_radius_mm);
+    free(c->pairs[i].patch_probe);
   }
   free(c);
 }
@@ -152,6 +153,43 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
                        "contact '%s': no vertex of mesh '%s' lies within %g mm of '%s'; the pair "
                        "can never touch",
                        cd->name, cd->moving_mesh, cd->region_radius_mm, cd->region_landmark);
+  }
+  /* force probes: each patch belongs to the first probe whose sphere holds its centre */
+  c->num_probes = model->def.num_probes;
+  for (int i = 0; i < c->num_pairs; ++i) {
+    jaw_contact_pair_data *p = &c->pairs[i];
+    p->patch_probe = malloc(sizeof(int) * (size_t)(p->num_patches ? p->num_patches : 1));
+    if (!p->patch_probe) {
+      jaw_contact_data_destroy(c);
+      return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "contact: out of memory");
+    }
+    for (int b = 0; b < p->num_patches; ++b)
+      p->patch_probe[b] = -1;
+  }
+  for (int k = 0; k < model->def.num_probes; ++k) {
+    const jaw_force_probe_def *pr = &model->def.probes[k];
+    int pi = -1;
+    for (int i = 0; i < model->def.num_contacts; ++i)
+      if (strcmp(model->def.contacts[i].name, pr->pair) == 0) pi = i;
+    int li = jaw_model_find_landmark(model, pr->landmark);
+    if (pi < 0 || li < 0) {
+      jaw_contact_data_destroy(c);
+      return jaw_error_set(err, JAW_ERR_INVALID, model->def.source_file, -1, -1,
+                           "probe '%s': unknown %s '%s'", pr->name,
+                           pi < 0 ? "contact pair" : "landmark", pi < 0 ? pr->pair : pr->landmark);
+    }
+    jaw_contact_pair_data *p = &c->pairs[pi];
+    jaw_v3 lc = jaw_v3_load(model->def.landmarks[li].point_mm);
+    int count = 0;
+    for (int b = 0; b < p->num_patches; ++b)
+      if (p->patch_probe[b] < 0 &&
+          jaw_v3_dist(lc, jaw_v3_load(&p->patch_centre_mm[3 * b])) <= pr->radius_mm) {
+        p->patch_probe[b] = k;
+        count++;
+      }
+    if (count == 0)
+      jaw_warnings_add(warnings, "probe '%s': no patch of pair '%s' lies within %g mm of '%s'",
+                       pr->name, pr->pair, pr->radius_mm, pr->landmark);
   }
   c->build_seconds = now_s() - t0;
   *out = c;

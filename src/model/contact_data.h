@@ -24,12 +24,14 @@ typedef struct jaw_contact_pair_data {
   int *patch_start;        /* num_patches + 1 offsets into the points */
   double *patch_centre_mm; /* 3 * num_patches, model frame at rest */
   double *patch_radius_mm; /* bounding-sphere radius of each patch */
+  int *patch_probe;        /* force probe (model def index) of each patch, or -1 */
   double friction;         /* Coulomb coefficient */
   double margin_mm;        /* contacts are created at gaps below this */
 } jaw_contact_pair_data;
 
 typedef struct jaw_contact_data {
   int num_pairs;
+  int num_probes; /* = model def num_probes */
   jaw_contact_pair_data pairs[JAW_MAX_CONTACTS];
   double build_seconds; /* wall time spent building */
 } jaw_contact_data;

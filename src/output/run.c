@@ -80,7 +80,12 @@ static void write_headers(run_files *rf, const jaw_model *model) {
   fprintf(rf->fp[2], "time_s,tmj_left_fx_N,tmj_left_fy_N,tmj_left_fz_N,tmj_left_count,"
                      "tmj_right_fx_N,tmj_right_fy_N,tmj_right_fz_N,tmj_right_count,"
                      "occlusal_fx_N,occlusal_fy_N,occlusal_fz_N,occlusal_count,"
-                     "other_fx_N,other_fy_N,other_fz_N,other_count,max_penetration_mm\n");
+                     "other_fx_N,other_fy_N,other_fz_N,other_count,max_penetration_mm");
+  for (int k = 0; k < model->def.num_probes; ++k) {
+    const char *n = model->def.probes[k].name;
+    fprintf(rf->fp[2], ",%s_fx_N,%s_fy_N,%s_fz_N", n, n, n);
+  }
+  fputc('\n', rf->fp[2]);
 }
 
 static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_probe *mp, int nm) {
@@ -117,6 +122,9 @@ static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_
     fprintf(f, ",%d", st->contact[c].count);
   }
   put_num(f, st->max_penetration_mm);
+  for (int k = 0; k < st->num_probes; ++k)
+    for (int i = 0; i < 3; ++i)
+      put_num(f, st->probe_force_N[k][i]);
   fputc('\n', f);
 }
 
@@ -133,6 +141,10 @@ static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary
   jaw_json_number(&j, "peak_tmj_force_right_N", s->peak_tmj_force_right_N);
   jaw_json_number(&j, "peak_occlusal_force_N", s->peak_occlusal_force_N);
   jaw_json_number(&j, "peak_other_force_N", s->peak_other_force_N);
+  jaw_json_object_open(&j, "peak_probe_force_N");
+  for (int k = 0; k < s->num_probes; ++k)
+    jaw_json_number(&j, model->def.probes[k].name, s->peak_probe_force_N[k]);
+  jaw_json_object_close(&j);
   jaw_json_number(&j, "max_penetration_mm", s->max_penetration_mm);
   jaw_json_number(&j, "final_incisal_offset_mm", s->final_incisal_offset_mm);
   jaw_json_number(&j, "final_occlusal_force_N", s->final_occlusal_force_N);
@@ -226,6 +238,11 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     if (oc > sum.peak_occlusal_force_N) sum.peak_occlusal_force_N = oc;
     double ot = norm3(s.contact[JAW_CONTACT_OTHER].force_N);
     if (ot > sum.peak_other_force_N) sum.peak_other_force_N = ot;
+    sum.num_probes = s.num_probes;
+    for (int k = 0; k < s.num_probes; ++k) {
+      double pf = norm3(s.probe_force_N[k]);
+      if (pf > sum.peak_probe_force_N[k]) sum.peak_probe_force_N[k] = pf;
+    }
     if (s.max_penetration_mm > sum.max_penetration_mm)
       sum.max_penetration_mm = s.max_penetration_mm;
     if (d.progress && (i % report_every == 0 || i == nsteps - 1))

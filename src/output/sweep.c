@@ -80,7 +80,10 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
     return jaw_error_set(err, JAW_ERR_IO, csv_tmp, -1, -1, "cannot write: %s", strerror(errno));
   fprintf(f, "strength_factor,max_opening_mm,max_lateral_mm,max_condyle_forward_mm,"
              "peak_tmj_force_left_N,peak_tmj_force_right_N,peak_occlusal_force_N,"
-             "peak_other_force_N,max_penetration_mm,run_dir\n");
+             "peak_other_force_N,max_penetration_mm,run_dir");
+  for (int k = 0; k < def->num_probes; ++k)
+    fprintf(f, ",peak_%s_N", def->probes[k].name);
+  fputc('\n', f);
   jaw_model_def *d = malloc(sizeof(*d));
   if (!d) {
     fclose(f);
@@ -110,10 +113,13 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
       break;
     }
     if (summaries) summaries[k] = s;
-    fprintf(f, "%.6g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,run_%d\n", sw->factors[k],
+    fprintf(f, "%.6g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,run_%d", sw->factors[k],
             s.max_opening_mm, s.max_lateral_mm, s.max_condyle_forward_mm, s.peak_tmj_force_left_N,
             s.peak_tmj_force_right_N, s.peak_occlusal_force_N, s.peak_other_force_N,
             s.max_penetration_mm, k + 1);
+    for (int q = 0; q < s.num_probes; ++q)
+      fprintf(f, ",%.6f", s.peak_probe_force_N[q]);
+    fputc('\n', f);
     if (sw->progress) sw->progress(sw->progress_user, k + 1, sw->num_factors, 0);
   }
   free(d);

@@ -55,6 +55,7 @@ struct jaw_world {
   std::vector<PairState> pairs;
   std::vector<btPersistentManifold *> active; // manifolds handed to the solver
   jaw_world_pair_result results[JAW_MAX_CONTACTS];
+  double probe_force[JAW_MAX_PROBES][3];
   jaw_world_pretick_fn pretick = nullptr;
   void *pretick_user = nullptr;
   double detect_s = 0, solve_s = 0;
@@ -308,6 +309,7 @@ extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err)
     w->world->stepSimulation(dt, 0);
     // Read the solver's impulses back: forces on the mandible per pair.
     const btVector3 com = w->body->getCenterOfMassPosition();
+    std::memset(w->probe_force, 0, sizeof(w->probe_force));
     for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
       PairState &ps = w->pairs[pi];
       jaw_world_pair_result &res = w->results[pi];
@@ -328,6 +330,10 @@ extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err)
           M += (cp.m_positionWorldOnA - com).cross(f);
           if (j > 0) active++;
           ps.prev_impulse[(size_t)cp.m_index0] = j;
+          int probe = ps.data->patch_probe ? ps.data->patch_probe[cp.m_index0] : -1;
+          if (probe >= 0)
+            for (int k = 0; k < 3; ++k)
+              w->probe_force[probe][k] += f[k] / dt;
         }
       }
       F /= dt;
@@ -367,6 +373,11 @@ extern "C" void jaw_world_apply_force(jaw_world *w, const double force[3], const
 
 extern "C" const jaw_world_pair_result *jaw_world_pair_results(const jaw_world *w) {
   return w->results;
+}
+
+extern "C" void jaw_world_probe_force(const jaw_world *w, int k, double force[3]) {
+  for (int i = 0; i < 3; ++i)
+    force[i] = (k >= 0 && k < JAW_MAX_PROBES) ? w->probe_force[k][i] : 0.0;
 }
 
 extern "C" void jaw_world_last_timing(const jaw_world *w, double *detect_s, double *solve_s) {

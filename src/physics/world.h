@@ -50,6 +50,8 @@ void jaw_world_get_state(const jaw_world *w, double pos[3], double quat[4], doub
 /* Add a force (kg mm/s^2) at a point given relative to the centre of mass (mm, world axes). */
 void jaw_world_apply_force(jaw_world *w, const double force[3], const double rel_point[3]);
 const jaw_world_pair_result *jaw_world_pair_results(const jaw_world *w);
+/* Force (kg mm/s^2, on the moving body, world) of force probe k after the last substep. */
+void jaw_world_probe_force(const jaw_world *w, int k, double force[3]);
 /* Seconds spent in contact detection and in the solver during the last substep. */
 void jaw_world_last_timing(const jaw_world *w, double *detect_s, double *solve_s);
 
