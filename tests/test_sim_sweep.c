@@ -1,0 +1,120 @@
+/* Strength sweeps and force probes on the default anatomy: the bite force
+ * scales with closer strength, sweep.csv has a row per run, and a probe that
+ * covers a whole pair reads exactly the pair's force. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "jawsim/jawsim.h"
+#include "sim_util.h"
+
+static jaw_model_def *clench_def(const char *dir, double duration) {
+  char path[512];
+  snprintf(path, sizeof(path), "%s/clench.yaml", dir);
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fprintf(f,
+          "include: %s/examples/jaw_default.yaml\n"
+          "name: clench_test\n"
+          "simulation: {step_s: 0.001, substeps: 2, duration_s: %g}\n"
+          "contact:\n"
+          "  probes:\n"
+          "    - {name: all_teeth, pair: occlusion, landmark: incisal_point, radius_mm: 200}\n"
+          "    - {name: molar_right, pair: occlusion, landmark: first_molar_right, radius_mm: 5}\n"
+          "program:\n"
+          "  - {target: closers, keyframes: [[0, 0], [0.15, 0.5], [%g, 0.5]]}\n",
+          JAW_SOURCE_DIR, duration, duration);
+  fclose(f);
+  jaw_model_def *def = jaw_model_def_create();
+  jaw_error err;
+  jaw_status st = jaw_model_def_load(path, def, NULL, &err);
+  if (st != JAW_OK) print_error("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
+  assert_int_equal(st, JAW_OK);
+  return def;
+}
+
+static void test_probe_matches_pair(void **state) {
+  (void)state;
+  char dir[] = "/tmp/jawsim-probe-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  jaw_model_def *def = clench_def(dir, 0.3);
+  jaw_model *m = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_OK);
+  free(def);
+  jaw_sim *sim = NULL;
+  assert_int_equal(jaw_sim_create(m, NULL, &sim, &err), JAW_OK);
+  jaw_sim_state s;
+  double worst = 0, peak = 0;
+  for (int i = 0; i < 300; ++i) {
+    assert_int_equal(jaw_sim_step(sim, &err), JAW_OK);
+    jaw_sim_get_state(sim, &s);
+    assert_int_equal(s.num_probes, 2);
+    for (int k = 0; k < 3; ++k) {
+      double d = fabs(s.probe_force_N[0][k] - s.contact[JAW_CONTACT_OCCLUSION].force_N[k]);
+      if (d > worst) worst = d;
+    }
+    double f = fabs(s.contact[JAW_CONTACT_OCCLUSION].force_N[2]);
+    if (f > peak) peak = f;
+  }
+  print_message("probe vs pair: worst difference %.3g N, peak occlusal %.1f N\n", worst, peak);
+  assert_true(peak > 50);
+  assert_true(worst < 1e-6 * peak);
+  jaw_sim_destroy(sim);
+  jaw_model_destroy(m);
+  rm_rf(dir);
+}
+
+static void test_bite_force_sweep(void **state) {
+  (void)state;
+  char dir[] = "/tmp/jawsim-sweep-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  jaw_model_def *def = clench_def(dir, 0.3);
+  char out[600];
+  snprintf(out, sizeof(out), "%s/out", dir);
+  jaw_sweep_def sw = jaw_sweep_def_default();
+  sw.target = "closers";
+  sw.num_factors = 2;
+  sw.factors[0] = 1.0;
+  sw.factors[1] = 0.5;
+  sw.out_dir = out;
+  jaw_run_summary sum[2];
+  jaw_error err;
+  jaw_status st = jaw_sweep_strength(def, &sw, sum, &err);
+  if (st != JAW_OK) print_error("%s\n", err.message);
+  assert_int_equal(st, JAW_OK);
+  double ratio = sum[1].peak_occlusal_force_N / sum[0].peak_occlusal_force_N;
+  print_message("bite force %.1f N at 100 %%, %.1f N at 50 %% (ratio %.3f)\n",
+                sum[0].peak_occlusal_force_N, sum[1].peak_occlusal_force_N, ratio);
+  assert_true(ratio > 0.45 && ratio < 0.55);
+  char p[700];
+  snprintf(p, sizeof(p), "%s/sweep.csv", out);
+  char *csv = read_all(p, NULL);
+  assert_non_null(csv);
+  int lines = 0;
+  for (char *c = csv; *c; ++c)
+    lines += *c == '\n';
+  assert_int_equal(lines, 3);
+  assert_non_null(strstr(csv, "strength_factor,max_opening_mm"));
+  assert_non_null(strstr(csv, "peak_all_teeth_N"));
+  free(csv);
+  snprintf(p, sizeof(p), "%s/run_2/summary.json", out);
+  assert_true(file_exists(p));
+  /* an unknown target is refused before anything runs */
+  sw.target = "no_such_group";
+  assert_int_equal(jaw_sweep_strength(def, &sw, NULL, &err), JAW_ERR_INVALID);
+  free(def);
+  rm_rf(dir);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_probe_matches_pair),
+      cmocka_unit_test(test_bite_force_sweep),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
