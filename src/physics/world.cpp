@@ -229,7 +229,7 @@ extern "C" jaw_status jaw_world_create(const jaw_world_def *def, jaw_world **out
     si.m_splitImpulsePenetrationThreshold =
         -0.02; // mm: deeper is corrected without adding velocity
     si.m_restitution = 0;
-    si.m_solverMode |= SOLVER_USE_WARMSTARTING;
+    si.m_solverMode |= SOLVER_USE_WARMSTARTING | SOLVER_RANDMIZE_ORDER;
 
     w->shape = new btEmptyShape();
     btTransform T;
