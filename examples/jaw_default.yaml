@@ -7,6 +7,10 @@
 # x anterior, y to the subject's left, z superior; millimetres.
 # Other model files `include:` this one and add simulation and program.
 name: jaw_default
+# Attachment points are projected onto the phantom's bone surfaces at load
+# (they move at most 3.6 mm); points where the phantom has no bone (temporal
+# fossa, zygomatic arch, pterygoid plates, hyoid) stay where seed 003 puts them.
+attachments: {snap: true, tolerance_mm: 2.0}
 bodies:
   - name: skull
     type: static

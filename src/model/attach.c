@@ -1,0 +1,135 @@
+/* Muscle attachment points against their bones' surfaces: nearest points and
+ * the off-surface check done at compile time. */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "core/vec.h"
+#include "model/attach.h"
+
+/* Squared distance from p to triangle abc and the closest point (Ericson 5.1.5). */
+static double closest_tri(jaw_v3 p, jaw_v3 a, jaw_v3 b, jaw_v3 c, jaw_v3 *q) {
+  jaw_v3 ab = jaw_v3_sub(b, a), ac = jaw_v3_sub(c, a), ap = jaw_v3_sub(p, a);
+  double d1 = jaw_v3_dot(ab, ap), d2 = jaw_v3_dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0)
+    *q = a;
+  else {
+    jaw_v3 bp = jaw_v3_sub(p, b);
+    double d3 = jaw_v3_dot(ab, bp), d4 = jaw_v3_dot(ac, bp);
+    double vc = d1 * d4 - d3 * d2;
+    jaw_v3 cp = jaw_v3_sub(p, c);
+    double d5 = jaw_v3_dot(ab, cp), d6 = jaw_v3_dot(ac, cp);
+    double vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+    if (d3 >= 0 && d4 <= d3)
+      *q = b;
+    else if (vc <= 0 && d1 >= 0 && d3 <= 0)
+      *q = jaw_v3_add(a, jaw_v3_scale(ab, d1 / (d1 - d3)));
+    else if (d6 >= 0 && d5 <= d6)
+      *q = c;
+    else if (vb <= 0 && d2 >= 0 && d6 <= 0)
+      *q = jaw_v3_add(a, jaw_v3_scale(ac, d2 / (d2 - d6)));
+    else if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+      *q = jaw_v3_add(b, jaw_v3_scale(jaw_v3_sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+    else {
+      double den = 1.0 / (va + vb + vc);
+      *q = jaw_v3_add(a, jaw_v3_add(jaw_v3_scale(ab, vb * den), jaw_v3_scale(ac, vc * den)));
+    }
+  }
+  jaw_v3 d = jaw_v3_sub(p, *q);
+  return jaw_v3_dot(d, d);
+}
+
+double jaw_attach_nearest(const jaw_model *m, int b, const double pin[3], double out[3]) {
+  double best = DBL_MAX;
+  jaw_v3 p = jaw_v3_load(pin), bestq = p;
+  int any = 0;
+  for (int i = 0; i < m->num_meshes; ++i) {
+    if (m->meshes[i].body != b || !m->meshes[i].mesh) continue;
+    const jaw_mesh *me = m->meshes[i].mesh;
+    any = 1;
+    for (int t = 0; t < me->num_triangles; ++t) {
+      const int *T = &me->triangles[3 * t];
+      jaw_v3 a = jaw_v3_load(&me->vertices[3 * T[0]]);
+      jaw_v3 bb = jaw_v3_load(&me->vertices[3 * T[1]]);
+      jaw_v3 c = jaw_v3_load(&me->vertices[3 * T[2]]);
+      /* skip triangles whose box is already further than the best */
+      double gap2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        double lo = fmin(fmin((&a.x)[k], (&bb.x)[k]), (&c.x)[k]);
+        double hi = fmax(fmax((&a.x)[k], (&bb.x)[k]), (&c.x)[k]);
+        double v = (&p.x)[k], g = v < lo ? lo - v : (v > hi ? v - hi : 0);
+        gap2 += g * g;
+      }
+      if (gap2 >= best) continue;
+      jaw_v3 q;
+      double d2 = closest_tri(p, a, bb, c, &q);
+      if (d2 < best) {
+        best = d2;
+        bestq = q;
+      }
+    }
+  }
+  if (!any) return -1;
+  if (out) jaw_v3_store(bestq, out);
+  return sqrt(best);
+}
+
+/* Is p within `grow` mm of the bounding box of any mesh of body b? */
+static int near_body_boxes(const jaw_model *m, int b, const double p[3], double grow) {
+  for (int i = 0; i < m->num_meshes; ++i) {
+    if (m->meshes[i].body != b || !m->meshes[i].mesh) continue;
+    double lo[3], hi[3];
+    jaw_mesh_bounds(m->meshes[i].mesh, lo, hi);
+    int in = 1;
+    for (int k = 0; k < 3; ++k)
+      in &= p[k] >= lo[k] - grow && p[k] <= hi[k] + grow;
+    if (in) return 1;
+  }
+  return 0;
+}
+
+void jaw_attach_check(jaw_model *m, double tol) {
+  for (int i = 0; i < m->def.num_muscles; ++i) {
+    const jaw_muscle_def *mu = &m->def.muscles[i];
+    const jaw_curve_def *curves[2] = {&mu->origin, &mu->insertion};
+    const char *what[2] = {"origin", "insertion"};
+    for (int c = 0; c < 2; ++c) {
+      int b = jaw_model_find_body(m, curves[c]->body);
+      if (b < 0) continue;
+      for (int k = 0; k < curves[c]->num_points; ++k) {
+        const double *p = curves[c]->points_mm[k];
+        if (!near_body_boxes(m, b, p, JAW_ATTACH_UNMODELLED_MM)) continue;
+        double q[3];
+        double d = jaw_attach_nearest(m, b, p, q);
+        if (d > tol)
+          jaw_warnings_add(&m->warnings,
+                           "muscle '%s': %s point %d (%.2f, %.2f, %.2f) mm is %.2f mm from the "
+                           "surface of '%s' (tolerance %.1f mm; nearest surface point %.2f, %.2f, "
+                           "%.2f)",
+                           mu->name, what[c], k + 1, p[0], p[1], p[2], d, curves[c]->body, tol,
+                           q[0], q[1], q[2]);
+      }
+    }
+  }
+}
+
+void jaw_attach_snap(jaw_model *m) {
+  for (int i = 0; i < m->def.num_muscles; ++i) {
+    jaw_muscle_def *mu = &m->def.muscles[i];
+    jaw_curve_def *curves[2] = {&mu->origin, &mu->insertion};
+    for (int c = 0; c < 2; ++c) {
+      int b = jaw_model_find_body(m, curves[c]->body);
+      if (b < 0) continue;
+      for (int k = 0; k < curves[c]->num_points; ++k) {
+        double *p = curves[c]->points_mm[k];
+        if (!near_body_boxes(m, b, p, JAW_ATTACH_UNMODELLED_MM)) continue;
+        double q[3];
+        double d = jaw_attach_nearest(m, b, p, q);
+        if (d <= 0) continue;
+        jaw_log(JAW_LOG_INFO, "muscle '%s': %s point %d moved %.3f mm onto '%s'", mu->name,
+                c ? "insertion" : "origin", k + 1, d, curves[c]->body);
+        memcpy(p, q, sizeof(q));
+      }
+    }
+  }
+}

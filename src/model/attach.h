@@ -1,0 +1,27 @@
+/* Muscle attachment points against their bones' surfaces. */
+#ifndef JAW_MODEL_ATTACH_H
+#define JAW_MODEL_ATTACH_H
+
+#include "jawsim/model.h"
+
+/* Default distance (mm) beyond which an attachment point is reported as off
+ * its bone's surface. */
+#define JAW_ATTACH_TOLERANCE_MM 2.0
+/* Points further than this (mm) outside every mesh box of their body lie
+ * where the body's anatomy is not modelled (e.g. the temporal fossa on a
+ * skull given only as maxilla and fossae): they are not checked. */
+#define JAW_ATTACH_UNMODELLED_MM 0.0
+
+/* Nearest point (mm) on the meshes of body `b` to `p`; returns the distance
+ * (mm), or -1 if the body has no meshes. */
+double jaw_attach_nearest(const jaw_model *m, int b, const double p[3], double out[3]);
+
+/* Project every checked curve point of every muscle onto its body's nearest
+ * surface point (in m->def), logging how far each moved. */
+void jaw_attach_snap(jaw_model *m);
+
+/* Warn (into m->warnings) about every curve point of every muscle further
+ * than `tolerance_mm` from its body's surface, naming the muscle and point. */
+void jaw_attach_check(jaw_model *m, double tolerance_mm);
+
+#endif
