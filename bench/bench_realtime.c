@@ -4,7 +4,9 @@
  * meshes there, runs the whole simulation and prints:
  *   triangles, real-time factor, contact mean and 95th-percentile wall time
  *   per substep (detection + solve), model compile time (meshes + grids).
- * Usage: bench_realtime [MODEL.yaml] [N1 N2 ...]   (default 20000 200000)
+ *   It also reports the muscle layer's time per substep with every muscle
+ *   split into --fibres F fibres (default 8: 18 muscles x 8 fibres).
+ * Usage: bench_realtime [MODEL.yaml] [--fibres F] [N1 N2 ...]   (default 20000 200000)
  * Output: a table on stdout and CSV lines prefixed "csv," for scripts. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,9 +38,11 @@ static void rm_dir(const char *dir) {
 
 int main(int argc, char **argv) {
   const char *model_path = JAW_SOURCE_DIR "/examples/open_close.yaml";
-  int counts[16], nc = 0;
+  int counts[16], nc = 0, fibres = 8;
   for (int i = 1; i < argc; ++i) {
-    if (strstr(argv[i], ".yaml"))
+    if (!strcmp(argv[i], "--fibres") && i + 1 < argc)
+      fibres = atoi(argv[++i]);
+    else if (strstr(argv[i], ".yaml"))
       model_path = argv[i];
     else if (nc < 16)
       counts[nc++] = atoi(argv[i]);
@@ -48,8 +52,10 @@ int main(int argc, char **argv) {
     counts[nc++] = 200000;
   }
   printf("bench_realtime: %s\n", model_path);
-  printf("%10s %10s %10s %12s %12s %12s %10s %10s\n", "requested", "triangles", "rtf",
-         "contact_mean_us", "contact_p95_us", "substep_us", "compile_s", "max_pen_mm");
+  printf("fibres per muscle: %d\n", fibres);
+  printf("%10s %10s %10s %12s %12s %12s %12s %10s %10s\n", "requested", "triangles", "rtf",
+         "contact_mean_us", "contact_p95_us", "muscle_mean_us", "substep_us", "compile_s",
+         "max_pen_mm");
   for (int c = 0; c < nc; ++c) {
     char dir[] = "/tmp/jawsim-bench-XXXXXX";
     if (!mkdtemp(dir)) return 1;
@@ -77,6 +83,8 @@ int main(int argc, char **argv) {
       fprintf(stderr, "model: %s\n", err.message);
       return 1;
     }
+    for (int k = 0; k < def->num_muscles; ++k)
+      def->muscles[k].num_fibres = fibres;
     /* point every mesh of the model at the generated set (by file name) */
     for (int b = 0; b < def->num_bodies; ++b)
       for (int k = 0; k < def->bodies[b].num_meshes; ++k) {
@@ -126,11 +134,18 @@ int main(int argc, char **argv) {
     mean /= n ? n : 1;
     qsort(sorted, (size_t)n, sizeof(double), cmp_d);
     double p95 = n ? sorted[(int)(0.95 * (n - 1))] : 0;
+    const double *mt;
+    int nmt = jaw_sim_muscle_timings(sim, &mt);
+    double mmean = 0;
+    for (int i = 0; i < nmt; ++i)
+      mmean += mt[i];
+    mmean /= nmt ? nmt : 1;
     double simt = jaw_sim_time(sim);
-    printf("%10d %10ld %10.3f %12.1f %12.1f %12.1f %10.2f %10.3f\n", counts[c], tris, simt / wall,
-           mean * 1e6, p95 * 1e6, n ? wall / n * 1e6 : 0, compile_s, max_pen);
-    printf("csv,%d,%ld,%.4f,%.2f,%.2f,%.2f,%.3f,%.4f\n", counts[c], tris, simt / wall, mean * 1e6,
-           p95 * 1e6, n ? wall / n * 1e6 : 0, compile_s, max_pen);
+    printf("%10d %10ld %10.3f %12.1f %12.1f %12.2f %12.1f %10.2f %10.3f\n", counts[c], tris,
+           simt / wall, mean * 1e6, p95 * 1e6, mmean * 1e6, n ? wall / n * 1e6 : 0, compile_s,
+           max_pen);
+    printf("csv,%d,%ld,%.4f,%.2f,%.2f,%.3f,%.2f,%.3f,%.4f\n", counts[c], tris, simt / wall,
+           mean * 1e6, p95 * 1e6, mmean * 1e6, n ? wall / n * 1e6 : 0, compile_s, max_pen);
     fflush(stdout);
     free(sorted);
     jaw_sim_destroy(sim);

@@ -286,12 +286,26 @@ muscles:
     origin: {body: hyoid, points_mm: [[35.26, 11.72, -86.01], [39.26, 11.72, -86.01]]}
     insertion: {body: mandible, points_mm: [[69.93, 1.58, -71.33], [69.93, 5.58, -71.33]]}
 groups:
+  # Anatomical pairs (both sides).
   digastrics: [right_anterior_digastric, left_anterior_digastric]
   lateral_pterygoids: [right_inferior_lateral_pterygoid, left_inferior_lateral_pterygoid]
+  superior_lateral_pterygoids: [right_superior_lateral_pterygoid, left_superior_lateral_pterygoid]
+  medial_pterygoids: [right_medial_pterygoid, left_medial_pterygoid]
+  masseters: [right_superficial_masseter, right_deep_masseter, left_superficial_masseter, left_deep_masseter]
+  temporalis: [right_anterior_temporalis, right_middle_temporalis, right_posterior_temporalis, left_anterior_temporalis, left_middle_temporalis, left_posterior_temporalis]
   posterior_temporalis: [right_posterior_temporalis, left_posterior_temporalis]
-  openers: [right_inferior_lateral_pterygoid, right_anterior_digastric, left_inferior_lateral_pterygoid, left_anterior_digastric]
-  closers: [right_superficial_masseter, right_deep_masseter, right_medial_pterygoid, right_anterior_temporalis, right_middle_temporalis, right_posterior_temporalis, left_superficial_masseter, left_deep_masseter, left_medial_pterygoid, left_anterior_temporalis, left_middle_temporalis, left_posterior_temporalis]
-  protrusors: [right_superficial_masseter, right_medial_pterygoid, right_inferior_lateral_pterygoid, right_superior_lateral_pterygoid, left_superficial_masseter, left_medial_pterygoid, left_inferior_lateral_pterygoid, left_superior_lateral_pterygoid]
+  # Functional groups of one side.
+  right_openers: [right_inferior_lateral_pterygoid, right_anterior_digastric]
+  left_openers: [left_inferior_lateral_pterygoid, left_anterior_digastric]
+  right_closers: [right_superficial_masseter, right_deep_masseter, right_medial_pterygoid, right_anterior_temporalis, right_middle_temporalis, right_posterior_temporalis]
+  left_closers: [left_superficial_masseter, left_deep_masseter, left_medial_pterygoid, left_anterior_temporalis, left_middle_temporalis, left_posterior_temporalis]
+  right_protrusors: [right_superficial_masseter, right_medial_pterygoid, right_inferior_lateral_pterygoid, right_superior_lateral_pterygoid]
+  left_protrusors: [left_superficial_masseter, left_medial_pterygoid, left_inferior_lateral_pterygoid, left_superior_lateral_pterygoid]
+  # Bilateral functional groups (same members as before: both sides' groups).
+  openers: [right_openers, left_openers]
+  closers: [right_closers, left_closers]
+  protrusors: [right_protrusors, left_protrusors]
+  # Every muscle of one side.
   left: [left_superficial_masseter, left_deep_masseter, left_medial_pterygoid, left_anterior_temporalis, left_middle_temporalis, left_posterior_temporalis, left_inferior_lateral_pterygoid, left_superior_lateral_pterygoid, left_anterior_digastric]
   right: [right_superficial_masseter, right_deep_masseter, right_medial_pterygoid, right_anterior_temporalis, right_middle_temporalis, right_posterior_temporalis, right_inferior_lateral_pterygoid, right_superior_lateral_pterygoid, right_anterior_digastric]
 contact:

@@ -144,7 +144,8 @@ static void test_build_and_step(void **state) {
                 mp[0].force_N, mp[1].force_N, occl, s.contact[JAW_CONTACT_OCCLUSION].count,
                 s.max_penetration_mm, s.skull_reaction_N[2]);
   assert_true(mp[0].force_N > 5 && mp[1].force_N > 5);
-  assert_true(mp[0].activation == 0.2);
+  /* first-order activation dynamics (10 ms) have converged after 0.3 s */
+  assert_float_equal(mp[0].activation, 0.2, 1e-9);
   assert_true(occl > 5);
   /* teeth push the mandible down, so the occlusal force on it points down */
   assert_true(s.contact[JAW_CONTACT_OCCLUSION].force_N[2] < 0);

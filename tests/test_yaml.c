@@ -645,7 +645,8 @@ static void test_model_rules(void **state) {
   assert_int_equal(st, JAW_ERR_INVALID);
   assert_int_equal(e.line, 19);
   assert_int_equal(e.column, 5);
-  assert_string_equal(e.message, "a channel needs 'keyframes' or 'bspline'");
+  assert_string_equal(
+      e.message, "a channel needs one of 'keyframes', 'bspline', 'catmull_rom', 'csv' or 'emg'");
   assert_true(has_problem(&w, "prog.yaml:20:61: 'keyframes' must be a time after the previous "
                               "keyframe (0.5 s), got '0.5'"));
   free(d);

@@ -231,6 +231,13 @@ typedef struct jaw_model_def {
   jaw_contact_settings contact;
   int num_probes;
   jaw_force_probe_def probes[JAW_MAX_PROBES];
+  /* Muscle attachment points further than attachment_tolerance_mm (mm; 0 =
+   * 2 mm) from their body's surface are warned about; with snap_attachments
+   * = 1 they are first projected onto the nearest surface point. Points
+   * outside every mesh box of their body (anatomy not modelled there) are
+   * left alone. */
+  int snap_attachments;
+  double attachment_tolerance_mm;
   int num_channels;
   jaw_channel_def channels[JAW_MAX_CHANNELS];
   jaw_sim_settings sim;

@@ -47,10 +47,10 @@ typedef struct jaw_sim_state {
   double incisal_mm[3];      /* incisal landmark, world */
   double condyle_left_mm[3]; /* left condyle landmark, world */
   double condyle_right_mm[3];
-  jaw_contact_probe contact[4]; /* indexed by jaw_contact_kind */
-  double max_penetration_mm;    /* deepest penetration anywhere at the last substep */
-  double skull_reaction_N[3];   /* sum of muscle reactions on static bodies */
-  int num_probes;               /* force probes of the model (contact.probes) */
+  jaw_contact_probe contact[4];            /* indexed by jaw_contact_kind */
+  double max_penetration_mm;               /* deepest penetration anywhere at the last substep */
+  double skull_reaction_N[3];              /* sum of muscle reactions on static bodies */
+  int num_probes;                          /* force probes of the model (contact.probes) */
   double probe_force_N[JAW_MAX_PROBES][3]; /* force on the mandible from each probe's patches, N */
 } jaw_sim_state;
 
@@ -77,6 +77,10 @@ const jaw_warnings *jaw_sim_warnings(const jaw_sim *sim);
 /* Contact timing collected when record_contact_timing = 1: wall seconds of
  * the contact phase (detection + solve) of each substep so far. */
 int jaw_sim_contact_timings(const jaw_sim *sim, const double **seconds);
+/* Wall seconds of the muscle layer (excitations, activations, fibre
+ * geometry, Hill forces; Bullet's pre-tick) of each substep so far, recorded
+ * with record_contact_timing = 1. */
+int jaw_sim_muscle_timings(const jaw_sim *sim, const double **seconds);
 
 #ifdef __cplusplus
 }

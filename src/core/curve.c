@@ -1,4 +1,5 @@
-/* Curves: polylines, centripetal Catmull-Rom by arc length, clamped uniform B-splines. */
+/* Curves: polylines, centripetal Catmull-Rom by arc length, scalar Catmull-Rom
+ * of time, clamped uniform B-splines. */
 #include "core/curve.h"
 
 #include <math.h>
@@ -196,4 +197,33 @@ double jaw_bspline_eval(int degree, int n, const double *control, double u) {
     }
   }
   return c[d];
+}
+
+/* Catmull-Rom tangent at point k of a scalar series (phantom reflection at the ends). */
+static double jaw_catmull_rom_slope(int n, const double (*p)[2], int k) {
+  if (k == 0) return (p[1][1] - p[0][1]) / (p[1][0] - p[0][0]);
+  if (k == n - 1) return (p[n - 1][1] - p[n - 2][1]) / (p[n - 1][0] - p[n - 2][0]);
+  return (p[k + 1][1] - p[k - 1][1]) / (p[k + 1][0] - p[k - 1][0]);
+}
+
+/* Cubic Hermite on the interval holding t, with Catmull-Rom tangents. */
+double jaw_catmull_rom_value(int num_points, const double (*points)[2], double t) {
+  if (!points || num_points <= 0) return 0.0;
+  int n = num_points;
+  if (n == 1 || !(t > points[0][0])) return points[0][1]; /* also NaN */
+  if (t >= points[n - 1][0]) return points[n - 1][1];
+  int lo = 0, hi = n - 1; /* points[lo].t <= t < points[hi].t */
+  while (hi - lo > 1) {
+    int mid = lo + (hi - lo) / 2;
+    if (points[mid][0] <= t)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  double t0 = points[lo][0], t1 = points[hi][0], h = t1 - t0;
+  double s = (t - t0) / h, s2 = s * s, s3 = s2 * s;
+  double h00 = 2.0 * s3 - 3.0 * s2 + 1.0, h10 = s3 - 2.0 * s2 + s;
+  double h01 = -2.0 * s3 + 3.0 * s2, h11 = s3 - s2;
+  return h00 * points[lo][1] + h10 * h * jaw_catmull_rom_slope(n, points, lo) +
+         h01 * points[hi][1] + h11 * h * jaw_catmull_rom_slope(n, points, hi);
 }

@@ -36,4 +36,14 @@ void jaw_curve_point_at_length(int kind, int num_points, const double (*points)[
 void jaw_curve_points_at_lengths(int kind, int num_points, const double (*points)[3], int count,
                                  const double *s_mm, double *out);
 
+/* Catmull-Rom interpolation of a scalar function of time through points
+ * (t_k, v_k), k = 0 .. num_points - 1, times strictly increasing: a cubic
+ * Hermite curve on each interval with the Catmull-Rom tangents
+ * m_k = (v_{k+1} - v_{k-1}) / (t_{k+1} - t_{k-1}) (non-uniform times); the
+ * end tangents use reflected phantom points as jaw_catmull_rom_point does,
+ * which gives the one-sided slope. Passes through every point, C1 in t; can
+ * overshoot between points. Held at v_0 before t_0 and at v_{n-1} after
+ * t_{n-1}; one point: constant; no points: 0. */
+double jaw_catmull_rom_value(int num_points, const double (*points)[2], double t);
+
 #endif

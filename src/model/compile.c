@@ -6,8 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model/contact_data.h"
+#include "control/inputs.h"
 #include "core/vec.h"
+#include "model/attach.h"
+#include "model/contact_data.h"
 #include "model/model_internal.h"
 
 /* Set err (file: the model file, if any); returns status. */
@@ -219,7 +221,9 @@ static jaw_status build_fibres(jaw_model *m, jaw_error *err) {
     /* Rest lengths outside the Peck active window usually mean a unit or point mistake. */
     const jaw_hill_params *h = &mu->hill;
     double lt = h->tendon_ratio * h->opt_length_mm, lf0 = h->opt_length_mm - lt;
-    if (lmax > h->max_length_mm)
+    /* only the Peck and Zajac families have these lengths (others: 0) */
+    if (h->kind != JAW_HILL_PECK && h->kind != JAW_HILL_ZAJAC) continue;
+    if (h->max_length_mm > 0 && lmax > h->max_length_mm)
       jaw_warnings_add(&m->warnings,
                        "muscle '%s': rest length %.1f mm exceeds max_length_mm %.1f (stretched "
                        "beyond its passive limit at rest)",
@@ -255,14 +259,55 @@ static jaw_status resolve_groups(jaw_model *m, jaw_error *err) {
   }
   for (int i = 0; i < m->def.num_channels; ++i) {
     jaw_channel_def *ch = &m->def.channels[i];
+    if (ch->kind == JAW_CHANNEL_CSV || ch->kind == JAW_CHANNEL_EMG) continue; /* see load_inputs */
     if (jaw_model_def_find_muscle(&m->def, ch->target) < 0 &&
         jaw_model_def_find_group(&m->def, ch->target) < 0)
       return fail(m, err, JAW_ERR_INVALID, "program.target", i,
                   "program channel %d target '%s' is neither a muscle nor a group", i, ch->target);
-    if (ch->period_s <= 0.0)
-      ch->period_s = ch->kind == JAW_CHANNEL_BSPLINE ? ch->end_s - ch->start_s
-                                                     : ch->points[ch->num_points - 1][0];
+    if (ch->period_s > 0.0) continue;
+    if (ch->kind == JAW_CHANNEL_BSPLINE && ch->num_segments > 0)
+      ch->period_s = ch->segments[ch->num_segments - 1].end_s - ch->segments[0].start_s;
+    else if (ch->kind == JAW_CHANNEL_BSPLINE)
+      ch->period_s = ch->end_s - ch->start_s;
+    else
+      ch->period_s = ch->points[ch->num_points - 1][0];
   }
+  return JAW_OK;
+}
+
+/* CSV and EMG series of the program, read once; their default period is the last sample time. */
+static jaw_status load_inputs(jaw_model *m, jaw_error *err) {
+  jaw_status st = jaw_inputs_load(&m->def, &m->inputs, &m->warnings, err);
+  if (st != JAW_OK) return st;
+  for (int i = 0; i < m->def.num_channels; ++i) {
+    const jaw_input_series *s = jaw_inputs_get(m->inputs, i);
+    if (s && m->def.channels[i].period_s <= 0.0)
+      m->def.channels[i].period_s = s->time_s[s->num_samples - 1];
+  }
+  return JAW_OK;
+}
+
+/* Strength factors: max_force_N of each target's muscles times the factor
+ * (products when several entries reach a muscle); applied once. */
+static jaw_status apply_strength(jaw_model *m, jaw_error *err) {
+  jaw_model_def *d = &m->def;
+  if (d->strength_applied) return JAW_OK;
+  double scale[JAW_MAX_MUSCLES];
+  for (int k = 0; k < JAW_MAX_MUSCLES; ++k)
+    scale[k] = 1.0;
+  for (int i = 0; i < d->num_strength; ++i) {
+    const jaw_strength_def *s = &d->strength[i];
+    int mu = jaw_model_def_find_muscle(d, s->target);
+    int g = mu < 0 ? jaw_model_def_find_group(d, s->target) : -1;
+    if (mu < 0 && g < 0)
+      return fail(m, err, JAW_ERR_INVALID, "strength", i,
+                  "strength entry %d: '%s' is neither a muscle nor a group", i, s->target);
+    for (int k = 0; k < d->num_muscles; ++k)
+      if (k == mu || (g >= 0 && m->group_muscles[g][k])) scale[k] *= s->factor;
+  }
+  for (int k = 0; k < d->num_muscles; ++k)
+    d->muscles[k].hill.max_force_N *= scale[k];
+  d->strength_applied = 1;
   return JAW_OK;
 }
 
@@ -312,9 +357,15 @@ jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_erro
   if (st == JAW_OK) st = load_meshes(m, err);
   if (st == JAW_OK) st = compute_mass(m, err);
   if (st == JAW_OK) st = resolve_landmarks(m, err);
+  if (st == JAW_OK && m->def.snap_attachments) jaw_attach_snap(m);
   if (st == JAW_OK) st = build_fibres(m, err);
+  if (st == JAW_OK)
+    jaw_attach_check(m, m->def.attachment_tolerance_mm > 0 ? m->def.attachment_tolerance_mm
+                                                           : JAW_ATTACH_TOLERANCE_MM);
   if (st == JAW_OK) st = resolve_groups(m, err);
   if (st == JAW_OK) st = resolve_contacts(m, err);
+  if (st == JAW_OK) st = load_inputs(m, err);
+  if (st == JAW_OK) st = apply_strength(m, err);
   if (st == JAW_OK) st = jaw_contact_data_build(m, &m->contact_data, &m->warnings, err);
   if (st != JAW_OK) {
     jaw_model_destroy(m);
@@ -353,5 +404,6 @@ void jaw_model_destroy(jaw_model *m) {
     jaw_mesh_destroy(m->meshes[i].mesh);
   free(m->fibres);
   jaw_contact_data_destroy(m->contact_data);
+  jaw_inputs_destroy(m->inputs);
   free(m);
 }

@@ -24,7 +24,8 @@ jaw_body_def jaw_body_def_default(void) {
   return b;
 }
 
-/* One fibre, Hill defaults from the muscle layer, polyline curves. */
+/* One fibre, Hill defaults from the muscle layer (PECK; other models:
+ * jaw_hill_params_default_for, which the YAML loader applies on `model:`), polyline curves. */
 jaw_muscle_def jaw_muscle_def_default(void) {
   jaw_muscle_def m;
   memset(&m, 0, sizeof(m));

@@ -132,6 +132,55 @@ static jaw_status check_curve(const jaw_model_def *def, jaw_error *err, int mi, 
   return JAW_OK;
 }
 
+/* Issue-3 Hill parameters: activation dynamics and the constants of the model in use. */
+static jaw_status check_hill(const jaw_model_def *def, jaw_error *err, int i) {
+  const char *mn = def->muscles[i].name;
+  const jaw_hill_params *h = &def->muscles[i].hill;
+  if (!in_range(h->activation_time_s, 0, 0, INFINITY, 1) ||
+      !in_range(h->deactivation_time_s, 0, 0, INFINITY, 1))
+    return bad(def, err, "muscles.activation_time_s", i,
+               "muscle '%s': activation_time_s and deactivation_time_s must be >= 0", mn);
+  if (h->kind == JAW_HILL_ZAJAC) {
+    if (!in_range(h->max_velocity_lopt_s, 0, 1, INFINITY, 1) ||
+        !in_range(h->fv_curvature, 0, 1, INFINITY, 1) ||
+        !in_range(h->fv_eccentric, 1, 0, INFINITY, 1) || !in_range(h->fl_width, 0, 1, 1, 0))
+      return bad(def, err, "muscles.fv_curvature", i,
+                 "muscle '%s': max_velocity_lopt_s and fv_curvature must be > 0, fv_eccentric "
+                 ">= 1, fl_width in (0, 1]",
+                 mn);
+    if (!in_range(h->passive_strain, 0, 1, INFINITY, 1) ||
+        !in_range(h->passive_shape, 0, 0, INFINITY, 1) ||
+        !in_range(h->tendon_strain, 0, 1, INFINITY, 1))
+      return bad(def, err, "muscles.passive_strain", i,
+                 "muscle '%s': passive_strain and tendon_strain must be > 0, passive_shape >= 0",
+                 mn);
+    if (h->elastic_tendon != 0 && h->elastic_tendon != 1)
+      return bad(def, err, "muscles.tendon", i, "muscle '%s': elastic_tendon must be 0 or 1", mn);
+    if (h->elastic_tendon && !(h->tendon_ratio > 0))
+      return bad(def, err, "muscles.tendon_ratio", i,
+                 "muscle '%s': an elastic tendon needs tendon_ratio > 0", mn);
+    if (!in_range(h->damping_ratio, 0, 0, INFINITY, 1) ||
+        !in_range(h->critical_damping_N_s_mm, 0, 0, INFINITY, 1))
+      return bad(def, err, "muscles.damping_ratio", i,
+                 "muscle '%s': damping_ratio and critical_damping_N_s_mm must be >= 0", mn);
+  }
+  if (h->kind == JAW_HILL_THREE_ELEMENT || h->kind == JAW_HILL_LINEAR) {
+    if (!in_range(h->parallel_stiffness, 0, 0, INFINITY, 1) ||
+        !in_range(h->series_stiffness, 0, 1, INFINITY, 1) ||
+        !in_range(h->dashpot_s_per_mm, 0, 0, INFINITY, 1))
+      return bad(def, err, "muscles.series_stiffness", i,
+                 "muscle '%s': series_stiffness must be > 0, parallel_stiffness and "
+                 "dashpot_s_per_mm >= 0",
+                 mn);
+  }
+  if (h->kind == JAW_HILL_THREE_ELEMENT && !(h->tendon_ratio > 0))
+    return bad(def, err, "muscles.tendon_ratio", i,
+               "muscle '%s': model three_element needs tendon_ratio > 0 (003: 1/6)", mn);
+  if (h->kind == JAW_HILL_LINEAR && !in_range(h->width_ratio, 0, 1, INFINITY, 1))
+    return bad(def, err, "muscles.width_ratio", i, "muscle '%s': width_ratio must be > 0", mn);
+  return JAW_OK;
+}
+
 /* Muscles: Hill parameters, fibres, curves. */
 static jaw_status check_muscles(const jaw_model_def *def, jaw_error *err) {
   jaw_status st = check_names(def, err, "muscle", "muscles.name", def->muscles[0].name,
@@ -140,19 +189,22 @@ static jaw_status check_muscles(const jaw_model_def *def, jaw_error *err) {
   for (int i = 0; i < def->num_muscles; ++i) {
     const jaw_muscle_def *mu = &def->muscles[i];
     const jaw_hill_params *h = &mu->hill;
-    if (h->kind != JAW_HILL_PECK)
+    if ((int)h->kind < 0 || (int)h->kind >= JAW_HILL_NUM_KINDS)
       return bad(def, err, "muscles.model", i, "muscle '%s': unknown model %d", mu->name,
                  (int)h->kind);
     /* 0 is a paralysed muscle (strength factor 0) */
     if (!in_range(h->max_force_N, 0, 0, INFINITY, 1))
       return bad(def, err, "muscles.max_force_N", i, "muscle '%s': max_force_N must be >= 0",
                  mu->name);
-    if (!in_range(h->opt_length_mm, 0, 1, INFINITY, 1))
+    /* three_element and linear take their rest length from the closed jaw */
+    if ((h->kind == JAW_HILL_PECK || h->kind == JAW_HILL_ZAJAC) &&
+        !in_range(h->opt_length_mm, 0, 1, INFINITY, 1))
       return bad(def, err, "muscles.opt_length_mm", i, "muscle '%s': opt_length_mm must be > 0",
                  mu->name);
-    if (!in_range(h->max_length_mm, h->opt_length_mm, 1, INFINITY, 1))
+    if (h->kind == JAW_HILL_PECK && !in_range(h->max_length_mm, h->opt_length_mm, 1, INFINITY, 1))
       return bad(def, err, "muscles.max_length_mm", i,
                  "muscle '%s': max_length_mm must be > opt_length_mm", mu->name);
+    if ((st = check_hill(def, err, i))) return st;
     if (!in_range(h->tendon_ratio, 0, 0, 1, 1))
       return bad(def, err, "muscles.tendon_ratio", i, "muscle '%s': tendon_ratio must be in [0, 1)",
                  mu->name);
@@ -168,25 +220,93 @@ static jaw_status check_muscles(const jaw_model_def *def, jaw_error *err) {
   return JAW_OK;
 }
 
+/* Joined B-spline segments: ranges, order, points inside the channel's points. */
+static jaw_status check_segments(const jaw_model_def *def, jaw_error *err, int i) {
+  const jaw_channel_def *ch = &def->channels[i];
+  if (ch->num_segments < 0 || ch->num_segments > JAW_MAX_CHANNEL_SEGMENTS)
+    return bad(def, err, "program.bspline", i,
+               "channel %d: %d B-spline segments (limit JAW_MAX_CHANNEL_SEGMENTS = %d)", i,
+               ch->num_segments, JAW_MAX_CHANNEL_SEGMENTS);
+  for (int k = 0; k < ch->num_segments; ++k) {
+    const jaw_bspline_segment_def *sg = &ch->segments[k];
+    if (sg->degree < 1 || sg->num_points <= sg->degree)
+      return bad(def, err, "program.bspline.degree", i,
+                 "channel %d segment %d: a degree-%d B-spline needs more than %d points (has %d)",
+                 i, k, sg->degree, sg->degree, sg->num_points);
+    if (sg->first_point < 0 || sg->first_point + sg->num_points > ch->num_points)
+      return bad(def, err, "program.bspline.points", i,
+                 "channel %d segment %d: points %d..%d outside the channel's %d points", i, k,
+                 sg->first_point, sg->first_point + sg->num_points - 1, ch->num_points);
+    if (!in_range(sg->start_s, 0, 0, INFINITY, 1) ||
+        !in_range(sg->end_s, sg->start_s, 1, INFINITY, 1))
+      return bad(def, err, "program.bspline.end_s", i,
+                 "channel %d segment %d: need 0 <= start_s < end_s", i, k);
+    if (k > 0 && sg->start_s < ch->segments[k - 1].end_s)
+      return bad(def, err, "program.bspline.start_s", i,
+                 "channel %d segment %d: start_s %g is before the previous segment's end_s %g", i,
+                 k, sg->start_s, ch->segments[k - 1].end_s);
+  }
+  return JAW_OK;
+}
+
+/* CSV and EMG channels: file, time column, EMG filter and normalisation. */
+static jaw_status check_series_channel(const jaw_model_def *def, jaw_error *err, int i) {
+  const jaw_channel_def *ch = &def->channels[i];
+  const char *kind = ch->kind == JAW_CHANNEL_EMG ? "program.emg" : "program.csv";
+  if (!memchr(ch->file, 0, JAW_PATH_LEN) || !ch->file[0])
+    return bad(def, err, kind, i, "channel %d: needs a file name (shorter than JAW_PATH_LEN)", i);
+  if (!memchr(ch->time_column, 0, JAW_NAME_LEN))
+    return bad(def, err, kind, i, "channel %d: time_column is not terminated", i);
+  if (ch->kind != JAW_CHANNEL_EMG) return JAW_OK;
+  if (!in_range(ch->cutoff_hz, 0, 0, INFINITY, 1))
+    return bad(def, err, "program.emg.cutoff_hz", i, "channel %d: cutoff_hz must be >= 0 (0: 6 Hz)",
+               i);
+  if (ch->normalise != JAW_EMG_COLUMN_MAX && ch->normalise != JAW_EMG_MVC)
+    return bad(def, err, "program.emg.normalise", i, "channel %d: invalid normalise %d", i,
+               (int)ch->normalise);
+  if (ch->num_mvc < 0 || ch->num_mvc > JAW_MAX_CHANNEL_COLUMNS)
+    return bad(def, err, "program.emg.mvc", i,
+               "channel %d: %d mvc entries (limit JAW_MAX_CHANNEL_COLUMNS = %d)", i, ch->num_mvc,
+               JAW_MAX_CHANNEL_COLUMNS);
+  if (ch->normalise == JAW_EMG_MVC && ch->num_mvc < 1)
+    return bad(def, err, "program.emg.mvc", i, "channel %d: normalise mvc needs mvc values", i);
+  for (int k = 0; k < ch->num_mvc; ++k)
+    if (!memchr(ch->mvc[k].target, 0, JAW_NAME_LEN) || !ch->mvc[k].target[0] ||
+        !in_range(ch->mvc[k].value, 0, 1, INFINITY, 1))
+      return bad(def, err, "program.emg.mvc", i,
+                 "channel %d: mvc entry %d needs a name and a value > 0", i, k);
+  return JAW_OK;
+}
+
 /* One channel's time function. */
 static jaw_status check_channel(const jaw_model_def *def, jaw_error *err, int i) {
   const jaw_channel_def *ch = &def->channels[i];
-  if (ch->num_points < 1 || ch->num_points > JAW_MAX_CHANNEL_POINTS)
+  jaw_status st;
+  if (ch->kind == JAW_CHANNEL_CSV || ch->kind == JAW_CHANNEL_EMG) {
+    if ((st = check_series_channel(def, err, i))) return st;
+  } else if (ch->num_points < 1 || ch->num_points > JAW_MAX_CHANNEL_POINTS) {
     return bad(def, err, "program.points", i,
                "channel %d: %d points (need 1..%d, limit JAW_MAX_CHANNEL_POINTS)", i,
                ch->num_points, JAW_MAX_CHANNEL_POINTS);
-  for (int k = 0; k < ch->num_points; ++k)
-    if (!in_range(ch->points[k][1], 0, 0, 1, 0))
-      return bad(def, err, "program.points", i, "channel %d: excitation %d not in [0, 1]", i, k);
-  if (ch->kind == JAW_CHANNEL_KEYFRAMES) {
+  } else {
+    for (int k = 0; k < ch->num_points; ++k)
+      if (!in_range(ch->points[k][1], 0, 0, 1, 0))
+        return bad(def, err, "program.points", i, "channel %d: excitation %d not in [0, 1]", i, k);
+  }
+  if (ch->kind == JAW_CHANNEL_KEYFRAMES || ch->kind == JAW_CHANNEL_CATMULL_ROM) {
+    const char *key =
+        ch->kind == JAW_CHANNEL_KEYFRAMES ? "program.keyframes" : "program.catmull_rom.points";
+    if (ch->kind == JAW_CHANNEL_CATMULL_ROM && ch->num_points < 2)
+      return bad(def, err, key, i, "channel %d: a Catmull-Rom channel needs at least 2 points", i);
     for (int k = 0; k < ch->num_points; ++k) {
       if (!in_range(ch->points[k][0], 0, 0, INFINITY, 1))
-        return bad(def, err, "program.keyframes", i, "channel %d: keyframe %d time must be >= 0", i,
-                   k);
+        return bad(def, err, key, i, "channel %d: keyframe %d time must be >= 0", i, k);
       if (k > 0 && !(ch->points[k][0] > ch->points[k - 1][0]))
-        return bad(def, err, "program.keyframes", i,
+        return bad(def, err, key, i,
                    "channel %d: keyframe times must increase strictly (keyframe %d)", i, k);
     }
+  } else if (ch->kind == JAW_CHANNEL_BSPLINE && ch->num_segments != 0) {
+    if ((st = check_segments(def, err, i))) return st;
   } else if (ch->kind == JAW_CHANNEL_BSPLINE) {
     if (ch->degree < 1 || ch->num_points <= ch->degree)
       return bad(def, err, "program.bspline.degree", i,
@@ -195,12 +315,26 @@ static jaw_status check_channel(const jaw_model_def *def, jaw_error *err, int i)
     if (!in_range(ch->start_s, 0, 0, INFINITY, 1) ||
         !in_range(ch->end_s, ch->start_s, 1, INFINITY, 1))
       return bad(def, err, "program.bspline.end_s", i, "channel %d: need 0 <= start_s < end_s", i);
-  } else {
+  } else if (ch->kind != JAW_CHANNEL_CSV && ch->kind != JAW_CHANNEL_EMG) {
     return bad(def, err, "program", i, "channel %d: invalid kind %d", i, (int)ch->kind);
   }
   if (ch->repeat < 1 || !in_range(ch->period_s, 0, 0, INFINITY, 1))
     return bad(def, err, "program.repeat", i, "channel %d: repeat must be >= 1 and period_s >= 0",
                i);
+  return JAW_OK;
+}
+
+/* Strength entries: count, target names, factors >= 0 (targets resolve at compile). */
+static jaw_status check_strength(const jaw_model_def *def, jaw_error *err) {
+  CHECK_COUNT(def->num_strength, JAW_MAX_STRENGTH, "num_strength");
+  for (int i = 0; i < def->num_strength; ++i) {
+    const jaw_strength_def *s = &def->strength[i];
+    if (!memchr(s->target, 0, JAW_NAME_LEN) || !s->target[0])
+      return bad(def, err, "strength", i, "strength entry %d has no target name", i);
+    if (!in_range(s->factor, 0, 0, INFINITY, 1))
+      return bad(def, err, "strength", i, "strength '%s': factor must be finite and >= 0",
+                 s->target);
+  }
   return JAW_OK;
 }
 
@@ -238,7 +372,7 @@ static jaw_status check_settings(const jaw_model_def *def, jaw_error *err) {
   }
   for (int i = 0; i < def->num_channels; ++i)
     if ((st = check_channel(def, err, i))) return st;
-  return JAW_OK;
+  return check_strength(def, err);
 }
 
 /* Public-to-the-layer entry: every rule that does not need meshes. */

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "model/model_internal.h"
+#include "model/yaml_attach.h"
 #include "model/yaml_doc.h"
 #include "model/yaml_schema.h"
 
@@ -15,9 +16,12 @@
 #define PATH_MAX 4096
 #endif
 
-static const char *const top_keys[] = {"name",       "include", "templates", "bodies",
-                                       "landmarks",  "muscles", "groups",    "contact",
-                                       "simulation", "program", NULL};
+static const char *const top_keys[] = {
+    "name",    "include",    "templates", "bodies",      "landmarks", "muscles", "groups",
+    "contact", "simulation", "program",   "attachments", "strength",  NULL};
+
+/* Slot of jaw_yctx.limit_reported used for the strength limit (the schema uses 0..5). */
+#define JAW_Y_LIMIT_STRENGTH 7
 
 static void load_file(jaw_yctx *c, const char *path, jaw_yloc from);
 
@@ -55,6 +59,40 @@ static void load_include(jaw_yctx *c, yaml_node_t *v) {
   c->doc = doc;
   c->cur = cur;
   memcpy(c->path, saved, sizeof(saved));
+}
+
+/* strength: mapping muscle or group name -> factor >= 0 on its max_force_N.
+ * Entries append across files (includer and included both apply). */
+static void load_strength(jaw_yctx *c, yaml_node_t *node) {
+  jaw_ymap *m = malloc(sizeof(*m));
+  if (!m) {
+    jaw_y_report(c, JAW_ERR_NOMEM, jaw_y_loc(c, node), NULL, "out of memory");
+    return;
+  }
+  size_t p0 = jaw_y_push(c, "strength");
+  if (!jaw_y_is_null(node) && jaw_ymap_open(c, node, "strength", NULL, m)) {
+    for (int i = 0; i < m->n; ++i) {
+      jaw_strength_def s;
+      memset(&s, 0, sizeof(s));
+      double f;
+      if (!jaw_y_name(c, m->key[i], "strength target", s.target)) continue;
+      jaw_y_refer(c, JAW_YREF_MUSCLE_OR_GROUP, s.target, jaw_y_loc(c, m->key[i]), s.target,
+                  "strength");
+      if (!jaw_y_double(c, m->val[i], s.target, &f) ||
+          !jaw_y_check(c, m->val[i], s.target, f >= 0.0, "a factor >= 0 (0: paralysed)"))
+        continue;
+      s.factor = f;
+      if (c->def->num_strength < JAW_MAX_STRENGTH) {
+        c->def->strength[c->def->num_strength++] = s;
+      } else if (!c->limit_reported[JAW_Y_LIMIT_STRENGTH]) {
+        jaw_y_error(c, m->key[i], s.target, "too many strength entries: at most %d (limit %s)",
+                    JAW_MAX_STRENGTH, "JAW_MAX_STRENGTH");
+        c->limit_reported[JAW_Y_LIMIT_STRENGTH] = 1;
+      }
+    }
+  }
+  jaw_y_pop(c, p0);
+  free(m);
 }
 
 /* The top-level mapping of one file: includes first, then the sections. */
@@ -96,6 +134,10 @@ static void load_root(jaw_yctx *c, yaml_node_t *root) {
       jaw_yload_simulation(c, val);
     } else if (!strcmp(k, "program")) {
       jaw_yload_program(c, val);
+    } else if (!strcmp(k, "strength")) {
+      load_strength(c, val);
+    } else if (!strcmp(k, "attachments")) {
+      jaw_yload_attachments(c, val);
     }
     /* "include" was handled first; "templates" only holds anchors. */
   }

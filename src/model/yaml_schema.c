@@ -27,26 +27,53 @@ static const char *const muscle_keys[] = {"name",
                                           "tendon_ratio",
                                           "passive_fraction",
                                           "damping_N_s_mm",
+                                          "activation_time_s",
+                                          "deactivation_time_s",
+                                          "max_velocity_lopt_s",
+                                          "fv_curvature",
+                                          "fv_eccentric",
+                                          "fl_width",
+                                          "passive_strain",
+                                          "passive_shape",
+                                          "tendon",
+                                          "tendon_strain",
+                                          "damping_ratio",
+                                          "critical_damping_N_s_mm",
+                                          "parallel_stiffness",
+                                          "series_stiffness",
+                                          "dashpot_s_per_mm",
+                                          "width_ratio",
                                           "fibres",
                                           "origin",
                                           "insertion",
                                           NULL};
 static const char *const curve_keys[] = {"body", "curve", "points_mm", NULL};
 static const char *const contact_keys[] = {
-    "grid_cell_mm", "max_penetration_mm", "solver_iterations", "erp", "pairs", NULL};
+    "grid_cell_mm", "max_penetration_mm", "solver_iterations", "erp", "pairs", "probes", NULL};
+static const char *const probe_keys[] = {"name", "pair", "landmark", "radius_mm", NULL};
 static const char *const pair_keys[] = {"name",   "kind",     "moving",    "fixed",
                                         "region", "friction", "margin_mm", NULL};
 static const char *const region_keys[] = {"landmark", "radius_mm", NULL};
 static const char *const sim_keys[] = {"step_s",        "substeps",       "duration_s",
                                        "gravity_mm_s2", "max_speed_mm_s", NULL};
-static const char *const channel_keys[] = {"target", "keyframes", "bspline",
-                                           "repeat", "period_s",  NULL};
+static const char *const channel_keys[] = {"target", "keyframes", "bspline",  "catmull_rom", "csv",
+                                           "emg",    "repeat",    "period_s", NULL};
+/* Channel kinds in jaw_channel_kind order, each the key that selects it. */
+static const char *const channel_kinds[] = {"keyframes", "bspline", "catmull_rom",
+                                            "csv",       "emg",     NULL};
 static const char *const bspline_keys[] = {"degree", "start_s", "end_s", "points", NULL};
+static const char *const catmull_keys[] = {"points", NULL};
+static const char *const csv_keys[] = {"file", "time_column", NULL};
+static const char *const emg_keys[] = {"file",      "time_column", "cutoff_hz",
+                                       "normalise", "mvc",         NULL};
+static const char *const normalise_names[] = {"column_max", "mvc", NULL};
 
 static const char *const body_types[] = {"static", "dynamic", NULL};
 static const char *const unit_names[] = {"mm", "cm", "m", NULL};
 static const char *const side_names[] = {"left", "right", "midline", NULL};
-static const char *const model_names[] = {"peck", NULL};
+/* Hill model names in jaw_hill_kind order; Zajac tendon kinds. */
+static const char *const model_names[] = {"peck", "zajac", "three_element", "linear", NULL};
+static const char *const tendon_names[] = {"rigid", "elastic", NULL};
 static const char *const curve_names[] = {"polyline", "catmull_rom", NULL};
 static const char *const contact_kinds[] = {"tmj_left", "tmj_right", "occlusion", "other", NULL};
 
@@ -418,6 +445,73 @@ static const char *side_from_name(const char *name) {
   return "midline";
 }
 
+/* Muscle keys that only some Hill models use (bit 1 << jaw_hill_kind). */
+static const struct {
+  const char *key;
+  unsigned kinds;
+  const char *models;
+} hill_model_keys[] = {
+    {"opt_length_mm", 0x3, "peck and zajac"},
+    {"max_length_mm", 0x3, "peck and zajac"},
+    {"tendon_ratio", 0x7, "peck, zajac and three_element"},
+    {"passive_fraction", 0x1, "peck"},
+    {"max_velocity_lopt_s", 0x2, "zajac"},
+    {"fv_curvature", 0x2, "zajac"},
+    {"fv_eccentric", 0x2, "zajac"},
+    {"fl_width", 0x2, "zajac"},
+    {"passive_strain", 0x2, "zajac"},
+    {"passive_shape", 0x2, "zajac"},
+    {"tendon", 0x2, "zajac"},
+    {"tendon_strain", 0x2, "zajac"},
+    {"damping_ratio", 0x2, "zajac"},
+    {"critical_damping_N_s_mm", 0x2, "zajac"},
+    {"parallel_stiffness", 0xC, "three_element and linear"},
+    {"series_stiffness", 0xC, "three_element and linear"},
+    {"dashpot_s_per_mm", 0xC, "three_element and linear"},
+    {"width_ratio", 0x8, "linear"},
+};
+
+/* A key given for a model that does not use it is an error (it would do nothing). */
+static void load_hill_model_keys(jaw_yctx *c, const jaw_ymap *m, jaw_hill_kind kind) {
+  for (size_t i = 0; i < sizeof(hill_model_keys) / sizeof(hill_model_keys[0]); ++i) {
+    yaml_node_t *v = jaw_ymap_get(m, hill_model_keys[i].key);
+    if (v && !(hill_model_keys[i].kinds & (1u << (unsigned)kind)))
+      jaw_y_error(c, v, hill_model_keys[i].key, "'%s' applies to model %s, not %s",
+                  hill_model_keys[i].key, hill_model_keys[i].models, jaw_hill_kind_name(kind));
+  }
+}
+
+/* The issue-3 Hill parameters: activation dynamics and the model constants. */
+static void load_hill_params(jaw_yctx *c, const jaw_ymap *m, jaw_hill_params *h) {
+  yaml_node_t *v;
+  int k;
+  get_num(c, m, "activation_time_s", "muscle", 0, R_NONNEG, &h->activation_time_s);
+  get_num(c, m, "deactivation_time_s", "muscle", 0, R_NONNEG, &h->deactivation_time_s);
+  get_num(c, m, "max_velocity_lopt_s", "muscle", 0, R_POS, &h->max_velocity_lopt_s);
+  get_num(c, m, "fv_curvature", "muscle", 0, R_POS, &h->fv_curvature);
+  if (get_num(c, m, "fv_eccentric", "muscle", 0, R_POS, &h->fv_eccentric))
+    jaw_y_check(c, jaw_ymap_get(m, "fv_eccentric"), "fv_eccentric", h->fv_eccentric >= 1.0, ">= 1");
+  get_num(c, m, "fl_width", "muscle", 0, R_UNIT_POS, &h->fl_width);
+  get_num(c, m, "passive_strain", "muscle", 0, R_POS, &h->passive_strain);
+  get_num(c, m, "passive_shape", "muscle", 0, R_NONNEG, &h->passive_shape);
+  if ((v = jaw_ymap_get(m, "tendon")) && jaw_y_enum(c, v, "tendon", tendon_names, &k))
+    h->elastic_tendon = k;
+  get_num(c, m, "tendon_strain", "muscle", 0, R_POS, &h->tendon_strain);
+  get_num(c, m, "damping_ratio", "muscle", 0, R_NONNEG, &h->damping_ratio);
+  get_num(c, m, "critical_damping_N_s_mm", "muscle", 0, R_NONNEG, &h->critical_damping_N_s_mm);
+  get_num(c, m, "parallel_stiffness", "muscle", 0, R_NONNEG, &h->parallel_stiffness);
+  get_num(c, m, "series_stiffness", "muscle", 0, R_POS, &h->series_stiffness);
+  get_num(c, m, "dashpot_s_per_mm", "muscle", 0, R_NONNEG, &h->dashpot_s_per_mm);
+  get_num(c, m, "width_ratio", "muscle", 0, R_POS, &h->width_ratio);
+  /* the series spring of three_element sits on the tendon: it needs one */
+  if (h->kind == JAW_HILL_THREE_ELEMENT && !(h->tendon_ratio > 0.0))
+    jaw_y_error(c, (v = jaw_ymap_get(m, "tendon_ratio")) ? v : m->node, "tendon_ratio",
+                "model three_element needs tendon_ratio > 0 (003: 1/6, fibre:tendon 5:1)");
+  if (h->kind == JAW_HILL_ZAJAC && h->elastic_tendon && !(h->tendon_ratio > 0.0))
+    jaw_y_error(c, (v = jaw_ymap_get(m, "tendon_ratio")) ? v : m->node, "tendon_ratio",
+                "an elastic tendon needs tendon_ratio > 0 (its slack length)");
+}
+
 /* One muscle. */
 static void load_muscle(jaw_yctx *c, yaml_node_t *node, jaw_muscle_def *mu) {
   jaw_ymap m;
@@ -434,11 +528,13 @@ static void load_muscle(jaw_yctx *c, yaml_node_t *node, jaw_muscle_def *mu) {
   }
   if ((v = jaw_ymap_get(&m, "group"))) jaw_y_name(c, v, "group", mu->group);
   if ((v = jaw_ymap_get(&m, "model")) && jaw_y_enum(c, v, "model", model_names, &k))
-    mu->hill.kind = (jaw_hill_kind)k;
+    mu->hill = jaw_hill_params_default_for((jaw_hill_kind)k); /* that model's defaults */
   jaw_hill_params *h = &mu->hill;
+  load_hill_model_keys(c, &m, h->kind);
+  int peck = h->kind == JAW_HILL_PECK, zajac = h->kind == JAW_HILL_ZAJAC;
   get_num(c, &m, "max_force_N", "muscle", 1, R_POS, &h->max_force_N);
-  int have_opt = get_num(c, &m, "opt_length_mm", "muscle", 1, R_POS, &h->opt_length_mm);
-  int have_max = get_num(c, &m, "max_length_mm", "muscle", 1, R_POS, &h->max_length_mm);
+  int have_opt = get_num(c, &m, "opt_length_mm", "muscle", peck || zajac, R_POS, &h->opt_length_mm);
+  int have_max = get_num(c, &m, "max_length_mm", "muscle", peck, R_POS, &h->max_length_mm);
   if (have_opt && have_max && !(h->max_length_mm > h->opt_length_mm)) {
     char req[64];
     snprintf(req, sizeof(req), "> opt_length_mm (%g)", h->opt_length_mm);
@@ -447,6 +543,10 @@ static void load_muscle(jaw_yctx *c, yaml_node_t *node, jaw_muscle_def *mu) {
   get_num(c, &m, "tendon_ratio", "muscle", 0, R_UNIT_HALFOPEN, &h->tendon_ratio);
   get_num(c, &m, "passive_fraction", "muscle", 0, R_NONNEG, &h->passive_fraction);
   get_num(c, &m, "damping_N_s_mm", "muscle", 0, R_NONNEG, &h->damping_N_s_mm);
+  load_hill_params(c, &m, h);
+  /* Zajac: max_length_mm defaults to where the passive force reaches max force */
+  if (zajac && have_opt && !have_max)
+    h->max_length_mm = h->opt_length_mm * (1.0 + (1.0 - h->tendon_ratio) * h->passive_strain);
   get_int(c, &m, "fibres", "muscle", 0, 1, &mu->num_fibres);
   if ((v = jaw_ymap_need(c, &m, "origin", "muscle")))
     load_curve(c, v, "origin", mu->name, &mu->origin);
@@ -577,6 +677,33 @@ void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node) {
       jaw_y_pop(c, p1);
     }
   }
+  /* force probes: {name, pair, landmark, radius_mm} */
+  v = jaw_ymap_get(&m, "probes");
+  if (v && jaw_y_seq(c, v, "probes", &items, &n)) {
+    for (int i = 0; i < n; ++i) {
+      size_t p1 = jaw_y_push(c, "probes[%d]", i);
+      yaml_node_t *item = jaw_y_node(c, items[i]);
+      jaw_ymap pm;
+      jaw_force_probe_def pd;
+      memset(&pd, 0, sizeof(pd));
+      if (jaw_ymap_open(c, item, "probe", probe_keys, &pm)) {
+        yaml_node_t *vn = jaw_ymap_need(c, &pm, "name", "probe");
+        if (vn) jaw_y_name(c, vn, "name", pd.name);
+        yaml_node_t *vp = jaw_ymap_need(c, &pm, "pair", "probe");
+        if (vp) jaw_y_name(c, vp, "pair", pd.pair);
+        char who[96];
+        snprintf(who, sizeof(who), "probe '%s'", pd.name);
+        get_ref(c, &pm, "landmark", "probe", JAW_YREF_LANDMARK, who, pd.landmark);
+        get_num(c, &pm, "radius_mm", "probe", 1, R_POS, &pd.radius_mm);
+        if (c->def->num_probes < JAW_MAX_PROBES)
+          c->def->probes[c->def->num_probes++] = pd;
+        else
+          jaw_y_error(c, item, "probes", "too many probes (limit JAW_MAX_PROBES = %d)",
+                      JAW_MAX_PROBES);
+      }
+      jaw_y_pop(c, p1);
+    }
+  }
   jaw_y_pop(c, p0);
 }
 
@@ -601,102 +728,265 @@ void jaw_yload_simulation(jaw_yctx *c, yaml_node_t *node) {
 
 /* ---- program ---- */
 
-/* keyframes: [[t, e], ...], strictly increasing t >= 0, e in [0, 1]. */
-static void load_keyframes(jaw_yctx *c, yaml_node_t *v, jaw_channel_def *ch) {
+/* [[t, e], ...] under `key` (a keyframe list or Catmull-Rom points, each a
+ * `noun`): strictly increasing t >= 0, e in [0, 1], at least `min` of them. */
+static void load_time_points(jaw_yctx *c, yaml_node_t *v, const char *key, const char *noun,
+                             int min, jaw_channel_def *ch) {
   yaml_node_item_t *items;
   int n;
-  if (!jaw_y_seq(c, v, "keyframes", &items, &n)) return;
-  if (n == 0) jaw_y_error(c, v, "keyframes", "'keyframes' needs at least one [time_s, excitation]");
+  if (!jaw_y_seq(c, v, key, &items, &n)) return;
+  if (n < min && min == 1)
+    jaw_y_error(c, v, key, "'%s' needs at least one [time_s, excitation]", key);
+  else if (n < min)
+    jaw_y_error(c, v, key, "'%s' needs at least %d [time_s, excitation] points, got %d", key, min,
+                n);
   if (n > JAW_MAX_CHANNEL_POINTS)
-    jaw_y_error(c, v, "keyframes", "too many keyframes: %d (limit %s = %d)", n,
-                "JAW_MAX_CHANNEL_POINTS", JAW_MAX_CHANNEL_POINTS);
-  ch->kind = JAW_CHANNEL_KEYFRAMES;
+    jaw_y_error(c, v, key, "too many %ss: %d (limit %s = %d)", noun, n, "JAW_MAX_CHANNEL_POINTS",
+                JAW_MAX_CHANNEL_POINTS);
   ch->num_points = n < JAW_MAX_CHANNEL_POINTS ? n : JAW_MAX_CHANNEL_POINTS;
   char d[64];
   for (int k = 0; k < ch->num_points; ++k) {
     yaml_node_t *it = jaw_y_node(c, items[k]);
     if (!it || it->type != YAML_SEQUENCE_NODE ||
         it->data.sequence.items.top - it->data.sequence.items.start != 2) {
-      jaw_y_error(c, it, "keyframes", "each keyframe must be [time_s, excitation], got %s",
+      jaw_y_error(c, it, key, "each %s must be [time_s, excitation], got %s", noun,
                   jaw_y_describe(it, d, sizeof(d)));
       continue;
     }
     yaml_node_t *vt = jaw_y_node(c, it->data.sequence.items.start[0]);
     yaml_node_t *ve = jaw_y_node(c, it->data.sequence.items.start[1]);
     double t, e;
-    if (jaw_y_double(c, vt, "keyframes", &t) &&
-        jaw_y_check(c, vt, "keyframes", t >= 0.0, "a time >= 0 s")) {
+    if (jaw_y_double(c, vt, key, &t) && jaw_y_check(c, vt, key, t >= 0.0, "a time >= 0 s")) {
       if (k > 0 && !(t > ch->points[k - 1][0])) {
         char req[96];
-        snprintf(req, sizeof(req), "a time after the previous keyframe (%g s)",
+        snprintf(req, sizeof(req), "a time after the previous %s (%g s)", noun,
                  ch->points[k - 1][0]);
-        jaw_y_check(c, vt, "keyframes", 0, req);
+        jaw_y_check(c, vt, key, 0, req);
       }
       ch->points[k][0] = t;
     }
-    if (jaw_y_double(c, ve, "keyframes", &e) &&
-        jaw_y_check(c, ve, "keyframes", e >= 0.0 && e <= 1.0, "an excitation in [0, 1]"))
+    if (jaw_y_double(c, ve, key, &e) &&
+        jaw_y_check(c, ve, key, e >= 0.0 && e <= 1.0, "an excitation in [0, 1]"))
       ch->points[k][1] = e;
   }
 }
 
-/* bspline: {degree, start_s, end_s, points}. */
-static void load_bspline(jaw_yctx *c, yaml_node_t *v, jaw_channel_def *ch) {
+/* keyframes: [[t, e], ...], piecewise linear. */
+static void load_keyframes(jaw_yctx *c, yaml_node_t *v, jaw_channel_def *ch) {
+  ch->kind = JAW_CHANNEL_KEYFRAMES;
+  load_time_points(c, v, "keyframes", "keyframe", 1, ch);
+}
+
+/* catmull_rom: {points: [[t, e], ...]}, at least two points, interpolated through them. */
+static void load_catmull(jaw_yctx *c, yaml_node_t *v, jaw_channel_def *ch) {
   jaw_ymap m;
-  size_t p = jaw_y_push(c, "bspline");
-  ch->kind = JAW_CHANNEL_BSPLINE;
-  if (!jaw_ymap_open(c, v, "bspline", bspline_keys, &m)) {
-    jaw_y_pop(c, p);
-    return;
+  size_t p = jaw_y_push(c, "catmull_rom");
+  ch->kind = JAW_CHANNEL_CATMULL_ROM;
+  if (jaw_ymap_open(c, v, "catmull_rom", catmull_keys, &m)) {
+    yaml_node_t *vp = jaw_ymap_need(c, &m, "points", "catmull_rom");
+    if (vp) load_time_points(c, vp, "points", "point", 2, ch);
   }
+  jaw_y_pop(c, p);
+}
+
+/* One B-spline {degree, start_s, end_s, points}: control values appended at
+ * ch->points[*used]; prev_end >= 0 is the previous segment's end. */
+static void load_bspline_segment(jaw_yctx *c, yaml_node_t *v, jaw_channel_def *ch, int *used,
+                                 double prev_end, jaw_bspline_segment_def *sg) {
+  jaw_ymap m;
+  if (!jaw_ymap_open(c, v, "bspline", bspline_keys, &m)) return;
   int have_deg = 1;
-  if (jaw_ymap_get(&m, "degree")) have_deg = get_int(c, &m, "degree", "bspline", 0, 1, &ch->degree);
-  int have_start = get_num(c, &m, "start_s", "bspline", 1, R_NONNEG, &ch->start_s);
-  if (get_num(c, &m, "end_s", "bspline", 1, R_POS, &ch->end_s) && have_start &&
-      !(ch->end_s > ch->start_s)) {
+  if (jaw_ymap_get(&m, "degree")) have_deg = get_int(c, &m, "degree", "bspline", 0, 1, &sg->degree);
+  int have_start = get_num(c, &m, "start_s", "bspline", 1, R_NONNEG, &sg->start_s);
+  if (have_start && prev_end >= 0.0 && sg->start_s < prev_end) {
+    char req[80];
+    snprintf(req, sizeof(req), ">= the previous segment's end_s (%g)", prev_end);
+    jaw_y_check(c, jaw_ymap_get(&m, "start_s"), "start_s", 0, req);
+  }
+  if (get_num(c, &m, "end_s", "bspline", 1, R_POS, &sg->end_s) && have_start &&
+      !(sg->end_s > sg->start_s)) {
     char req[64];
-    snprintf(req, sizeof(req), "> start_s (%g)", ch->start_s);
+    snprintf(req, sizeof(req), "> start_s (%g)", sg->start_s);
     jaw_y_check(c, jaw_ymap_get(&m, "end_s"), "end_s", 0, req);
   }
   yaml_node_t *vp = jaw_ymap_need(c, &m, "points", "bspline");
   yaml_node_item_t *items;
   int n;
-  if (vp && jaw_y_seq(c, vp, "points", &items, &n)) {
-    if (n > JAW_MAX_CHANNEL_POINTS)
-      jaw_y_error(c, vp, "points", "too many B-spline points: %d (limit %s = %d)", n,
-                  "JAW_MAX_CHANNEL_POINTS", JAW_MAX_CHANNEL_POINTS);
-    else if (have_deg && n <= ch->degree)
-      jaw_y_error(c, vp, "points", "a degree-%d B-spline needs more than %d points, got %d",
-                  ch->degree, ch->degree, n);
-    ch->num_points = n < JAW_MAX_CHANNEL_POINTS ? n : JAW_MAX_CHANNEL_POINTS;
-    for (int k = 0; k < ch->num_points; ++k) {
-      yaml_node_t *it = jaw_y_node(c, items[k]);
-      double e;
-      ch->points[k][0] = 0.0;
-      if (jaw_y_double(c, it, "points", &e) &&
-          jaw_y_check(c, it, "points", e >= 0.0 && e <= 1.0, "an excitation in [0, 1]"))
-        ch->points[k][1] = e;
+  if (!vp || !jaw_y_seq(c, vp, "points", &items, &n)) return;
+  int room_left = JAW_MAX_CHANNEL_POINTS - *used;
+  if (n > room_left)
+    jaw_y_error(c, vp, "points", "too many B-spline points: %d (limit %s = %d)", *used + n,
+                "JAW_MAX_CHANNEL_POINTS", JAW_MAX_CHANNEL_POINTS);
+  else if (have_deg && n <= sg->degree)
+    jaw_y_error(c, vp, "points", "a degree-%d B-spline needs more than %d points, got %d",
+                sg->degree, sg->degree, n);
+  int take = n < room_left ? n : room_left;
+  sg->first_point = *used;
+  sg->num_points = take;
+  for (int k = 0; k < take; ++k) {
+    yaml_node_t *it = jaw_y_node(c, items[k]);
+    double e;
+    ch->points[*used + k][0] = 0.0;
+    if (jaw_y_double(c, it, "points", &e) &&
+        jaw_y_check(c, it, "points", e >= 0.0 && e <= 1.0, "an excitation in [0, 1]"))
+      ch->points[*used + k][1] = e;
+  }
+  *used += take;
+}
+
+/* bspline: {degree, start_s, end_s, points}, or a list of such segments
+ * evaluated back to back (start_s of each >= end_s of the previous). */
+static void load_bspline(jaw_yctx *c, yaml_node_t *v, jaw_channel_def *ch) {
+  size_t p = jaw_y_push(c, "bspline");
+  ch->kind = JAW_CHANNEL_BSPLINE;
+  int used = 0;
+  if (v && v->type == YAML_SEQUENCE_NODE) {
+    yaml_node_item_t *items;
+    int n;
+    jaw_y_seq(c, v, "bspline", &items, &n);
+    if (n == 0)
+      jaw_y_error(c, v, NULL,
+                  "'bspline' needs at least one segment {degree, start_s, end_s, points}");
+    if (n > JAW_MAX_CHANNEL_SEGMENTS)
+      jaw_y_error(c, v, NULL, "too many B-spline segments: %d (limit %s = %d)", n,
+                  "JAW_MAX_CHANNEL_SEGMENTS", JAW_MAX_CHANNEL_SEGMENTS);
+    int ns = n < JAW_MAX_CHANNEL_SEGMENTS ? n : JAW_MAX_CHANNEL_SEGMENTS;
+    for (int k = 0; k < ns; ++k) {
+      size_t p1 = jaw_y_push(c, "[%d]", k);
+      jaw_bspline_segment_def *sg = &ch->segments[k];
+      memset(sg, 0, sizeof(*sg));
+      sg->degree = ch->degree;
+      load_bspline_segment(c, jaw_y_node(c, items[k]), ch, &used,
+                           k > 0 ? ch->segments[k - 1].end_s : -1.0, sg);
+      jaw_y_pop(c, p1);
+    }
+    ch->num_segments = ns;
+    if (ns > 0) {
+      ch->degree = ch->segments[0].degree;
+      ch->start_s = ch->segments[0].start_s;
+      ch->end_s = ch->segments[ns - 1].end_s;
+    }
+  } else {
+    jaw_bspline_segment_def sg;
+    memset(&sg, 0, sizeof(sg));
+    sg.degree = ch->degree;
+    load_bspline_segment(c, v, ch, &used, -1.0, &sg);
+    ch->degree = sg.degree;
+    ch->start_s = sg.start_s;
+    ch->end_s = sg.end_s;
+  }
+  ch->num_points = used;
+  jaw_y_pop(c, p);
+}
+
+/* mvc: mapping muscle or group -> envelope value at MVC (> 0). */
+static void load_mvc(jaw_yctx *c, yaml_node_t *v, int index, jaw_channel_def *ch) {
+  jaw_ymap m;
+  size_t p = jaw_y_push(c, "mvc");
+  if (jaw_ymap_open(c, v, "mvc", NULL, &m)) {
+    if (m.n == 0) jaw_y_error(c, v, NULL, "'mvc' needs at least one {muscle_or_group: value}");
+    char who[96];
+    snprintf(who, sizeof(who), "program channel %d mvc", index);
+    for (int i = 0; i < m.n; ++i) {
+      if (ch->num_mvc >= JAW_MAX_CHANNEL_COLUMNS) {
+        jaw_y_error(c, m.key[i], NULL, "too many mvc values (limit %s = %d)",
+                    "JAW_MAX_CHANNEL_COLUMNS", JAW_MAX_CHANNEL_COLUMNS);
+        break;
+      }
+      jaw_emg_mvc_def *e = &ch->mvc[ch->num_mvc];
+      const char *name = jaw_y_text(m.key[i]);
+      double x;
+      if (!jaw_y_name(c, m.key[i], "mvc", e->target)) continue;
+      jaw_y_refer(c, JAW_YREF_MUSCLE_OR_GROUP, e->target, jaw_y_loc(c, m.key[i]), "mvc", who);
+      if (jaw_y_double(c, m.val[i], name, &x) && jaw_y_check(c, m.val[i], name, x > 0.0, "> 0")) {
+        e->value = x;
+        ch->num_mvc++;
+      }
     }
   }
   jaw_y_pop(c, p);
 }
 
-/* One channel. */
+/* csv: {file, time_column}; emg: {file, time_column, cutoff_hz, normalise, mvc}. */
+static void load_series(jaw_yctx *c, yaml_node_t *v, const char *key, int index,
+                        jaw_channel_def *ch) {
+  int emg = strcmp(key, "emg") == 0;
+  jaw_ymap m;
+  size_t p = jaw_y_push(c, "%s", key);
+  ch->kind = emg ? JAW_CHANNEL_EMG : JAW_CHANNEL_CSV;
+  if (!jaw_ymap_open(c, v, key, emg ? emg_keys : csv_keys, &m)) {
+    jaw_y_pop(c, p);
+    return;
+  }
+  char file[JAW_PATH_LEN] = "";
+  yaml_node_t *vf = jaw_ymap_need(c, &m, "file", key), *vt = jaw_ymap_get(&m, "time_column");
+  if (vf && jaw_y_string(c, vf, "file", file, sizeof(file), "JAW_PATH_LEN")) {
+    if (!file[0])
+      jaw_y_check(c, vf, "file", 0, "a non-empty file name");
+    else
+      resolve_path(c, vf, file, ch->file);
+  }
+  if (vt && jaw_y_string(c, vt, "time_column", ch->time_column, JAW_NAME_LEN, "JAW_NAME_LEN"))
+    jaw_y_check(c, vt, "time_column", ch->time_column[0] != 0, "a non-empty column name");
+  if (emg) {
+    get_num(c, &m, "cutoff_hz", key, 0, R_POS, &ch->cutoff_hz);
+    yaml_node_t *vn = jaw_ymap_get(&m, "normalise"), *vm = jaw_ymap_get(&m, "mvc");
+    int k;
+    ch->normalise = vm ? JAW_EMG_MVC : JAW_EMG_COLUMN_MAX;
+    if (vn && jaw_y_enum(c, vn, "normalise", normalise_names, &k))
+      ch->normalise = (jaw_emg_normalise)k;
+    if (vm && ch->normalise == JAW_EMG_MVC)
+      load_mvc(c, vm, index, ch);
+    else if (vm)
+      jaw_y_error(c, vm, "mvc", "'mvc' values are only used with 'normalise: mvc'");
+    else if (ch->normalise == JAW_EMG_MVC)
+      jaw_y_error(c, vn, "normalise",
+                  "'normalise: mvc' needs 'mvc' values {muscle_or_group: value, ...}");
+  }
+  jaw_y_pop(c, p);
+}
+
+/* One channel: a target and exactly one kind (csv and emg name their targets in the file). */
 static void load_channel(jaw_yctx *c, yaml_node_t *node, int index, jaw_channel_def *ch) {
   jaw_ymap m;
   if (!jaw_ymap_open(c, node, "program channel", channel_keys, &m)) return;
-  char who[96];
-  snprintf(who, sizeof(who), "program channel %d", index);
-  get_ref(c, &m, "target", "program channel", JAW_YREF_MUSCLE_OR_GROUP, who, ch->target);
-  yaml_node_t *vk = jaw_ymap_get(&m, "keyframes"), *vb = jaw_ymap_get(&m, "bspline");
-  if (vk && vb)
-    jaw_y_error(c, vb, "bspline", "a channel has either 'keyframes' or 'bspline', not both");
-  else if (!vk && !vb)
-    jaw_y_error(c, node, "keyframes", "a channel needs 'keyframes' or 'bspline'");
-  else if (vk)
-    load_keyframes(c, vk, ch);
+  yaml_node_t *kv[5];
+  int which = -1, other = -1;
+  for (int k = 0; k < 5; ++k) {
+    kv[k] = jaw_ymap_get(&m, channel_kinds[k]);
+    if (kv[k] && which < 0)
+      which = k;
+    else if (kv[k] && other < 0)
+      other = k;
+  }
+  if (other >= 0)
+    jaw_y_error(c, kv[other], channel_kinds[other],
+                "a channel has exactly one of 'keyframes', 'bspline', 'catmull_rom', 'csv' or "
+                "'emg'; this one has '%s' and '%s'",
+                channel_kinds[which], channel_kinds[other]);
+  else if (which < 0)
+    jaw_y_error(c, node, "keyframes",
+                "a channel needs one of 'keyframes', 'bspline', 'catmull_rom', 'csv' or 'emg'");
+  else if (which == 0)
+    load_keyframes(c, kv[0], ch);
+  else if (which == 1)
+    load_bspline(c, kv[1], ch);
+  else if (which == 2)
+    load_catmull(c, kv[2], ch);
   else
-    load_bspline(c, vb, ch);
+    load_series(c, kv[which], channel_kinds[which], index, ch);
+  yaml_node_t *vt = jaw_ymap_get(&m, "target");
+  if (which >= 3 && other < 0) {
+    if (vt)
+      jaw_y_error(c, vt, "target",
+                  "a %s channel drives the muscles and groups named by its file's columns; "
+                  "remove 'target'",
+                  channel_kinds[which]);
+  } else {
+    char who[96];
+    snprintf(who, sizeof(who), "program channel %d", index);
+    get_ref(c, &m, "target", "program channel", JAW_YREF_MUSCLE_OR_GROUP, who, ch->target);
+  }
   get_int(c, &m, "repeat", "program channel", 0, 1, &ch->repeat);
   get_num(c, &m, "period_s", "program channel", 0, R_NONNEG, &ch->period_s);
 }

@@ -1,7 +1,8 @@
 /* jaw_sim: the mutable simulation of a compiled model. One substep runs, in
- * order: program excitations -> activations -> fibre end points from body
- * poses -> Hill forces -> forces on the mandible (reactions recorded) ->
- * Bullet contact detection and solve -> probes. */
+ * order: program excitations -> activations (first-order dynamics over the
+ * substep) -> fibre end points from body poses -> Hill forces (stateful
+ * models advance their per-fibre state over the substep) -> forces on the
+ * mandible (reactions recorded) -> Bullet contact detection and solve -> probes. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,6 +23,7 @@ typedef struct sim_fibre {
   jaw_v3 origin;                         /* body-local (principal frame) if dynamic, else world */
   jaw_v3 insertion;                      /* same */
   jaw_hill_params hill;                  /* lengths scaled to this fibre */
+  jaw_hill_state state;                  /* model state, initialised at the rest length */
   double share;
 } sim_fibre;
 
@@ -44,9 +46,11 @@ struct jaw_sim {
   double h;           /* substep, s */
   long substeps_done;
   double *timings;
+  double *muscle_timings; /* pre-tick (muscle layer) seconds per substep */
   long timings_cap, timings_n;
   int failed;
   jaw_sim_state state;
+  const char *stiff_hint; /* appended to blow-up messages when stateful muscles are in use */
   jaw_v3 skull_reaction_mN;
   jaw_warnings warnings;
 };
@@ -61,6 +65,31 @@ jaw_sim_def jaw_sim_def_default(void) {
 static void sim_pretick(void *user, double dt);
 static void sim_muscles(jaw_sim *s, int apply);
 
+/* Scaled critical damping of every muscle (seed 004: "2 m p, where m is the
+ * jaw's mass and p the circular frequency; scaling according to the size of
+ * the muscles"): p = sqrt(K / m) with K the sum of the muscles' reference
+ * stiffnesses (jaw_hill_reference_stiffness_N_mm at their mean rest length),
+ * and muscle m's share Fmax_m / sum Fmax. Writes N s/mm per muscle. */
+static void sim_critical_damping(const jaw_model *model, double mass_kg, double *out) {
+  double K = 0, fsum = 0;
+  int nm = model->def.num_muscles;
+  for (int m = 0; m < nm; ++m) {
+    const jaw_hill_params *h = &model->def.muscles[m].hill;
+    int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
+    double rest = 0;
+    for (int f = f0; f < f1; ++f)
+      rest += model->fibres[f].rest_length_mm;
+    rest /= (f1 > f0 ? f1 - f0 : 1);
+    K += jaw_hill_reference_stiffness_N_mm(h, rest);
+    if (h->max_force_N > 0) fsum += h->max_force_N;
+  }
+  double c = jaw_hill_critical_damping_N_s_mm(mass_kg, K);
+  for (int m = 0; m < nm; ++m) {
+    const jaw_hill_params *h = &model->def.muscles[m].hill;
+    out[m] = fsum > 0 && h->max_force_N > 0 ? c * h->max_force_N / fsum : 0.0;
+  }
+}
+
 void jaw_sim_destroy(jaw_sim *s) {
   if (!s) return;
   jaw_world_destroy(s->world);
@@ -73,6 +102,7 @@ void jaw_sim_destroy(jaw_sim *s) {
   free(s->activation);
   free(s->muscle_probe);
   free(s->timings);
+  free(s->muscle_timings);
   free(s);
 }
 
@@ -158,6 +188,16 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
     jaw_sim_destroy(s);
     return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
   }
+  double crit[JAW_MAX_MUSCLES];
+  sim_critical_damping(model, b->mass.mass_kg, crit);
+  s->stiff_hint = "";
+  for (int m = 0; m < s->nm; ++m) {
+    const jaw_hill_params *h = &model->def.muscles[m].hill;
+    if (h->kind == JAW_HILL_THREE_ELEMENT || h->kind == JAW_HILL_LINEAR ||
+        (h->kind == JAW_HILL_ZAJAC && h->elastic_tendon))
+      s->stiff_hint = "; stateful muscle models with stiff series elements (three_element with "
+                      "seed 003's tendon) need substeps of 0.25 ms or less";
+  }
   for (int m = 0; m < s->nm; ++m) {
     s->override_exc[m] = -1;
     const jaw_muscle_def *md = &model->def.muscles[m];
@@ -188,6 +228,8 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
       sf->hill = md->hill;
       sf->hill.opt_length_mm *= scale;
       sf->hill.max_length_mm *= scale;
+      if (!(sf->hill.critical_damping_N_s_mm > 0)) sf->hill.critical_damping_N_s_mm = crit[m];
+      jaw_hill_state_init(&sf->hill, mf->rest_length_mm, &sf->state);
       sf->share = mf->force_share;
     }
   }
@@ -206,7 +248,8 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   if (s->def.record_contact_timing) {
     s->timings_cap = (long)ceil(ss->duration_s / s->h) + 16;
     s->timings = malloc(sizeof(double) * (size_t)s->timings_cap);
-    if (!s->timings) {
+    s->muscle_timings = malloc(sizeof(double) * (size_t)s->timings_cap);
+    if (!s->timings || !s->muscle_timings) {
       jaw_sim_destroy(s);
       return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
     }
@@ -233,8 +276,10 @@ static void get_pose(const jaw_sim *s, body_pose *bp) {
   bp->w = jaw_v3_load(om);
 }
 
-/* Muscle states and forces at the current time and pose; applied to the
- * bodies when `apply` (the substep's pre-tick), probes only otherwise. */
+/* Muscle states and forces at the current time and pose. When `apply` (the
+ * substep's pre-tick) activations and fibre states advance over the substep
+ * and the forces act on the bodies; otherwise only the probes are refreshed
+ * from the current states. */
 static void sim_muscles(jaw_sim *s, int apply) {
   const jaw_model *model = s->model;
   /* 1. excitations at the start of the substep */
@@ -245,8 +290,11 @@ static void sim_muscles(jaw_sim *s, int apply) {
       s->excitation[m] = 0;
   for (int m = 0; m < s->nm; ++m) {
     if (s->override_exc[m] >= 0) s->excitation[m] = s->override_exc[m];
-    /* 2. activation dynamics: instantaneous in this model family */
-    s->activation[m] = s->excitation[m];
+    /* 2. activation dynamics over the substep (src/muscle/activation.c) */
+    const jaw_hill_params *h = &model->def.muscles[m].hill;
+    if (apply)
+      s->activation[m] = jaw_activation_step(s->activation[m], s->excitation[m], s->h,
+                                             h->activation_time_s, h->deactivation_time_s);
   }
   body_pose bp;
   get_pose(s, &bp);
@@ -255,7 +303,7 @@ static void sim_muscles(jaw_sim *s, int apply) {
     int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
     double len = 0, spd = 0, force = 0;
     for (int f = f0; f < f1; ++f) {
-      const sim_fibre *sf = &s->fibres[f];
+      sim_fibre *sf = &s->fibres[f];
       /* 3. fibre end points and velocities from the current pose */
       jaw_v3 o, ov = {0, 0, 0}, in, iv = {0, 0, 0}, r = {0, 0, 0};
       if (sf->origin_dynamic) {
@@ -277,8 +325,10 @@ static void sim_muscles(jaw_sim *s, int apply) {
       if (!(L > 1e-9)) continue;
       jaw_v3 u = jaw_v3_scale(d, 1.0 / L);
       double v = jaw_v3_dot(jaw_v3_sub(iv, ov), u);
-      /* 4. Hill force of the fibre */
-      double F = sf->share * jaw_hill_force(&sf->hill, s->activation[m], L, v);
+      /* 4. Hill force of the fibre over the substep (state advances when applied) */
+      double a = s->activation[m];
+      double F = sf->share * (apply ? jaw_hill_step(&sf->hill, &sf->state, a, L, v, s->h)
+                                    : jaw_hill_state_force(&sf->hill, &sf->state, a, L, v));
       len += L;
       spd += v;
       force += F;
@@ -335,6 +385,7 @@ jaw_status jaw_sim_step(jaw_sim *s, jaw_error *err) {
     if (s->timings && s->timings_n < s->timings_cap) {
       double dd, ds;
       jaw_world_last_timing(s->world, &dd, &ds);
+      s->muscle_timings[s->timings_n] = jaw_world_last_pretick_seconds(s->world);
       s->timings[s->timings_n++] = dd + ds;
     }
     /* 7. probes and numerical checks */
@@ -344,16 +395,16 @@ jaw_status jaw_sim_step(jaw_sim *s, jaw_error *err) {
       s->failed = 1;
       return jaw_error_set(err, JAW_ERR_NUMERIC, model->def.source_file, -1, -1,
                            "numerical blow-up at t = %.4f s: the mandible state became NaN/Inf "
-                           "(try a smaller step_s or more substeps)",
-                           s->t);
+                           "(try a smaller step_s or more substeps%s)",
+                           s->t, s->stiff_hint);
     }
     double speed = jaw_v3_norm(bp.v) + jaw_v3_norm(bp.w) * 100.0;
     if (speed > ss->max_speed_mm_s) {
       s->failed = 1;
       return jaw_error_set(err, JAW_ERR_NUMERIC, model->def.source_file, -1, -1,
                            "runaway velocity at t = %.4f s: %.0f mm/s (limit max_speed_mm_s = %g); "
-                           "check muscle forces and contact settings",
-                           s->t, speed, ss->max_speed_mm_s);
+                           "check muscle forces and contact settings%s",
+                           s->t, speed, ss->max_speed_mm_s, s->stiff_hint);
     }
     const jaw_world_pair_result *pr = jaw_world_pair_results(s->world);
     for (int i = 0; i < s->contacts->num_pairs; ++i)
@@ -405,6 +456,12 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
       out->max_penetration_mm = pr[i].max_penetration_mm;
   }
   jaw_v3_store(jaw_v3_scale(s->skull_reaction_mN, JAW_N_PER_MN), out->skull_reaction_N);
+  out->num_probes = s->contacts->num_probes;
+  for (int k = 0; k < out->num_probes; ++k) {
+    jaw_world_probe_force(s->world, k, out->probe_force_N[k]);
+    for (int i = 0; i < 3; ++i)
+      out->probe_force_N[k][i] *= JAW_N_PER_MN;
+  }
 }
 
 void jaw_sim_get_muscles(const jaw_sim *s, jaw_muscle_probe *out) {
@@ -420,5 +477,10 @@ const jaw_warnings *jaw_sim_warnings(const jaw_sim *s) { return &s->warnings; }
 
 int jaw_sim_contact_timings(const jaw_sim *s, const double **seconds) {
   *seconds = s->timings;
+  return (int)s->timings_n;
+}
+
+int jaw_sim_muscle_timings(const jaw_sim *s, const double **seconds) {
+  *seconds = s->muscle_timings;
   return (int)s->timings_n;
 }

@@ -58,7 +58,7 @@ struct jaw_world {
   double probe_force[JAW_MAX_PROBES][3];
   jaw_world_pretick_fn pretick = nullptr;
   void *pretick_user = nullptr;
-  double detect_s = 0, solve_s = 0;
+  double detect_s = 0, solve_s = 0, pretick_s = 0;
   double dt = 0;
 };
 
@@ -180,7 +180,10 @@ private:
 
 void pretick_cb(btDynamicsWorld *world, btScalar dt) {
   jaw_world *w = static_cast<jaw_world *>(world->getWorldUserInfo());
-  if (w && w->pretick) w->pretick(w->pretick_user, dt);
+  if (!w || !w->pretick) return;
+  double t0 = now_s();
+  w->pretick(w->pretick_user, dt);
+  w->pretick_s = now_s() - t0;
 }
 
 void destroy_all(jaw_world *w) {
@@ -384,3 +387,5 @@ extern "C" void jaw_world_last_timing(const jaw_world *w, double *detect_s, doub
   *detect_s = w->detect_s;
   *solve_s = w->solve_s;
 }
+
+extern "C" double jaw_world_last_pretick_seconds(const jaw_world *w) { return w->pretick_s; }

@@ -54,6 +54,8 @@ const jaw_world_pair_result *jaw_world_pair_results(const jaw_world *w);
 void jaw_world_probe_force(const jaw_world *w, int k, double force[3]);
 /* Seconds spent in contact detection and in the solver during the last substep. */
 void jaw_world_last_timing(const jaw_world *w, double *detect_s, double *solve_s);
+/* Seconds spent in the pre-tick callback (muscles) during the last substep. */
+double jaw_world_last_pretick_seconds(const jaw_world *w);
 
 #ifdef __cplusplus
 }
