@@ -1,6 +1,7 @@
-# The opening task: the openers (anterior digastric, inferior lateral
-# pterygoid) ramp to a plateau and hold it; the maximum inter-incisal opening
-# is the outcome. Used by tmd_opening_sweep.sh with reduced opener strength.
+# The maximal opening task: the openers (anterior digastric, inferior lateral
+# pterygoid) ramp to full activation and hold it; the maximum inter-incisal
+# opening is the outcome. Used by tmd_opening_sweep.sh with reduced opener
+# strength (001 Sec. 4.3.1).
 include: jaw_default.yaml
 name: opening
 simulation:
@@ -10,4 +11,4 @@ simulation:
   gravity_mm_s2: [0, 0, -9810]
 program:
   - {target: digastrics, keyframes: [[0.1, 0.0], [0.3, 1.0], [0.8, 1.0]]}
-  - {target: lateral_pterygoids, keyframes: [[0.1, 0.0], [0.3, 0.4], [0.8, 0.4]]}
+  - {target: lateral_pterygoids, keyframes: [[0.1, 0.0], [0.3, 1.0], [0.8, 1.0]]}

@@ -1,0 +1,50 @@
+/* The TMD opening sweep of 001 Sec. 4.3.1 (Fig. 4.5) on the default model:
+ * maximal opening at full opener strength in the healthy band, little change
+ * down to 50 %, below 35 mm at 17 %, the rest opening of a few mm at 0 %. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "jawsim/jawsim.h"
+#include "sim_util.h"
+
+static void test_opening_vs_strength(void **state) {
+  (void)state;
+  jaw_model_def *def = jaw_model_def_create();
+  jaw_error err;
+  assert_int_equal(jaw_model_def_load(JAW_SOURCE_DIR "/examples/opening.yaml", def, NULL, &err),
+                   JAW_OK);
+  char dir[] = "/tmp/jawsim-tmd-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  jaw_sweep_def sw = jaw_sweep_def_default();
+  sw.target = "openers";
+  const double f[4] = {1.0, 0.5, 0.17, 0.0};
+  sw.num_factors = 4;
+  memcpy(sw.factors, f, sizeof(f));
+  sw.out_dir = dir;
+  jaw_run_summary s[4];
+  jaw_status st = jaw_sweep_strength(def, &sw, s, &err);
+  if (st != JAW_OK) print_error("%s\n", err.message);
+  assert_int_equal(st, JAW_OK);
+  for (int k = 0; k < 4; ++k)
+    print_message("openers x %.2f: opening %.2f mm, condyle forward %.2f mm\n", f[k],
+                  s[k].max_opening_mm, s[k].max_condyle_forward_mm);
+  assert_true(s[0].max_opening_mm >= 35 && s[0].max_opening_mm <= 55);
+  assert_true(s[1].max_opening_mm >= 0.85 * s[0].max_opening_mm);
+  assert_true(s[2].max_opening_mm < 35);
+  assert_true(s[3].max_opening_mm > 0.5 && s[3].max_opening_mm < 8);
+  /* monotonic in strength */
+  for (int k = 1; k < 4; ++k)
+    assert_true(s[k].max_opening_mm < s[k - 1].max_opening_mm);
+  free(def);
+  rm_rf(dir);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_opening_vs_strength)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
