@@ -314,6 +314,6 @@ contact:
   solver_iterations: 50
   erp: 0.2
   pairs:
-    - {name: tmj_left, kind: tmj_left, moving: mandible, fixed: fossa_left, region: {landmark: condyle_left, radius_mm: 12}, friction: 0.0, margin_mm: 0.5}
-    - {name: tmj_right, kind: tmj_right, moving: mandible, fixed: fossa_right, region: {landmark: condyle_right, radius_mm: 12}, friction: 0.0, margin_mm: 0.5}
-    - {name: occlusion, kind: occlusion, moving: lower_teeth, fixed: upper_teeth, friction: 0.0, margin_mm: 0.5}
+    - {name: tmj_left, kind: tmj_left, moving: mandible, fixed: fossa_left, region: {landmark: condyle_left, radius_mm: 12}, friction: 0.0, margin_mm: 0.25}
+    - {name: tmj_right, kind: tmj_right, moving: mandible, fixed: fossa_right, region: {landmark: condyle_right, radius_mm: 12}, friction: 0.0, margin_mm: 0.25}
+    - {name: occlusion, kind: occlusion, moving: lower_teeth, fixed: upper_teeth, friction: 0.0, margin_mm: 0.25}
