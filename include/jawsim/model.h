@@ -75,6 +75,15 @@ typedef struct jaw_curve_def {
   double points_mm[JAW_MAX_CURVE_POINTS][3];
 } jaw_curve_def;
 
+/* ---- Added (issue 3): via points ----
+ * A point the muscle's path passes through, fixed in a body (model frame at
+ * rest, mm). Every fibre runs origin -> via[0] -> ... -> insertion. */
+#define JAW_MAX_VIA 8
+typedef struct jaw_via_point_def {
+  char body[JAW_NAME_LEN];
+  double point_mm[3]; /* model frame at rest, mm */
+} jaw_via_point_def;
+
 /* A muscle: Hill parameters plus origin and insertion curves. */
 typedef struct jaw_muscle_def {
   char name[JAW_NAME_LEN];  /* e.g. "left_superficial_masseter" */
@@ -84,6 +93,10 @@ typedef struct jaw_muscle_def {
   jaw_curve_def origin;     /* usually on the skull */
   jaw_curve_def insertion;  /* usually on the mandible */
   int num_fibres;           /* >= 1 */
+  /* ---- Added (issue 3): via points, in order from origin to insertion
+   * (fibre length = sum of its segments; the tension acts at every point) */
+  int num_via; /* 0..JAW_MAX_VIA */
+  jaw_via_point_def via[JAW_MAX_VIA];
 } jaw_muscle_def;
 
 /* A named group of muscles (openers, closers, ...), for activation programs. */

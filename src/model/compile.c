@@ -188,6 +188,12 @@ static jaw_status build_fibres(jaw_model *m, jaw_error *err) {
                 ob < 0 ? "origin" : "insertion", ob < 0 ? mu->origin.body : mu->insertion.body);
       break;
     }
+    for (int k = 0; k < mu->num_via && st == JAW_OK; ++k)
+      if (jaw_model_def_find_body(&m->def, mu->via[k].body) < 0)
+        st = fail(m, err, JAW_ERR_INVALID, "muscles.via.body", i,
+                  "muscle '%s' via point %d refers to unknown body '%s'", mu->name, k + 1,
+                  mu->via[k].body);
+    if (st != JAW_OK) break;
     if (ob == ib)
       jaw_warnings_add(&m->warnings,
                        "muscle '%s': origin and insertion are on the same body '%s' (no effect)",
@@ -205,7 +211,15 @@ static jaw_status build_fibres(jaw_model *m, jaw_error *err) {
       fb->insertion_body = ib;
       memcpy(fb->origin_mm, o + 3 * k, sizeof(fb->origin_mm));
       memcpy(fb->insertion_mm, in + 3 * k, sizeof(fb->insertion_mm));
-      fb->rest_length_mm = jaw_v3_dist(jaw_v3_load(fb->origin_mm), jaw_v3_load(fb->insertion_mm));
+      /* path length: origin -> via points -> insertion */
+      jaw_v3 prev = jaw_v3_load(fb->origin_mm);
+      fb->rest_length_mm = 0.0;
+      for (int v = 0; v < mu->num_via; ++v) {
+        jaw_v3 p = jaw_v3_load(mu->via[v].point_mm);
+        fb->rest_length_mm += jaw_v3_dist(prev, p);
+        prev = p;
+      }
+      fb->rest_length_mm += jaw_v3_dist(prev, jaw_v3_load(fb->insertion_mm));
       fb->force_share = 1.0 / (double)n;
       if (!(fb->rest_length_mm > 1e-9) || !isfinite(fb->rest_length_mm)) {
         st = fail(m, err, JAW_ERR_INVALID, "muscles.origin", i,

@@ -132,6 +132,27 @@ static jaw_status check_curve(const jaw_model_def *def, jaw_error *err, int mi, 
   return JAW_OK;
 }
 
+/* Via points: 0..JAW_MAX_VIA, each on a body of the model, finite. */
+static jaw_status check_via(const jaw_model_def *def, jaw_error *err, int mi) {
+  const jaw_muscle_def *mu = &def->muscles[mi];
+  if (mu->num_via < 0 || mu->num_via > JAW_MAX_VIA)
+    return bad(def, err, "muscles.via", mi,
+               "muscle '%s': %d via points (need 0..%d, limit JAW_MAX_VIA)", mu->name, mu->num_via,
+               JAW_MAX_VIA);
+  for (int k = 0; k < mu->num_via; ++k) {
+    const jaw_via_point_def *vp = &mu->via[k];
+    if (memchr(vp->body, 0, JAW_NAME_LEN) == NULL || jaw_model_def_find_body(def, vp->body) < 0)
+      return bad(def, err, "muscles.via.body", mi,
+                 "muscle '%s' via point %d refers to unknown body '%.*s'", mu->name, k + 1,
+                 JAW_NAME_LEN - 1, vp->body);
+    for (int a = 0; a < 3; ++a)
+      if (!isfinite(vp->point_mm[a]))
+        return bad(def, err, "muscles.via.point_mm", mi, "muscle '%s' via point %d is not finite",
+                   mu->name, k + 1);
+  }
+  return JAW_OK;
+}
+
 /* Issue-3 Hill parameters: activation dynamics and the constants of the model in use. */
 static jaw_status check_hill(const jaw_model_def *def, jaw_error *err, int i) {
   const char *mn = def->muscles[i].name;
@@ -216,6 +237,7 @@ static jaw_status check_muscles(const jaw_model_def *def, jaw_error *err) {
       return bad(def, err, "muscles.fibres", i, "muscle '%s': fibres must be >= 1", mu->name);
     if ((st = check_curve(def, err, i, "origin", &mu->origin))) return st;
     if ((st = check_curve(def, err, i, "insertion", &mu->insertion))) return st;
+    if ((st = check_via(def, err, i))) return st;
   }
   return JAW_OK;
 }

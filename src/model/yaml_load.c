@@ -10,6 +10,7 @@
 #include "model/model_internal.h"
 #include "model/yaml_attach.h"
 #include "model/yaml_doc.h"
+#include "model/yaml_frames.h"
 #include "model/yaml_schema.h"
 
 #ifndef PATH_MAX
@@ -18,7 +19,7 @@
 
 static const char *const top_keys[] = {
     "name",    "include",    "templates", "bodies",      "landmarks", "muscles", "groups",
-    "contact", "simulation", "program",   "attachments", "strength",  NULL};
+    "contact", "simulation", "program",   "attachments", "strength",  "frames",  NULL};
 
 /* Slot of jaw_yctx.limit_reported used for the strength limit (the schema uses 0..5). */
 #define JAW_Y_LIMIT_STRENGTH 7
@@ -114,6 +115,8 @@ static void load_root(jaw_yctx *c, yaml_node_t *root) {
   } else if (v && !jaw_y_is_null(v)) {
     load_include(c, v);
   }
+  /* frames next: this file's curves and via points may use them */
+  if ((v = jaw_ymap_get(m, "frames"))) jaw_yload_frames(c, v);
   for (int i = 0; i < m->n; ++i) {
     const char *k = jaw_y_text(m->key[i]);
     yaml_node_t *val = m->val[i];
@@ -139,7 +142,7 @@ static void load_root(jaw_yctx *c, yaml_node_t *root) {
     } else if (!strcmp(k, "attachments")) {
       jaw_yload_attachments(c, val);
     }
-    /* "include" was handled first; "templates" only holds anchors. */
+    /* "include" and "frames" were handled first; "templates" only holds anchors. */
   }
   free(m);
 }
@@ -376,6 +379,7 @@ jaw_status jaw_model_def_load(const char *path, jaw_model_def *def, jaw_warnings
   c->problems = problems;
   c->err = err;
   c->first_status = JAW_OK;
+  jaw_yframes_reset();
   jaw_yloc none = {-1, -1, -1};
   load_file(c, path, none);
   if (c->num_files > 0) snprintf(def->base_dir, sizeof(def->base_dir), "%s", c->dirs[0]);

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "model/model_internal.h"
+#include "model/yaml_frames.h"
 #include "model/yaml_schema.h"
 
 /* Array kinds for one "too many" report each. */
@@ -46,8 +47,10 @@ static const char *const muscle_keys[] = {"name",
                                           "fibres",
                                           "origin",
                                           "insertion",
+                                          "via",
                                           NULL};
-static const char *const curve_keys[] = {"body", "curve", "points_mm", NULL};
+static const char *const curve_keys[] = {"body", "curve", "points_mm", "unit", "frame", NULL};
+static const char *const via_keys[] = {"body", "point_mm", "unit", "frame", NULL};
 static const char *const contact_keys[] = {
     "grid_cell_mm", "max_penetration_mm", "solver_iterations", "erp", "pairs", "probes", NULL};
 static const char *const probe_keys[] = {"name", "pair", "landmark", "radius_mm", NULL};
@@ -416,6 +419,8 @@ static void load_curve(jaw_yctx *c, yaml_node_t *node, const char *key, const ch
   int kind;
   if ((v = jaw_ymap_get(&m, "curve")) && jaw_y_enum(c, v, "curve", curve_names, &kind))
     cv->kind = (jaw_curve_kind)kind;
+  jaw_yframe_xform xf; /* `unit` and `frame`: points mapped to the model frame, mm */
+  jaw_yframes_get(c, &m, who, &xf);
   yaml_node_item_t *items;
   int n;
   if ((v = jaw_ymap_need(c, &m, "points_mm", key)) && jaw_y_seq(c, v, "points_mm", &items, &n)) {
@@ -432,10 +437,44 @@ static void load_curve(jaw_yctx *c, yaml_node_t *node, const char *key, const ch
                     "number");
         break;
       }
-      jaw_y_vec3(c, pt, "points_mm", cv->points_mm[k]);
+      if (jaw_y_vec3(c, pt, "points_mm", cv->points_mm[k]))
+        jaw_yframe_apply(&xf, cv->points_mm[k], cv->points_mm[k]);
     }
   }
   jaw_y_pop(c, p);
+}
+
+/* via: list of {body, point_mm, unit, frame}, origin to insertion. */
+static void load_via(jaw_yctx *c, yaml_node_t *node, jaw_muscle_def *mu) {
+  yaml_node_item_t *items;
+  int n;
+  size_t p0 = jaw_y_push(c, "via");
+  if (!jaw_y_seq(c, node, "via", &items, &n)) {
+    jaw_y_pop(c, p0);
+    return;
+  }
+  if (n > JAW_MAX_VIA)
+    jaw_y_error(c, node, "via", "too many via points: %d (limit %s = %d)", n, "JAW_MAX_VIA",
+                JAW_MAX_VIA);
+  for (int k = 0; k < n && k < JAW_MAX_VIA; ++k) {
+    size_t p1 = jaw_y_push(c, "[%d]", k);
+    jaw_ymap m;
+    jaw_via_point_def *vp = &mu->via[k];
+    memset(vp, 0, sizeof(*vp));
+    if (jaw_ymap_open(c, jaw_y_node(c, items[k]), "via point", via_keys, &m)) {
+      char who[96];
+      snprintf(who, sizeof(who), "muscle '%s' via point %d", mu->name, k + 1);
+      get_ref(c, &m, "body", "via point", JAW_YREF_BODY, who, vp->body);
+      jaw_yframe_xform xf;
+      jaw_yframes_get(c, &m, who, &xf);
+      yaml_node_t *v = jaw_ymap_need(c, &m, "point_mm", "via point");
+      if (v && jaw_y_vec3(c, v, "point_mm", vp->point_mm))
+        jaw_yframe_apply(&xf, vp->point_mm, vp->point_mm);
+    }
+    jaw_y_pop(c, p1);
+  }
+  mu->num_via = n < JAW_MAX_VIA ? n : JAW_MAX_VIA;
+  jaw_y_pop(c, p0);
 }
 
 /* Side from the name prefix when not given. */
@@ -552,6 +591,7 @@ static void load_muscle(jaw_yctx *c, yaml_node_t *node, jaw_muscle_def *mu) {
     load_curve(c, v, "origin", mu->name, &mu->origin);
   if ((v = jaw_ymap_need(c, &m, "insertion", "muscle")))
     load_curve(c, v, "insertion", mu->name, &mu->insertion);
+  if ((v = jaw_ymap_get(&m, "via"))) load_via(c, v, mu);
 }
 
 /* muscles: list of muscles. */

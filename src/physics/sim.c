@@ -53,6 +53,10 @@ struct jaw_sim {
   const char *stiff_hint; /* appended to blow-up messages when stateful muscles are in use */
   jaw_v3 skull_reaction_mN;
   jaw_warnings warnings;
+  /* via points of each muscle: body-local (principal frame) if on the dynamic body, else world */
+  int via_n[JAW_MAX_MUSCLES];
+  int via_dynamic[JAW_MAX_MUSCLES][JAW_MAX_VIA];
+  jaw_v3 via_p[JAW_MAX_MUSCLES][JAW_MAX_VIA];
 };
 
 jaw_sim_def jaw_sim_def_default(void) {
@@ -203,6 +207,19 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
     const jaw_muscle_def *md = &model->def.muscles[m];
     int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
     double mean_rest = 0;
+    s->via_n[m] = md->num_via;
+    for (int k = 0; k < md->num_via; ++k) {
+      int vb = jaw_model_find_body(model, md->via[k].body);
+      if (vb < 0) {
+        jaw_sim_destroy(s);
+        return jaw_error_set(err, JAW_ERR_INVALID, model->def.source_file, -1, -1,
+                             "muscle '%s' via point %d: unknown body '%s'", md->name, k + 1,
+                             md->via[k].body);
+      }
+      jaw_v3 p = jaw_v3_load(md->via[k].point_mm);
+      s->via_dynamic[m][k] = vb == model->dynamic_body;
+      s->via_p[m][k] = s->via_dynamic[m][k] ? to_local(s, p) : p;
+    }
     for (int f = f0; f < f1; ++f)
       mean_rest += model->fibres[f].rest_length_mm;
     mean_rest /= (f1 > f0 ? f1 - f0 : 1);
@@ -276,6 +293,21 @@ static void get_pose(const jaw_sim *s, body_pose *bp) {
   bp->w = jaw_v3_load(om);
 }
 
+/* A path point fixed in a body: world position, velocity and offset from
+ * the centre of mass (local if on the dynamic body, else already world). */
+static void path_point(const body_pose *bp, int dynamic, jaw_v3 q, jaw_v3 *p, jaw_v3 *v,
+                       jaw_v3 *r) {
+  if (dynamic) {
+    *r = jaw_mat3_apply(bp->R, q);
+    *p = jaw_v3_add(bp->p, *r);
+    *v = jaw_v3_add(bp->v, jaw_v3_cross(bp->w, *r));
+  } else {
+    *p = q;
+    *v = (jaw_v3){0, 0, 0};
+    *r = jaw_v3_sub(q, bp->p);
+  }
+}
+
 /* Muscle states and forces at the current time and pose. When `apply` (the
  * substep's pre-tick) activations and fibre states advance over the substep
  * and the forces act on the bodies; otherwise only the probes are refreshed
@@ -304,27 +336,28 @@ static void sim_muscles(jaw_sim *s, int apply) {
     double len = 0, spd = 0, force = 0;
     for (int f = f0; f < f1; ++f) {
       sim_fibre *sf = &s->fibres[f];
-      /* 3. fibre end points and velocities from the current pose */
-      jaw_v3 o, ov = {0, 0, 0}, in, iv = {0, 0, 0}, r = {0, 0, 0};
-      if (sf->origin_dynamic) {
-        r = jaw_mat3_apply(bp.R, sf->origin);
-        o = jaw_v3_add(bp.p, r);
-        ov = jaw_v3_add(bp.v, jaw_v3_cross(bp.w, r));
-      } else {
-        o = sf->origin;
+      /* 3. path points (origin, via points, insertion) and velocities from the current pose */
+      jaw_v3 P[JAW_MAX_VIA + 2], V[JAW_MAX_VIA + 2], R[JAW_MAX_VIA + 2], U[JAW_MAX_VIA + 1];
+      int D[JAW_MAX_VIA + 2], np = 0;
+      path_point(&bp, sf->origin_dynamic, sf->origin, &P[np], &V[np], &R[np]);
+      R[np] = jaw_v3_sub(P[np], bp.p); /* as before via points (bit-identical forces) */
+      D[np++] = sf->origin_dynamic;
+      for (int k = 0; k < s->via_n[m]; ++k, ++np) {
+        path_point(&bp, s->via_dynamic[m][k], s->via_p[m][k], &P[np], &V[np], &R[np]);
+        D[np] = s->via_dynamic[m][k];
       }
-      if (sf->insertion_dynamic) {
-        r = jaw_mat3_apply(bp.R, sf->insertion);
-        in = jaw_v3_add(bp.p, r);
-        iv = jaw_v3_add(bp.v, jaw_v3_cross(bp.w, r));
-      } else {
-        in = sf->insertion;
+      path_point(&bp, sf->insertion_dynamic, sf->insertion, &P[np], &V[np], &R[np]);
+      D[np++] = sf->insertion_dynamic;
+      /* length = sum of segment lengths, speed = sum of segment rates */
+      double L = 0, v = 0;
+      for (int k = 0; k + 1 < np; ++k) {
+        jaw_v3 d = jaw_v3_sub(P[k + 1], P[k]);
+        double l = jaw_v3_norm(d);
+        U[k] = l > 1e-12 ? jaw_v3_scale(d, 1.0 / l) : (jaw_v3){0, 0, 0};
+        L += l;
+        v += jaw_v3_dot(jaw_v3_sub(V[k + 1], V[k]), U[k]);
       }
-      jaw_v3 d = jaw_v3_sub(in, o);
-      double L = jaw_v3_norm(d);
       if (!(L > 1e-9)) continue;
-      jaw_v3 u = jaw_v3_scale(d, 1.0 / L);
-      double v = jaw_v3_dot(jaw_v3_sub(iv, ov), u);
       /* 4. Hill force of the fibre over the substep (state advances when applied) */
       double a = s->activation[m];
       double F = sf->share * (apply ? jaw_hill_step(&sf->hill, &sf->state, a, L, v, s->h)
@@ -332,21 +365,20 @@ static void sim_muscles(jaw_sim *s, int apply) {
       len += L;
       spd += v;
       force += F;
-      /* 5. tension pulls the insertion toward the origin and vice versa */
-      jaw_v3 f_ins = jaw_v3_scale(u, -F / JAW_N_PER_MN);
-      double fv[3], rv[3];
-      if (sf->insertion_dynamic) {
-        jaw_v3_store(f_ins, fv);
-        jaw_v3_store(r, rv);
-        if (apply) jaw_world_apply_force(s->world, fv, rv);
-        reaction = jaw_v3_sub(reaction, f_ins);
-      } else {
-        jaw_v3 f_or = jaw_v3_scale(f_ins, -1);
-        jaw_v3 ro = jaw_v3_sub(o, bp.p);
-        jaw_v3_store(f_or, fv);
-        jaw_v3_store(ro, rv);
-        if (apply) jaw_world_apply_force(s->world, fv, rv);
-        reaction = jaw_v3_sub(reaction, f_or);
+      /* 5. the tension pulls every path point toward its neighbours: on the
+       * dynamic body it is applied, on static bodies recorded as reaction */
+      const jaw_v3 zero = {0, 0, 0};
+      for (int k = 0; k < np; ++k) {
+        jaw_v3 dir = jaw_v3_sub(k + 1 < np ? U[k] : zero, k > 0 ? U[k - 1] : zero);
+        jaw_v3 fk = jaw_v3_scale(dir, F / JAW_N_PER_MN);
+        if (D[k]) {
+          double fv[3], rv[3];
+          jaw_v3_store(fk, fv);
+          jaw_v3_store(R[k], rv);
+          if (apply) jaw_world_apply_force(s->world, fv, rv);
+        } else {
+          reaction = jaw_v3_add(reaction, fk);
+        }
       }
     }
     int n = f1 - f0 > 0 ? f1 - f0 : 1;
