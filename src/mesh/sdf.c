@@ -5,55 +5,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/geom.h"
 #include "core/vec.h"
 #include "mesh/sdf.h"
-
-/* Feature of a triangle nearest to a point: 0..2 vertices, 3..5 edges (ab, bc, ca), 6 face. */
-enum { FEAT_A = 0, FEAT_B, FEAT_C, FEAT_AB, FEAT_BC, FEAT_CA, FEAT_FACE };
-
-/* Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5). */
-static jaw_v3 closest_on_triangle(jaw_v3 p, jaw_v3 a, jaw_v3 b, jaw_v3 c, int *feat) {
-  jaw_v3 ab = jaw_v3_sub(b, a), ac = jaw_v3_sub(c, a), ap = jaw_v3_sub(p, a);
-  double d1 = jaw_v3_dot(ab, ap), d2 = jaw_v3_dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) {
-    *feat = FEAT_A;
-    return a;
-  }
-  jaw_v3 bp = jaw_v3_sub(p, b);
-  double d3 = jaw_v3_dot(ab, bp), d4 = jaw_v3_dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) {
-    *feat = FEAT_B;
-    return b;
-  }
-  double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    double v = d1 / (d1 - d3);
-    *feat = FEAT_AB;
-    return jaw_v3_add(a, jaw_v3_scale(ab, v));
-  }
-  jaw_v3 cp = jaw_v3_sub(p, c);
-  double d5 = jaw_v3_dot(ab, cp), d6 = jaw_v3_dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) {
-    *feat = FEAT_C;
-    return c;
-  }
-  double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    double w = d2 / (d2 - d6);
-    *feat = FEAT_CA;
-    return jaw_v3_add(a, jaw_v3_scale(ac, w));
-  }
-  double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    *feat = FEAT_BC;
-    return jaw_v3_add(b, jaw_v3_scale(jaw_v3_sub(c, b), w));
-  }
-  double denom = 1.0 / (va + vb + vc);
-  double v = vb * denom, w = vc * denom;
-  *feat = FEAT_FACE;
-  return jaw_v3_add(a, jaw_v3_add(jaw_v3_scale(ab, v), jaw_v3_scale(ac, w)));
-}
 
 /* Pseudo-normals of a mesh: per face, per vertex (angle-weighted), per triangle edge. */
 typedef struct pseudo_normals {
@@ -123,12 +77,12 @@ static int build_normals(const jaw_mesh *m, pseudo_normals *pn) {
 
 static jaw_v3 feature_normal(const pseudo_normals *pn, const int *T, int t, int feat) {
   switch (feat) {
-  case FEAT_A: return pn->vert[T[0]];
-  case FEAT_B: return pn->vert[T[1]];
-  case FEAT_C: return pn->vert[T[2]];
-  case FEAT_AB: return pn->edge[3 * t + 0];
-  case FEAT_BC: return pn->edge[3 * t + 1];
-  case FEAT_CA: return pn->edge[3 * t + 2];
+  case JAW_FEAT_A: return pn->vert[T[0]];
+  case JAW_FEAT_B: return pn->vert[T[1]];
+  case JAW_FEAT_C: return pn->vert[T[2]];
+  case JAW_FEAT_AB: return pn->edge[3 * t + 0];
+  case JAW_FEAT_BC: return pn->edge[3 * t + 1];
+  case JAW_FEAT_CA: return pn->edge[3 * t + 2];
   default: return pn->face[t];
   }
 }
@@ -140,7 +94,7 @@ static double tri_signed_distance(const jaw_mesh *m, const pseudo_normals *pn, i
   jaw_v3 b = jaw_v3_load(&m->vertices[3 * T[1]]);
   jaw_v3 c = jaw_v3_load(&m->vertices[3 * T[2]]);
   int feat;
-  jaw_v3 q = closest_on_triangle(p, a, b, c, &feat);
+  jaw_v3 q = jaw_closest_on_triangle(p, a, b, c, &feat);
   jaw_v3 d = jaw_v3_sub(p, q);
   double dist = jaw_v3_norm(d);
   jaw_v3 n = feature_normal(pn, T, t, feat);

@@ -4,37 +4,13 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/geom.h"
 #include "core/vec.h"
 #include "model/attach.h"
 
-/* Squared distance from p to triangle abc and the closest point (Ericson 5.1.5). */
+/* Squared distance from p to triangle abc and the closest point. */
 static double closest_tri(jaw_v3 p, jaw_v3 a, jaw_v3 b, jaw_v3 c, jaw_v3 *q) {
-  jaw_v3 ab = jaw_v3_sub(b, a), ac = jaw_v3_sub(c, a), ap = jaw_v3_sub(p, a);
-  double d1 = jaw_v3_dot(ab, ap), d2 = jaw_v3_dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0)
-    *q = a;
-  else {
-    jaw_v3 bp = jaw_v3_sub(p, b);
-    double d3 = jaw_v3_dot(ab, bp), d4 = jaw_v3_dot(ac, bp);
-    double vc = d1 * d4 - d3 * d2;
-    jaw_v3 cp = jaw_v3_sub(p, c);
-    double d5 = jaw_v3_dot(ab, cp), d6 = jaw_v3_dot(ac, cp);
-    double vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
-    if (d3 >= 0 && d4 <= d3)
-      *q = b;
-    else if (vc <= 0 && d1 >= 0 && d3 <= 0)
-      *q = jaw_v3_add(a, jaw_v3_scale(ab, d1 / (d1 - d3)));
-    else if (d6 >= 0 && d5 <= d6)
-      *q = c;
-    else if (vb <= 0 && d2 >= 0 && d6 <= 0)
-      *q = jaw_v3_add(a, jaw_v3_scale(ac, d2 / (d2 - d6)));
-    else if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-      *q = jaw_v3_add(b, jaw_v3_scale(jaw_v3_sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
-    else {
-      double den = 1.0 / (va + vb + vc);
-      *q = jaw_v3_add(a, jaw_v3_add(jaw_v3_scale(ab, vb * den), jaw_v3_scale(ac, vc * den)));
-    }
-  }
+  *q = jaw_closest_on_triangle(p, a, b, c, NULL);
   jaw_v3 d = jaw_v3_sub(p, *q);
   return jaw_v3_dot(d, d);
 }
@@ -88,9 +64,26 @@ static int near_body_boxes(const jaw_model *m, int b, const double p[3], double 
   return 0;
 }
 
+/* Warn about one via point off its body's surface. */
+static void check_via(jaw_model *m, const jaw_muscle_def *mu, int k, double tol) {
+  const jaw_via_point_def *v = &mu->via[k];
+  int b = jaw_model_find_body(m, v->body);
+  if (b < 0 || !near_body_boxes(m, b, v->point_mm, JAW_ATTACH_UNMODELLED_MM)) return;
+  double q[3];
+  double d = jaw_attach_nearest(m, b, v->point_mm, q);
+  if (d > tol)
+    jaw_warnings_add(&m->warnings,
+                     "muscle '%s': via point %d (%.2f, %.2f, %.2f) mm is %.2f mm from the surface "
+                     "of '%s' (tolerance %.1f mm)",
+                     mu->name, k + 1, v->point_mm[0], v->point_mm[1], v->point_mm[2], d, v->body,
+                     tol);
+}
+
 void jaw_attach_check(jaw_model *m, double tol) {
   for (int i = 0; i < m->def.num_muscles; ++i) {
     const jaw_muscle_def *mu = &m->def.muscles[i];
+    for (int k = 0; k < mu->num_via; ++k)
+      check_via(m, mu, k, tol);
     const jaw_curve_def *curves[2] = {&mu->origin, &mu->insertion};
     const char *what[2] = {"origin", "insertion"};
     for (int c = 0; c < 2; ++c) {
@@ -116,6 +109,13 @@ void jaw_attach_check(jaw_model *m, double tol) {
 void jaw_attach_snap(jaw_model *m) {
   for (int i = 0; i < m->def.num_muscles; ++i) {
     jaw_muscle_def *mu = &m->def.muscles[i];
+    for (int k = 0; k < mu->num_via; ++k) {
+      jaw_via_point_def *v = &mu->via[k];
+      int b = jaw_model_find_body(m, v->body);
+      if (b < 0 || !near_body_boxes(m, b, v->point_mm, JAW_ATTACH_UNMODELLED_MM)) continue;
+      double q[3];
+      if (jaw_attach_nearest(m, b, v->point_mm, q) > 0) memcpy(v->point_mm, q, sizeof(q));
+    }
     jaw_curve_def *curves[2] = {&mu->origin, &mu->insertion};
     for (int c = 0; c < 2; ++c) {
       int b = jaw_model_find_body(m, curves[c]->body);
