@@ -14,18 +14,7 @@
 
 /* A closed 20 x 20 x 20 mm box centred at c, as OBJ. */
 static void write_box(const char *path, double cx, double cy, double cz) {
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  for (int i = 0; i < 8; ++i)
-    fprintf(f, "v %g %g %g\n", cx + (i & 1 ? 10 : -10), cy + (i & 2 ? 10 : -10),
-            cz + (i & 4 ? 10 : -10));
-  static const int q[6][4] = {{1, 3, 4, 2}, {5, 6, 8, 7}, {1, 2, 6, 5},
-                              {3, 7, 8, 4}, {1, 5, 7, 3}, {2, 4, 8, 6}};
-  for (int k = 0; k < 6; ++k) {
-    fprintf(f, "f %d %d %d\n", q[k][0], q[k][1], q[k][2]);
-    fprintf(f, "f %d %d %d\n", q[k][0], q[k][2], q[k][3]);
-  }
-  fclose(f);
+  assert_int_equal(write_box_obj(path, cx, cy, cz, 10), 0);
 }
 
 static jaw_model *load_model(const char *dir, const char *attach) {

@@ -101,6 +101,20 @@ static double tri_signed_distance(const jaw_mesh *m, const pseudo_normals *pn, i
   return jaw_v3_dot(d, n) < 0 ? -dist : dist;
 }
 
+/* Face neighbours of grid node i (x fastest) that lie inside the grid. */
+static int face_neighbours(const int dims[3], size_t i, size_t out[6]) {
+  /* order +x, -x, +y, -y, +z, -z */
+  size_t sy = (size_t)dims[0], sz = (size_t)dims[0] * (size_t)dims[1];
+  int c[3] = {(int)(i % sy), (int)((i / sy) % (size_t)dims[1]), (int)(i / sz)};
+  size_t step[3] = {1, sy, sz};
+  int n = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (c[a] < dims[a] - 1) out[n++] = i + step[a];
+    if (c[a] > 0) out[n++] = i - step[a];
+  }
+  return n;
+}
+
 void jaw_sdf_destroy(jaw_sdf *s) {
   if (!s) return;
   free(s->d);
@@ -195,17 +209,15 @@ jaw_status jaw_sdf_build(const jaw_mesh *m, double cell, double band, jaw_sdf **
     size_t i = (size_t)queue[qh];
     qh = (qh + 1) % (N + 1);
     inq[i] = 0;
-    int x = (int)(i % (size_t)sy), y = (int)((i / (size_t)sy) % (size_t)s->ny),
-        z = (int)(i / (size_t)sz);
     int t = tri[i];
-    static const int off[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-    for (int k = 0; k < 6; ++k) {
-      int X = x + off[k][0], Y = y + off[k][1], Z = z + off[k][2];
-      if (X < 0 || Y < 0 || Z < 0 || X >= dims[0] || Y >= dims[1] || Z >= dims[2]) continue;
-      size_t j = (size_t)X + (size_t)sy * Y + (size_t)sz * Z;
+    size_t nb[6];
+    int nn = face_neighbours(dims, i, nb);
+    for (int k = 0; k < nn; ++k) {
+      size_t j = nb[k];
       if (tri[j] == t) continue;
-      jaw_v3 p = {s->origin[0] + X * cell, s->origin[1] + Y * cell, s->origin[2] + Z * cell};
+      size_t X = j % (size_t)sy, Y = (j / (size_t)sy) % (size_t)s->ny, Z = j / (size_t)sz;
+      jaw_v3 p = {s->origin[0] + (double)X * cell, s->origin[1] + (double)Y * cell,
+                  s->origin[2] + (double)Z * cell};
       double d = tri_signed_distance(m, &pn, t, p);
       /* strict improvement beyond float rounding, or two triangles sharing the
        * nearest edge would hand a node back and forth forever */
@@ -241,14 +253,10 @@ jaw_status jaw_sdf_build(const jaw_mesh *m, double cell, double band, jaw_sdf **
       }
   while (qh < qt) {
     size_t i = (size_t)queue[qh++];
-    int x = (int)(i % (size_t)sy), y = (int)((i / (size_t)sy) % (size_t)s->ny),
-        z = (int)(i / (size_t)sz);
-    static const int off[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-    for (int k = 0; k < 6; ++k) {
-      int X = x + off[k][0], Y = y + off[k][1], Z = z + off[k][2];
-      if (X < 0 || Y < 0 || Z < 0 || X >= dims[0] || Y >= dims[1] || Z >= dims[2]) continue;
-      size_t j = (size_t)X + (size_t)sy * Y + (size_t)sz * Z;
+    size_t nb[6];
+    int nn = face_neighbours(dims, i, nb);
+    for (int k = 0; k < nn; ++k) {
+      size_t j = nb[k];
       if (outside[j] || tri[j] >= 0) continue; /* the band stops the fill */
       outside[j] = 1;
       queue[qt++] = (int)j;

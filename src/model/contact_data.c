@@ -3,16 +3,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "core/vec.h"
 #include "model/contact_data.h"
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void jaw_contact_data_destroy(jaw_contact_data *c) {
   if (!c) return;
@@ -89,7 +82,6 @@ static int build_patches(jaw_contact_pair_data *p) {
 
 jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out,
                                   jaw_warnings *warnings, jaw_error *err) {
-  double t0 = now_s();
   *out = NULL;
   jaw_contact_data *c = calloc(1, sizeof(*c));
   if (!c) return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "contact: out of memory");
@@ -191,7 +183,6 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
       jaw_warnings_add(warnings, "probe '%s': no patch of pair '%s' lies within %g mm of '%s'",
                        pr->name, pr->pair, pr->radius_mm, pr->landmark);
   }
-  c->build_seconds = now_s() - t0;
   *out = c;
   return JAW_OK;
 }

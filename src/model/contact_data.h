@@ -33,7 +33,6 @@ typedef struct jaw_contact_data {
   int num_pairs;
   int num_probes; /* = model def num_probes */
   jaw_contact_pair_data pairs[JAW_MAX_CONTACTS];
-  double build_seconds; /* wall time spent building */
 } jaw_contact_data;
 
 /* Build grids and sample points for every contact pair of a compiled model. */

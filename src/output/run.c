@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "jawsim/output.h"
+#include "output/fs.h"
 #include "output/json.h"
 
 static double now_s(void) {
@@ -40,19 +41,6 @@ static void files_abort(run_files *rf) {
     rf->fp[i] = NULL;
     if (rf->tmp[i][0]) unlink(rf->tmp[i]);
   }
-}
-
-static int mkdir_p(const char *dir) {
-  char buf[1024];
-  snprintf(buf, sizeof(buf), "%s", dir);
-  for (char *p = buf + 1; *p; ++p)
-    if (*p == '/') {
-      *p = 0;
-      if (mkdir(buf, 0755) != 0 && errno != EEXIST) return -1;
-      *p = '/';
-    }
-  if (mkdir(buf, 0755) != 0 && errno != EEXIST) return -1;
-  return 0;
 }
 
 static double dist3(const double *a, const double *b) {
@@ -171,7 +159,7 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   memset(&rf, 0, sizeof(rf));
   int write = d.write_files && d.out_dir;
   if (write) {
-    if (mkdir_p(d.out_dir) != 0)
+    if (jaw_mkdir_p(d.out_dir) != 0)
       return jaw_error_set(err, JAW_ERR_IO, d.out_dir, -1, -1, "cannot create output directory: %s",
                            strerror(errno));
     for (int i = 0; i < NFILES; ++i) {
@@ -258,11 +246,6 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   sum.final_incisal_offset_mm = dist3(s.incisal_mm, s0.incisal_mm);
   sum.final_occlusal_force_N = norm3(s.contact[JAW_CONTACT_OCCLUSION].force_N);
   sum.final_occlusal_contacts = s.contact[JAW_CONTACT_OCCLUSION].count;
-  jaw_sim_get_state(sim, &s);
-  {
-    const double *tm;
-    (void)jaw_sim_contact_timings(sim, &tm);
-  }
   sum.substeps =
       (long)floor(sum.sim_time_s / (model->def.sim.step_s / model->def.sim.substeps) + 0.5);
   jaw_warnings_merge(&sum.warnings, jaw_sim_warnings(sim));

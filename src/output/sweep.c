@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "jawsim/output.h"
+#include "output/fs.h"
 
 jaw_sweep_def jaw_sweep_def_default(void) {
   jaw_sweep_def d;
@@ -14,38 +15,13 @@ jaw_sweep_def jaw_sweep_def_default(void) {
   return d;
 }
 
-/* mkdir -p */
-static int mkdir_one(const char *dir) {
-  char buf[1024];
-  snprintf(buf, sizeof(buf), "%s", dir);
-  for (char *p = buf + 1; *p; ++p)
-    if (*p == '/') {
-      *p = 0;
-      if (mkdir(buf, 0755) != 0 && errno != EEXIST) return -1;
-      *p = '/';
-    }
-  if (mkdir(buf, 0755) != 0 && errno != EEXIST) return -1;
+/* Is `target` a muscle or a group of the def? */
+static int is_target(const jaw_model_def *def, const char *target) {
+  for (int i = 0; i < def->num_muscles; ++i)
+    if (!strcmp(def->muscles[i].name, target)) return 1;
+  for (int g = 0; g < def->num_groups; ++g)
+    if (!strcmp(def->groups[g].name, target)) return 1;
   return 0;
-}
-
-/* Members of `target` (a muscle or a group) as flags over the def's muscles,
- * resolved by compiling the def once. Returns the number of members. */
-static int resolve_target(const jaw_model *m, const char *target, unsigned char *member) {
-  memset(member, 0, JAW_MAX_MUSCLES);
-  int mi = jaw_model_find_muscle(m, target);
-  if (mi >= 0) {
-    member[mi] = 1;
-    return 1;
-  }
-  int g = jaw_model_find_group(m, target);
-  if (g < 0) return 0;
-  int n = 0;
-  for (int i = 0; i < m->def.num_muscles; ++i)
-    if (m->group_muscles[g][i]) {
-      member[i] = 1;
-      n++;
-    }
-  return n;
 }
 
 jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
@@ -60,16 +36,15 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
       return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
                            "sweep: strength factor %d is %g; factors must be >= 0", k + 1,
                            sw->factors[k]);
-  jaw_model *base = NULL;
-  jaw_status st = jaw_model_compile(def, &base, err);
-  if (st != JAW_OK) return st;
-  unsigned char member[JAW_MAX_MUSCLES];
-  int nmem = resolve_target(base, sw->target, member);
-  jaw_model_destroy(base);
-  if (nmem == 0)
+  if (!is_target(def, sw->target))
     return jaw_error_set(err, JAW_ERR_INVALID, def->source_file, -1, -1,
                          "sweep: '%s' is neither a muscle nor a group of the model", sw->target);
-  if (mkdir_one(sw->out_dir) != 0)
+  if (def->num_strength >= JAW_MAX_STRENGTH)
+    return jaw_error_set(err, JAW_ERR_INVALID, def->source_file, -1, -1,
+                         "sweep: the model already has JAW_MAX_STRENGTH = %d strength entries",
+                         JAW_MAX_STRENGTH);
+  jaw_status st = JAW_OK;
+  if (jaw_mkdir_p(sw->out_dir) != 0)
     return jaw_error_set(err, JAW_ERR_IO, sw->out_dir, -1, -1, "cannot create directory: %s",
                          strerror(errno));
   char csv_tmp[1200], csv_final[1200];
@@ -91,10 +66,11 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
     return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "sweep: out of memory");
   }
   for (int k = 0; k < sw->num_factors && st == JAW_OK; ++k) {
-    /* a copy of the def with the target's forces scaled */
+    /* a copy of the def with one more strength entry: the target x factor */
     *d = *def;
-    for (int i = 0; i < d->num_muscles; ++i)
-      if (member[i]) d->muscles[i].hill.max_force_N *= sw->factors[k];
+    jaw_strength_def *sd = &d->strength[d->num_strength++];
+    snprintf(sd->target, sizeof(sd->target), "%s", sw->target);
+    sd->factor = sw->factors[k];
     jaw_model *m = NULL;
     st = jaw_model_compile(d, &m, err);
     if (st != JAW_OK) break;

@@ -15,6 +15,10 @@
 #include "model/contact_data.h"
 #include "physics/world.h"
 
+/* Runaway guard: angular speed counts as the speed of a point this far (mm)
+ * from the centre of mass, about the jaw's size. */
+#define JAW_RUNAWAY_LEVER_MM 100.0
+
 /* Newton per engine force unit (kg mm/s^2 = mN). */
 #define JAW_N_PER_MN 1e-3
 
@@ -49,7 +53,6 @@ struct jaw_sim {
   double *muscle_timings; /* pre-tick (muscle layer) seconds per substep */
   long timings_cap, timings_n;
   int failed;
-  jaw_sim_state state;
   const char *stiff_hint; /* appended to blow-up messages when stateful muscles are in use */
   jaw_v3 skull_reaction_mN;
   jaw_warnings warnings;
@@ -272,7 +275,6 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
     }
   }
   sim_muscles(s, 0);
-  jaw_sim_get_state(s, &s->state);
   *out = s;
   return JAW_OK;
 }
@@ -430,7 +432,7 @@ jaw_status jaw_sim_step(jaw_sim *s, jaw_error *err) {
                            "(try a smaller step_s or more substeps%s)",
                            s->t, s->stiff_hint);
     }
-    double speed = jaw_v3_norm(bp.v) + jaw_v3_norm(bp.w) * 100.0;
+    double speed = jaw_v3_norm(bp.v) + jaw_v3_norm(bp.w) * JAW_RUNAWAY_LEVER_MM;
     if (speed > ss->max_speed_mm_s) {
       s->failed = 1;
       return jaw_error_set(err, JAW_ERR_NUMERIC, model->def.source_file, -1, -1,
@@ -449,7 +451,6 @@ jaw_status jaw_sim_step(jaw_sim *s, jaw_error *err) {
                              model->def.contact.max_penetration_mm);
       }
   }
-  jaw_sim_get_state(s, &s->state);
   return JAW_OK;
 }
 
