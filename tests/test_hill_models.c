@@ -17,6 +17,7 @@
 #include "jawsim/model.h"
 #include "jawsim/muscle.h"
 #include "model/model_internal.h"
+#include "muscle/hill_internal.h"
 
 #define PI 3.14159265358979323846
 
@@ -264,10 +265,11 @@ static void test_three_element_matches_003_ode(void **state) {
  * activation T rises as 1 - exp(-t/tau), tau = B/k2 = B l2 / (100 Fmax):
  * 95 % at 3 tau. 003 says the muscle reaches its maximum about 0.14 s after
  * full activation. */
-static double te_t95(double dashpot_s_per_mm, double *final_N) {
+static double te_t95(double dashpot_s_per_mm, double rise_time_s, double *final_N) {
   jaw_hill_params p = te_params();
   p.max_force_N = 190.4;
   p.dashpot_s_per_mm = dashpot_s_per_mm;
+  p.rise_time_s = rise_time_s;
   p.damping_N_s_mm = 0.0;
   double o[3] = {41.501, -5.996, -8.85}, in[3] = {15.616, -48.498, 1.675};
   double L0 = sqrt((o[0] - in[0]) * (o[0] - in[0]) + (o[1] - in[1]) * (o[1] - in[1]) +
@@ -288,16 +290,28 @@ static void test_three_element_isometric_rise(void **state) {
   double fin;
   /* 003's constants as stated in SI (B = 5 Fmax N s/m = 0.005 Fmax N s/mm):
    * tau = 0.9520 / 2245.9 = 0.424 ms -> t95 = 1.27 ms */
-  double t_si = te_t95(0.005, &fin);
+  double t_si = te_t95(0.005, 0.0, &fin);
   double tau_si = 0.005 * 190.4 / (100.0 * 190.4 / (50.86480958 / 6.0));
   /* the same number read with lengths in cm (B = 5 Fmax N s/cm = 0.5 Fmax N s/mm):
-   * tau = 42.4 ms -> t95 = 0.127 s, 003's stated calibration */
-  double t_cm = te_t95(0.5, &fin);
+   * tau = 42.4 ms -> t95 = 0.127 s */
+  double t_cm = te_t95(0.5, 0.0, &fin);
+  /* 003's calibration itself (rise_time_s: 0.14): B = 0.14 k2 / ln 20 = 104.96 N s/mm,
+   * simulated by backward Euler at 10 us; dashpot_s_per_mm is then ignored */
+  double t_cal = te_t95(0.005, 0.14, &fin);
+  jaw_hill_params q = te_params();
+  q.max_force_N = 190.4;
+  q.rise_time_s = 0.14;
+  double k1, k2, B;
+  jaw_three_element_constants(&q, 50.86480958, &k1, &k2, &B);
   print_message("003 isometric rise to 95 %%: B = 5 Fmax N s/m (default): %.5f s (3 tau = %.5f "
-                "s); B = 5 Fmax N s/cm: %.4f s (003: about 0.14 s)\n",
-                t_si, 3.0 * tau_si, t_cm);
+                "s); B = 5 Fmax N s/cm: %.4f s; rise_time_s 0.14 (B = %.2f N s/mm): %.4f s "
+                "(003: about 0.14 s)\n",
+                t_si, 3.0 * tau_si, t_cm, B, t_cal);
   assert_float_equal(t_si, 3.0 * tau_si, 0.02 * 3.0 * tau_si);
   assert_true(t_cm >= 0.10 && t_cm <= 0.20);
+  assert_float_equal(B, 0.14 * (100.0 * 190.4 / (50.86480958 / 6.0)) / log(20.0), 1e-9);
+  assert_true(t_cal >= 0.10 && t_cal <= 0.20);
+  assert_float_equal(t_cal, 0.14, 0.002);
 }
 
 /* ---- linear (002) ---- */
@@ -508,8 +522,20 @@ static void test_yaml_models(void **state) {
   h = &d->muscles[0].hill;
   assert_int_equal(h->kind, JAW_HILL_THREE_ELEMENT);
   assert_true(fabs(h->tendon_ratio - 1.0 / 6.0) < 1e-15 && h->series_stiffness == 100.0);
-  assert_true(h->dashpot_s_per_mm == 0.5);
+  assert_true(h->dashpot_s_per_mm == 0.5 && h->rise_time_s == 0.0);
   assert_int_equal(jaw_model_def_validate(d, NULL), JAW_OK);
+  /* 003's rise-time calibration, exclusive with an explicit dashpot, three_element only */
+  assert_int_equal(load_muscle_yaml("    model: three_element\n    rise_time_s: 0.14\n", d, &w),
+                   JAW_OK);
+  assert_true(d->muscles[0].hill.rise_time_s == 0.14);
+  assert_int_equal(load_muscle_yaml("    model: three_element\n    rise_time_s: 0.14\n"
+                                    "    dashpot_s_per_mm: 0.5\n",
+                                    d, &w),
+                   JAW_ERR_INVALID);
+  assert_true(has_problem(&w, "not both"));
+  assert_int_equal(load_muscle_yaml("    model: linear\n    rise_time_s: 0.14\n", d, &w),
+                   JAW_ERR_INVALID);
+  assert_true(has_problem(&w, "'rise_time_s' applies to model three_element, not linear"));
   /* linear */
   assert_int_equal(load_muscle_yaml("    model: linear\n    width_ratio: 0.3\n"
                                     "    series_stiffness: 30\n",

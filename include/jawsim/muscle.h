@@ -62,6 +62,11 @@ typedef struct jaw_hill_params {
   double series_stiffness;   /* dimensionless (default 100 three_element, 20 linear) */
   double dashpot_s_per_mm;   /* B / Fmax, s/mm (default 0.005 = 5 Fmax N s/m, seed 003) */
   double width_ratio;        /* LINEAR: x_l / x* of the attenuation 1 - (x - x*)^2 / x_l^2 (0.5) */
+  /* THREE_ELEMENT: 003's calibration of B (Sec. 4.2.2), s. > 0: B is chosen per fibre so
+   * that its isometric tension at the rest length rises to 95 % of the final value this
+   * long after a step to full activation, B = rise_time_s k2 / ln 20 (k1 is off while the
+   * fibre shortens), and dashpot_s_per_mm is ignored. 0 (default): B = dashpot_s_per_mm Fmax. */
+  double rise_time_s;
 } jaw_hill_params;
 
 jaw_hill_params jaw_hill_params_default(void);

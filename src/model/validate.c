@@ -194,6 +194,8 @@ static jaw_status check_hill(const jaw_model_def *def, jaw_error *err, int i) {
                  "dashpot_s_per_mm >= 0",
                  mn);
   }
+  if (h->kind == JAW_HILL_THREE_ELEMENT && !in_range(h->rise_time_s, 0, 0, INFINITY, 1))
+    return bad(def, err, "muscles.rise_time_s", i, "muscle '%s': rise_time_s must be >= 0", mn);
   if (h->kind == JAW_HILL_THREE_ELEMENT && !(h->tendon_ratio > 0))
     return bad(def, err, "muscles.tendon_ratio", i,
                "muscle '%s': model three_element needs tendon_ratio > 0 (003: 1/6)", mn);

@@ -43,6 +43,7 @@ static const char *const muscle_keys[] = {"name",
                                           "parallel_stiffness",
                                           "series_stiffness",
                                           "dashpot_s_per_mm",
+                                          "rise_time_s",
                                           "width_ratio",
                                           "fibres",
                                           "origin",
@@ -507,6 +508,7 @@ static const struct {
     {"parallel_stiffness", 0xC, "three_element and linear"},
     {"series_stiffness", 0xC, "three_element and linear"},
     {"dashpot_s_per_mm", 0xC, "three_element and linear"},
+    {"rise_time_s", 0x4, "three_element"},
     {"width_ratio", 0x8, "linear"},
 };
 
@@ -541,6 +543,11 @@ static void load_hill_params(jaw_yctx *c, const jaw_ymap *m, jaw_hill_params *h)
   get_num(c, m, "parallel_stiffness", "muscle", 0, R_NONNEG, &h->parallel_stiffness);
   get_num(c, m, "series_stiffness", "muscle", 0, R_POS, &h->series_stiffness);
   get_num(c, m, "dashpot_s_per_mm", "muscle", 0, R_NONNEG, &h->dashpot_s_per_mm);
+  if (get_num(c, m, "rise_time_s", "muscle", 0, R_NONNEG, &h->rise_time_s) &&
+      jaw_ymap_get(m, "dashpot_s_per_mm"))
+    jaw_y_error(c, jaw_ymap_get(m, "rise_time_s"), "rise_time_s",
+                "give either rise_time_s (B calibrated from the isometric rise) or "
+                "dashpot_s_per_mm, not both");
   get_num(c, m, "width_ratio", "muscle", 0, R_POS, &h->width_ratio);
   /* the series spring of three_element sits on the tendon: it needs one */
   if (h->kind == JAW_HILL_THREE_ELEMENT && !(h->tendon_ratio > 0.0))

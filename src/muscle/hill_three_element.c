@@ -12,6 +12,8 @@
  * Constants (003 Sec. 4.2.1-4.2.2): L0 = length in the closed jaw (no tension
  * there), l1 : l2 = 5 : 1 (tendon_ratio 1/6), F(a) = a Fmax,
  *   k1 = 0.5977 Fmax / l1, k2 = 100 Fmax / l2, B = 5 Fmax (SI: N s/m).
+ * Or B from 003's own calibration (rise_time_s > 0): B = t95 k2 / ln 20, so the
+ * isometric tension at the rest length reaches 95 % at t95 (003: about 0.14 s).
  *
  * Integration per step dt, to the predicted path extension D at the end of
  * the step: backward Euler in x = dl1 (equivalent to backward Euler in T
@@ -85,7 +87,9 @@ void jaw_three_element_constants(const jaw_hill_params *p, double L0, double *k1
   double l1 = (1.0 - p->tendon_ratio) * L0, l2 = p->tendon_ratio * L0;
   *k1 = l1 > 0.0 ? p->parallel_stiffness * p->max_force_N / l1 : 0.0;
   *k2 = l2 > 0.0 ? p->series_stiffness * p->max_force_N / l2 : INFINITY;
-  *b = p->dashpot_s_per_mm * p->max_force_N;
+  /* 003's calibration: tension 1 - exp(-t k2 / B) reaches 95 % at t = (B / k2) ln 20 */
+  *b = p->rise_time_s > 0.0 && isfinite(*k2) ? p->rise_time_s * *k2 / log(20.0)
+                                             : p->dashpot_s_per_mm * p->max_force_N;
 }
 
 /* One backward-Euler step to path length L (the state holds l1 = (1 - r) L0 + x). */
