@@ -6,9 +6,6 @@
 #include "jawsim/model.h"
 #include "mesh/sdf.h"
 
-/* Edge of a contact patch, mm: one contact per patch and time step. */
-#define JAW_CONTACT_PATCH_MM 1.0
-
 /* Edge of a contact patch, mm: one contact per patch and substep. */
 #define JAW_CONTACT_PATCH_MM 1.0
 

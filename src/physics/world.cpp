@@ -4,6 +4,7 @@
 // to Bullet's sequential-impulse solver through persistent manifolds.
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <ctime>
@@ -29,6 +30,9 @@ double now_s() {
 // Bullet keeps at most 4 points per manifold; a pair gets as many manifolds as it needs.
 constexpr int kPointsPerManifold = 4;
 
+// Narrowest speculative contact margin, mm (resting contacts sit within it).
+constexpr double kMarginFloorMm = 0.02;
+
 struct PairState {
   const jaw_contact_pair_data *data = nullptr;
   const double *local = nullptr; // body-frame sample points
@@ -36,6 +40,12 @@ struct PairState {
   std::vector<btPersistentManifold *> manifolds;
   std::vector<double> prev_impulse; // warm start per sample point
   int used = 0;                     // slots filled this substep
+  // Temporal culling: no point of the pair moves more than `travel` (mm, summed over
+  // substeps) and the trilinear distance is sqrt(3)-Lipschitz, so a patch whose distance
+  // test failed with slack s cannot pass again before travel grows by s / sqrt(3).
+  double rmax = 0;             // largest distance of a pair point from the body origin, mm
+  double travel = 0;           // bound on every point's summed displacement so far, mm
+  std::vector<double> recheck; // per patch: re-examine once travel reaches this, mm
 };
 
 class JawWorld;
@@ -60,6 +70,8 @@ struct jaw_world {
   void *pretick_user = nullptr;
   double detect_s = 0, solve_s = 0, pretick_s = 0;
   double dt = 0;
+  btTransform prev_T;     // body pose at the last contact generation
+  bool have_prev = false; // prev_T is set
 };
 
 namespace {
@@ -111,8 +123,30 @@ private:
     const btTransform &T = w->body->getWorldTransform();
     const btMatrix3x3 &R = T.getBasis();
     const btVector3 &o = T.getOrigin();
+    // displacement bound since the last substep: |do| + |R_prev^T R - I|_F r (>= chord)
+    double move_o = 0, move_r = 0;
+    if (w->have_prev) {
+      move_o = (o - w->prev_T.getOrigin()).length();
+      btMatrix3x3 Rr = w->prev_T.getBasis().transposeTimes(R);
+      double tr = Rr[0][0] + Rr[1][1] + Rr[2][2];
+      move_r = std::sqrt(std::max(0.0, 2.0 * (3.0 - tr)));
+    }
+    w->prev_T = T;
+    w->have_prev = true;
+    const double inv_lip = 1.0 / std::sqrt(3.0) * (1.0 - 1e-9); // rounding headroom
     for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
       PairState &ps = w->pairs[pi];
+      ps.travel += (move_o + move_r * ps.rmax) * (1.0 + 1e-9) + 1e-12;
+      // Speculative margin of this substep: the pair's margin at most, but only as wide as
+      // the points can close in two substeps at the current (unconstrained) velocity, and
+      // no less than the floor, so resting contacts stay in and far ones cost nothing.
+      double reach = (w->body->getLinearVelocity().length() +
+                      w->body->getAngularVelocity().length() * ps.rmax) *
+                     w->dt;
+      const double margin =
+          std::min(ps.data->margin_mm, std::max(kMarginFloorMm, kMarginFloorMm + 2.0 * reach));
+      // a patch is skipped while travel + margin / sqrt(3) stays below its recheck key
+      const double gate = ps.travel + margin * inv_lip;
       jaw_world_pair_result &res = w->results[pi];
       res.points = 0;
       res.max_penetration_mm = 0;
@@ -124,35 +158,44 @@ private:
       const jaw_sdf *sdf = pd->sdf;
       const int capacity = (int)ps.manifolds.size() * kPointsPerManifold;
       for (int b = 0; b < pd->num_patches; ++b) {
+        if (gate < ps.recheck[(size_t)b]) continue; // still provably clear
         // cull the whole patch when its bounding sphere is clear of the margin
+        // (outside the grid counts as the band: the grid pads the mesh by more)
         const double *cl = &ps.centres[3 * (size_t)b];
         btVector3 cw = R * btVector3(cl[0], cl[1], cl[2]) + o;
         double cpw[3] = {cw.x(), cw.y(), cw.z()};
         double dc;
-        if (!jaw_sdf_sample(sdf, cpw, &dc, nullptr)) continue;
-        if (dc > pd->margin_mm + pd->patch_radius_mm[b] + sdf->cell) continue;
+        if (!jaw_sdf_sample(sdf, cpw, &dc, nullptr)) dc = sdf->band;
+        double reach_b = pd->patch_radius_mm[b] + sdf->cell; // patch points within this of dc
+        if (dc > margin + reach_b) {
+          ps.recheck[(size_t)b] = ps.travel + (dc - reach_b) * inv_lip;
+          continue;
+        }
         // the deepest point of the patch carries its contact
         int best = -1;
-        double best_d = pd->margin_mm, best_g[3] = {0, 0, 0};
+        double best_d = margin, dmin = sdf->band;
         btVector3 best_p, best_local;
         for (int i = pd->patch_start[b]; i < pd->patch_start[b + 1]; ++i) {
           const double *l = &ps.local[3 * (size_t)i];
           btVector3 local(l[0], l[1], l[2]);
           btVector3 p = R * local + o;
           double pw[3] = {p.x(), p.y(), p.z()};
-          double d, g[3];
-          if (!jaw_sdf_sample(sdf, pw, &d, g)) continue;
+          double d;
+          if (!jaw_sdf_sample(sdf, pw, &d, nullptr)) continue;
+          if (d < dmin) dmin = d;
           if (d < best_d) {
             best_d = d;
             best = i;
             best_p = p;
             best_local = local;
-            best_g[0] = g[0];
-            best_g[1] = g[1];
-            best_g[2] = g[2];
           }
         }
-        if (best < 0) continue;
+        if (best < 0) { // every point clear of the margin
+          ps.recheck[(size_t)b] = ps.travel + dmin * inv_lip;
+          continue;
+        }
+        double best_g[3] = {0, 0, 0}, pw[3] = {best_p.x(), best_p.y(), best_p.z()};
+        jaw_sdf_sample(sdf, pw, &best_d, best_g);
         double gn =
             std::sqrt(best_g[0] * best_g[0] + best_g[1] * best_g[1] + best_g[2] * best_g[2]);
         if (!(gn > 1e-9)) continue;
@@ -283,6 +326,11 @@ extern "C" jaw_status jaw_world_create(const jaw_world_def *def, jaw_world **out
             new btPersistentManifold(w->body, w->ground, 0, BT_LARGE_FLOAT, BT_LARGE_FLOAT));
       total_manifolds += nman;
       ps.prev_impulse.assign((size_t)n, 0.0);
+      ps.recheck.assign((size_t)n, 0.0);
+      for (int i = 0; i < ps.data->patch_start[n]; ++i) {
+        const double *l = &ps.local[3 * (size_t)i];
+        ps.rmax = std::max(ps.rmax, std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]));
+      }
     }
     w->active.assign(total_manifolds, nullptr);
     *out = w;
