@@ -31,11 +31,11 @@ typedef struct jaw_run_summary {
   double peak_tmj_force_left_N;
   double peak_tmj_force_right_N;
   double peak_occlusal_force_N;
-  double peak_other_force_N;        /* pairs of kind "other" (e.g. a bite-force probe) */
+  double peak_other_force_N; /* pairs of kind "other" (e.g. a bite-force probe) */
   int num_probes;
   double peak_probe_force_N[JAW_MAX_PROBES]; /* peak force magnitude of each force probe, N */
-  double max_penetration_mm;      /* deepest anywhere, any time */
-  double final_incisal_offset_mm; /* |incisal(end) - incisal(start)| */
+  double max_penetration_mm;                 /* deepest anywhere, any time */
+  double final_incisal_offset_mm;            /* |incisal(end) - incisal(start)| */
   double final_occlusal_force_N;
   int final_occlusal_contacts;
   double sim_time_s;
@@ -43,6 +43,11 @@ typedef struct jaw_run_summary {
   double real_time_factor; /* sim_time_s / wall_time_s */
   long substeps;
   jaw_warnings warnings;
+  /* Force balance at the end of the run (jaw_sim_state.force_residual_N): |residual|, N, the
+   * largest single reported force, N, and their ratio (at static equilibrium: ~0). */
+  double final_force_residual_N;
+  double final_largest_force_N;
+  double final_force_balance;
 } jaw_run_summary;
 
 /* Run a model for its duration. Files are written to temporary names and
@@ -68,7 +73,7 @@ jaw_status jaw_plot_results(const char *dir, jaw_error *err);
  * Each run's files go to OUT_DIR/run_<k>/ and one row per run to
  * OUT_DIR/sweep.csv: factor, the summary's key outcomes. */
 typedef struct jaw_sweep_def {
-  const char *target;   /* muscle or group name */
+  const char *target; /* muscle or group name */
   int num_factors;
   double factors[JAW_SWEEP_MAX_VALUES]; /* dimensionless, >= 0 (1 = as in the model) */
   const char *out_dir;

@@ -52,6 +52,11 @@ typedef struct jaw_sim_state {
   double skull_reaction_N[3];              /* sum of muscle reactions on static bodies */
   int num_probes;                          /* force probes of the model (contact.probes) */
   double probe_force_N[JAW_MAX_PROBES][3]; /* force on the mandible from each probe's patches, N */
+  /* Force balance of the mandible at the last substep (issue 4): the sum of every force the
+   * simulation reports on it (muscles and other applied forces, gravity, all contact pairs),
+   * N, world. At static equilibrium it is zero; in motion it equals mass x acceleration. */
+  double force_residual_N[3];
+  double largest_force_N; /* largest single reported force: a muscle, a contact pair or gravity */
 } jaw_sim_state;
 
 /* Create a simulation (builds the Bullet world and contact data; all

@@ -73,6 +73,7 @@ static void write_headers(run_files *rf, const jaw_model *model) {
     const char *n = model->def.probes[k].name;
     fprintf(rf->fp[2], ",%s_fx_N,%s_fy_N,%s_fz_N", n, n, n);
   }
+  fprintf(rf->fp[2], ",residual_fx_N,residual_fy_N,residual_fz_N,largest_force_N");
   fputc('\n', rf->fp[2]);
 }
 
@@ -113,6 +114,9 @@ static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_
   for (int k = 0; k < st->num_probes; ++k)
     for (int i = 0; i < 3; ++i)
       put_num(f, st->probe_force_N[k][i]);
+  for (int i = 0; i < 3; ++i)
+    put_num(f, st->force_residual_N[i]);
+  put_num(f, st->largest_force_N);
   fputc('\n', f);
 }
 
@@ -137,6 +141,11 @@ static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary
   jaw_json_number(&j, "final_incisal_offset_mm", s->final_incisal_offset_mm);
   jaw_json_number(&j, "final_occlusal_force_N", s->final_occlusal_force_N);
   jaw_json_int(&j, "final_occlusal_contacts", s->final_occlusal_contacts);
+  jaw_json_object_open(&j, "force_balance");
+  jaw_json_number(&j, "residual_N", s->final_force_residual_N);
+  jaw_json_number(&j, "largest_force_N", s->final_largest_force_N);
+  jaw_json_number(&j, "relative", s->final_force_balance);
+  jaw_json_object_close(&j);
   jaw_json_number(&j, "sim_time_s", s->sim_time_s);
   jaw_json_number(&j, "wall_time_s", s->wall_time_s);
   jaw_json_number(&j, "real_time_factor", s->real_time_factor);
@@ -246,6 +255,10 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   sum.final_incisal_offset_mm = dist3(s.incisal_mm, s0.incisal_mm);
   sum.final_occlusal_force_N = norm3(s.contact[JAW_CONTACT_OCCLUSION].force_N);
   sum.final_occlusal_contacts = s.contact[JAW_CONTACT_OCCLUSION].count;
+  sum.final_force_residual_N = norm3(s.force_residual_N);
+  sum.final_largest_force_N = s.largest_force_N;
+  sum.final_force_balance =
+      s.largest_force_N > 0 ? sum.final_force_residual_N / s.largest_force_N : 0.0;
   sum.substeps =
       (long)floor(sum.sim_time_s / (model->def.sim.step_s / model->def.sim.substeps) + 0.5);
   jaw_warnings_merge(&sum.warnings, jaw_sim_warnings(sim));

@@ -55,6 +55,8 @@ struct jaw_sim {
   int failed;
   const char *stiff_hint; /* appended to blow-up messages when stateful muscles are in use */
   jaw_v3 skull_reaction_mN;
+  double mass_kg;    /* of the dynamic body */
+  double gravity[3]; /* mm/s^2 */
   jaw_warnings warnings;
   /* via points of each muscle: body-local (principal frame) if on the dynamic body, else world */
   int via_n[JAW_MAX_MUSCLES];
@@ -150,6 +152,9 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   jaw_world_def wd;
   memset(&wd, 0, sizeof(wd));
   wd.mass_kg = b->mass.mass_kg;
+  s->mass_kg = b->mass.mass_kg;
+  for (int k = 0; k < 3; ++k)
+    s->gravity[k] = ss->gravity_mm_s2[k];
   for (int k = 0; k < 3; ++k) {
     wd.inertia_kg_mm2[k] = w[k];
     wd.gravity_mm_s2[k] = ss->gravity_mm_s2[k];
@@ -489,6 +494,20 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
       out->max_penetration_mm = pr[i].max_penetration_mm;
   }
   jaw_v3_store(jaw_v3_scale(s->skull_reaction_mN, JAW_N_PER_MN), out->skull_reaction_N);
+  /* force balance: applied + gravity + contacts */
+  double applied[3], largest = JAW_N_PER_MN * s->mass_kg * jaw_v3_norm(jaw_v3_load(s->gravity));
+  jaw_world_applied_force(s->world, applied);
+  for (int k = 0; k < 3; ++k)
+    out->force_residual_N[k] = JAW_N_PER_MN * (applied[k] + s->mass_kg * s->gravity[k]);
+  for (int c = 0; c < 4; ++c) {
+    for (int k = 0; k < 3; ++k)
+      out->force_residual_N[k] += out->contact[c].force_N[k];
+    double fc = jaw_v3_norm(jaw_v3_load(out->contact[c].force_N));
+    if (fc > largest) largest = fc;
+  }
+  for (int m = 0; m < s->nm; ++m)
+    if (s->muscle_probe[m].force_N > largest) largest = s->muscle_probe[m].force_N;
+  out->largest_force_N = largest;
   out->num_probes = s->contacts->num_probes;
   for (int k = 0; k < out->num_probes; ++k) {
     jaw_world_probe_force(s->world, k, out->probe_force_N[k]);

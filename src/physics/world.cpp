@@ -70,8 +70,9 @@ struct jaw_world {
   void *pretick_user = nullptr;
   double detect_s = 0, solve_s = 0, pretick_s = 0;
   double dt = 0;
-  btTransform prev_T;     // body pose at the last contact generation
-  bool have_prev = false; // prev_T is set
+  double applied[3] = {0, 0, 0}; // forces applied in the last pre-tick, kg mm/s^2
+  btTransform prev_T;            // body pose at the last contact generation
+  bool have_prev = false;        // prev_T is set
 };
 
 namespace {
@@ -225,6 +226,7 @@ void pretick_cb(btDynamicsWorld *world, btScalar dt) {
   jaw_world *w = static_cast<jaw_world *>(world->getWorldUserInfo());
   if (!w || !w->pretick) return;
   double t0 = now_s();
+  w->applied[0] = w->applied[1] = w->applied[2] = 0;
   w->pretick(w->pretick_user, dt);
   w->pretick_s = now_s() - t0;
 }
@@ -420,6 +422,13 @@ extern "C" void jaw_world_get_state(const jaw_world *w, double pos[3], double qu
 
 extern "C" void jaw_world_apply_force(jaw_world *w, const double force[3], const double rel[3]) {
   w->body->applyForce(btVector3(force[0], force[1], force[2]), btVector3(rel[0], rel[1], rel[2]));
+  for (int k = 0; k < 3; ++k)
+    w->applied[k] += force[k];
+}
+
+extern "C" void jaw_world_applied_force(const jaw_world *w, double force[3]) {
+  for (int k = 0; k < 3; ++k)
+    force[k] = w->applied[k];
 }
 
 extern "C" const jaw_world_pair_result *jaw_world_pair_results(const jaw_world *w) {
