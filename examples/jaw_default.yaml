@@ -36,6 +36,8 @@ landmarks:
   condyle_right: {body: mandible, point_mm: [0.000, -45.425, 0.000]}
   condyle_left: {body: mandible, point_mm: [0.000, 45.425, 0.000]}
   incisal_point: {body: mandible, point_mm: [84.058, 0.000, -42.117]}
+  central_incisor_right: {body: mandible, point_mm: [84.058, -1.300, -42.117]}
+  central_incisor_left: {body: mandible, point_mm: [84.058, 1.300, -42.117]}
   lateral_incisor_right: {body: mandible, point_mm: [83.020, -3.725, -41.706]}
   lateral_incisor_left: {body: mandible, point_mm: [83.020, 3.725, -41.706]}
   canine_right: {body: mandible, point_mm: [79.744, -9.000, -40.834]}
@@ -313,6 +315,25 @@ contact:
   max_penetration_mm: 2.0   # deeper stops the run with a diagnosis
   solver_iterations: 50
   erp: 0.2
+  # Per-tooth occlusal forces: each occlusion patch belongs to the nearest bite point
+  # (FDI numbers: 3x lower left, 4x lower right).
+  regions:
+    - {name: "31", pair: occlusion, landmark: central_incisor_left}
+    - {name: "32", pair: occlusion, landmark: lateral_incisor_left}
+    - {name: "33", pair: occlusion, landmark: canine_left}
+    - {name: "34", pair: occlusion, landmark: first_premolar_left}
+    - {name: "35", pair: occlusion, landmark: second_premolar_left}
+    - {name: "36", pair: occlusion, landmark: first_molar_left}
+    - {name: "37", pair: occlusion, landmark: second_molar_left}
+    - {name: "38", pair: occlusion, landmark: third_molar_left}
+    - {name: "41", pair: occlusion, landmark: central_incisor_right}
+    - {name: "42", pair: occlusion, landmark: lateral_incisor_right}
+    - {name: "43", pair: occlusion, landmark: canine_right}
+    - {name: "44", pair: occlusion, landmark: first_premolar_right}
+    - {name: "45", pair: occlusion, landmark: second_premolar_right}
+    - {name: "46", pair: occlusion, landmark: first_molar_right}
+    - {name: "47", pair: occlusion, landmark: second_molar_right}
+    - {name: "48", pair: occlusion, landmark: third_molar_right}
   pairs:
     - {name: tmj_left, kind: tmj_left, moving: mandible, fixed: fossa_left, region: {landmark: condyle_left, radius_mm: 12}, friction: 0.0, margin_mm: 0.25}
     - {name: tmj_right, kind: tmj_right, moving: mandible, fixed: fossa_right, region: {landmark: condyle_right, radius_mm: 12}, friction: 0.0, margin_mm: 0.25}

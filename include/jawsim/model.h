@@ -139,6 +139,14 @@ typedef struct jaw_force_probe_def {
   double radius_mm;            /* patches whose centre is within this distance, mm */
 } jaw_force_probe_def;
 
+/* A contact region: the patches of pair `pair` nearest to landmark `landmark` (contact.regions). */
+#define JAW_MAX_REGIONS 32
+typedef struct jaw_region_def {
+  char name[JAW_NAME_LEN];     /* e.g. an FDI tooth number "36" */
+  char pair[JAW_NAME_LEN];     /* contact pair name */
+  char landmark[JAW_NAME_LEN]; /* a landmark of the dynamic body: the region's seed */
+} jaw_region_def;
+
 /* Global contact solver settings. */
 typedef struct jaw_contact_settings {
   double grid_cell_mm;       /* signed-distance grid cell of the fixed meshes (default 0.25) */
@@ -264,6 +272,13 @@ typedef struct jaw_model_def {
   int num_strength;
   jaw_strength_def strength[JAW_MAX_STRENGTH];
   int strength_applied; /* 0 in a def to be compiled */
+  /* ---- Added (issue 4): contact regions (per-tooth forces) ----
+   * Each patch of a region's contact pair belongs to the region whose seed landmark is
+   * nearest its centre (at rest), if that is within region_max_distance_mm; the force of
+   * a region is the sum over its patches (e.g. one region per tooth of the lower arch). */
+  int num_regions;
+  jaw_region_def regions[JAW_MAX_REGIONS];
+  double region_max_distance_mm; /* mm (default 12) */
 } jaw_model_def;
 
 /* Defaults for every def struct. */

@@ -48,6 +48,10 @@ typedef struct jaw_run_summary {
   double final_force_residual_N;
   double final_largest_force_N;
   double final_force_balance;
+  /* Contact regions (e.g. per tooth): peak and final force magnitude, N. */
+  int num_regions;
+  double peak_region_force_N[JAW_MAX_REGIONS];
+  double final_region_force_N[JAW_MAX_REGIONS];
 } jaw_run_summary;
 
 /* Run a model for its duration. Files are written to temporary names and

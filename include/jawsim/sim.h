@@ -57,6 +57,8 @@ typedef struct jaw_sim_state {
    * N, world. At static equilibrium it is zero; in motion it equals mass x acceleration. */
   double force_residual_N[3];
   double largest_force_N; /* largest single reported force: a muscle, a contact pair or gravity */
+  int num_regions;        /* contact regions of the model (contact.regions, e.g. teeth) */
+  double region_force_N[JAW_MAX_REGIONS][3]; /* force on the mandible from each region, N */
 } jaw_sim_state;
 
 /* Create a simulation (builds the Bullet world and contact data; all

@@ -16,6 +16,7 @@ void jaw_contact_data_destroy(jaw_contact_data *c) {
     free(c->pairs[i].patch_centre_mm);
     free(c->pairs[i].patch_radius_mm);
     free(c->pairs[i].patch_probe);
+    free(c->pairs[i].patch_region);
   }
   free(c);
 }
@@ -78,6 +79,55 @@ static int build_patches(jaw_contact_pair_data *p) {
   free(sorted);
   free(bp);
   return 0;
+}
+
+/* Contact regions: each patch goes to the region of its pair with the nearest seed landmark,
+ * within the model's region_max_distance_mm. */
+static jaw_status assign_regions(const jaw_model *model, jaw_contact_data *c,
+                                 jaw_warnings *warnings, jaw_error *err) {
+  const jaw_model_def *d = &model->def;
+  c->num_regions = d->num_regions;
+  int pair_of[JAW_MAX_REGIONS];
+  jaw_v3 seed[JAW_MAX_REGIONS];
+  for (int k = 0; k < d->num_regions; ++k) {
+    const jaw_region_def *r = &d->regions[k];
+    pair_of[k] = -1;
+    for (int i = 0; i < d->num_contacts; ++i)
+      if (strcmp(d->contacts[i].name, r->pair) == 0) pair_of[k] = i;
+    int li = jaw_model_find_landmark(model, r->landmark);
+    if (pair_of[k] < 0 || li < 0)
+      return jaw_error_set(
+          err, JAW_ERR_INVALID, d->source_file, -1, -1, "region '%s': unknown %s '%s'", r->name,
+          pair_of[k] < 0 ? "contact pair" : "landmark", pair_of[k] < 0 ? r->pair : r->landmark);
+    seed[k] = jaw_v3_load(d->landmarks[li].point_mm);
+  }
+  int count[JAW_MAX_REGIONS] = {0};
+  for (int i = 0; i < c->num_pairs; ++i) {
+    jaw_contact_pair_data *p = &c->pairs[i];
+    p->patch_region = malloc(sizeof(int) * (size_t)(p->num_patches ? p->num_patches : 1));
+    if (!p->patch_region)
+      return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "contact: out of memory");
+    for (int b = 0; b < p->num_patches; ++b) {
+      jaw_v3 pc = jaw_v3_load(&p->patch_centre_mm[3 * b]);
+      int best = -1;
+      double best_d = d->region_max_distance_mm;
+      for (int k = 0; k < d->num_regions; ++k) {
+        double dist = jaw_v3_dist(pc, seed[k]);
+        if (pair_of[k] == i && dist <= best_d) {
+          best_d = dist;
+          best = k;
+        }
+      }
+      p->patch_region[b] = best;
+      if (best >= 0) count[best]++;
+    }
+  }
+  for (int k = 0; k < d->num_regions; ++k)
+    if (count[k] == 0)
+      jaw_warnings_add(warnings, "region '%s': no patch of pair '%s' lies within %g mm of '%s'",
+                       d->regions[k].name, d->regions[k].pair, d->region_max_distance_mm,
+                       d->regions[k].landmark);
+  return JAW_OK;
 }
 
 jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out,
@@ -182,6 +232,11 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
     if (count == 0)
       jaw_warnings_add(warnings, "probe '%s': no patch of pair '%s' lies within %g mm of '%s'",
                        pr->name, pr->pair, pr->radius_mm, pr->landmark);
+  }
+  jaw_status rs = assign_regions(model, c, warnings, err);
+  if (rs != JAW_OK) {
+    jaw_contact_data_destroy(c);
+    return rs;
   }
   *out = c;
   return JAW_OK;

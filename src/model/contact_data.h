@@ -22,13 +22,15 @@ typedef struct jaw_contact_pair_data {
   double *patch_centre_mm; /* 3 * num_patches, model frame at rest */
   double *patch_radius_mm; /* bounding-sphere radius of each patch */
   int *patch_probe;        /* force probe (model def index) of each patch, or -1 */
+  int *patch_region;       /* contact region (model def index) of each patch, or -1 */
   double friction;         /* Coulomb coefficient */
   double margin_mm;        /* contacts are created at gaps below this */
 } jaw_contact_pair_data;
 
 typedef struct jaw_contact_data {
   int num_pairs;
-  int num_probes; /* = model def num_probes */
+  int num_probes;  /* = model def num_probes */
+  int num_regions; /* = model def num_regions */
   jaw_contact_pair_data pairs[JAW_MAX_CONTACTS];
 } jaw_contact_data;
 

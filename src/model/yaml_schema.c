@@ -52,8 +52,16 @@ static const char *const muscle_keys[] = {"name",
                                           NULL};
 static const char *const curve_keys[] = {"body", "curve", "points_mm", "unit", "frame", NULL};
 static const char *const via_keys[] = {"body", "point_mm", "unit", "frame", NULL};
-static const char *const contact_keys[] = {
-    "grid_cell_mm", "max_penetration_mm", "solver_iterations", "erp", "pairs", "probes", NULL};
+static const char *const contact_keys[] = {"grid_cell_mm",
+                                           "max_penetration_mm",
+                                           "solver_iterations",
+                                           "erp",
+                                           "pairs",
+                                           "probes",
+                                           "regions",
+                                           "region_max_distance_mm",
+                                           NULL};
+static const char *const contact_region_keys[] = {"name", "pair", "landmark", NULL};
 static const char *const probe_keys[] = {"name", "pair", "landmark", "radius_mm", NULL};
 static const char *const pair_keys[] = {"name",   "kind",     "moving",    "fixed",
                                         "region", "friction", "margin_mm", NULL};
@@ -697,6 +705,18 @@ static void load_pair(jaw_yctx *c, yaml_node_t *node, jaw_contact_def *cd) {
 }
 
 /* contact: solver settings (override) and pairs (append). */
+/* The {name, pair, landmark} part of a probe or a region. */
+static void load_pair_landmark(jaw_yctx *c, const jaw_ymap *m, const char *what, char *name,
+                               char *pair, char *landmark) {
+  yaml_node_t *vn = jaw_ymap_need(c, m, "name", what);
+  if (vn) jaw_y_name(c, vn, "name", name);
+  yaml_node_t *vp = jaw_ymap_need(c, m, "pair", what);
+  if (vp) jaw_y_name(c, vp, "pair", pair);
+  char who[96];
+  snprintf(who, sizeof(who), "%s '%s'", what, name);
+  get_ref(c, m, "landmark", what, JAW_YREF_LANDMARK, who, landmark);
+}
+
 void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node) {
   jaw_ymap m;
   size_t p0 = jaw_y_push(c, "contact");
@@ -734,19 +754,40 @@ void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node) {
       jaw_force_probe_def pd;
       memset(&pd, 0, sizeof(pd));
       if (jaw_ymap_open(c, item, "probe", probe_keys, &pm)) {
-        yaml_node_t *vn = jaw_ymap_need(c, &pm, "name", "probe");
-        if (vn) jaw_y_name(c, vn, "name", pd.name);
-        yaml_node_t *vp = jaw_ymap_need(c, &pm, "pair", "probe");
-        if (vp) jaw_y_name(c, vp, "pair", pd.pair);
-        char who[96];
-        snprintf(who, sizeof(who), "probe '%s'", pd.name);
-        get_ref(c, &pm, "landmark", "probe", JAW_YREF_LANDMARK, who, pd.landmark);
+        load_pair_landmark(c, &pm, "probe", pd.name, pd.pair, pd.landmark);
         get_num(c, &pm, "radius_mm", "probe", 1, R_POS, &pd.radius_mm);
         if (c->def->num_probes < JAW_MAX_PROBES)
           c->def->probes[c->def->num_probes++] = pd;
         else
           jaw_y_error(c, item, "probes", "too many probes (limit JAW_MAX_PROBES = %d)",
                       JAW_MAX_PROBES);
+      }
+      jaw_y_pop(c, p1);
+    }
+  }
+  /* contact regions: {name, pair, landmark}; a later file's list replaces an included one */
+  get_num(c, &m, "region_max_distance_mm", "contact", 0, R_POS, &c->def->region_max_distance_mm);
+  v = jaw_ymap_get(&m, "regions");
+  if (v && jaw_y_seq(c, v, "regions", &items, &n)) {
+    c->def->num_regions = 0;
+    for (int i = 0; i < n; ++i) {
+      size_t p1 = jaw_y_push(c, "regions[%d]", i);
+      yaml_node_t *item = jaw_y_node(c, items[i]);
+      jaw_ymap rm;
+      jaw_region_def rd;
+      memset(&rd, 0, sizeof(rd));
+      if (jaw_ymap_open(c, item, "contact region", contact_region_keys, &rm)) {
+        if (!jaw_ymap_get(&rm, "landmark"))
+          jaw_y_error(c, item, "landmark", "a region needs a 'landmark' (its seed)");
+        load_pair_landmark(c, &rm, "region", rd.name, rd.pair, rd.landmark);
+        for (int k = 0; k < c->def->num_regions; ++k)
+          if (!strcmp(c->def->regions[k].name, rd.name))
+            jaw_y_error(c, item, "name", "region '%s' is defined twice", rd.name);
+        if (c->def->num_regions < JAW_MAX_REGIONS)
+          c->def->regions[c->def->num_regions++] = rd;
+        else
+          jaw_y_error(c, item, "regions", "too many regions (limit JAW_MAX_REGIONS = %d)",
+                      JAW_MAX_REGIONS);
       }
       jaw_y_pop(c, p1);
     }

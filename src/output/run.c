@@ -74,6 +74,10 @@ static void write_headers(run_files *rf, const jaw_model *model) {
     fprintf(rf->fp[2], ",%s_fx_N,%s_fy_N,%s_fz_N", n, n, n);
   }
   fprintf(rf->fp[2], ",residual_fx_N,residual_fy_N,residual_fz_N,largest_force_N");
+  for (int k = 0; k < model->def.num_regions; ++k) {
+    const char *n = model->def.regions[k].name;
+    fprintf(rf->fp[2], ",region_%s_fx_N,region_%s_fy_N,region_%s_fz_N", n, n, n);
+  }
   fputc('\n', rf->fp[2]);
 }
 
@@ -117,6 +121,9 @@ static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_
   for (int i = 0; i < 3; ++i)
     put_num(f, st->force_residual_N[i]);
   put_num(f, st->largest_force_N);
+  for (int k = 0; k < st->num_regions; ++k)
+    for (int i = 0; i < 3; ++i)
+      put_num(f, st->region_force_N[k][i]);
   fputc('\n', f);
 }
 
@@ -141,6 +148,14 @@ static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary
   jaw_json_number(&j, "final_incisal_offset_mm", s->final_incisal_offset_mm);
   jaw_json_number(&j, "final_occlusal_force_N", s->final_occlusal_force_N);
   jaw_json_int(&j, "final_occlusal_contacts", s->final_occlusal_contacts);
+  jaw_json_object_open(&j, "peak_region_force_N");
+  for (int k = 0; k < s->num_regions; ++k)
+    jaw_json_number(&j, model->def.regions[k].name, s->peak_region_force_N[k]);
+  jaw_json_object_close(&j);
+  jaw_json_object_open(&j, "final_region_force_N");
+  for (int k = 0; k < s->num_regions; ++k)
+    jaw_json_number(&j, model->def.regions[k].name, s->final_region_force_N[k]);
+  jaw_json_object_close(&j);
   jaw_json_object_open(&j, "force_balance");
   jaw_json_number(&j, "residual_N", s->final_force_residual_N);
   jaw_json_number(&j, "largest_force_N", s->final_largest_force_N);
@@ -240,6 +255,10 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
       double pf = norm3(s.probe_force_N[k]);
       if (pf > sum.peak_probe_force_N[k]) sum.peak_probe_force_N[k] = pf;
     }
+    for (int k = 0; k < s.num_regions; ++k) {
+      double rf_ = norm3(s.region_force_N[k]);
+      if (rf_ > sum.peak_region_force_N[k]) sum.peak_region_force_N[k] = rf_;
+    }
     if (s.max_penetration_mm > sum.max_penetration_mm)
       sum.max_penetration_mm = s.max_penetration_mm;
     if (d.progress && (i % report_every == 0 || i == nsteps - 1))
@@ -256,6 +275,9 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   sum.final_occlusal_force_N = norm3(s.contact[JAW_CONTACT_OCCLUSION].force_N);
   sum.final_occlusal_contacts = s.contact[JAW_CONTACT_OCCLUSION].count;
   sum.final_force_residual_N = norm3(s.force_residual_N);
+  sum.num_regions = s.num_regions;
+  for (int k = 0; k < s.num_regions; ++k)
+    sum.final_region_force_N[k] = norm3(s.region_force_N[k]);
   sum.final_largest_force_N = s.largest_force_N;
   sum.final_force_balance =
       s.largest_force_N > 0 ? sum.final_force_residual_N / s.largest_force_N : 0.0;

@@ -508,6 +508,12 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
   for (int m = 0; m < s->nm; ++m)
     if (s->muscle_probe[m].force_N > largest) largest = s->muscle_probe[m].force_N;
   out->largest_force_N = largest;
+  out->num_regions = s->contacts->num_regions;
+  for (int k = 0; k < out->num_regions; ++k) {
+    jaw_world_region_force(s->world, k, out->region_force_N[k]);
+    for (int i = 0; i < 3; ++i)
+      out->region_force_N[k][i] *= JAW_N_PER_MN;
+  }
   out->num_probes = s->contacts->num_probes;
   for (int k = 0; k < out->num_probes; ++k) {
     jaw_world_probe_force(s->world, k, out->probe_force_N[k]);

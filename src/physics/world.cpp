@@ -66,6 +66,7 @@ struct jaw_world {
   std::vector<btPersistentManifold *> active; // manifolds handed to the solver
   jaw_world_pair_result results[JAW_MAX_CONTACTS];
   double probe_force[JAW_MAX_PROBES][3];
+  double region_force[JAW_MAX_REGIONS][3];
   jaw_world_pretick_fn pretick = nullptr;
   void *pretick_user = nullptr;
   double detect_s = 0, solve_s = 0, pretick_s = 0;
@@ -363,6 +364,7 @@ extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err)
     // Read the solver's impulses back: forces on the mandible per pair.
     const btVector3 com = w->body->getCenterOfMassPosition();
     std::memset(w->probe_force, 0, sizeof(w->probe_force));
+    std::memset(w->region_force, 0, sizeof(w->region_force));
     for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
       PairState &ps = w->pairs[pi];
       jaw_world_pair_result &res = w->results[pi];
@@ -387,6 +389,10 @@ extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err)
           if (probe >= 0)
             for (int k = 0; k < 3; ++k)
               w->probe_force[probe][k] += f[k] / dt;
+          int region = ps.data->patch_region ? ps.data->patch_region[cp.m_index0] : -1;
+          if (region >= 0)
+            for (int k = 0; k < 3; ++k)
+              w->region_force[region][k] += f[k] / dt;
         }
       }
       F /= dt;
@@ -424,6 +430,11 @@ extern "C" void jaw_world_apply_force(jaw_world *w, const double force[3], const
   w->body->applyForce(btVector3(force[0], force[1], force[2]), btVector3(rel[0], rel[1], rel[2]));
   for (int k = 0; k < 3; ++k)
     w->applied[k] += force[k];
+}
+
+extern "C" void jaw_world_region_force(const jaw_world *w, int k, double force[3]) {
+  for (int i = 0; i < 3; ++i)
+    force[i] = w->region_force[k][i];
 }
 
 extern "C" void jaw_world_applied_force(const jaw_world *w, double force[3]) {

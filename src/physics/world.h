@@ -56,6 +56,8 @@ void jaw_world_probe_force(const jaw_world *w, int k, double force[3]);
 void jaw_world_last_timing(const jaw_world *w, double *detect_s, double *solve_s);
 /* Seconds spent in the pre-tick callback (muscles) during the last substep. */
 double jaw_world_last_pretick_seconds(const jaw_world *w);
+/* Force (kg mm/s^2, on the moving body, world) of contact region k after the last substep. */
+void jaw_world_region_force(const jaw_world *w, int k, double force[3]);
 /* Sum of the forces applied with jaw_world_apply_force in the last pre-tick (kg mm/s^2, world). */
 void jaw_world_applied_force(const jaw_world *w, double force[3]);
 
