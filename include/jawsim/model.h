@@ -114,6 +114,9 @@ typedef enum jaw_contact_kind {
   JAW_CONTACT_OTHER
 } jaw_contact_kind;
 
+/* Contact law of a pair (YAML `law:`). */
+typedef enum jaw_contact_law { JAW_LAW_RIGID = 0, JAW_LAW_FOUNDATION = 1 } jaw_contact_law;
+
 /* Mesh-mesh contact between a mesh of the dynamic body and a mesh of a static body. */
 typedef struct jaw_contact_def {
   char name[JAW_NAME_LEN];
@@ -126,6 +129,14 @@ typedef struct jaw_contact_def {
   double region_radius_mm;
   double friction;  /* Coulomb coefficient (default 0: cartilage and enamel are slippery) */
   double margin_mm; /* contacts are created below this gap (default 0.5) */
+  /* ---- Added (issue 4): contact law (implicit solver) ----
+   * RIGID: a foundation of contact.rigid_stiffness_N_mm3 (stiff enough to act rigid);
+   * FOUNDATION: elastic foundation (cartilage-like layer): each patch pushes with
+   * stiffness_N_mm3 x its area x its penetration, plus damping_s x that stiffness x the
+   * approach speed while in contact. */
+  jaw_contact_law law;
+  double stiffness_N_mm3; /* FOUNDATION: pressure per penetration, N/mm^2 per mm (> 0) */
+  double damping_s;       /* damping / stiffness, s (default 0) */
 } jaw_contact_def;
 
 /* A force probe: the contact force of one pair's patches within radius_mm of
@@ -147,12 +158,23 @@ typedef struct jaw_region_def {
   char landmark[JAW_NAME_LEN]; /* a landmark of the dynamic body: the region's seed */
 } jaw_region_def;
 
+/* Contact solver (YAML contact.solver): IMPLICIT, every pair an elastic foundation solved by
+ * backward Euler with the body (exact, any stiffness); BULLET, Bullet's sequential-impulse
+ * solver with speculative rigid contacts (the law of each pair is ignored). */
+typedef enum jaw_contact_solver {
+  JAW_SOLVER_IMPLICIT = 0,
+  JAW_SOLVER_BULLET = 1
+} jaw_contact_solver;
+
 /* Global contact solver settings. */
 typedef struct jaw_contact_settings {
   double grid_cell_mm;       /* signed-distance grid cell of the fixed meshes (default 0.25) */
   double max_penetration_mm; /* deeper penetration stops the run (default 2.0) */
   int solver_iterations;     /* Bullet solver iterations (default 50) */
   double erp;                /* error reduction parameter (default 0.2) */
+  /* ---- Added (issue 4) ---- */
+  jaw_contact_solver solver;    /* IMPLICIT (default) or BULLET (rigid, sequential impulses) */
+  double rigid_stiffness_N_mm3; /* foundation stiffness of RIGID pairs, N/mm^3 (default 2000) */
 } jaw_contact_settings;
 
 /* An activation channel: a time function that adds excitation to its target. */

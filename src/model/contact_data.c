@@ -17,6 +17,7 @@ void jaw_contact_data_destroy(jaw_contact_data *c) {
     free(c->pairs[i].patch_radius_mm);
     free(c->pairs[i].patch_probe);
     free(c->pairs[i].patch_region);
+    free(c->pairs[i].patch_area_mm2);
   }
   free(c);
 }
@@ -34,8 +35,10 @@ static int cmp_binned(const void *a, const void *b) {
 }
 
 /* Sort the pair's points into cubic patches; fill the patch arrays. */
-static int build_patches(jaw_contact_pair_data *p) {
+static int build_patches(jaw_contact_pair_data *p, const double *point_area) {
   int n = p->num_points;
+  p->patch_area_mm2 = calloc((size_t)n, sizeof(double));
+  if (!p->patch_area_mm2) return -1;
   binned_point *bp = malloc(sizeof(*bp) * (size_t)n);
   double *sorted = malloc(sizeof(double) * 3 * (size_t)n);
   p->patch_start = malloc(sizeof(int) * (size_t)(n + 1));
@@ -58,6 +61,7 @@ static int build_patches(jaw_contact_pair_data *p) {
     if (i == 0 || bp[i].key[0] != bp[i - 1].key[0] || bp[i].key[1] != bp[i - 1].key[1] ||
         bp[i].key[2] != bp[i - 1].key[2])
       p->patch_start[np++] = i;
+    p->patch_area_mm2[np - 1] += point_area[bp[i].index];
   }
   p->patch_start[np] = n;
   p->num_patches = np;
@@ -142,6 +146,9 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
     c->num_pairs = i + 1;
     p->kind = cd->kind;
     p->friction = cd->friction;
+    p->stiffness_N_mm3 =
+        cd->law == JAW_LAW_FOUNDATION ? cd->stiffness_N_mm3 : cs->rigid_stiffness_N_mm3;
+    p->damping_s = cd->damping_s;
     p->margin_mm = cd->margin_mm;
     int mi = jaw_model_find_mesh(model, cd->moving_mesh);
     int fi = jaw_model_find_mesh(model, cd->fixed_mesh);
@@ -179,14 +186,32 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
       jaw_contact_data_destroy(c);
       return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "contact: out of memory");
     }
+    /* each vertex stands for a third of the area of its triangles */
+    double *varea = calloc((size_t)(mm->num_vertices ? mm->num_vertices : 1), sizeof(double));
+    if (!varea) {
+      jaw_contact_data_destroy(c);
+      return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "contact: out of memory");
+    }
+    for (int t = 0; t < mm->num_triangles; ++t) {
+      const int *tv = &mm->triangles[3 * t];
+      jaw_v3 a = jaw_v3_load(&mm->vertices[3 * tv[0]]), b = jaw_v3_load(&mm->vertices[3 * tv[1]]),
+             e = jaw_v3_load(&mm->vertices[3 * tv[2]]);
+      double area = 0.5 * jaw_v3_norm(jaw_v3_cross(jaw_v3_sub(b, a), jaw_v3_sub(e, a)));
+      for (int k = 0; k < 3; ++k)
+        varea[tv[k]] += area / 3.0;
+    }
+    int nsel = 0;
     for (int v = 0; v < mm->num_vertices; ++v) {
       jaw_v3 q = jaw_v3_load(&mm->vertices[3 * v]);
       jaw_v3 d = jaw_v3_sub(q, centre);
       if (isfinite(r2) && jaw_v3_dot(d, d) > r2) continue;
       memcpy(&p->points_mm[3 * p->num_points], &mm->vertices[3 * v], sizeof(double) * 3);
+      varea[nsel++] = varea[v]; /* compacted in step with the points (nsel <= v) */
       p->num_points++;
     }
-    if (p->num_points > 0 && build_patches(p) != 0) {
+    int bst = p->num_points > 0 ? build_patches(p, varea) : 0;
+    free(varea);
+    if (bst != 0) {
       jaw_contact_data_destroy(c);
       return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "contact: out of memory");
     }

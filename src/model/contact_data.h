@@ -23,6 +23,9 @@ typedef struct jaw_contact_pair_data {
   double *patch_radius_mm; /* bounding-sphere radius of each patch */
   int *patch_probe;        /* force probe (model def index) of each patch, or -1 */
   int *patch_region;       /* contact region (model def index) of each patch, or -1 */
+  double *patch_area_mm2;  /* surface area each patch stands for (its vertices' shares), mm^2 */
+  double stiffness_N_mm3;  /* implicit solver: foundation stiffness, pressure per depth */
+  double damping_s;        /* implicit solver: damping = stiffness x this */
   double friction;         /* Coulomb coefficient */
   double margin_mm;        /* contacts are created at gaps below this */
 } jaw_contact_pair_data;

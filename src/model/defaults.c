@@ -81,6 +81,8 @@ jaw_contact_settings jaw_contact_settings_default(void) {
   c.max_penetration_mm = 2.0;
   c.solver_iterations = 50;
   c.erp = 0.2;
+  c.solver = JAW_SOLVER_IMPLICIT;
+  c.rigid_stiffness_N_mm3 = 2000.0;
   return c;
 }
 

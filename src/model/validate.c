@@ -393,7 +393,25 @@ static jaw_status check_settings(const jaw_model_def *def, jaw_error *err) {
     if (c->region_landmark[0] && !in_range(c->region_radius_mm, 0, 1, INFINITY, 1))
       return bad(def, err, "contact.pairs.region.radius_mm", i,
                  "contact '%s': region radius_mm must be > 0", c->name);
+    if (c->law != JAW_LAW_RIGID && c->law != JAW_LAW_FOUNDATION)
+      return bad(def, err, "contact.pairs.law", i, "contact '%s': invalid law", c->name);
+    if (c->law == JAW_LAW_FOUNDATION && !in_range(c->stiffness_N_mm3, 0, 1, INFINITY, 1))
+      return bad(def, err, "contact.pairs.stiffness_N_mm3", i,
+                 "contact '%s': law foundation needs stiffness_N_mm3 > 0", c->name);
+    if (!in_range(c->damping_s, 0, 0, INFINITY, 1))
+      return bad(def, err, "contact.pairs.damping_s", i, "contact '%s': damping_s must be >= 0",
+                 c->name);
+    if (c->friction > 0 && def->contact.solver == JAW_SOLVER_IMPLICIT)
+      return bad(def, err, "contact.pairs.friction", i,
+                 "contact '%s': friction %g needs contact.solver: bullet (the implicit solver "
+                 "is frictionless)",
+                 c->name, c->friction);
   }
+  if (def->contact.solver != JAW_SOLVER_IMPLICIT && def->contact.solver != JAW_SOLVER_BULLET)
+    return bad(def, err, "contact.solver", -1, "contact: invalid solver");
+  if (!in_range(def->contact.rigid_stiffness_N_mm3, 0, 1, INFINITY, 1))
+    return bad(def, err, "contact.rigid_stiffness_N_mm3", -1,
+               "contact: rigid_stiffness_N_mm3 must be > 0");
   for (int i = 0; i < def->num_channels; ++i)
     if ((st = check_channel(def, err, i))) return st;
   return check_strength(def, err);

@@ -60,11 +60,16 @@ static const char *const contact_keys[] = {"grid_cell_mm",
                                            "probes",
                                            "regions",
                                            "region_max_distance_mm",
+                                           "solver",
+                                           "rigid_stiffness_N_mm3",
                                            NULL};
 static const char *const contact_region_keys[] = {"name", "pair", "landmark", NULL};
 static const char *const probe_keys[] = {"name", "pair", "landmark", "radius_mm", NULL};
-static const char *const pair_keys[] = {"name",   "kind",     "moving",    "fixed",
-                                        "region", "friction", "margin_mm", NULL};
+static const char *const pair_keys[] = {
+    "name",      "kind", "moving",          "fixed",     "region", "friction",
+    "margin_mm", "law",  "stiffness_N_mm3", "damping_s", NULL};
+static const char *const law_names[] = {"rigid", "foundation", NULL};
+static const char *const solver_names[] = {"implicit", "bullet", NULL};
 static const char *const region_keys[] = {"landmark", "radius_mm", NULL};
 static const char *const sim_keys[] = {"step_s",        "substeps",       "duration_s",
                                        "gravity_mm_s2", "max_speed_mm_s", NULL};
@@ -702,6 +707,20 @@ static void load_pair(jaw_yctx *c, yaml_node_t *node, jaw_contact_def *cd) {
   }
   get_num(c, &m, "friction", "contact pair", 0, R_NONNEG, &cd->friction);
   get_num(c, &m, "margin_mm", "contact pair", 0, R_NONNEG, &cd->margin_mm);
+  if ((v = jaw_ymap_get(&m, "law")) && jaw_y_enum(c, v, "law", law_names, &k))
+    cd->law = (jaw_contact_law)k;
+  int has_k = get_num(c, &m, "stiffness_N_mm3", "contact pair", 0, R_POS, &cd->stiffness_N_mm3);
+  get_num(c, &m, "damping_s", "contact pair", 0, R_NONNEG, &cd->damping_s);
+  if (cd->law == JAW_LAW_FOUNDATION && !has_k)
+    jaw_y_error(c, node, "stiffness_N_mm3",
+                "contact '%s': law foundation needs stiffness_N_mm3 (pressure per depth, "
+                "N/mm^3; cartilage about 10-50)",
+                cd->name);
+  if (cd->law == JAW_LAW_RIGID && has_k)
+    jaw_y_error(c, jaw_ymap_get(&m, "stiffness_N_mm3"), "stiffness_N_mm3",
+                "contact '%s': stiffness_N_mm3 applies to law foundation (rigid pairs use "
+                "contact.rigid_stiffness_N_mm3)",
+                cd->name);
 }
 
 /* contact: solver settings (override) and pairs (append). */
@@ -729,6 +748,10 @@ void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node) {
   get_num(c, &m, "max_penetration_mm", "contact", 0, R_POS, &s->max_penetration_mm);
   get_int(c, &m, "solver_iterations", "contact", 0, 1, &s->solver_iterations);
   get_num(c, &m, "erp", "contact", 0, R_UNIT_POS, &s->erp);
+  int kk;
+  yaml_node_t *vs = jaw_ymap_get(&m, "solver");
+  if (vs && jaw_y_enum(c, vs, "solver", solver_names, &kk)) s->solver = (jaw_contact_solver)kk;
+  get_num(c, &m, "rigid_stiffness_N_mm3", "contact", 0, R_POS, &s->rigid_stiffness_N_mm3);
   yaml_node_t *v = jaw_ymap_get(&m, "pairs");
   yaml_node_item_t *items;
   int n;

@@ -169,6 +169,7 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   wd.angular_damping = b->def.angular_damping;
   wd.solver_iterations = model->def.contact.solver_iterations;
   wd.erp = model->def.contact.erp;
+  wd.implicit_solver = model->def.contact.solver == JAW_SOLVER_IMPLICIT;
   wd.contacts = s->contacts;
   for (int i = 0; i < s->contacts->num_pairs; ++i) {
     const jaw_contact_pair_data *pd = &s->contacts->pairs[i];

@@ -13,6 +13,7 @@
 #include <vector>
 
 extern "C" {
+#include "physics/csolve.h"
 #include "physics/world.h"
 }
 
@@ -46,6 +47,7 @@ struct PairState {
   double rmax = 0;             // largest distance of a pair point from the body origin, mm
   double travel = 0;           // bound on every point's summed displacement so far, mm
   std::vector<double> recheck; // per patch: re-examine once travel reaches this, mm
+  double stiffness = 0;        // implicit solver: spring per patch area, kg/(s^2 mm^2)
 };
 
 class JawWorld;
@@ -72,8 +74,14 @@ struct jaw_world {
   double detect_s = 0, solve_s = 0, pretick_s = 0;
   double dt = 0;
   double applied[3] = {0, 0, 0}; // forces applied in the last pre-tick, kg mm/s^2
-  btTransform prev_T;            // body pose at the last contact generation
-  bool have_prev = false;        // prev_T is set
+  // Implicit solver (contact.solver: implicit): this substep's contacts of every pair.
+  bool implicit = false;
+  std::vector<jaw_csolve_contact> all;
+  std::vector<int> all_pair, all_patch;
+  int n_all = 0;
+  jaw_csolve_stats stats = {0, 0, 0};
+  btTransform prev_T;     // body pose at the last contact generation
+  bool have_prev = false; // prev_T is set
 };
 
 namespace {
@@ -97,6 +105,11 @@ protected:
   void solveConstraints(btContactSolverInfo &info) override {
     double t0 = now_s();
     jaw_world *w = owner_;
+    if (w->implicit) {
+      solveImplicit(info.m_timeStep);
+      owner_->solve_s = now_s() - t0;
+      return;
+    }
     // Interleave the pairs' manifolds (left TMJ, right TMJ, teeth, ...) so the
     // sequential solver does not favour the pair that comes first.
     int n = 0;
@@ -120,6 +133,34 @@ protected:
   }
 
 private:
+  // The implicit elastic-foundation solve (csolve.h) in place of Bullet's solver: the
+  // external forces and the gyroscopic term are applied as Bullet's solver would, then
+  // the contact impulses, and Bullet integrates the pose from the new velocity.
+  void solveImplicit(double h) {
+    jaw_world *w = owner_;
+    btRigidBody *b = w->body;
+    btVector3 v = b->getLinearVelocity() + b->getTotalForce() * (b->getInvMass() * h);
+    btVector3 om =
+        b->getAngularVelocity() + b->getInvInertiaTensorWorld() * b->getTotalTorque() * h;
+    if (b->getFlags() & BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY)
+      om += b->computeGyroscopicImpulseImplicit_Body(h);
+    jaw_csolve_body cb;
+    cb.mass = 1.0 / b->getInvMass();
+    btMatrix3x3 R = b->getWorldTransform().getBasis();
+    btVector3 il = b->getInvInertiaDiagLocal();
+    btMatrix3x3 I = R.scaled(btVector3(1.0 / il.x(), 1.0 / il.y(), 1.0 / il.z())) * R.transpose();
+    for (int r = 0; r < 3; ++r) {
+      cb.v[r] = v[r];
+      cb.w[r] = om[r];
+      for (int c = 0; c < 3; ++c)
+        cb.inertia[3 * r + c] = I[r][c];
+    }
+    double dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
+    if (w->n_all > 0) jaw_csolve(&cb, w->all.data(), w->n_all, h, 50, dv, dw, &w->stats);
+    b->setLinearVelocity(v + btVector3(dv[0], dv[1], dv[2]));
+    b->setAngularVelocity(om + btVector3(dw[0], dw[1], dw[2]));
+  }
+
   void generateContacts() {
     jaw_world *w = owner_;
     const btTransform &T = w->body->getWorldTransform();
@@ -135,18 +176,22 @@ private:
     }
     w->prev_T = T;
     w->have_prev = true;
+    w->n_all = 0;
     const double inv_lip = 1.0 / std::sqrt(3.0) * (1.0 - 1e-9); // rounding headroom
     for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
       PairState &ps = w->pairs[pi];
       ps.travel += (move_o + move_r * ps.rmax) * (1.0 + 1e-9) + 1e-12;
-      // Speculative margin of this substep: the pair's margin at most, but only as wide as
-      // the points can close in two substeps at the current (unconstrained) velocity, and
-      // no less than the floor, so resting contacts stay in and far ones cost nothing.
+      // Speculative margin of this substep: as wide as the points can close in two substeps
+      // at the current (unconstrained) velocity plus a floor, so resting contacts stay in and
+      // far ones cost nothing; margin_mm caps it at slow speeds only
       double reach = (w->body->getLinearVelocity().length() +
                       w->body->getAngularVelocity().length() * ps.rmax) *
                      w->dt;
-      const double margin =
-          std::min(ps.data->margin_mm, std::max(kMarginFloorMm, kMarginFloorMm + 2.0 * reach));
+      // (at least twice that motion even above margin_mm, so fast closing cannot skip a
+      // substep's worth of approach; the grid's band bounds it)
+      const double margin = std::min(
+          std::max(std::min(ps.data->margin_mm, kMarginFloorMm + 2.0 * reach), 2.0 * reach),
+          ps.data->sdf->band - 2.0 * ps.data->sdf->cell);
       // a patch is skipped while travel + margin / sqrt(3) stays below its recheck key
       const double gate = ps.travel + margin * inv_lip;
       jaw_world_pair_result &res = w->results[pi];
@@ -203,6 +248,23 @@ private:
         if (!(gn > 1e-9)) continue;
         btVector3 normal(best_g[0] / gn, best_g[1] / gn, best_g[2] / gn); // out of the fixed solid
         if (-best_d > res.max_penetration_mm) res.max_penetration_mm = -best_d;
+        if (w->implicit) { // one elastic-foundation spring per patch
+          jaw_csolve_contact &cc = w->all[(size_t)w->n_all];
+          btVector3 r = best_p - o;
+          for (int k = 0; k < 3; ++k) {
+            cc.r[k] = r[k];
+            cc.n[k] = normal[k];
+          }
+          cc.depth = -best_d;
+          cc.k = ps.stiffness * pd->patch_area_mm2[b];
+          cc.c = cc.k * pd->damping_s;
+          cc.force = 0;
+          w->all_pair[(size_t)w->n_all] = (int)pi;
+          w->all_patch[(size_t)w->n_all] = b;
+          w->n_all++;
+          res.points++;
+          continue;
+        }
         if (ps.used >= capacity) continue;
         btVector3 onB = best_p - normal * best_d;
         btManifoldPoint cp(best_local, onB, normal, best_d);
@@ -336,6 +398,15 @@ extern "C" jaw_status jaw_world_create(const jaw_world_def *def, jaw_world **out
       }
     }
     w->active.assign(total_manifolds, nullptr);
+    w->implicit = def->implicit_solver != 0;
+    size_t total_patches = 0;
+    for (auto &ps : w->pairs) {
+      total_patches += (size_t)ps.data->num_patches;
+      ps.stiffness = 1e3 * ps.data->stiffness_N_mm3; // N/mm^3 -> kg/(s^2 mm^2)
+    }
+    w->all.resize(total_patches);
+    w->all_pair.resize(total_patches);
+    w->all_patch.resize(total_patches);
     *out = w;
     return JAW_OK;
   } catch (const std::bad_alloc &) {
@@ -361,47 +432,68 @@ extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err)
   try {
     w->dt = dt;
     w->world->stepSimulation(dt, 0);
-    // Read the solver's impulses back: forces on the mandible per pair.
+    // Read the contact forces back: per pair, per probe, per region (kg mm/s^2).
     const btVector3 com = w->body->getCenterOfMassPosition();
     std::memset(w->probe_force, 0, sizeof(w->probe_force));
     std::memset(w->region_force, 0, sizeof(w->region_force));
+    btVector3 F[JAW_MAX_CONTACTS], M[JAW_MAX_CONTACTS];
+    int active[JAW_MAX_CONTACTS];
     for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
-      PairState &ps = w->pairs[pi];
-      jaw_world_pair_result &res = w->results[pi];
-      btVector3 F(0, 0, 0), M(0, 0, 0);
-      int active = 0;
-      std::fill(ps.prev_impulse.begin(), ps.prev_impulse.end(), 0.0);
-      int nm = (ps.used + kPointsPerManifold - 1) / kPointsPerManifold;
-      for (int mi = 0; mi < nm; ++mi) {
-        const btPersistentManifold *m = ps.manifolds[(size_t)mi];
-        int np = m->getNumContacts();
-        for (int k = 0; k < np; ++k) {
-          const btManifoldPoint &cp = m->getContactPoint(k);
-          double j = cp.getAppliedImpulse();
-          btVector3 f = cp.m_normalWorldOnB * j +
-                        cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
-                        cp.m_lateralFrictionDir2 * cp.m_appliedImpulseLateral2;
-          F += f;
-          M += (cp.m_positionWorldOnA - com).cross(f);
-          if (j > 0) active++;
-          ps.prev_impulse[(size_t)cp.m_index0] = j;
-          int probe = ps.data->patch_probe ? ps.data->patch_probe[cp.m_index0] : -1;
-          if (probe >= 0)
-            for (int k = 0; k < 3; ++k)
-              w->probe_force[probe][k] += f[k] / dt;
-          int region = ps.data->patch_region ? ps.data->patch_region[cp.m_index0] : -1;
-          if (region >= 0)
-            for (int k = 0; k < 3; ++k)
-              w->region_force[region][k] += f[k] / dt;
+      F[pi] = M[pi] = btVector3(0, 0, 0);
+      active[pi] = 0;
+    }
+    auto add = [&](int pi, int patch, const btVector3 &f, const btVector3 &at) {
+      const jaw_contact_pair_data *pd = w->pairs[(size_t)pi].data;
+      F[pi] += f;
+      M[pi] += (at - com).cross(f);
+      int probe = pd->patch_probe ? pd->patch_probe[patch] : -1;
+      if (probe >= 0)
+        for (int k = 0; k < 3; ++k)
+          w->probe_force[probe][k] += f[k];
+      int region = pd->patch_region ? pd->patch_region[patch] : -1;
+      if (region >= 0)
+        for (int k = 0; k < 3; ++k)
+          w->region_force[region][k] += f[k];
+    };
+    if (w->implicit) {
+      const btVector3 o = w->body->getCenterOfMassPosition();
+      for (int i = 0; i < w->n_all; ++i) {
+        const jaw_csolve_contact &cc = w->all[(size_t)i];
+        if (!(cc.force > 0)) continue;
+        btVector3 n(cc.n[0], cc.n[1], cc.n[2]);
+        // the lever was taken at the start of the substep; the point moves with the body
+        add(w->all_pair[(size_t)i], w->all_patch[(size_t)i], n * cc.force,
+            o + btVector3(cc.r[0], cc.r[1], cc.r[2]));
+        active[w->all_pair[(size_t)i]]++;
+      }
+    } else {
+      for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
+        PairState &ps = w->pairs[pi];
+        std::fill(ps.prev_impulse.begin(), ps.prev_impulse.end(), 0.0);
+        int nm = (ps.used + kPointsPerManifold - 1) / kPointsPerManifold;
+        for (int mi = 0; mi < nm; ++mi) {
+          const btPersistentManifold *m = ps.manifolds[(size_t)mi];
+          int np = m->getNumContacts();
+          for (int k = 0; k < np; ++k) {
+            const btManifoldPoint &cp = m->getContactPoint(k);
+            double j = cp.getAppliedImpulse();
+            btVector3 f = cp.m_normalWorldOnB * j +
+                          cp.m_lateralFrictionDir1 * cp.m_appliedImpulseLateral1 +
+                          cp.m_lateralFrictionDir2 * cp.m_appliedImpulseLateral2;
+            if (j > 0) active[pi]++;
+            ps.prev_impulse[(size_t)cp.m_index0] = j;
+            add((int)pi, cp.m_index0, f / dt, cp.m_positionWorldOnA);
+          }
         }
       }
-      F /= dt;
-      M /= dt;
+    }
+    for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
+      jaw_world_pair_result &res = w->results[pi];
       for (int k = 0; k < 3; ++k) {
-        res.force_mN[k] = F[k];
-        res.torque_mN_mm[k] = M[k];
+        res.force_mN[k] = F[pi][k];
+        res.torque_mN_mm[k] = M[pi][k];
       }
-      res.active = active;
+      res.active = active[pi];
     }
     return JAW_OK;
   } catch (const std::exception &e) {
@@ -435,6 +527,11 @@ extern "C" void jaw_world_apply_force(jaw_world *w, const double force[3], const
 extern "C" void jaw_world_region_force(const jaw_world *w, int k, double force[3]) {
   for (int i = 0; i < 3; ++i)
     force[i] = w->region_force[k][i];
+}
+
+extern "C" void jaw_world_solver_stats(const jaw_world *w, int *iterations, int *active) {
+  *iterations = w->implicit ? w->stats.iterations : 0;
+  *active = w->implicit ? w->stats.active : 0;
 }
 
 extern "C" void jaw_world_applied_force(const jaw_world *w, double force[3]) {

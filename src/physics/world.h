@@ -21,6 +21,7 @@ typedef struct jaw_world_def {
   double gravity_mm_s2[3];
   int solver_iterations;
   double erp;
+  int implicit_solver; /* 1: implicit elastic-foundation solve (csolve.h); 0: Bullet's SI solver */
   const jaw_contact_data *contacts;
   /* Sample points of each pair in the principal (body) frame, 3 per point. */
   const double *local_points[JAW_MAX_CONTACTS];
@@ -58,6 +59,8 @@ void jaw_world_last_timing(const jaw_world *w, double *detect_s, double *solve_s
 double jaw_world_last_pretick_seconds(const jaw_world *w);
 /* Force (kg mm/s^2, on the moving body, world) of contact region k after the last substep. */
 void jaw_world_region_force(const jaw_world *w, int k, double force[3]);
+/* Newton iterations and active contacts of the last implicit solve (0 with Bullet's). */
+void jaw_world_solver_stats(const jaw_world *w, int *iterations, int *active);
 /* Sum of the forces applied with jaw_world_apply_force in the last pre-tick (kg mm/s^2, world). */
 void jaw_world_applied_force(const jaw_world *w, double force[3]);
 
