@@ -234,6 +234,50 @@ typedef struct jaw_sim_settings {
   double max_speed_mm_s;   /* runaway guard: faster stops the run (default 5000) */
 } jaw_sim_settings;
 
+/* ---- Added (issue 4): ligaments ----
+ * A passive, tension-only spring between a point on one body (usually the
+ * skull) and a point on the other (the mandible), straight or through via
+ * points fixed in either body. Path length L (mm) is the sum of its
+ * segments; with slack length L0 (mm) and stretch e = L - L0:
+ *   e <= 0:            tension 0 (slack; no damping either)
+ *   0 < e < toe_mm:    elastic k e^2 / (2 toe_mm)  (quadratic toe region)
+ *   e >= toe_mm:       elastic k (e - toe_mm / 2)  (linear, slope k)
+ * plus damping c dL/dt while taut; the total is clamped at >= 0 (it never
+ * pushes). toe_mm = 0 gives a plain linear spring k e. See README. */
+#define JAW_MAX_LIGAMENTS 32
+
+/* Anatomical kind (informative; all kinds use the same force law). */
+typedef enum jaw_ligament_kind {
+  JAW_LIGAMENT_OTHER = 0,
+  JAW_LIGAMENT_CAPSULAR,
+  JAW_LIGAMENT_TEMPOROMANDIBULAR,
+  JAW_LIGAMENT_STYLOMANDIBULAR,
+  JAW_LIGAMENT_SPHENOMANDIBULAR,
+  JAW_LIGAMENT_POSTERIOR_ATTACHMENT
+} jaw_ligament_kind;
+
+/* How the slack length is given. */
+typedef enum jaw_ligament_slack {
+  JAW_SLACK_REST_PLUS_MM = 0, /* slack = rest-pose path length + slack_value (mm, may be < 0) */
+  JAW_SLACK_ABSOLUTE_MM,      /* slack = slack_value (mm, > 0) */
+  JAW_SLACK_REST_STRAIN       /* slack = rest length x (1 + slack_value) (dimensionless, > -1) */
+} jaw_ligament_slack;
+
+typedef struct jaw_ligament_def {
+  char name[JAW_NAME_LEN]; /* e.g. "left_stylomandibular" */
+  char side[8];            /* "left", "right" or "midline" */
+  jaw_ligament_kind kind;
+  jaw_via_point_def origin;    /* body + point, model frame at rest, mm (usually on the skull) */
+  jaw_via_point_def insertion; /* body + point, model frame at rest, mm (usually the mandible) */
+  int num_via;                 /* 0..JAW_MAX_VIA path points between origin and insertion */
+  jaw_via_point_def via[JAW_MAX_VIA];
+  jaw_ligament_slack slack_kind; /* default JAW_SLACK_REST_PLUS_MM */
+  double slack_value;            /* mm or strain, see slack_kind (default 0: taut from rest on) */
+  double stiffness_N_mm;         /* k: slope of the linear region, N/mm (>= 0; default 50) */
+  double toe_mm;                 /* stretch where the toe region ends, mm (>= 0; default 0) */
+  double damping_N_s_mm;         /* c: while taut, N s/mm (>= 0; default 0.05) */
+} jaw_ligament_def;
+
 /* The whole description. Fill with jaw_model_def_default(), then set fields. */
 typedef struct jaw_model_def {
   char name[JAW_NAME_LEN];
@@ -279,6 +323,9 @@ typedef struct jaw_model_def {
   int num_regions;
   jaw_region_def regions[JAW_MAX_REGIONS];
   double region_max_distance_mm; /* mm (default 12) */
+  /* ---- Added (issue 4): ligaments (see jaw_ligament_def) ---- */
+  int num_ligaments;
+  jaw_ligament_def ligaments[JAW_MAX_LIGAMENTS];
 } jaw_model_def;
 
 /* Defaults for every def struct. */
@@ -322,6 +369,14 @@ typedef struct jaw_model_mesh {
   jaw_mesh_report report;
 } jaw_model_mesh;
 
+/* ---- Added (issue 4): a ligament as compiled (points stay in its def) ---- */
+typedef struct jaw_ligament {
+  int origin_body, insertion_body; /* body indices */
+  int via_body[JAW_MAX_VIA];       /* body index of each via point */
+  double rest_length_mm;           /* path length in the rest pose (model frame), mm */
+  double slack_length_mm;          /* resolved slack length L0, mm (> 0) */
+} jaw_ligament;
+
 /* The immutable compiled model. Read its fields; do not modify them. */
 typedef struct jaw_model {
   jaw_model_def def; /* the description it was compiled from */
@@ -343,6 +398,8 @@ typedef struct jaw_model {
   /* ---- Added (issue 3): CSV / EMG input series of the program, read and
    * processed at compile time (private; NULL when there are none). */
   struct jaw_inputs *inputs;
+  /* ---- Added (issue 4): ligaments resolved at compile time, one per def ligament */
+  jaw_ligament ligaments[JAW_MAX_LIGAMENTS];
 } jaw_model;
 
 /* Compile a def: load meshes, compute mass properties, fibres, groups; check
@@ -358,6 +415,13 @@ int jaw_model_find_mesh(const jaw_model *m, const char *name);
 int jaw_model_find_muscle(const jaw_model *m, const char *name);
 int jaw_model_find_landmark(const jaw_model *m, const char *name);
 int jaw_model_find_group(const jaw_model *m, const char *name);
+
+/* ---- Added (issue 4): ligaments ---- */
+
+/* Defaults: kind other, slack = rest length, 50 N/mm, no toe, 0.05 N s/mm. */
+jaw_ligament_def jaw_ligament_def_default(void);
+/* Index of a ligament of a compiled model, or -1. */
+int jaw_model_find_ligament(const jaw_model *m, const char *name);
 
 #ifdef __cplusplus
 }

@@ -89,6 +89,21 @@ int jaw_sim_contact_timings(const jaw_sim *sim, const double **seconds);
  * with record_contact_timing = 1. */
 int jaw_sim_muscle_timings(const jaw_sim *sim, const double **seconds);
 
+/* ---- Added (issue 4): ligaments ----
+ * Ligament forces are applied in the same pre-tick as the muscles; their
+ * reactions on static bodies are added to jaw_sim_state.skull_reaction_N. */
+
+/* Per-ligament readout at the last substep. */
+typedef struct jaw_ligament_probe {
+  double length_mm;  /* path length L, mm */
+  double speed_mm_s; /* lengthening speed dL/dt, mm/s */
+  double strain;     /* (L - L0) / L0 with L0 the slack length (< 0 while slack), dimensionless */
+  double tension_N;  /* tension (>= 0), N */
+} jaw_ligament_probe;
+
+/* Per-ligament readout; `out` has model->def.num_ligaments entries. */
+void jaw_sim_get_ligaments(const jaw_sim *sim, jaw_ligament_probe *out);
+
 #ifdef __cplusplus
 }
 #endif

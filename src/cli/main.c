@@ -12,7 +12,7 @@ static void usage(FILE *f) {
       "jawsim %s - simulation of the human jaw\n\n"
       "usage:\n"
       "  jawsim run MODEL.yaml -o DIR     run a model; writes DIR/trace.csv, muscles.csv,\n"
-      "                                   contacts.csv, summary.json\n"
+      "                                   contacts.csv, ligaments.csv, summary.json\n"
       "  jawsim validate MODEL.yaml       check a model file and its meshes; lists every problem\n"
       "  jawsim phantom -o DIR [--triangles N] [--slope RG|CG|TG]\n"
       "                                   write the default anatomy meshes (PLY)\n"
@@ -101,7 +101,7 @@ static int cmd_run(int argc, char **argv) {
   printf("  warnings                    %8d\n", s.warnings.count);
   for (int i = 0; i < s.warnings.count; ++i)
     printf("    - %s\n", s.warnings.msg[i]);
-  printf("results: %s/trace.csv, muscles.csv, contacts.csv, summary.json\n", out);
+  printf("results: %s/trace.csv, muscles.csv, contacts.csv, ligaments.csv, summary.json\n", out);
   if (jaw_plot_results(out, &err) == JAW_OK)
     printf("plots:   %s/incisal_path.svg, forces.svg\n", out);
   else
@@ -139,9 +139,10 @@ static int cmd_validate(int argc, char **argv) {
     } else {
       for (int i = 0; i < model->warnings.count; ++i)
         fprintf(stderr, "jawsim: warning: %s\n", model->warnings.msg[i]);
-      printf("%s: ok (%d bodies, %d meshes, %d muscles, %d fibres, %d contact pairs)\n", argv[0],
-             model->num_bodies, model->num_meshes, model->def.num_muscles, model->num_fibres,
-             model->def.num_contacts);
+      printf("%s: ok (%d bodies, %d meshes, %d muscles, %d fibres, %d contact pairs, %d "
+             "ligaments)\n",
+             argv[0], model->num_bodies, model->num_meshes, model->def.num_muscles,
+             model->num_fibres, model->def.num_contacts, model->def.num_ligaments);
       for (int i = 0; i < model->num_meshes; ++i)
         printf("  mesh %-12s %7d triangles %s\n", model->meshes[i].name,
                model->meshes[i].mesh->num_triangles,

@@ -64,6 +64,11 @@ static int near_body_boxes(const jaw_model *m, int b, const double p[3], double 
   return 0;
 }
 
+double jaw_attach_surface_distance(const jaw_model *m, int b, const double p[3], double q[3]) {
+  if (b < 0 || !near_body_boxes(m, b, p, JAW_ATTACH_UNMODELLED_MM)) return -1;
+  return jaw_attach_nearest(m, b, p, q);
+}
+
 /* Warn about one via point off its body's surface. */
 static void check_via(jaw_model *m, const jaw_muscle_def *mu, int k, double tol) {
   const jaw_via_point_def *v = &mu->via[k];

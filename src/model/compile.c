@@ -10,6 +10,7 @@
 #include "core/vec.h"
 #include "model/attach.h"
 #include "model/contact_data.h"
+#include "model/ligament_spec.h"
 #include "model/model_internal.h"
 
 /* Set err (file: the model file, if any); returns status. */
@@ -376,6 +377,12 @@ jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_erro
   if (st == JAW_OK)
     jaw_attach_check(m, m->def.attachment_tolerance_mm > 0 ? m->def.attachment_tolerance_mm
                                                            : JAW_ATTACH_TOLERANCE_MM);
+  if (st == JAW_OK)
+    st = jaw_model_compile_ligaments(m,
+                                     m->def.attachment_tolerance_mm > 0
+                                         ? m->def.attachment_tolerance_mm
+                                         : JAW_ATTACH_TOLERANCE_MM,
+                                     err);
   if (st == JAW_OK) st = resolve_groups(m, err);
   if (st == JAW_OK) st = resolve_contacts(m, err);
   if (st == JAW_OK) st = load_inputs(m, err);

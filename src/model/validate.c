@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "model/ligament_spec.h"
 #include "model/model_internal.h"
 
 /* Set err for element `index` of field `key`; returns JAW_ERR_INVALID. */
@@ -429,5 +430,6 @@ jaw_status jaw_model_def_validate(const jaw_model_def *def, jaw_error *err) {
     if (jaw_model_def_find_muscle(def, def->groups[g].name) >= 0)
       return bad(def, err, "groups", g, "group '%s' has the name of a muscle", def->groups[g].name);
   }
+  if ((st = jaw_model_def_validate_ligaments(def, err))) return st;
   return check_settings(def, err);
 }

@@ -14,8 +14,8 @@
 /* Nesting limit of merge keys (also stops self-referencing anchors). */
 #define JAW_Y_MERGE_DEPTH 16
 
-static const char *const jaw_ycat_names[JAW_YCAT_COUNT] = {"body",   "mesh",  "landmark",
-                                                           "muscle", "group", "contact"};
+static const char *const jaw_ycat_names[JAW_YCAT_COUNT] = {"body",  "mesh",    "landmark", "muscle",
+                                                           "group", "contact", "ligament"};
 
 /* Node position in the current document, 1-based. */
 jaw_yloc jaw_y_loc(const jaw_yctx *c, const yaml_node_t *node) {

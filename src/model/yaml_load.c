@@ -17,9 +17,10 @@
 #define PATH_MAX 4096
 #endif
 
-static const char *const top_keys[] = {
-    "name",    "include",    "templates", "bodies",      "landmarks", "muscles", "groups",
-    "contact", "simulation", "program",   "attachments", "strength",  "frames",  NULL};
+static const char *const top_keys[] = {"name",       "include",   "templates",   "bodies",
+                                       "landmarks",  "muscles",   "groups",      "contact",
+                                       "simulation", "program",   "attachments", "strength",
+                                       "frames",     "ligaments", NULL};
 
 /* Slot of jaw_yctx.limit_reported used for the strength limit (the schema uses 0..5). */
 #define JAW_Y_LIMIT_STRENGTH 7
@@ -141,6 +142,8 @@ static void load_root(jaw_yctx *c, yaml_node_t *root) {
       load_strength(c, val);
     } else if (!strcmp(k, "attachments")) {
       jaw_yload_attachments(c, val);
+    } else if (!strcmp(k, "ligaments")) {
+      jaw_yload_ligaments(c, val);
     }
     /* "include" and "frames" were handled first; "templates" only holds anchors. */
   }

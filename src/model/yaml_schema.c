@@ -453,8 +453,23 @@ static void load_curve(jaw_yctx *c, yaml_node_t *node, const char *key, const ch
   jaw_y_pop(c, p);
 }
 
-/* via: list of {body, point_mm, unit, frame}, origin to insertion. */
-static void load_via(jaw_yctx *c, yaml_node_t *node, jaw_muscle_def *mu) {
+/* One path point {body, point_mm, unit, frame}; `who` names it in messages. */
+void jaw_yload_point(jaw_yctx *c, yaml_node_t *node, const char *what, const char *who,
+                     jaw_via_point_def *vp) {
+  jaw_ymap m;
+  memset(vp, 0, sizeof(*vp));
+  if (!jaw_ymap_open(c, node, what, via_keys, &m)) return;
+  get_ref(c, &m, "body", what, JAW_YREF_BODY, who, vp->body);
+  jaw_yframe_xform xf;
+  jaw_yframes_get(c, &m, who, &xf);
+  yaml_node_t *v = jaw_ymap_need(c, &m, "point_mm", what);
+  if (v && jaw_y_vec3(c, v, "point_mm", vp->point_mm))
+    jaw_yframe_apply(&xf, vp->point_mm, vp->point_mm);
+}
+
+/* via: list of path points, origin to insertion; `owner` e.g. "muscle 'x'". */
+void jaw_yload_via(jaw_yctx *c, yaml_node_t *node, const char *owner, jaw_via_point_def *via,
+                   int *num_via) {
   yaml_node_item_t *items;
   int n;
   size_t p0 = jaw_y_push(c, "via");
@@ -467,22 +482,12 @@ static void load_via(jaw_yctx *c, yaml_node_t *node, jaw_muscle_def *mu) {
                 JAW_MAX_VIA);
   for (int k = 0; k < n && k < JAW_MAX_VIA; ++k) {
     size_t p1 = jaw_y_push(c, "[%d]", k);
-    jaw_ymap m;
-    jaw_via_point_def *vp = &mu->via[k];
-    memset(vp, 0, sizeof(*vp));
-    if (jaw_ymap_open(c, jaw_y_node(c, items[k]), "via point", via_keys, &m)) {
-      char who[96];
-      snprintf(who, sizeof(who), "muscle '%s' via point %d", mu->name, k + 1);
-      get_ref(c, &m, "body", "via point", JAW_YREF_BODY, who, vp->body);
-      jaw_yframe_xform xf;
-      jaw_yframes_get(c, &m, who, &xf);
-      yaml_node_t *v = jaw_ymap_need(c, &m, "point_mm", "via point");
-      if (v && jaw_y_vec3(c, v, "point_mm", vp->point_mm))
-        jaw_yframe_apply(&xf, vp->point_mm, vp->point_mm);
-    }
+    char who[96];
+    snprintf(who, sizeof(who), "%s via point %d", owner, k + 1);
+    jaw_yload_point(c, jaw_y_node(c, items[k]), "via point", who, &via[k]);
     jaw_y_pop(c, p1);
   }
-  mu->num_via = n < JAW_MAX_VIA ? n : JAW_MAX_VIA;
+  *num_via = n < JAW_MAX_VIA ? n : JAW_MAX_VIA;
   jaw_y_pop(c, p0);
 }
 
@@ -491,6 +496,16 @@ static const char *side_from_name(const char *name) {
   if (strncmp(name, "left_", 5) == 0) return "left";
   if (strncmp(name, "right_", 6) == 0) return "right";
   return "midline";
+}
+
+/* `side:` of m, or from the name prefix when not given. */
+void jaw_yload_side(jaw_yctx *c, const jaw_ymap *m, const char *name, char side[8]) {
+  yaml_node_t *v = jaw_ymap_get(m, "side");
+  int k;
+  if (!v)
+    snprintf(side, 8, "%s", side_from_name(name));
+  else if (jaw_y_enum(c, v, "side", side_names, &k))
+    snprintf(side, 8, "%s", side_names[k]);
 }
 
 /* Muscle keys that only some Hill models use (bit 1 << jaw_hill_kind). */
@@ -574,12 +589,7 @@ static void load_muscle(jaw_yctx *c, yaml_node_t *node, jaw_muscle_def *mu) {
   if (vn && jaw_y_name(c, vn, "name", mu->name))
     jaw_y_define(c, JAW_YCAT_MUSCLE, mu->name, jaw_y_loc(c, vn), 0);
   int k;
-  if ((v = jaw_ymap_get(&m, "side"))) {
-    if (jaw_y_enum(c, v, "side", side_names, &k))
-      snprintf(mu->side, sizeof(mu->side), "%s", side_names[k]);
-  } else {
-    snprintf(mu->side, sizeof(mu->side), "%s", side_from_name(mu->name));
-  }
+  jaw_yload_side(c, &m, mu->name, mu->side);
   if ((v = jaw_ymap_get(&m, "group"))) jaw_y_name(c, v, "group", mu->group);
   if ((v = jaw_ymap_get(&m, "model")) && jaw_y_enum(c, v, "model", model_names, &k))
     mu->hill = jaw_hill_params_default_for((jaw_hill_kind)k); /* that model's defaults */
@@ -606,7 +616,11 @@ static void load_muscle(jaw_yctx *c, yaml_node_t *node, jaw_muscle_def *mu) {
     load_curve(c, v, "origin", mu->name, &mu->origin);
   if ((v = jaw_ymap_need(c, &m, "insertion", "muscle")))
     load_curve(c, v, "insertion", mu->name, &mu->insertion);
-  if ((v = jaw_ymap_get(&m, "via"))) load_via(c, v, mu);
+  if ((v = jaw_ymap_get(&m, "via"))) {
+    char owner[96];
+    snprintf(owner, sizeof(owner), "muscle '%s'", mu->name);
+    jaw_yload_via(c, v, owner, mu->via, &mu->num_via);
+  }
 }
 
 /* muscles: list of muscles. */

@@ -13,4 +13,17 @@ void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node);
 void jaw_yload_simulation(jaw_yctx *c, yaml_node_t *node);
 void jaw_yload_program(jaw_yctx *c, yaml_node_t *node);
 
+/* Shared with the ligaments loader (yaml_ligament.c): */
+/* One path point {body, point_mm, unit, frame} (`what`: "via point", "origin", ...;
+ * `who` names it in reference messages, e.g. "ligament 'x' origin"). */
+void jaw_yload_point(jaw_yctx *c, yaml_node_t *node, const char *what, const char *who,
+                     jaw_via_point_def *vp);
+/* via: a list of path points (at most JAW_MAX_VIA); `owner` e.g. "muscle 'x'". */
+void jaw_yload_via(jaw_yctx *c, yaml_node_t *node, const char *owner, jaw_via_point_def *via,
+                   int *num_via);
+/* `side:` of m (left, right, midline), or from the name prefix "left_" / "right_". */
+void jaw_yload_side(jaw_yctx *c, const jaw_ymap *m, const char *name, char side[8]);
+/* ligaments: list of ligaments (yaml_ligament.c). */
+void jaw_yload_ligaments(jaw_yctx *c, yaml_node_t *node);
+
 #endif

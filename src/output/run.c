@@ -1,5 +1,6 @@
 /* jaw_run: run a model for its duration and write trace.csv, muscles.csv,
- * contacts.csv and summary.json atomically (temporary names, then rename). */
+ * contacts.csv, ligaments.csv and summary.json atomically (temporary names,
+ * then rename). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -26,8 +27,12 @@ jaw_run_def jaw_run_def_default(void) {
   return d;
 }
 
-#define NFILES 4
-static const char *k_files[NFILES] = {"trace.csv", "muscles.csv", "contacts.csv", "summary.json"};
+#define NFILES 5
+/* The CSV files come first (NCSV), the summary last (SUMMARY). */
+#define NCSV 4
+#define SUMMARY 4
+static const char *k_files[NFILES] = {"trace.csv", "muscles.csv", "contacts.csv", "ligaments.csv",
+                                      "summary.json"};
 
 typedef struct run_files {
   char tmp[NFILES][1200];
@@ -79,6 +84,25 @@ static void write_headers(run_files *rf, const jaw_model *model) {
     fprintf(rf->fp[2], ",region_%s_fx_N,region_%s_fy_N,region_%s_fz_N", n, n, n);
   }
   fputc('\n', rf->fp[2]);
+  /* ligaments.csv: length, strain and tension of every ligament */
+  fprintf(rf->fp[3], "time_s");
+  for (int k = 0; k < model->def.num_ligaments; ++k) {
+    const char *n = model->def.ligaments[k].name;
+    fprintf(rf->fp[3], ",%s_length_mm,%s_strain,%s_tension_N", n, n, n);
+  }
+  fputc('\n', rf->fp[3]);
+}
+
+/* One row of ligaments.csv. */
+static void write_ligament_row(run_files *rf, double t, const jaw_ligament_probe *lp, int nl) {
+  FILE *f = rf->fp[3];
+  fprintf(f, "%.6f", t);
+  for (int k = 0; k < nl; ++k) {
+    put_num(f, lp[k].length_mm);
+    put_num(f, lp[k].strain);
+    put_num(f, lp[k].tension_N);
+  }
+  fputc('\n', f);
 }
 
 static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_probe *mp, int nm) {
@@ -127,7 +151,8 @@ static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_
   fputc('\n', f);
 }
 
-static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary *s) {
+static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary *s,
+                          const double *peak_ligament_N) {
   jaw_json j;
   jaw_json_begin(&j, f);
   jaw_json_object_open(&j, NULL);
@@ -143,6 +168,10 @@ static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary
   jaw_json_object_open(&j, "peak_probe_force_N");
   for (int k = 0; k < s->num_probes; ++k)
     jaw_json_number(&j, model->def.probes[k].name, s->peak_probe_force_N[k]);
+  jaw_json_object_close(&j);
+  jaw_json_object_open(&j, "peak_ligament_tension_N");
+  for (int k = 0; k < model->def.num_ligaments; ++k)
+    jaw_json_number(&j, model->def.ligaments[k].name, peak_ligament_N[k]);
   jaw_json_object_close(&j);
   jaw_json_number(&j, "max_penetration_mm", s->max_penetration_mm);
   jaw_json_number(&j, "final_incisal_offset_mm", s->final_incisal_offset_mm);
@@ -190,7 +219,7 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
       snprintf(rf.final[i], sizeof(rf.final[i]), "%s/%s", d.out_dir, k_files[i]);
       snprintf(rf.tmp[i], sizeof(rf.tmp[i]), "%s/.%s.tmp.%ld", d.out_dir, k_files[i],
                (long)getpid());
-      if (i < 3) {
+      if (i < NCSV) {
         rf.fp[i] = fopen(rf.tmp[i], "w");
         if (!rf.fp[i]) {
           jaw_error_set(err, JAW_ERR_IO, rf.tmp[i], -1, -1, "cannot write: %s", strerror(errno));
@@ -208,8 +237,10 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     files_abort(&rf);
     return st;
   }
-  int nm = model->def.num_muscles;
+  int nm = model->def.num_muscles, nl = model->def.num_ligaments;
   jaw_muscle_probe *mp = calloc((size_t)(nm ? nm : 1), sizeof(*mp));
+  jaw_ligament_probe lp[JAW_MAX_LIGAMENTS];
+  double peak_lig[JAW_MAX_LIGAMENTS] = {0};
   if (!mp) {
     jaw_sim_destroy(sim);
     files_abort(&rf);
@@ -218,7 +249,9 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   jaw_sim_state s0, s;
   jaw_sim_get_state(sim, &s0);
   jaw_sim_get_muscles(sim, mp);
+  jaw_sim_get_ligaments(sim, lp);
   if (write) write_rows(&rf, &s0, mp, nm);
+  if (write) write_ligament_row(&rf, s0.time_s, lp, nl);
   double duration = model->def.sim.duration_s;
   long nsteps = (long)floor(duration / model->def.sim.step_s + 0.5);
   long report_every = nsteps / 100 > 0 ? nsteps / 100 : 1;
@@ -228,7 +261,11 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     if (st != JAW_OK) break;
     jaw_sim_get_state(sim, &s);
     jaw_sim_get_muscles(sim, mp);
+    jaw_sim_get_ligaments(sim, lp);
     if (write) write_rows(&rf, &s, mp, nm);
+    if (write) write_ligament_row(&rf, s.time_s, lp, nl);
+    for (int k = 0; k < nl; ++k)
+      if (lp[k].tension_N > peak_lig[k]) peak_lig[k] = lp[k].tension_N;
     /* summary extrema */
     double open = dist3(s.incisal_mm, s0.incisal_mm);
     if (open > sum.max_opening_mm) sum.max_opening_mm = open;
@@ -265,7 +302,7 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
       d.progress(d.progress_user, s.time_s, duration, now_s() - wall0);
   }
   if (st == JAW_OK && write) {
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < NCSV; ++i)
       if (ferror(rf.fp[i])) st = jaw_error_set(err, JAW_ERR_IO, rf.tmp[i], -1, -1, "write failed");
   }
   sum.wall_time_s = now_s() - wall0;
@@ -292,13 +329,13 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     return st;
   }
   if (write) {
-    rf.fp[3] = fopen(rf.tmp[3], "w");
-    if (!rf.fp[3]) {
-      jaw_error_set(err, JAW_ERR_IO, rf.tmp[3], -1, -1, "cannot write: %s", strerror(errno));
+    rf.fp[SUMMARY] = fopen(rf.tmp[SUMMARY], "w");
+    if (!rf.fp[SUMMARY]) {
+      jaw_error_set(err, JAW_ERR_IO, rf.tmp[SUMMARY], -1, -1, "cannot write: %s", strerror(errno));
       files_abort(&rf);
       return JAW_ERR_IO;
     }
-    write_summary(rf.fp[3], model, &sum);
+    write_summary(rf.fp[SUMMARY], model, &sum, peak_lig);
     for (int i = 0; i < NFILES; ++i) {
       int bad = ferror(rf.fp[i]) != 0;
       bad |= fclose(rf.fp[i]) != 0;

@@ -13,6 +13,7 @@
 #include "core/vec.h"
 #include "jawsim/sim.h"
 #include "model/contact_data.h"
+#include "muscle/ligament.h"
 #include "physics/world.h"
 
 /* Runaway guard: angular speed counts as the speed of a point this far (mm)
@@ -62,6 +63,14 @@ struct jaw_sim {
   int via_n[JAW_MAX_MUSCLES];
   int via_dynamic[JAW_MAX_MUSCLES][JAW_MAX_VIA];
   jaw_v3 via_p[JAW_MAX_MUSCLES][JAW_MAX_VIA];
+  /* ligaments (issue 4): path points body-local (principal frame) if on the
+   * dynamic body, else world; force parameters; probes */
+  int nl;
+  int lig_np[JAW_MAX_LIGAMENTS];
+  int lig_dynamic[JAW_MAX_LIGAMENTS][JAW_MAX_VIA + 2];
+  jaw_v3 lig_p[JAW_MAX_LIGAMENTS][JAW_MAX_VIA + 2];
+  jaw_ligament_params lig_params[JAW_MAX_LIGAMENTS];
+  jaw_ligament_probe lig_probe[JAW_MAX_LIGAMENTS];
 };
 
 jaw_sim_def jaw_sim_def_default(void) {
@@ -73,6 +82,8 @@ jaw_sim_def jaw_sim_def_default(void) {
 
 static void sim_pretick(void *user, double dt);
 static void sim_muscles(jaw_sim *s, int apply);
+static void sim_ligaments_init(jaw_sim *s);
+static void sim_ligaments(jaw_sim *s, int apply);
 
 /* Scaled critical damping of every muscle (seed 004: "2 m p, where m is the
  * jaw's mass and p the circular frequency; scaling according to the size of
@@ -280,6 +291,8 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
     }
   }
   sim_muscles(s, 0);
+  sim_ligaments_init(s);
+  sim_ligaments(s, 0);
   *out = s;
   return JAW_OK;
 }
@@ -399,10 +412,111 @@ static void sim_muscles(jaw_sim *s, int apply) {
   s->skull_reaction_mN = reaction;
 }
 
-/* Bullet pre-tick: steps 1-5 of the substep. */
+/* ---- ligaments (issue 4) ---- */
+
+/* Path points of every ligament in the simulation's frames, and the force
+ * parameters resolved at compile time. */
+static void sim_ligaments_init(jaw_sim *s) {
+  const jaw_model *model = s->model;
+  s->nl = model->def.num_ligaments;
+  for (int i = 0; i < s->nl; ++i) {
+    const jaw_ligament_def *ld = &model->def.ligaments[i];
+    const jaw_ligament *lc = &model->ligaments[i];
+    int np = 0;
+    const jaw_via_point_def *pts[JAW_MAX_VIA + 2];
+    int bodies[JAW_MAX_VIA + 2];
+    pts[np] = &ld->origin;
+    bodies[np++] = lc->origin_body;
+    for (int k = 0; k < ld->num_via; ++k) {
+      pts[np] = &ld->via[k];
+      bodies[np++] = lc->via_body[k];
+    }
+    pts[np] = &ld->insertion;
+    bodies[np++] = lc->insertion_body;
+    s->lig_np[i] = np;
+    for (int k = 0; k < np; ++k) {
+      jaw_v3 p = jaw_v3_load(pts[k]->point_mm);
+      s->lig_dynamic[i][k] = bodies[k] == model->dynamic_body;
+      s->lig_p[i][k] = s->lig_dynamic[i][k] ? to_local(s, p) : p;
+    }
+    jaw_ligament_params *lp = &s->lig_params[i];
+    lp->slack_mm = lc->slack_length_mm;
+    lp->stiffness_N_mm = ld->stiffness_N_mm;
+    lp->toe_mm = ld->toe_mm;
+    lp->damping_N_s_mm = ld->damping_N_s_mm;
+  }
+}
+
+/* Length (mm) and lengthening speed (mm/s) of a path of np points fixed in
+ * bodies (q: body-local if dynamic, else world); fills the points' offsets
+ * from the centre of mass R and the unit segment directions U. */
+static double path_measure(const body_pose *bp, int np, const int *dyn, const jaw_v3 *q, jaw_v3 *R,
+                           jaw_v3 *U, double *speed) {
+  jaw_v3 P[JAW_MAX_VIA + 2], V[JAW_MAX_VIA + 2];
+  for (int k = 0; k < np; ++k)
+    path_point(bp, dyn[k], q[k], &P[k], &V[k], &R[k]);
+  double L = 0, v = 0;
+  for (int k = 0; k + 1 < np; ++k) {
+    jaw_v3 d = jaw_v3_sub(P[k + 1], P[k]);
+    double l = jaw_v3_norm(d);
+    U[k] = l > 1e-12 ? jaw_v3_scale(d, 1.0 / l) : (jaw_v3){0, 0, 0};
+    L += l;
+    v += jaw_v3_dot(jaw_v3_sub(V[k + 1], V[k]), U[k]);
+  }
+  *speed = v;
+  return L;
+}
+
+/* A tension F (N) along a path pulls each point toward its neighbours: on the
+ * dynamic body it is applied (when `apply`), on static bodies added to
+ * *reaction (engine units, mN). */
+static void path_pull(jaw_sim *s, int np, const int *dyn, const jaw_v3 *R, const jaw_v3 *U,
+                      double F, int apply, jaw_v3 *reaction) {
+  const jaw_v3 zero = {0, 0, 0};
+  for (int k = 0; k < np; ++k) {
+    jaw_v3 dir = jaw_v3_sub(k + 1 < np ? U[k] : zero, k > 0 ? U[k - 1] : zero);
+    jaw_v3 fk = jaw_v3_scale(dir, F / JAW_N_PER_MN);
+    if (!dyn[k]) {
+      *reaction = jaw_v3_add(*reaction, fk);
+    } else if (apply) {
+      double fv[3], rv[3];
+      jaw_v3_store(fk, fv);
+      jaw_v3_store(R[k], rv);
+      jaw_world_apply_force(s->world, fv, rv);
+    }
+  }
+}
+
+/* Ligament tensions at the current pose (steps 4-5 for the ligaments): the
+ * forces act on the mandible when `apply` (the pre-tick), the reactions are
+ * added to the skull reaction, and the probes are refreshed. */
+static void sim_ligaments(jaw_sim *s, int apply) {
+  if (s->nl == 0) return;
+  body_pose bp;
+  get_pose(s, &bp);
+  for (int i = 0; i < s->nl; ++i) {
+    jaw_v3 R[JAW_MAX_VIA + 2], U[JAW_MAX_VIA + 1];
+    double v, L = path_measure(&bp, s->lig_np[i], s->lig_dynamic[i], s->lig_p[i], R, U, &v);
+    const jaw_ligament_params *lp = &s->lig_params[i];
+    double F = jaw_ligament_tension_N(lp, L, v);
+    if (F > 0) path_pull(s, s->lig_np[i], s->lig_dynamic[i], R, U, F, apply, &s->skull_reaction_mN);
+    jaw_ligament_probe *pr = &s->lig_probe[i];
+    pr->length_mm = L;
+    pr->speed_mm_s = v;
+    pr->strain = jaw_ligament_strain(lp, L);
+    pr->tension_N = F;
+  }
+}
+
+void jaw_sim_get_ligaments(const jaw_sim *s, jaw_ligament_probe *out) {
+  memcpy(out, s->lig_probe, sizeof(jaw_ligament_probe) * (size_t)s->nl);
+}
+
+/* Bullet pre-tick: steps 1-5 of the substep (muscles, then ligaments). */
 static void sim_pretick(void *user, double dt) {
   (void)dt;
   sim_muscles(user, 1);
+  sim_ligaments(user, 1);
 }
 
 static int finite3(jaw_v3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
