@@ -310,6 +310,99 @@ groups:
   # Every muscle of one side.
   left: [left_superficial_masseter, left_deep_masseter, left_medial_pterygoid, left_anterior_temporalis, left_middle_temporalis, left_posterior_temporalis, left_inferior_lateral_pterygoid, left_superior_lateral_pterygoid, left_anterior_digastric]
   right: [right_superficial_masseter, right_deep_masseter, right_medial_pterygoid, right_anterior_temporalis, right_middle_temporalis, right_posterior_temporalis, right_inferior_lateral_pterygoid, right_superior_lateral_pterygoid, right_anterior_digastric]
+# Ligaments after seed 002 Sec. 2.3 (capsular, temporomandibular,
+# stylomandibular, posterior attachment; the sphenomandibular is left out as
+# in 002: an accessory ligament that limits no movement). Tension-only springs
+# from a skull point to a mandible point (see README, "ligaments"). Slack
+# lengths are the rest-pose length plus a margin, so none carries force in
+# the closed (rest) pose. Functions:
+# - capsular bands and posterior attachment: lengthen with forward condylar
+#   translation and stop it at about 15-16 mm at wide opening;
+# - stylomandibular: lengthens in protrusion (not in opening, where the
+#   ramus rotates back): limits protrusion;
+# - temporomandibular: lengthens with pure rotation and retrusion, shortens
+#   with translation: limits retrusion and rotation about the condyle.
+ligaments:
+  - name: right_capsular_lateral
+    kind: capsular
+    origin: {body: skull, point_mm: [0.03, -57.66, -0.99]}
+    insertion: {body: mandible, point_mm: [0.16, -47.68, -7.83]}
+    slack_rest_plus_mm: 8.2
+    stiffness_N_mm: 6.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
+  - name: right_capsular_medial
+    kind: capsular
+    origin: {body: skull, point_mm: [0.03, -33.28, -0.92]}
+    insertion: {body: mandible, point_mm: [-0.01, -39.92, -7.99]}
+    slack_rest_plus_mm: 8.6
+    stiffness_N_mm: 6.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
+  - name: right_temporomandibular
+    kind: temporomandibular
+    origin: {body: skull, point_mm: [9.93, -57.90, -6.12]}
+    insertion: {body: mandible, point_mm: [-2.05, -45.78, -11.93]}
+    slack_rest_plus_mm: 1.0
+    stiffness_N_mm: 20.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
+  - name: right_stylomandibular
+    kind: stylomandibular
+    origin: {body: skull, point_mm: [-4.00, -28.00, -30.00]}
+    insertion: {body: mandible, point_mm: [-5.94, -44.22, -49.97]}
+    slack_rest_plus_mm: 3.2
+    stiffness_N_mm: 10.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
+  - name: right_posterior_attachment
+    kind: posterior_attachment
+    origin: {body: skull, point_mm: [-6.19, -45.40, -1.62]}
+    insertion: {body: mandible, point_mm: [-2.96, -45.01, -6.05]}
+    slack_rest_plus_mm: 12.3
+    stiffness_N_mm: 8.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
+  - name: left_capsular_lateral
+    kind: capsular
+    origin: {body: skull, point_mm: [0.03, 57.66, -0.99]}
+    insertion: {body: mandible, point_mm: [0.16, 47.68, -7.83]}
+    slack_rest_plus_mm: 8.2
+    stiffness_N_mm: 6.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
+  - name: left_capsular_medial
+    kind: capsular
+    origin: {body: skull, point_mm: [0.03, 33.28, -0.92]}
+    insertion: {body: mandible, point_mm: [-0.01, 39.92, -7.99]}
+    slack_rest_plus_mm: 8.6
+    stiffness_N_mm: 6.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
+  - name: left_temporomandibular
+    kind: temporomandibular
+    origin: {body: skull, point_mm: [9.93, 57.90, -6.12]}
+    insertion: {body: mandible, point_mm: [-2.05, 45.78, -11.93]}
+    slack_rest_plus_mm: 1.0
+    stiffness_N_mm: 20.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
+  - name: left_stylomandibular
+    kind: stylomandibular
+    origin: {body: skull, point_mm: [-4.00, 28.00, -30.00]}
+    insertion: {body: mandible, point_mm: [-5.94, 44.22, -49.97]}
+    slack_rest_plus_mm: 3.2
+    stiffness_N_mm: 10.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
+  - name: left_posterior_attachment
+    kind: posterior_attachment
+    origin: {body: skull, point_mm: [-6.19, 45.40, -1.62]}
+    insertion: {body: mandible, point_mm: [-2.96, 45.01, -6.05]}
+    slack_rest_plus_mm: 12.3
+    stiffness_N_mm: 8.0
+    toe_mm: 1.0
+    damping_N_s_mm: 0.02
 contact:
   grid_cell_mm: 0.25        # distance-grid cell of the fixed meshes
   max_penetration_mm: 2.0   # deeper stops the run with a diagnosis
