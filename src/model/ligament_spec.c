@@ -1,7 +1,6 @@
 /* Ligaments in the model layer: defaults, validation of a def, and the
  * compile step (bodies, rest and slack lengths, attachment checks). */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -31,28 +30,6 @@ int jaw_model_find_ligament(const jaw_model *m, const char *name) {
   return -1;
 }
 
-/* Set err for ligament `index` and field `key`; returns st. */
-static jaw_status lig_fail(const jaw_model_def *def, jaw_error *err, jaw_status st, const char *key,
-                           long index, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 6, 7)))
-#endif
-    ;
-static jaw_status lig_fail(const jaw_model_def *def, jaw_error *err, jaw_status st, const char *key,
-                           long index, const char *fmt, ...) {
-  char msg[1024];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(msg, sizeof(msg), fmt, ap);
-  va_end(ap);
-  jaw_error_set(err, st, def->source_file[0] ? def->source_file : NULL, -1, -1, "model: %s", msg);
-  if (err) {
-    snprintf(err->key, sizeof(err->key), "%s", key);
-    err->index = index;
-  }
-  return st;
-}
-
 /* The path points of ligament l in order: origin, via points, insertion. */
 static int lig_points(const jaw_ligament_def *l, const jaw_via_point_def **pts) {
   int n = 0;
@@ -77,21 +54,22 @@ static void point_name(int k, int n, char *buf, size_t size) {
 static jaw_status check_one(const jaw_model_def *def, jaw_error *err, int i) {
   const jaw_ligament_def *l = &def->ligaments[i];
   if (memchr(l->name, 0, JAW_NAME_LEN) == NULL || !jaw_model_name_valid(l->name))
-    return lig_fail(def, err, JAW_ERR_INVALID, "ligaments.name", i,
-                    "ligament %d has an invalid name (non-empty, letters, digits, '_', '-', '.', "
-                    "shorter than JAW_NAME_LEN)",
-                    i);
+    return jaw_model_def_fail(
+        def, err, JAW_ERR_INVALID, "ligaments.name", i,
+        "ligament %d has an invalid name (non-empty, letters, digits, '_', '-', '.', "
+        "shorter than JAW_NAME_LEN)",
+        i);
   for (int j = 0; j < i; ++j)
     if (strcmp(l->name, def->ligaments[j].name) == 0)
-      return lig_fail(def, err, JAW_ERR_INVALID, "ligaments.name", i,
-                      "duplicate ligament name '%s'", l->name);
+      return jaw_model_def_fail(def, err, JAW_ERR_INVALID, "ligaments.name", i,
+                                "duplicate ligament name '%s'", l->name);
   if (l->kind < JAW_LIGAMENT_OTHER || l->kind > JAW_LIGAMENT_POSTERIOR_ATTACHMENT)
-    return lig_fail(def, err, JAW_ERR_INVALID, "ligaments.kind", i,
-                    "ligament '%s': invalid kind %d", l->name, (int)l->kind);
+    return jaw_model_def_fail(def, err, JAW_ERR_INVALID, "ligaments.kind", i,
+                              "ligament '%s': invalid kind %d", l->name, (int)l->kind);
   if (l->num_via < 0 || l->num_via > JAW_MAX_VIA)
-    return lig_fail(def, err, JAW_ERR_INVALID, "ligaments.via", i,
-                    "ligament '%s': %d via points (need 0..%d, limit JAW_MAX_VIA)", l->name,
-                    l->num_via, JAW_MAX_VIA);
+    return jaw_model_def_fail(def, err, JAW_ERR_INVALID, "ligaments.via", i,
+                              "ligament '%s': %d via points (need 0..%d, limit JAW_MAX_VIA)",
+                              l->name, l->num_via, JAW_MAX_VIA);
   const jaw_via_point_def *pts[JAW_MAX_VIA + 2];
   int n = lig_points(l, pts);
   for (int k = 0; k < n; ++k) {
@@ -99,39 +77,40 @@ static jaw_status check_one(const jaw_model_def *def, jaw_error *err, int i) {
     point_name(k, n, what, sizeof(what));
     if (memchr(pts[k]->body, 0, JAW_NAME_LEN) == NULL ||
         jaw_model_def_find_body(def, pts[k]->body) < 0)
-      return lig_fail(def, err, JAW_ERR_INVALID, "ligaments.body", i,
-                      "ligament '%s' %s refers to unknown body '%.*s'", l->name, what,
-                      JAW_NAME_LEN - 1, pts[k]->body);
+      return jaw_model_def_fail(def, err, JAW_ERR_INVALID, "ligaments.body", i,
+                                "ligament '%s' %s refers to unknown body '%.*s'", l->name, what,
+                                JAW_NAME_LEN - 1, pts[k]->body);
     for (int a = 0; a < 3; ++a)
       if (!isfinite(pts[k]->point_mm[a]))
-        return lig_fail(def, err, JAW_ERR_INVALID, "ligaments.point_mm", i,
-                        "ligament '%s' %s is not finite", l->name, what);
+        return jaw_model_def_fail(def, err, JAW_ERR_INVALID, "ligaments.point_mm", i,
+                                  "ligament '%s' %s is not finite", l->name, what);
   }
   double v = l->slack_value;
   int slack_ok = isfinite(v) && ((l->slack_kind == JAW_SLACK_REST_PLUS_MM) ||
                                  (l->slack_kind == JAW_SLACK_ABSOLUTE_MM && v > 0) ||
                                  (l->slack_kind == JAW_SLACK_REST_STRAIN && v > -1));
   if (!slack_ok)
-    return lig_fail(def, err, JAW_ERR_INVALID, "ligaments.slack", i,
-                    "ligament '%s': invalid slack (kind %d, value %g; slack_mm must be > 0, "
-                    "slack_rest_strain > -1, slack_rest_plus_mm finite)",
-                    l->name, (int)l->slack_kind, v);
+    return jaw_model_def_fail(
+        def, err, JAW_ERR_INVALID, "ligaments.slack", i,
+        "ligament '%s': invalid slack (kind %d, value %g; slack_mm must be > 0, "
+        "slack_rest_strain > -1, slack_rest_plus_mm finite)",
+        l->name, (int)l->slack_kind, v);
   const double nums[3] = {l->stiffness_N_mm, l->toe_mm, l->damping_N_s_mm};
   const char *keys[3] = {"ligaments.stiffness_N_mm", "ligaments.toe_mm",
                          "ligaments.damping_N_s_mm"};
   for (int k = 0; k < 3; ++k)
     if (!(isfinite(nums[k]) && nums[k] >= 0))
-      return lig_fail(def, err, JAW_ERR_INVALID, keys[k], i,
-                      "ligament '%s': %s must be finite and >= 0 (got %g)", l->name, keys[k] + 10,
-                      nums[k]);
+      return jaw_model_def_fail(def, err, JAW_ERR_INVALID, keys[k], i,
+                                "ligament '%s': %s must be finite and >= 0 (got %g)", l->name,
+                                keys[k] + 10, nums[k]);
   return JAW_OK;
 }
 
 jaw_status jaw_model_def_validate_ligaments(const jaw_model_def *def, jaw_error *err) {
   if (def->num_ligaments < 0 || def->num_ligaments > JAW_MAX_LIGAMENTS)
-    return lig_fail(def, err, JAW_ERR_INVALID, "num_ligaments", -1,
-                    "num_ligaments = %d is outside 0..%d (limit JAW_MAX_LIGAMENTS)",
-                    def->num_ligaments, JAW_MAX_LIGAMENTS);
+    return jaw_model_def_fail(def, err, JAW_ERR_INVALID, "num_ligaments", -1,
+                              "num_ligaments = %d is outside 0..%d (limit JAW_MAX_LIGAMENTS)",
+                              def->num_ligaments, JAW_MAX_LIGAMENTS);
   for (int i = 0; i < def->num_ligaments; ++i) {
     jaw_status st = check_one(def, err, i);
     if (st != JAW_OK) return st;
@@ -175,9 +154,9 @@ jaw_status jaw_model_compile_ligaments(jaw_model *m, double tol, jaw_error *err)
       char what[32];
       point_name(k, n, what, sizeof(what));
       if (b < 0)
-        return lig_fail(&m->def, err, JAW_ERR_INVALID, "ligaments.body", i,
-                        "ligament '%s' %s refers to unknown body '%s'", l->name, what,
-                        pts[k]->body);
+        return jaw_model_def_fail(&m->def, err, JAW_ERR_INVALID, "ligaments.body", i,
+                                  "ligament '%s' %s refers to unknown body '%s'", l->name, what,
+                                  pts[k]->body);
       if (k == 0)
         c->origin_body = b;
       else if (k == n - 1)
@@ -191,8 +170,8 @@ jaw_status jaw_model_compile_ligaments(jaw_model *m, double tol, jaw_error *err)
         rest += jaw_v3_dist(jaw_v3_load(pts[k - 1]->point_mm), jaw_v3_load(pts[k]->point_mm));
     }
     if (!(rest > 1e-9) || !isfinite(rest))
-      return lig_fail(&m->def, err, JAW_ERR_INVALID, "ligaments.origin", i,
-                      "ligament '%s' has zero length in the rest pose", l->name);
+      return jaw_model_def_fail(&m->def, err, JAW_ERR_INVALID, "ligaments.origin", i,
+                                "ligament '%s' has zero length in the rest pose", l->name);
     if (!on_dynamic || !on_static)
       jaw_warnings_add(&m->warnings,
                        "ligament '%s': every path point is on %s body (no effect on the motion)",
@@ -202,9 +181,10 @@ jaw_status jaw_model_compile_ligaments(jaw_model *m, double tol, jaw_error *err)
                    : l->slack_kind == JAW_SLACK_REST_STRAIN ? rest * (1.0 + l->slack_value)
                                                             : rest + l->slack_value;
     if (!(slack > 0) || !isfinite(slack))
-      return lig_fail(&m->def, err, JAW_ERR_INVALID, "ligaments.slack", i,
-                      "ligament '%s': slack length %g mm is not > 0 (rest length %.3f mm)", l->name,
-                      slack, rest);
+      return jaw_model_def_fail(
+          &m->def, err, JAW_ERR_INVALID, "ligaments.slack", i,
+          "ligament '%s': slack length %g mm is not > 0 (rest length %.3f mm)", l->name, slack,
+          rest);
     c->rest_length_mm = rest;
     c->slack_length_mm = slack;
     if (rest > slack)

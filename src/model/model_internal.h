@@ -35,4 +35,13 @@ int jaw_model_name_valid(const char *name);
  * first violation goes to err with err->key and err->index. */
 jaw_status jaw_model_def_validate(const jaw_model_def *def, jaw_error *err);
 
+/* Set err (message "model: ...", file: the def's source file if any, key and
+ * index as given); returns st. */
+jaw_status jaw_model_def_fail(const jaw_model_def *def, jaw_error *err, jaw_status st,
+                              const char *key, long index, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+
 #endif

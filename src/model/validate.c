@@ -8,28 +8,26 @@
 #include "model/ligament_spec.h"
 #include "model/model_internal.h"
 
-/* Set err for element `index` of field `key`; returns JAW_ERR_INVALID. */
-static jaw_status bad(const jaw_model_def *def, jaw_error *err, const char *key, long index,
-                      const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 5, 6)))
-#endif
-    ;
-static jaw_status bad(const jaw_model_def *def, jaw_error *err, const char *key, long index,
-                      const char *fmt, ...) {
+/* Set err for element `index` of field `key` (file: the def's source file,
+ * if any); returns st. Shared with the ligaments (ligament_spec.c). */
+jaw_status jaw_model_def_fail(const jaw_model_def *def, jaw_error *err, jaw_status st,
+                              const char *key, long index, const char *fmt, ...) {
   char msg[1024];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof(msg), fmt, ap);
   va_end(ap);
-  jaw_error_set(err, JAW_ERR_INVALID, def->source_file[0] ? def->source_file : NULL, -1, -1,
-                "model: %s", msg);
+  jaw_error_set(err, st, def->source_file[0] ? def->source_file : NULL, -1, -1, "model: %s", msg);
   if (err) {
     snprintf(err->key, sizeof(err->key), "%s", key);
     err->index = index;
   }
-  return JAW_ERR_INVALID;
+  return st;
 }
+
+/* An invalid element: JAW_ERR_INVALID for element `index` of field `key`. */
+#define bad(def, err, key, index, ...)                                                             \
+  jaw_model_def_fail(def, err, JAW_ERR_INVALID, key, index, __VA_ARGS__)
 
 /* Finite and inside [lo, hi] (open ends by flag). */
 static int in_range(double v, double lo, int lo_open, double hi, int hi_open) {

@@ -328,6 +328,42 @@ static void path_point(const body_pose *bp, int dynamic, jaw_v3 q, jaw_v3 *p, ja
   }
 }
 
+/* Length (mm) of a path through world points P with velocities V: the sum of
+ * its segment lengths; *speed (mm/s) the sum of the segment rates; U the unit
+ * segment directions. */
+static double path_segments(int np, const jaw_v3 *P, const jaw_v3 *V, jaw_v3 *U, double *speed) {
+  double L = 0, v = 0;
+  for (int k = 0; k + 1 < np; ++k) {
+    jaw_v3 d = jaw_v3_sub(P[k + 1], P[k]);
+    double l = jaw_v3_norm(d);
+    U[k] = l > 1e-12 ? jaw_v3_scale(d, 1.0 / l) : (jaw_v3){0, 0, 0};
+    L += l;
+    v += jaw_v3_dot(jaw_v3_sub(V[k + 1], V[k]), U[k]);
+  }
+  *speed = v;
+  return L;
+}
+
+/* A tension F (N) along a path pulls each point toward its neighbours: on the
+ * dynamic body it is applied (when `apply`), on static bodies added to
+ * *reaction (engine units, mN). */
+static void path_pull(jaw_sim *s, int np, const int *dyn, const jaw_v3 *R, const jaw_v3 *U,
+                      double F, int apply, jaw_v3 *reaction) {
+  const jaw_v3 zero = {0, 0, 0};
+  for (int k = 0; k < np; ++k) {
+    jaw_v3 dir = jaw_v3_sub(k + 1 < np ? U[k] : zero, k > 0 ? U[k - 1] : zero);
+    jaw_v3 fk = jaw_v3_scale(dir, F / JAW_N_PER_MN);
+    if (!dyn[k]) {
+      *reaction = jaw_v3_add(*reaction, fk);
+    } else if (apply) {
+      double fv[3], rv[3];
+      jaw_v3_store(fk, fv);
+      jaw_v3_store(R[k], rv);
+      jaw_world_apply_force(s->world, fv, rv);
+    }
+  }
+}
+
 /* Muscle states and forces at the current time and pose. When `apply` (the
  * substep's pre-tick) activations and fibre states advance over the substep
  * and the forces act on the bodies; otherwise only the probes are refreshed
@@ -369,14 +405,7 @@ static void sim_muscles(jaw_sim *s, int apply) {
       path_point(&bp, sf->insertion_dynamic, sf->insertion, &P[np], &V[np], &R[np]);
       D[np++] = sf->insertion_dynamic;
       /* length = sum of segment lengths, speed = sum of segment rates */
-      double L = 0, v = 0;
-      for (int k = 0; k + 1 < np; ++k) {
-        jaw_v3 d = jaw_v3_sub(P[k + 1], P[k]);
-        double l = jaw_v3_norm(d);
-        U[k] = l > 1e-12 ? jaw_v3_scale(d, 1.0 / l) : (jaw_v3){0, 0, 0};
-        L += l;
-        v += jaw_v3_dot(jaw_v3_sub(V[k + 1], V[k]), U[k]);
-      }
+      double v, L = path_segments(np, P, V, U, &v);
       if (!(L > 1e-9)) continue;
       /* 4. Hill force of the fibre over the substep (state advances when applied) */
       double a = s->activation[m];
@@ -387,19 +416,7 @@ static void sim_muscles(jaw_sim *s, int apply) {
       force += F;
       /* 5. the tension pulls every path point toward its neighbours: on the
        * dynamic body it is applied, on static bodies recorded as reaction */
-      const jaw_v3 zero = {0, 0, 0};
-      for (int k = 0; k < np; ++k) {
-        jaw_v3 dir = jaw_v3_sub(k + 1 < np ? U[k] : zero, k > 0 ? U[k - 1] : zero);
-        jaw_v3 fk = jaw_v3_scale(dir, F / JAW_N_PER_MN);
-        if (D[k]) {
-          double fv[3], rv[3];
-          jaw_v3_store(fk, fv);
-          jaw_v3_store(R[k], rv);
-          if (apply) jaw_world_apply_force(s->world, fv, rv);
-        } else {
-          reaction = jaw_v3_add(reaction, fk);
-        }
-      }
+      path_pull(s, np, D, R, U, F, apply, &reaction);
     }
     int n = f1 - f0 > 0 ? f1 - f0 : 1;
     jaw_muscle_probe *mp = &s->muscle_probe[m];
@@ -455,36 +472,7 @@ static double path_measure(const body_pose *bp, int np, const int *dyn, const ja
   jaw_v3 P[JAW_MAX_VIA + 2], V[JAW_MAX_VIA + 2];
   for (int k = 0; k < np; ++k)
     path_point(bp, dyn[k], q[k], &P[k], &V[k], &R[k]);
-  double L = 0, v = 0;
-  for (int k = 0; k + 1 < np; ++k) {
-    jaw_v3 d = jaw_v3_sub(P[k + 1], P[k]);
-    double l = jaw_v3_norm(d);
-    U[k] = l > 1e-12 ? jaw_v3_scale(d, 1.0 / l) : (jaw_v3){0, 0, 0};
-    L += l;
-    v += jaw_v3_dot(jaw_v3_sub(V[k + 1], V[k]), U[k]);
-  }
-  *speed = v;
-  return L;
-}
-
-/* A tension F (N) along a path pulls each point toward its neighbours: on the
- * dynamic body it is applied (when `apply`), on static bodies added to
- * *reaction (engine units, mN). */
-static void path_pull(jaw_sim *s, int np, const int *dyn, const jaw_v3 *R, const jaw_v3 *U,
-                      double F, int apply, jaw_v3 *reaction) {
-  const jaw_v3 zero = {0, 0, 0};
-  for (int k = 0; k < np; ++k) {
-    jaw_v3 dir = jaw_v3_sub(k + 1 < np ? U[k] : zero, k > 0 ? U[k - 1] : zero);
-    jaw_v3 fk = jaw_v3_scale(dir, F / JAW_N_PER_MN);
-    if (!dyn[k]) {
-      *reaction = jaw_v3_add(*reaction, fk);
-    } else if (apply) {
-      double fv[3], rv[3];
-      jaw_v3_store(fk, fv);
-      jaw_v3_store(R[k], rv);
-      jaw_world_apply_force(s->world, fv, rv);
-    }
-  }
+  return path_segments(np, P, V, U, speed);
 }
 
 /* Ligament tensions at the current pose (steps 4-5 for the ligaments): the
