@@ -11,8 +11,8 @@
 #include <cmocka.h>
 
 #include "jawsim/jawsim.h"
+#include "model_util.h"
 #include "muscle/ligament.h"
-#include "sim_util.h"
 
 /* ---- the force law ---------------------------------------------------------- */
 
@@ -78,21 +78,6 @@ static void test_damping_taut_only(void **state) {
 
 /* ---- model files ------------------------------------------------------------ */
 
-/* Box "skull" (centre z = 40) and box "jaw" (centre 0), 20 mm edges, and
- * `text` as DIR/name. */
-static void write_model(const char *dir, const char *name, const char *text) {
-  char p[512];
-  snprintf(p, sizeof(p), "%s/jaw.obj", dir);
-  assert_int_equal(write_box_obj(p, 0, 0, 0, 10), 0);
-  snprintf(p, sizeof(p), "%s/skull.obj", dir);
-  assert_int_equal(write_box_obj(p, 0, 0, 40, 10), 0);
-  snprintf(p, sizeof(p), "%s/%s", dir, name);
-  FILE *f = fopen(p, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
-
 /* Lines 1..4 of every test model. */
 #define BODIES                                                                                     \
   "simulation: {gravity_mm_s2: [0, 0, -9810], step_s: 0.001, substeps: 2, duration_s: 1}\n"        \
@@ -126,12 +111,7 @@ static const char *lig_model =
 static jaw_model *load(const char *dir, const char *name) {
   char p[512];
   snprintf(p, sizeof(p), "%s/%s", dir, name);
-  jaw_model *m = NULL;
-  jaw_error err;
-  jaw_status st = jaw_model_load(p, &m, &err);
-  if (st != JAW_OK) print_error("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
-  assert_int_equal(st, JAW_OK);
-  return m;
+  return test_load_model(p);
 }
 
 /* Every field is read; the compiled rest and slack lengths follow the slack forms. */
@@ -139,7 +119,7 @@ static void test_yaml_ligaments(void **state) {
   (void)state;
   char dir[] = "/tmp/jawsim-lig-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  write_model(dir, "m.yaml", lig_model);
+  test_write_box_model(dir, "m.yaml", lig_model);
   jaw_model *m = load(dir, "m.yaml");
   assert_int_equal(m->def.num_ligaments, 3);
   assert_int_equal(m->warnings.count, 0);
@@ -180,12 +160,12 @@ static void test_yaml_ligaments(void **state) {
   jaw_model_destroy(m);
 
   /* slack below the rest length and a point off its bone: warnings */
-  write_model(dir, "w.yaml",
-              BODIES "ligaments:\n"
-                     "  - name: tight\n"
-                     "    origin: {body: skull, point_mm: [0, 0, 30]}\n"
-                     "    insertion: {body: jaw, point_mm: [0, 0, 6]}\n"
-                     "    slack_rest_plus_mm: -1.5\n");
+  test_write_box_model(dir, "w.yaml",
+                       BODIES "ligaments:\n"
+                              "  - name: tight\n"
+                              "    origin: {body: skull, point_mm: [0, 0, 30]}\n"
+                              "    insertion: {body: jaw, point_mm: [0, 0, 6]}\n"
+                              "    slack_rest_plus_mm: -1.5\n");
   m = load(dir, "w.yaml");
   assert_float_equal(m->ligaments[0].slack_length_mm, 22.5, 1e-12);
   int taut = 0, off = 0;
@@ -203,7 +183,7 @@ static void test_yaml_ligaments(void **state) {
 /* One bad model: the first problem at line:col with key, and a message part. */
 static void expect_error(const char *dir, const char *text, int line, int col, const char *key,
                          const char *msg) {
-  write_model(dir, "bad.yaml", text);
+  test_write_box_model(dir, "bad.yaml", text);
   char p[512];
   snprintf(p, sizeof(p), "%s/bad.yaml", dir);
   jaw_model_def *def = jaw_model_def_create();
@@ -330,7 +310,7 @@ static void test_sim_hanging(void **state) {
   (void)state;
   char dir[] = "/tmp/jawsim-ligsim-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  write_model(dir, "m.yaml", lig_model);
+  test_write_box_model(dir, "m.yaml", lig_model);
   jaw_model *m = load(dir, "m.yaml");
   jaw_sim *s = NULL;
   jaw_error err;
@@ -360,14 +340,14 @@ static void test_sim_hanging(void **state) {
   jaw_model_destroy(m);
 
   /* 5 mm of slack: free fall for sqrt(2 * 5 / 9810) = 32 ms, then caught */
-  write_model(dir, "slack.yaml",
-              BODIES "ligaments:\n"
-                     "  - name: left_hanger\n"
-                     "    origin: {body: skull, point_mm: [0, 0, 30]}\n"
-                     "    insertion: {body: jaw, point_mm: [0, 0, 10]}\n"
-                     "    slack_rest_plus_mm: 5\n"
-                     "    stiffness_N_mm: 1.0\n"
-                     "    damping_N_s_mm: 0.05\n");
+  test_write_box_model(dir, "slack.yaml",
+                       BODIES "ligaments:\n"
+                              "  - name: left_hanger\n"
+                              "    origin: {body: skull, point_mm: [0, 0, 30]}\n"
+                              "    insertion: {body: jaw, point_mm: [0, 0, 10]}\n"
+                              "    slack_rest_plus_mm: 5\n"
+                              "    stiffness_N_mm: 1.0\n"
+                              "    damping_N_s_mm: 0.05\n");
   m = load(dir, "slack.yaml");
   assert_int_equal(jaw_sim_create(m, &sd, &s, &err), JAW_OK);
   double early = run_steps(s, 0, 30, &end);

@@ -11,7 +11,7 @@
 #include <cmocka.h>
 
 #include "jawsim/jawsim.h"
-#include "sim_util.h"
+#include "model_util.h"
 
 /* Outcomes of one run. */
 typedef struct outcome {
@@ -26,12 +26,7 @@ typedef struct outcome {
 static jaw_model_def *load_def(const char *rel) {
   char path[1024];
   snprintf(path, sizeof(path), "%s/%s", JAW_SOURCE_DIR, rel);
-  jaw_model_def *def = jaw_model_def_create();
-  jaw_error err;
-  jaw_status st = jaw_model_def_load(path, def, NULL, &err);
-  if (st != JAW_OK) print_error("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
-  assert_int_equal(st, JAW_OK);
-  return def;
+  return test_load_def(path);
 }
 
 /* Compile `def` and run it for its duration (program on unless use_program = 0). */

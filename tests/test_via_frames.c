@@ -9,26 +9,7 @@
 #include <cmocka.h>
 
 #include "jawsim/jawsim.h"
-#include "sim_util.h"
-
-/* A closed 20 x 20 x 20 mm box centred at c, as OBJ. */
-static void write_box(const char *path, double cx, double cy, double cz) {
-  assert_int_equal(write_box_obj(path, cx, cy, cz, 10), 0);
-}
-
-/* The two box meshes in dir, and file `name` holding `text`. */
-static void write_model(const char *dir, const char *name, const char *text) {
-  char p[512];
-  snprintf(p, sizeof(p), "%s/jaw.obj", dir);
-  write_box(p, 0, 0, 0);
-  snprintf(p, sizeof(p), "%s/skull.obj", dir);
-  write_box(p, 0, 0, 40);
-  snprintf(p, sizeof(p), "%s/%s", dir, name);
-  FILE *f = fopen(p, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
+#include "model_util.h"
 
 #define BODIES                                                                                     \
   "bodies:\n"                                                                                      \
@@ -49,12 +30,7 @@ static const char *via_model = BODIES "simulation: {gravity_mm_s2: [0, 0, 0], st
 static jaw_model *load(const char *dir, const char *name) {
   char p[512];
   snprintf(p, sizeof(p), "%s/%s", dir, name);
-  jaw_model *m = NULL;
-  jaw_error err;
-  jaw_status st = jaw_model_load(p, &m, &err);
-  if (st != JAW_OK) print_error("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
-  assert_int_equal(st, JAW_OK);
-  return m;
+  return test_load_model(p);
 }
 
 /* The rest length is the path length; the sim measures it and pulls the
@@ -63,7 +39,7 @@ static void test_via_path(void **state) {
   (void)state;
   char dir[] = "/tmp/jawsim-via-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  write_model(dir, "m.yaml", via_model);
+  test_write_box_model(dir, "m.yaml", via_model);
   jaw_model *m = load(dir, "m.yaml");
   assert_int_equal(m->def.muscles[0].num_via, 1);
   assert_string_equal(m->def.muscles[0].via[0].body, "skull");
@@ -110,24 +86,26 @@ static void test_frames(void **state) {
   (void)state;
   char dir[] = "/tmp/jawsim-frames-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  write_model(dir, "frames.yaml",
-              "frames:\n"
-              "  seed003: {unit: m, origin_mm: [0, -45.425, 0], x_axis: [1, 0, 0], y_axis: [0, "
-              "0, 1], z_axis: [0, 1, 0]}\n");
-  write_model(dir, "m.yaml",
-              "include: frames.yaml\n" BODIES "muscles:\n"
-              "  - name: right_superficial_masseter\n"
-              "    max_force_N: 50\n"
-              "    opt_length_mm: 65\n"
-              "    max_length_mm: 200\n"
-              "    origin: {body: skull, frame: seed003, points_mm: [[0.041501, -0.005996, "
-              "-0.00885]]}\n"
-              "    via: [{body: skull, frame: local, unit: cm, point_mm: [1, 2, 3]},\n"
-              "          {body: skull, unit: m, point_mm: [0.001, 0.002, 0.003]}]\n"
-              "    insertion: {body: jaw, unit: cm, points_mm: [[1, 2, 0.5]]}\n"
-              "frames:\n" /* defined after its use in the file: still in effect */
-              "  local: {origin_mm: [100, 0, 0], x_axis: [0, 1, 0], y_axis: [-1, 0, 0], "
-              "z_axis: [0, 0, 1]}\n");
+  test_write_box_model(
+      dir, "frames.yaml",
+      "frames:\n"
+      "  seed003: {unit: m, origin_mm: [0, -45.425, 0], x_axis: [1, 0, 0], y_axis: [0, "
+      "0, 1], z_axis: [0, 1, 0]}\n");
+  test_write_box_model(
+      dir, "m.yaml",
+      "include: frames.yaml\n" BODIES "muscles:\n"
+      "  - name: right_superficial_masseter\n"
+      "    max_force_N: 50\n"
+      "    opt_length_mm: 65\n"
+      "    max_length_mm: 200\n"
+      "    origin: {body: skull, frame: seed003, points_mm: [[0.041501, -0.005996, "
+      "-0.00885]]}\n"
+      "    via: [{body: skull, frame: local, unit: cm, point_mm: [1, 2, 3]},\n"
+      "          {body: skull, unit: m, point_mm: [0.001, 0.002, 0.003]}]\n"
+      "    insertion: {body: jaw, unit: cm, points_mm: [[1, 2, 0.5]]}\n"
+      "frames:\n" /* defined after its use in the file: still in effect */
+      "  local: {origin_mm: [100, 0, 0], x_axis: [0, 1, 0], y_axis: [-1, 0, 0], "
+      "z_axis: [0, 0, 1]}\n");
   char p[600];
   snprintf(p, sizeof(p), "%s/m.yaml", dir);
   jaw_model_def *def = jaw_model_def_create();
@@ -164,7 +142,7 @@ static void expect_error(const char *text, const char *msg, const char *at) {
     }
   char dir[] = "/tmp/jawsim-frames-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  write_model(dir, "m.yaml", text);
+  test_write_box_model(dir, "m.yaml", text);
   char p[600];
   snprintf(p, sizeof(p), "%s/m.yaml", dir);
   jaw_model_def *def = jaw_model_def_create();
@@ -209,7 +187,7 @@ static void test_errors(void **state) {
   /* the message lists the defined frames */
   char dir[] = "/tmp/jawsim-frames-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  write_model(
+  test_write_box_model(
       dir, "m.yaml",
       "frames:\n"
       "  seed003: {x_axis: [1, 0, 0], y_axis: [0, 0, 1], z_axis: [0, 1, 0]}\n" BODIES MUSCLE_HEAD
@@ -230,7 +208,7 @@ static void test_validate(void **state) {
   (void)state;
   char dir[] = "/tmp/jawsim-via-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  write_model(dir, "m.yaml", via_model);
+  test_write_box_model(dir, "m.yaml", via_model);
   char p[600];
   snprintf(p, sizeof(p), "%s/m.yaml", dir);
   jaw_model_def *def = jaw_model_def_create();
