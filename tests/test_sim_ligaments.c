@@ -151,11 +151,62 @@ static void test_opening_travel(void **state) {
   free(def);
 }
 
+/* jaw_run writes ligaments.csv (length, strain, tension per ligament) and
+ * the peak tension of each ligament in summary.json. */
+static void test_run_outputs(void **state) {
+  (void)state;
+  jaw_model_def *def = load_def("examples/opening.yaml");
+  def->sim.duration_s = 0.35;
+  jaw_model *m = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_OK);
+  char dir[] = "/tmp/jawsim-ligrun-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  jaw_run_def rd = jaw_run_def_default();
+  rd.out_dir = dir;
+  jaw_run_summary sum;
+  assert_int_equal(jaw_run(m, &rd, &sum, &err), JAW_OK);
+  char p[1200];
+  snprintf(p, sizeof(p), "%s/ligaments.csv", dir);
+  char *csv = read_all(p, NULL);
+  assert_non_null(csv);
+  const char *head = "time_s,right_capsular_lateral_length_mm,right_capsular_lateral_strain,"
+                     "right_capsular_lateral_tension_N,";
+  assert_true(strncmp(csv, head, strlen(head)) == 0);
+  /* the largest tension of left_posterior_attachment (column 3 x 9 + 3) over the rows */
+  int col = 3 * 9 + 3, rows = 0;
+  double peak = 0;
+  for (char *line = strchr(csv, '\n'); line && line[1]; line = strchr(line + 1, '\n')) {
+    char *c = line + 1;
+    for (int k = 0; k < col && c; ++k)
+      c = strchr(c, ',') ? strchr(c, ',') + 1 : NULL;
+    assert_non_null(c);
+    peak = fmax(peak, strtod(c, NULL));
+    ++rows;
+  }
+  free(csv);
+  snprintf(p, sizeof(p), "%s/summary.json", dir);
+  char *json = read_all(p, NULL);
+  assert_non_null(json);
+  assert_non_null(strstr(json, "\"peak_ligament_tension_N\": {"));
+  double js = json_number(json, "left_posterior_attachment");
+  print_message("%d rows; left_posterior_attachment peak %.4f N (csv), %.4f N (summary)\n", rows,
+                peak, js);
+  assert_int_equal(rows, 351);
+  assert_true(peak > 1.0);
+  assert_float_equal(js, peak, 1e-6 * peak);
+  free(json);
+  rm_rf(dir);
+  jaw_model_destroy(m);
+  free(def);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_rest_slack),
       cmocka_unit_test(test_protrusion_limited),
       cmocka_unit_test(test_opening_travel),
+      cmocka_unit_test(test_run_outputs),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

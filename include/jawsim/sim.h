@@ -91,7 +91,8 @@ int jaw_sim_muscle_timings(const jaw_sim *sim, const double **seconds);
 
 /* ---- Added (issue 4): ligaments ----
  * Ligament forces are applied in the same pre-tick as the muscles; their
- * reactions on static bodies are added to jaw_sim_state.skull_reaction_N. */
+ * reactions on static bodies are added to jaw_sim_state.skull_reaction_N,
+ * and they count in force_residual_N (as applied forces) and largest_force_N. */
 
 /* Per-ligament readout at the last substep. */
 typedef struct jaw_ligament_probe {

@@ -609,6 +609,8 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
   }
   for (int m = 0; m < s->nm; ++m)
     if (s->muscle_probe[m].force_N > largest) largest = s->muscle_probe[m].force_N;
+  for (int i = 0; i < s->nl; ++i) /* ligament tensions are applied forces too */
+    if (s->lig_probe[i].tension_N > largest) largest = s->lig_probe[i].tension_N;
   out->largest_force_N = largest;
   out->num_regions = s->contacts->num_regions;
   for (int k = 0; k < out->num_regions; ++k) {
