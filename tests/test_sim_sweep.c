@@ -10,7 +10,7 @@
 #include <cmocka.h>
 
 #include "jawsim/jawsim.h"
-#include "sim_util.h"
+#include "model_util.h"
 
 static jaw_model_def *clench_def(const char *dir, double duration) {
   char path[512];
@@ -29,12 +29,7 @@ static jaw_model_def *clench_def(const char *dir, double duration) {
           "  - {target: closers, keyframes: [[0, 0], [0.15, 0.5], [%g, 0.5]]}\n",
           JAW_SOURCE_DIR, duration, duration);
   fclose(f);
-  jaw_model_def *def = jaw_model_def_create();
-  jaw_error err;
-  jaw_status st = jaw_model_def_load(path, def, NULL, &err);
-  if (st != JAW_OK) print_error("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
-  assert_int_equal(st, JAW_OK);
-  return def;
+  return test_load_def(path);
 }
 
 static void test_probe_matches_pair(void **state) {
