@@ -167,11 +167,40 @@ static void test_rigid_limit(void **state) {
   assert_float_equal(s.force, b.mass * 50.0 / h, 1e-6 * s.force);
 }
 
+/* Exponential law f(s) = A (e^(s / L) - 1): one contact, the body at rest, pressed by the
+ * substep's depth only. The force solves F = A (e^((d - h^2 F / m) / L) - 1) (bisection). */
+static void test_exponential(void **state) {
+  (void)state;
+  jaw_csolve_body b = body(0.1, 50.0);
+  double h = 5e-4, A = 3e4, L = 0.25 / 3.0, d = 0.2, dv[3], dw[3];
+  jaw_csolve_contact s = spring(0, 0, 0, 0, 0, 1, d, 0, 0);
+  s.e_amp = A;
+  s.e_len = L;
+  jaw_csolve_stats st;
+  assert_int_equal(jaw_csolve(&b, &s, 1, h, 50, dv, dw, &st), 0);
+  double lo = 0, hi = A * expm1(d / L);
+  for (int i = 0; i < 200; ++i) {
+    double F = 0.5 * (lo + hi), g = A * expm1((d - h * h * F / b.mass) / L) - F;
+    if (g > 0)
+      lo = F;
+    else
+      hi = F;
+  }
+  print_message("exponential: F %.6f (bisection %.6f), %d Newton iterations\n", s.force, lo,
+                st.iterations);
+  assert_float_equal(s.force, lo, 1e-7 * lo);
+  assert_float_equal(dv[2], h * s.force / b.mass, 1e-9 * dv[2]);
+  /* a very deep start does not overflow */
+  s.depth = 200.0;
+  assert_int_equal(jaw_csolve(&b, &s, 1, h, 50, dv, dw, &st), 0);
+  assert_true(isfinite(s.force) && s.force > 0 && isfinite(dv[2]));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_single_spring),  cmocka_unit_test(test_speculative_gap),
       cmocka_unit_test(test_square_support), cmocka_unit_test(test_exact_balance),
-      cmocka_unit_test(test_rigid_limit),
+      cmocka_unit_test(test_rigid_limit),    cmocka_unit_test(test_exponential),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -38,12 +38,19 @@ static jaw_status clench(const char *extra, int law, double stiffness, double fr
     free(d);
     return st;
   }
-  for (int i = 0; i < d->num_contacts; ++i)
-    if (law >= 0 && d->contacts[i].kind == JAW_CONTACT_OCCLUSION) {
-      d->contacts[i].law = (jaw_contact_law)law;
-      d->contacts[i].stiffness_N_mm3 = stiffness;
-      d->contacts[i].friction = friction;
+  for (int i = 0; i < d->num_contacts; ++i) {
+    jaw_contact_def *cd = &d->contacts[i];
+    if (law == JAW_LAW_EXPONENTIAL) { /* seed 004: condyles 1000 N, teeth 2000 N at 0.25 mm */
+      cd->law = JAW_LAW_EXPONENTIAL;
+      cd->exp_force_N = cd->kind == JAW_CONTACT_OCCLUSION ? 2000.0 : 1000.0;
+      cd->exp_depth_mm = 0.25;
+      cd->exp_area_mm2 = cd->kind == JAW_CONTACT_OCCLUSION ? 100.0 : 40.0;
+    } else if (law >= 0 && cd->kind == JAW_CONTACT_OCCLUSION) {
+      cd->law = (jaw_contact_law)law;
+      cd->stiffness_N_mm3 = stiffness;
+      cd->friction = friction;
     }
+  }
   jaw_model *m = NULL;
   st = jaw_model_compile(d, &m, err);
   free(d);
@@ -54,7 +61,9 @@ static jaw_status clench(const char *extra, int law, double stiffness, double fr
   memset(out, 0, sizeof(*out));
   int steps = (int)floor(m->def.sim.duration_s / m->def.sim.step_s + 0.5);
   for (int i = 0; i < steps; ++i) {
-    assert_int_equal(jaw_sim_step(sim, err), JAW_OK);
+    jaw_status ss = jaw_sim_step(sim, err);
+    if (ss != JAW_OK) print_message("step %d: %s\n", i, err->message);
+    assert_int_equal(ss, JAW_OK);
     jaw_sim_get_state(sim, &s);
     if (s.contact[JAW_CONTACT_OCCLUSION].max_penetration_mm > out->occlusal_pen_mm)
       out->occlusal_pen_mm = s.contact[JAW_CONTACT_OCCLUSION].max_penetration_mm;
@@ -74,14 +83,15 @@ static jaw_status clench(const char *extra, int law, double stiffness, double fr
 static void test_laws(void **state) {
   (void)state;
   jaw_error err;
-  clench_result rigid, soft, softer, bullet;
+  clench_result rigid, soft, softer, bullet, expo;
   assert_int_equal(clench("", -1, 0, 0, &rigid, &err), JAW_OK);
   assert_int_equal(clench("", JAW_LAW_FOUNDATION, 40, 0, &soft, &err), JAW_OK);
   assert_int_equal(clench("", JAW_LAW_FOUNDATION, 20, 0, &softer, &err), JAW_OK);
   assert_int_equal(clench("contact: {solver: bullet}\n", -1, 0, 0, &bullet, &err), JAW_OK);
-  const clench_result *all[4] = {&rigid, &soft, &softer, &bullet};
-  const char *names[4] = {"rigid", "foundation 40", "foundation 20", "bullet"};
-  for (int i = 0; i < 4; ++i) {
+  assert_int_equal(clench("", JAW_LAW_EXPONENTIAL, 0, 0, &expo, &err), JAW_OK);
+  const clench_result *all[5] = {&rigid, &soft, &softer, &bullet, &expo};
+  const char *names[5] = {"rigid", "foundation 40", "foundation 20", "bullet", "exponential"};
+  for (int i = 0; i < 5; ++i) {
     print_message("%-14s occlusal %.1f N, TMJ %.1f N, occlusal penetration %.4f mm, balance "
                   "%.4f %%\n",
                   names[i], all[i]->occlusal_N, all[i]->tmj_N, all[i]->occlusal_pen_mm,
@@ -97,7 +107,10 @@ static void test_laws(void **state) {
   assert_true(ratio > 1.3 && ratio < 2.2);
   /* the same muscles: the same total load on teeth and joints (within 5 %); a softer
    * dentition shifts some of it from the joints to the teeth */
-  for (int i = 1; i < 4; ++i) {
+  /* 004's laws (2000 N at 0.25 mm over 100 mm^2 of teeth): the clench load compresses less
+   * than the law's reference depth, more than the rigid law */
+  assert_true(expo.occlusal_pen_mm > rigid.occlusal_pen_mm && expo.occlusal_pen_mm < 0.25);
+  for (int i = 1; i < 5; ++i) {
     double tot = all[i]->occlusal_N + all[i]->tmj_N, tot0 = rigid.occlusal_N + rigid.tmj_N;
     assert_true(fabs(tot - tot0) < 0.05 * tot0);
   }

@@ -115,7 +115,11 @@ typedef enum jaw_contact_kind {
 } jaw_contact_kind;
 
 /* Contact law of a pair (YAML `law:`). */
-typedef enum jaw_contact_law { JAW_LAW_RIGID = 0, JAW_LAW_FOUNDATION = 1 } jaw_contact_law;
+typedef enum jaw_contact_law {
+  JAW_LAW_RIGID = 0,
+  JAW_LAW_FOUNDATION = 1,
+  JAW_LAW_EXPONENTIAL = 2
+} jaw_contact_law;
 
 /* Mesh-mesh contact between a mesh of the dynamic body and a mesh of a static body. */
 typedef struct jaw_contact_def {
@@ -137,6 +141,14 @@ typedef struct jaw_contact_def {
   jaw_contact_law law;
   double stiffness_N_mm3; /* FOUNDATION: pressure per penetration, N/mm^2 per mm (> 0) */
   double damping_s;       /* damping / stiffness, s (default 0) */
+  /* EXPONENTIAL (seed 004's laws: condyle 1000 N at 0.25 mm, teeth 2000 N at 0.25 mm):
+   * pressure p(d) = exp_force_N / exp_area_mm2 x (e^(s d / D) - 1) / (e^s - 1) with
+   * D = exp_depth_mm and s = exp_shape, so a contact of exp_area_mm2 compressed by D
+   * carries exp_force_N. damping_s x the pressure slope at D / s gives the damping. */
+  double exp_force_N;  /* > 0 */
+  double exp_depth_mm; /* > 0 */
+  double exp_area_mm2; /* > 0: the contact area the law stands for */
+  double exp_shape;    /* > 0 (default 3: the force rises 20-fold over the last 1/3 of D) */
 } jaw_contact_def;
 
 /* A force probe: the contact force of one pair's patches within radius_mm of

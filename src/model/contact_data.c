@@ -149,6 +149,11 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
     p->stiffness_N_mm3 =
         cd->law == JAW_LAW_FOUNDATION ? cd->stiffness_N_mm3 : cs->rigid_stiffness_N_mm3;
     p->damping_s = cd->damping_s;
+    if (cd->law == JAW_LAW_EXPONENTIAL) {
+      p->stiffness_N_mm3 = 0;
+      p->exp_amp_N_mm2 = cd->exp_force_N / cd->exp_area_mm2 / expm1(cd->exp_shape);
+      p->exp_len_mm = cd->exp_depth_mm / cd->exp_shape;
+    }
     p->margin_mm = cd->margin_mm;
     int mi = jaw_model_find_mesh(model, cd->moving_mesh);
     int fi = jaw_model_find_mesh(model, cd->fixed_mesh);

@@ -26,8 +26,11 @@ typedef struct jaw_contact_pair_data {
   double *patch_area_mm2;  /* surface area each patch stands for (its vertices' shares), mm^2 */
   double stiffness_N_mm3;  /* implicit solver: foundation stiffness, pressure per depth */
   double damping_s;        /* implicit solver: damping = stiffness x this */
-  double friction;         /* Coulomb coefficient */
-  double margin_mm;        /* contacts are created at gaps below this */
+  /* implicit solver, exponential law: per patch force A_i (e^(d / exp_len_mm) - 1) with
+   * A_i = exp_amp_N_mm2 x patch area; exp_amp_N_mm2 = 0 for the linear laws */
+  double exp_amp_N_mm2, exp_len_mm;
+  double friction;  /* Coulomb coefficient */
+  double margin_mm; /* contacts are created at gaps below this */
 } jaw_contact_pair_data;
 
 typedef struct jaw_contact_data {

@@ -45,6 +45,7 @@ jaw_contact_def jaw_contact_def_default(void) {
   c.region_radius_mm = 0.0;
   c.friction = 0.0;
   c.margin_mm = 0.5;
+  c.exp_shape = 3.0;
   return c;
 }
 

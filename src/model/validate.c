@@ -392,7 +392,15 @@ static jaw_status check_settings(const jaw_model_def *def, jaw_error *err) {
     if (c->region_landmark[0] && !in_range(c->region_radius_mm, 0, 1, INFINITY, 1))
       return bad(def, err, "contact.pairs.region.radius_mm", i,
                  "contact '%s': region radius_mm must be > 0", c->name);
-    if (c->law != JAW_LAW_RIGID && c->law != JAW_LAW_FOUNDATION)
+    if (c->law == JAW_LAW_EXPONENTIAL &&
+        !(in_range(c->exp_force_N, 0, 1, INFINITY, 1) &&
+          in_range(c->exp_depth_mm, 0, 1, INFINITY, 1) &&
+          in_range(c->exp_area_mm2, 0, 1, INFINITY, 1) && in_range(c->exp_shape, 0, 1, 50, 0)))
+      return bad(def, err, "contact.pairs.force_N", i,
+                 "contact '%s': law exponential needs force_N, at_depth_mm, area_mm2 > 0 and "
+                 "shape in (0, 50]",
+                 c->name);
+    if (c->law != JAW_LAW_RIGID && c->law != JAW_LAW_FOUNDATION && c->law != JAW_LAW_EXPONENTIAL)
       return bad(def, err, "contact.pairs.law", i, "contact '%s': invalid law", c->name);
     if (c->law == JAW_LAW_FOUNDATION && !in_range(c->stiffness_N_mm3, 0, 1, INFINITY, 1))
       return bad(def, err, "contact.pairs.stiffness_N_mm3", i,

@@ -66,9 +66,10 @@ static const char *const contact_keys[] = {"grid_cell_mm",
 static const char *const contact_region_keys[] = {"name", "pair", "landmark", NULL};
 static const char *const probe_keys[] = {"name", "pair", "landmark", "radius_mm", NULL};
 static const char *const pair_keys[] = {
-    "name",      "kind", "moving",          "fixed",     "region", "friction",
-    "margin_mm", "law",  "stiffness_N_mm3", "damping_s", NULL};
-static const char *const law_names[] = {"rigid", "foundation", NULL};
+    "name",     "kind",        "moving",   "fixed",           "region",
+    "friction", "margin_mm",   "law",      "stiffness_N_mm3", "damping_s",
+    "force_N",  "at_depth_mm", "area_mm2", "shape",           NULL};
+static const char *const law_names[] = {"rigid", "foundation", "exponential", NULL};
 static const char *const solver_names[] = {"implicit", "bullet", NULL};
 static const char *const region_keys[] = {"landmark", "radius_mm", NULL};
 static const char *const sim_keys[] = {"step_s",        "substeps",       "duration_s",
@@ -730,7 +731,25 @@ static void load_pair(jaw_yctx *c, yaml_node_t *node, jaw_contact_def *cd) {
                 "contact '%s': law foundation needs stiffness_N_mm3 (pressure per depth, "
                 "N/mm^3; cartilage about 10-50)",
                 cd->name);
-  if (cd->law == JAW_LAW_RIGID && has_k)
+  if (cd->law == JAW_LAW_EXPONENTIAL) {
+    int need = 0;
+    need += !get_num(c, &m, "force_N", "contact pair", 0, R_POS, &cd->exp_force_N);
+    need += !get_num(c, &m, "at_depth_mm", "contact pair", 0, R_POS, &cd->exp_depth_mm);
+    need += !get_num(c, &m, "area_mm2", "contact pair", 0, R_POS, &cd->exp_area_mm2);
+    get_num(c, &m, "shape", "contact pair", 0, R_POS, &cd->exp_shape);
+    if (need)
+      jaw_y_error(c, node, "force_N",
+                  "contact '%s': law exponential needs force_N, at_depth_mm and area_mm2 (seed "
+                  "004: 1000 N at 0.25 mm for a condyle)",
+                  cd->name);
+  } else {
+    const char *ek[] = {"force_N", "at_depth_mm", "area_mm2", "shape"};
+    for (int e = 0; e < 4; ++e)
+      if (jaw_ymap_get(&m, ek[e]))
+        jaw_y_error(c, jaw_ymap_get(&m, ek[e]), ek[e],
+                    "contact '%s': %s applies to law exponential", cd->name, ek[e]);
+  }
+  if (cd->law != JAW_LAW_FOUNDATION && has_k)
     jaw_y_error(c, jaw_ymap_get(&m, "stiffness_N_mm3"), "stiffness_N_mm3",
                 "contact '%s': stiffness_N_mm3 applies to law foundation (rigid pairs use "
                 "contact.rigid_stiffness_N_mm3)",

@@ -5,13 +5,30 @@
 #include <string.h>
 
 /* Force of contact i at body velocity V (6: v, w) and its Jacobian row. */
-static double contact_force(const jaw_csolve_contact *c, const double J[6], const double V[6],
-                            double h) {
+static double contact_force_slope(const jaw_csolve_contact *c, const double J[6], const double V[6],
+                                  double h, double *dF_du) {
   double u = 0;
   for (int k = 0; k < 6; ++k)
     u += J[k] * V[k];
-  double f = c->k * (c->depth - h * u) - c->c * u;
-  return f > 0 ? f : 0;
+  double s = c->depth - h * u;
+  *dF_du = 0;
+  if (!(s > 0)) return 0;
+  double f = c->k * s, fp = c->k;
+  if (c->e_amp > 0) {
+    double x = s / c->e_len, e = x < 50 ? exp(x) : exp(50.0) * (1.0 + (x - 50.0)); /* no overflow */
+    f += c->e_amp * (e - 1.0);
+    fp += c->e_amp * (x < 50 ? e : exp(50.0)) / c->e_len;
+  }
+  f -= c->c * u;
+  if (!(f > 0)) return 0;
+  *dF_du = -(h * fp + c->c);
+  return f;
+}
+
+static double contact_force(const jaw_csolve_contact *c, const double J[6], const double V[6],
+                            double h) {
+  double d;
+  return contact_force_slope(c, J, V, h, &d);
 }
 
 static void jacobian(const jaw_csolve_contact *c, double J[6]) {
@@ -111,10 +128,28 @@ static double slope(const jaw_csolve_body *b, const jaw_csolve_contact *c, int n
   return s;
 }
 
+/* Gradient (momentum residual) below 1e-10 of the largest contact impulse (angular part:
+ * times the largest lever), or of the body's momentum scale when nothing is loaded. */
+static int grad_small(const jaw_csolve_body *b, const jaw_csolve_contact *c, int n, double h,
+                      const double g[6]) {
+  double fm = 0, rm = 1.0;
+  for (int i = 0; i < n; ++i) {
+    if (c[i].force > fm) fm = c[i].force;
+    double r = sqrt(c[i].r[0] * c[i].r[0] + c[i].r[1] * c[i].r[1] + c[i].r[2] * c[i].r[2]);
+    if (r > rm) rm = r;
+  }
+  double tol = 1e-10 * (h * fm + 1e-3 * b->mass);
+  for (int k = 0; k < 6; ++k)
+    if (fabs(g[k]) > (k < 3 ? tol : tol * rm)) return 0;
+  return 1;
+}
+
 int jaw_csolve(const jaw_csolve_body *b, jaw_csolve_contact *c, int n, double h, int max_iter,
                double dv[3], double dw[3], jaw_csolve_stats *stats) {
   double V0[6] = {b->v[0], b->v[1], b->v[2], b->w[0], b->w[1], b->w[2]};
-  double dV[6] = {0, 0, 0, 0, 0, 0}, g[6];
+  double dV[6] = {dv[0], dv[1], dv[2], dw[0], dw[1], dw[2]}, g[6];
+  for (int k = 0; k < 6; ++k)
+    if (!isfinite(dV[k])) dV[k] = 0;
   int it = 0, converged = 0;
   for (int i = 0; i < n; ++i)
     c[i].force = 0;
@@ -127,10 +162,15 @@ int jaw_csolve(const jaw_csolve_body *b, jaw_csolve_contact *c, int n, double h,
       for (int l = 0; l < 3; ++l)
         H[6 * (3 + k) + 3 + l] = b->inertia[3 * k + l];
     }
+    double V[6];
+    for (int k = 0; k < 6; ++k)
+      V[k] = V0[k] + dV[k];
     for (int i = 0; i < n; ++i) {
       if (!(c[i].force > 0)) continue;
-      double J[6], a = h * (h * c[i].k + c[i].c);
+      double J[6], dF;
       jacobian(&c[i], J);
+      contact_force_slope(&c[i], J, V, h, &dF);
+      double a = -h * dF;
       for (int r = 0; r < 6; ++r)
         for (int q = 0; q <= r; ++q)
           H[6 * r + q] += a * J[r] * J[q];
@@ -146,28 +186,36 @@ int jaw_csolve(const jaw_csolve_body *b, jaw_csolve_contact *c, int n, double h,
     double t = 1.0, s1 = slope(b, c, n, h, V0, dV, p, 1.0), s0 = 0;
     for (int k = 0; k < 6; ++k)
       s0 += p[k] * g[k];
-    if (s1 > 1e-9 * fabs(s0)) {
+    if (s1 > 1e-9 * fabs(s0)) { /* Illinois regula falsi for the root of phi' in (0, 1) */
       double lo = 0, hi = 1, slo = s0, shi = s1;
-      for (int ls = 0; ls < 40 && slo < 0; ++ls) {
-        double tm = lo - slo * (hi - lo) / (shi - slo); /* secant, kept inside */
+      int side = 0;
+      for (int ls = 0; ls < 60; ++ls) {
+        double tm = (lo * shi - hi * slo) / (shi - slo);
         if (!(tm > lo && tm < hi)) tm = 0.5 * (lo + hi);
         double sm = slope(b, c, n, h, V0, dV, p, tm);
         if (sm > 0) {
           hi = tm;
           shi = sm;
+          if (side == -1) slo *= 0.5;
+          side = -1;
         } else {
           lo = tm;
           slo = sm;
+          if (side == 1) shi *= 0.5;
+          side = 1;
         }
-        if (hi - lo < 1e-12) break;
+        if (fabs(sm) <= 1e-12 * fabs(s0) || hi - lo <= 1e-15) break;
       }
       t = lo > 0 ? lo : hi;
     }
     for (int k = 0; k < 6; ++k)
       dV[k] += t * p[k];
-    /* a full Newton step on an unchanged active set lands on the exact minimiser */
-    int changed = gradient(b, c, n, h, V0, dV, g);
-    if (t == 1.0 && changed == 0) converged = 1;
+    /* a full Newton step on an unchanged active set lands on the exact minimiser when every
+     * loaded law is linear; an exponential one needs the step itself to vanish */
+    int changed = gradient(b, c, n, h, V0, dV, g), nonlinear = 0;
+    for (int i = 0; i < n && !nonlinear; ++i)
+      nonlinear = c[i].force > 0 && c[i].e_amp > 0;
+    if ((t == 1.0 && changed == 0 && !nonlinear) || grad_small(b, c, n, h, g)) converged = 1;
   }
   dv[0] = dV[0];
   dv[1] = dV[1];

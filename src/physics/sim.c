@@ -56,8 +56,9 @@ struct jaw_sim {
   int failed;
   const char *stiff_hint; /* appended to blow-up messages when stateful muscles are in use */
   jaw_v3 skull_reaction_mN;
-  double mass_kg;    /* of the dynamic body */
-  double gravity[3]; /* mm/s^2 */
+  int warned_unconverged; /* the implicit contact solve hit its iteration limit once */
+  double mass_kg;         /* of the dynamic body */
+  double gravity[3];      /* mm/s^2 */
   jaw_warnings warnings;
   /* via points of each muscle: body-local (principal frame) if on the dynamic body, else world */
   int via_n[JAW_MAX_MUSCLES];
@@ -524,6 +525,18 @@ jaw_status jaw_sim_step(jaw_sim *s, jaw_error *err) {
     }
     s->t += s->h;
     s->substeps_done++;
+    if (!s->warned_unconverged) {
+      int it, act;
+      long unc;
+      jaw_world_solver_stats(s->world, &it, &act, &unc);
+      if (unc > 0) {
+        jaw_warnings_add(&s->warnings,
+                         "contact solve: the implicit solver stopped at its iteration limit at t = "
+                         "%.4f s (%d loaded contacts); forces of that substep are approximate",
+                         s->t, act);
+        s->warned_unconverged = 1;
+      }
+    }
     if (s->timings && s->timings_n < s->timings_cap) {
       double dd, ds;
       jaw_world_last_timing(s->world, &dd, &ds);

@@ -34,6 +34,9 @@ constexpr int kPointsPerManifold = 4;
 // Narrowest speculative contact margin, mm (resting contacts sit within it).
 constexpr double kMarginFloorMm = 0.02;
 
+// Newton iterations of the implicit solve before it gives up (typically 1-6 are used).
+constexpr int kNewtonMaxIter = 100;
+
 struct PairState {
   const jaw_contact_pair_data *data = nullptr;
   const double *local = nullptr; // body-frame sample points
@@ -80,11 +83,29 @@ struct jaw_world {
   std::vector<int> all_pair, all_patch;
   int n_all = 0;
   jaw_csolve_stats stats = {0, 0, 0};
-  btTransform prev_T;     // body pose at the last contact generation
-  bool have_prev = false; // prev_T is set
+  double last_dv[6] = {0, 0, 0, 0, 0, 0}; // last velocity change (warm start)
+  long unconverged = 0;                   // implicit solves that hit the iteration limit
+  btTransform prev_T;                     // body pose at the last contact generation
+  bool have_prev = false;                 // prev_T is set
 };
 
 namespace {
+
+// Stand-in distance of a point outside the grid, for the culling bound only. The grid pads
+// the mesh box by more than band + cell, so its two outer node layers hold +band; a point
+// at distance e outside the grid box must travel e before it sees values below band, and
+// band + sqrt(3) e decays at the sqrt(3)-Lipschitz rate exactly to band there.
+double outside_value(const jaw_sdf *s, const double p[3]) {
+  double e2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    double lo = s->origin[k], hi = s->origin[k] + s->cell * (k == 0   ? s->nx - 1
+                                                             : k == 1 ? s->ny - 1
+                                                                      : s->nz - 1);
+    double e = p[k] < lo ? lo - p[k] : (p[k] > hi ? p[k] - hi : 0.0);
+    e2 += e * e;
+  }
+  return s->band + std::sqrt(3.0) * std::sqrt(e2) * (1.0 - 1e-9);
+}
 
 class JawWorld : public btDiscreteDynamicsWorld {
 public:
@@ -155,8 +176,19 @@ private:
       for (int c = 0; c < 3; ++c)
         cb.inertia[3 * r + c] = I[r][c];
     }
-    double dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
-    if (w->n_all > 0) jaw_csolve(&cb, w->all.data(), w->n_all, h, 50, dv, dw, &w->stats);
+    // warm start: the last substep's velocity change (a held clench repeats it)
+    double dv[3] = {w->last_dv[0], w->last_dv[1], w->last_dv[2]};
+    double dw[3] = {w->last_dv[3], w->last_dv[4], w->last_dv[5]};
+    if (w->n_all > 0) {
+      if (jaw_csolve(&cb, w->all.data(), w->n_all, h, kNewtonMaxIter, dv, dw, &w->stats) != 0)
+        w->unconverged++;
+    } else {
+      dv[0] = dv[1] = dv[2] = dw[0] = dw[1] = dw[2] = 0;
+    }
+    for (int k = 0; k < 3; ++k) {
+      w->last_dv[k] = dv[k];
+      w->last_dv[3 + k] = dw[k];
+    }
     b->setLinearVelocity(v + btVector3(dv[0], dv[1], dv[2]));
     b->setAngularVelocity(om + btVector3(dw[0], dw[1], dw[2]));
   }
@@ -212,7 +244,7 @@ private:
         btVector3 cw = R * btVector3(cl[0], cl[1], cl[2]) + o;
         double cpw[3] = {cw.x(), cw.y(), cw.z()};
         double dc;
-        if (!jaw_sdf_sample(sdf, cpw, &dc, nullptr)) dc = sdf->band;
+        if (!jaw_sdf_sample(sdf, cpw, &dc, nullptr)) dc = outside_value(sdf, cpw);
         double reach_b = pd->patch_radius_mm[b] + sdf->cell; // patch points within this of dc
         if (dc > margin + reach_b) {
           ps.recheck[(size_t)b] = ps.travel + (dc - reach_b) * inv_lip;
@@ -228,7 +260,11 @@ private:
           btVector3 p = R * local + o;
           double pw[3] = {p.x(), p.y(), p.z()};
           double d;
-          if (!jaw_sdf_sample(sdf, pw, &d, nullptr)) continue;
+          if (!jaw_sdf_sample(sdf, pw, &d, nullptr)) {
+            d = outside_value(sdf, pw);
+            if (d < dmin) dmin = d;
+            continue;
+          }
           if (d < dmin) dmin = d;
           if (d < best_d) {
             best_d = d;
@@ -257,7 +293,10 @@ private:
           }
           cc.depth = -best_d;
           cc.k = ps.stiffness * pd->patch_area_mm2[b];
-          cc.c = cc.k * pd->damping_s;
+          cc.e_amp = 1e3 * pd->exp_amp_N_mm2 * pd->patch_area_mm2[b]; // N -> kg mm/s^2
+          cc.e_len = pd->exp_len_mm;
+          // damping: damping_s x the stiffness (exponential: its slope at the depth scale)
+          cc.c = (cc.k + (cc.e_amp > 0 ? cc.e_amp / cc.e_len : 0.0)) * pd->damping_s;
           cc.force = 0;
           w->all_pair[(size_t)w->n_all] = (int)pi;
           w->all_patch[(size_t)w->n_all] = b;
@@ -529,9 +568,11 @@ extern "C" void jaw_world_region_force(const jaw_world *w, int k, double force[3
     force[i] = w->region_force[k][i];
 }
 
-extern "C" void jaw_world_solver_stats(const jaw_world *w, int *iterations, int *active) {
+extern "C" void jaw_world_solver_stats(const jaw_world *w, int *iterations, int *active,
+                                       long *unconverged) {
   *iterations = w->implicit ? w->stats.iterations : 0;
   *active = w->implicit ? w->stats.active : 0;
+  *unconverged = w->unconverged;
 }
 
 extern "C" void jaw_world_applied_force(const jaw_world *w, double force[3]) {

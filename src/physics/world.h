@@ -59,8 +59,10 @@ void jaw_world_last_timing(const jaw_world *w, double *detect_s, double *solve_s
 double jaw_world_last_pretick_seconds(const jaw_world *w);
 /* Force (kg mm/s^2, on the moving body, world) of contact region k after the last substep. */
 void jaw_world_region_force(const jaw_world *w, int k, double force[3]);
-/* Newton iterations and active contacts of the last implicit solve (0 with Bullet's). */
-void jaw_world_solver_stats(const jaw_world *w, int *iterations, int *active);
+/* Newton iterations and loaded contacts of the last implicit solve (0 with Bullet's), and how
+ * many implicit solves so far stopped at the iteration limit (their answer is still a
+ * descent of the convex problem, but not exact). */
+void jaw_world_solver_stats(const jaw_world *w, int *iterations, int *active, long *unconverged);
 /* Sum of the forces applied with jaw_world_apply_force in the last pre-tick (kg mm/s^2, world). */
 void jaw_world_applied_force(const jaw_world *w, double force[3]);
 
