@@ -300,6 +300,78 @@ typedef struct jaw_ligament_def {
   double damping_N_s_mm;         /* c: while taut, N s/mm (>= 0; default 0.05) */
 } jaw_ligament_def;
 
+/* ---- Added (issue 4): food boluses ----
+ * A food bolus between the teeth at a bite point (a landmark of the dynamic
+ * body, e.g. first_molar_right). Its force acts on the mandible at the bite
+ * point along `direction` (opposing closing), with the equal and opposite
+ * reaction on the skull. The gap of a bolus is the bite point's distance
+ * from its rest (intercuspal) position measured against the direction at
+ * rest (it points the way the jaw opens): gap_mm = direction . (p - p_rest),
+ * > 0 when the jaw is open.
+ * Three models (README "Food bolus" gives the laws):
+ *   CONSTANT (seed 003): force_N (75 N) while on. Armed once the bite
+ *     point is further than onset_mm (3 mm, Euclidean distance from its
+ *     rest position); on when it comes back within onset_mm (closing);
+ *     off when it leaves that zone again, or when opening starts after the
+ *     teeth came through the bolus (closest approach within release_mm of
+ *     the rest position, then release_mm of opening), disarmed until the
+ *     bite point is again beyond onset_mm.
+ *   SOFT_EDGE (seed 004): thickness_mm (3 mm) thick; compression c =
+ *     thickness_mm - gap_mm; force rises as the ADAMS STEP cubic from 0 at
+ *     c = 0 to max_force_N (60 N) at c = edge_mm (1.5 mm) and stays there.
+ *     Switching as CONSTANT on the gap with zone thickness_mm: a fresh bolus
+ *     once the gap opened beyond thickness_mm, spent (no rebound) when
+ *     opening starts after full compression.
+ *   COLLAPSING (seed 001 / ArtiSynth FoodBolus): diameter_mm, resistance_N;
+ *     linear spring stiffness_N_mm (0: resistance_N / diameter_mm, as in
+ *     ArtiSynth) on c = diameter_mm - gap_mm, plus damping_N_s_mm times the
+ *     closing speed while closing. It collapses when the spring force reaches
+ *     resistance_N (then only a residual_mm layer resists) and a fresh bolus
+ *     is placed when the gap opens beyond diameter_mm. */
+#define JAW_MAX_BOLUSES 4
+
+typedef enum jaw_bolus_kind {
+  JAW_BOLUS_CONSTANT = 0,
+  JAW_BOLUS_SOFT_EDGE,
+  JAW_BOLUS_COLLAPSING,
+  JAW_BOLUS_NUM_KINDS
+} jaw_bolus_kind;
+
+/* Which body carries the force direction. */
+typedef enum jaw_bolus_frame {
+  JAW_BOLUS_FRAME_AUTO = 0, /* CONSTANT: mandible (003); others: skull (a fixed bite plane) */
+  JAW_BOLUS_FRAME_MANDIBLE, /* direction turns with the mandible */
+  JAW_BOLUS_FRAME_SKULL     /* direction fixed in the world */
+} jaw_bolus_frame;
+
+typedef struct jaw_bolus_def {
+  char name[JAW_NAME_LEN];
+  jaw_bolus_kind kind;
+  char bite_point[JAW_NAME_LEN]; /* landmark of the dynamic body */
+  /* Direction of the force on the mandible (model frame at rest, unit after
+   * normalising): `direction` when has_direction; else perpendicular to the
+   * molar line bite_point -> molar_line (a landmark of the dynamic body), in
+   * the plane of that line and the model z axis, pointing to -z; else -z. */
+  char molar_line[JAW_NAME_LEN];
+  int has_direction;
+  double direction[3];
+  jaw_bolus_frame frame;
+  /* CONSTANT */
+  double force_N;    /* N, >= 0 (default 75, 003) */
+  double onset_mm;   /* mm, > 0 (default 3, 003) */
+  double release_mm; /* mm, > 0 (default 0.5; also SOFT_EDGE) */
+  /* SOFT_EDGE */
+  double thickness_mm; /* mm, > 0 (default 3, 004) */
+  double edge_mm;      /* mm, > 0 and <= thickness_mm (default 1.5, 004) */
+  double max_force_N;  /* N, >= 0 (default 60, 004) */
+  /* COLLAPSING */
+  double diameter_mm;    /* mm, > 0 (default 10, ArtiSynth JawDemo) */
+  double resistance_N;   /* N, > 0 (default 35, ArtiSynth JawDemo) */
+  double stiffness_N_mm; /* N/mm, >= 0 (default 0: resistance_N / diameter_mm) */
+  double damping_N_s_mm; /* N s/mm, >= 0 (default 0.01, ArtiSynth JawDemo) */
+  double residual_mm;    /* mm, in [0, diameter_mm) (default 0: nothing left) */
+} jaw_bolus_def;
+
 /* The whole description. Fill with jaw_model_def_default(), then set fields. */
 typedef struct jaw_model_def {
   char name[JAW_NAME_LEN];
@@ -348,6 +420,9 @@ typedef struct jaw_model_def {
   /* ---- Added (issue 4): ligaments (see jaw_ligament_def) ---- */
   int num_ligaments;
   jaw_ligament_def ligaments[JAW_MAX_LIGAMENTS];
+  /* ---- Added (issue 4): food boluses (see jaw_bolus_def) ---- */
+  int num_boluses; /* 0..JAW_MAX_BOLUSES */
+  jaw_bolus_def boluses[JAW_MAX_BOLUSES];
 } jaw_model_def;
 
 /* Defaults for every def struct. */
@@ -444,6 +519,13 @@ int jaw_model_find_group(const jaw_model *m, const char *name);
 jaw_ligament_def jaw_ligament_def_default(void);
 /* Index of a ligament of a compiled model, or -1. */
 int jaw_model_find_ligament(const jaw_model *m, const char *name);
+
+/* ---- Added (issue 4): food boluses ----
+ * A constant bolus of seed 003 (75 N, onset 3 mm, release 0.5 mm) with every
+ * other model's parameters at their defaults; set name, bite_point and kind. */
+jaw_bolus_def jaw_bolus_def_default(void);
+/* "constant", "soft_edge" or "collapsing" ("?" if out of range). */
+const char *jaw_bolus_kind_name(jaw_bolus_kind kind);
 
 #ifdef __cplusplus
 }

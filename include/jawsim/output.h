@@ -52,6 +52,12 @@ typedef struct jaw_run_summary {
   int num_regions;
   double peak_region_force_N[JAW_MAX_REGIONS];
   double final_region_force_N[JAW_MAX_REGIONS];
+  /* ---- Added (issue 4): food boluses (model->def.boluses order) ---- */
+  int num_boluses;
+  double peak_bolus_force_N[JAW_MAX_BOLUSES];       /* peak |force| on the mandible, N */
+  double max_bolus_compression_mm[JAW_MAX_BOLUSES]; /* largest compression, mm */
+  int bolus_collapses[JAW_MAX_BOLUSES];             /* times a collapsing bolus collapsed */
+  int bolus_hits[JAW_MAX_BOLUSES];                  /* times the bolus went from off to on */
 } jaw_run_summary;
 
 /* Run a model for its duration. Files are written to temporary names and

@@ -105,6 +105,37 @@ typedef struct jaw_ligament_probe {
 /* Per-ligament readout; `out` has model->def.num_ligaments entries. */
 void jaw_sim_get_ligaments(const jaw_sim *sim, jaw_ligament_probe *out);
 
+/* ---- Added (issue 4): food bolus probes ----
+ * Bolus forces are applied in the pre-tick after the muscles and ligaments;
+ * their reactions on the skull are added to jaw_sim_state.skull_reaction_N,
+ * and they count in force_residual_N (as applied forces) and largest_force_N. */
+
+/* What a bolus does at the last substep. */
+typedef enum jaw_bolus_state {
+  JAW_BOLUS_OFF = 0,  /* no force (not touched, not switched on, or not placed yet) */
+  JAW_BOLUS_ON,       /* pushing the mandible */
+  JAW_BOLUS_COLLAPSED /* collapsing model: crushed (only its residual layer resists) */
+} jaw_bolus_state;
+
+/* Readout of one bolus (model->def.boluses[k]) at the last substep. */
+typedef struct jaw_bolus_probe {
+  double force_N[3];     /* force on the mandible at the bite point, world frame, N (the skull
+                            gets the opposite; it is included in skull_reaction_N) */
+  double force_mag_N;    /* |force_N|, N */
+  double gap_mm;         /* bite point opening from its rest position along the bolus normal */
+  double distance_mm;    /* bite point distance from its rest position, mm */
+  double compression_mm; /* CONSTANT: onset_mm - distance_mm while on; SOFT_EDGE: thickness_mm
+                            - gap_mm; COLLAPSING: diameter_mm (residual_mm once collapsed) -
+                            gap_mm; clamped to >= 0, mm */
+  jaw_bolus_state state;
+  int hits;      /* times so far the bolus went from no force to force */
+  int collapses; /* times so far a collapsing bolus collapsed */
+} jaw_bolus_probe;
+
+/* Bolus readout; `out` (may be NULL) gets model->def.num_boluses entries.
+ * Returns the number of boluses. */
+int jaw_sim_get_boluses(const jaw_sim *sim, jaw_bolus_probe *out);
+
 #ifdef __cplusplus
 }
 #endif

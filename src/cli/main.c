@@ -98,6 +98,10 @@ static int cmd_run(int argc, char **argv) {
          s.peak_tmj_force_right_N);
   printf("  peak occlusal force         %8.2f N\n", s.peak_occlusal_force_N);
   printf("  max penetration             %8.3f mm\n", s.max_penetration_mm);
+  for (int k = 0; k < s.num_boluses; ++k) /* food boluses (issue 4) */
+    printf("  bolus %-21s %8.2f N peak, %.2f mm compression, %d hits, %d collapses\n",
+           model->def.boluses[k].name, s.peak_bolus_force_N[k], s.max_bolus_compression_mm[k],
+           s.bolus_hits[k], s.bolus_collapses[k]);
   printf("  warnings                    %8d\n", s.warnings.count);
   for (int i = 0; i < s.warnings.count; ++i)
     printf("    - %s\n", s.warnings.msg[i]);

@@ -12,6 +12,7 @@
 #include "model/contact_data.h"
 #include "model/ligament_spec.h"
 #include "model/model_internal.h"
+#include "muscle/bolus.h"
 
 /* Set err (file: the model file, if any); returns status. */
 static jaw_status fail(const jaw_model *m, jaw_error *err, jaw_status st, const char *key,
@@ -353,6 +354,40 @@ static jaw_status resolve_contacts(jaw_model *m, jaw_error *err) {
   return JAW_OK;
 }
 
+/* ---- Added (issue 4): bolus landmarks are landmarks of the dynamic body ---- */
+static jaw_status resolve_boluses(jaw_model *m, jaw_error *err) {
+  for (int i = 0; i < m->def.num_boluses; ++i) {
+    const jaw_bolus_def *b = &m->def.boluses[i];
+    const char *keys[2] = {"boluses.bite_point", "boluses.molar_line"};
+    const char *names[2] = {b->bite_point, b->molar_line};
+    for (int k = 0; k < 2; ++k) {
+      if (!names[k][0]) continue;
+      int l = jaw_model_def_find_landmark(&m->def, names[k]);
+      if (l < 0)
+        return fail(m, err, JAW_ERR_INVALID, keys[k], i, "bolus '%s': unknown landmark '%s'",
+                    b->name, names[k]);
+      if (jaw_model_def_find_body(&m->def, m->def.landmarks[l].body) != m->dynamic_body)
+        return fail(m, err, JAW_ERR_INVALID, keys[k], i,
+                    "bolus '%s': landmark '%s' is on body '%s', not on the dynamic body '%s'",
+                    b->name, names[k], m->def.landmarks[l].body,
+                    m->def.bodies[m->dynamic_body].name);
+    }
+    if (b->molar_line[0] && b->has_direction)
+      return fail(m, err, JAW_ERR_INVALID, "boluses.direction", i,
+                  "bolus '%s': give either direction or molar_line, not both", b->name);
+    int lb = jaw_model_def_find_landmark(&m->def, b->bite_point);
+    int ll = b->molar_line[0] ? jaw_model_def_find_landmark(&m->def, b->molar_line) : -1;
+    double dir[3];
+    if (!jaw_bolus_direction(b, m->def.landmarks[lb].point_mm,
+                             ll >= 0 ? m->def.landmarks[ll].point_mm : NULL, dir))
+      return fail(m, err, JAW_ERR_INVALID, b->molar_line[0] ? "boluses.molar_line" : "boluses", i,
+                  "bolus '%s': no force direction: the molar line from '%s' to '%s' has zero "
+                  "length or runs along z",
+                  b->name, b->bite_point, b->molar_line);
+  }
+  return JAW_OK;
+}
+
 /* Public: compile a def. */
 jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_error *err) {
   jaw_error_clear(err);
@@ -385,6 +420,7 @@ jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_erro
                                      err);
   if (st == JAW_OK) st = resolve_groups(m, err);
   if (st == JAW_OK) st = resolve_contacts(m, err);
+  if (st == JAW_OK) st = resolve_boluses(m, err);
   if (st == JAW_OK) st = load_inputs(m, err);
   if (st == JAW_OK) st = apply_strength(m, err);
   if (st == JAW_OK) st = jaw_contact_data_build(m, &m->contact_data, &m->warnings, err);

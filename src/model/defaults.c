@@ -101,3 +101,28 @@ jaw_model_def *jaw_model_def_create(void) {
   if (def) jaw_model_def_init(def);
   return def;
 }
+
+/* ---- Added (issue 4): food boluses ----
+ * Constant bolus of seed 003 (75 N within 3 mm of intercuspation); the
+ * soft-edged values are seed 004's (3 mm, 60 N over 1.5 mm); the collapsing
+ * values are ArtiSynth JawDemo's (10 mm, 35 N, 0.01 N s/mm). Release 0.5 mm:
+ * opening has started once the bite point is 0.5 mm above its closest approach
+ * (contact jitter at intercuspation is a few hundredths of a mm). */
+jaw_bolus_def jaw_bolus_def_default(void) {
+  jaw_bolus_def b;
+  memset(&b, 0, sizeof(b));
+  b.kind = JAW_BOLUS_CONSTANT;
+  b.frame = JAW_BOLUS_FRAME_AUTO;
+  b.force_N = 75.0;
+  b.onset_mm = 3.0;
+  b.release_mm = 0.5;
+  b.thickness_mm = 3.0;
+  b.edge_mm = 1.5;
+  b.max_force_N = 60.0;
+  b.diameter_mm = 10.0;
+  b.resistance_N = 35.0;
+  b.stiffness_N_mm = 0.0;
+  b.damping_N_s_mm = 0.01;
+  b.residual_mm = 0.0;
+  return b;
+}

@@ -416,6 +416,56 @@ static jaw_status check_settings(const jaw_model_def *def, jaw_error *err) {
   return check_strength(def, err);
 }
 
+/* ---- Added (issue 4): food boluses: count, names, model, parameter ranges ---- */
+static jaw_status check_boluses(const jaw_model_def *def, jaw_error *err) {
+  CHECK_COUNT(def->num_boluses, JAW_MAX_BOLUSES, "num_boluses");
+  jaw_status st = check_names(def, err, "bolus", "boluses.name", def->boluses[0].name,
+                              sizeof(jaw_bolus_def), def->num_boluses);
+  if (st) return st;
+  for (int i = 0; i < def->num_boluses; ++i) {
+    const jaw_bolus_def *b = &def->boluses[i];
+    if ((int)b->kind < 0 || b->kind >= JAW_BOLUS_NUM_KINDS)
+      return bad(def, err, "boluses.model", i, "bolus '%s': unknown model %d", b->name,
+                 (int)b->kind);
+    if (!memchr(b->bite_point, 0, JAW_NAME_LEN) || !b->bite_point[0] ||
+        !memchr(b->molar_line, 0, JAW_NAME_LEN))
+      return bad(def, err, "boluses.bite_point", i, "bolus '%s' needs a bite_point landmark",
+                 b->name);
+    if (b->frame < JAW_BOLUS_FRAME_AUTO || b->frame > JAW_BOLUS_FRAME_SKULL)
+      return bad(def, err, "boluses.frame", i, "bolus '%s': invalid frame %d", b->name,
+                 (int)b->frame);
+    if (b->has_direction) {
+      double n2 = 0;
+      for (int a = 0; a < 3; ++a)
+        n2 += isfinite(b->direction[a]) ? b->direction[a] * b->direction[a] : NAN;
+      if (!(n2 > 1e-18))
+        return bad(def, err, "boluses.direction", i,
+                   "bolus '%s': direction must be a finite non-zero vector", b->name);
+    }
+    if (!in_range(b->force_N, 0, 0, INFINITY, 1) || !in_range(b->onset_mm, 0, 1, INFINITY, 1) ||
+        !in_range(b->release_mm, 0, 1, INFINITY, 1))
+      return bad(def, err, "boluses.force_N", i,
+                 "bolus '%s': force_N must be >= 0, onset_mm and release_mm > 0", b->name);
+    if (!in_range(b->thickness_mm, 0, 1, INFINITY, 1) ||
+        !in_range(b->edge_mm, 0, 1, b->thickness_mm, 0) ||
+        !in_range(b->max_force_N, 0, 0, INFINITY, 1))
+      return bad(def, err, "boluses.edge_mm", i,
+                 "bolus '%s': thickness_mm must be > 0, edge_mm in (0, thickness_mm], "
+                 "max_force_N >= 0",
+                 b->name);
+    if (!in_range(b->diameter_mm, 0, 1, INFINITY, 1) ||
+        !in_range(b->resistance_N, 0, 1, INFINITY, 1) ||
+        !in_range(b->stiffness_N_mm, 0, 0, INFINITY, 1) ||
+        !in_range(b->damping_N_s_mm, 0, 0, INFINITY, 1) ||
+        !in_range(b->residual_mm, 0, 0, b->diameter_mm, 1))
+      return bad(def, err, "boluses.diameter_mm", i,
+                 "bolus '%s': diameter_mm and resistance_N must be > 0, stiffness_N_mm and "
+                 "damping_N_s_mm >= 0, residual_mm in [0, diameter_mm)",
+                 b->name);
+  }
+  return JAW_OK;
+}
+
 /* Public-to-the-layer entry: every rule that does not need meshes. */
 jaw_status jaw_model_def_validate(const jaw_model_def *def, jaw_error *err) {
   CHECK_COUNT(def->num_bodies, JAW_MAX_BODIES, "num_bodies");
@@ -447,5 +497,6 @@ jaw_status jaw_model_def_validate(const jaw_model_def *def, jaw_error *err) {
       return bad(def, err, "groups", g, "group '%s' has the name of a muscle", def->groups[g].name);
   }
   if ((st = jaw_model_def_validate_ligaments(def, err))) return st;
+  if ((st = check_boluses(def, err))) return st;
   return check_settings(def, err);
 }

@@ -20,7 +20,7 @@
 static const char *const top_keys[] = {"name",       "include",   "templates",   "bodies",
                                        "landmarks",  "muscles",   "groups",      "contact",
                                        "simulation", "program",   "attachments", "strength",
-                                       "frames",     "ligaments", NULL};
+                                       "frames",     "ligaments", "boluses",     NULL};
 
 /* Slot of jaw_yctx.limit_reported used for the strength limit (the schema uses 0..5). */
 #define JAW_Y_LIMIT_STRENGTH 7
@@ -144,6 +144,8 @@ static void load_root(jaw_yctx *c, yaml_node_t *root) {
       jaw_yload_attachments(c, val);
     } else if (!strcmp(k, "ligaments")) {
       jaw_yload_ligaments(c, val);
+    } else if (!strcmp(k, "boluses")) {
+      jaw_yload_boluses(c, val);
     }
     /* "include" and "frames" were handled first; "templates" only holds anchors. */
   }

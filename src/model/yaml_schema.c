@@ -1142,3 +1142,113 @@ void jaw_yload_program(jaw_yctx *c, yaml_node_t *node) {
   }
   jaw_y_pop(c, p0);
 }
+
+/* ---- Added (issue 4): food boluses ---- */
+
+static const char *const bolus_keys[] = {
+    "name",        "model",        "bite_point",     "molar_line",     "direction",   "frame",
+    "force_N",     "onset_mm",     "release_mm",     "thickness_mm",   "edge_mm",     "max_force_N",
+    "diameter_mm", "resistance_N", "stiffness_N_mm", "damping_N_s_mm", "residual_mm", NULL};
+/* Bolus model names in jaw_bolus_kind order; direction frames after "auto". */
+static const char *const bolus_models[] = {"constant", "soft_edge", "collapsing", NULL};
+static const char *const bolus_frames[] = {"auto", "mandible", "skull", NULL};
+
+/* Bolus keys that only some models use (bit 1 << jaw_bolus_kind). */
+static const struct {
+  const char *key;
+  unsigned kinds;
+  const char *models;
+} bolus_model_keys[] = {
+    {"force_N", 0x1, "constant"},
+    {"onset_mm", 0x1, "constant"},
+    {"release_mm", 0x3, "constant and soft_edge"},
+    {"thickness_mm", 0x2, "soft_edge"},
+    {"edge_mm", 0x2, "soft_edge"},
+    {"max_force_N", 0x2, "soft_edge"},
+    {"diameter_mm", 0x4, "collapsing"},
+    {"resistance_N", 0x4, "collapsing"},
+    {"stiffness_N_mm", 0x4, "collapsing"},
+    {"damping_N_s_mm", 0x4, "collapsing"},
+    {"residual_mm", 0x4, "collapsing"},
+};
+
+/* One bolus {name, model, bite_point, ...}: the model's parameters only. */
+static void load_bolus(jaw_yctx *c, yaml_node_t *node, jaw_bolus_def *b) {
+  jaw_ymap m;
+  if (!jaw_ymap_open(c, node, "bolus", bolus_keys, &m)) return;
+  yaml_node_t *v = jaw_ymap_need(c, &m, "name", "bolus");
+  if (v) jaw_y_name(c, v, "name", b->name);
+  int k;
+  if ((v = jaw_ymap_get(&m, "model")) && jaw_y_enum(c, v, "model", bolus_models, &k))
+    b->kind = (jaw_bolus_kind)k;
+  for (size_t i = 0; i < sizeof(bolus_model_keys) / sizeof(bolus_model_keys[0]); ++i)
+    if ((v = jaw_ymap_get(&m, bolus_model_keys[i].key)) &&
+        !(bolus_model_keys[i].kinds & (1u << (unsigned)b->kind)))
+      jaw_y_error(c, v, bolus_model_keys[i].key, "'%s' applies to bolus model %s, not %s",
+                  bolus_model_keys[i].key, bolus_model_keys[i].models,
+                  jaw_bolus_kind_name(b->kind));
+  char who[96];
+  snprintf(who, sizeof(who), "bolus '%s'", b->name);
+  get_ref(c, &m, "bite_point", "bolus", JAW_YREF_LANDMARK, who, b->bite_point);
+  yaml_node_t *vl = jaw_ymap_get(&m, "molar_line"), *vd = jaw_ymap_get(&m, "direction");
+  if (vl && jaw_y_name(c, vl, "molar_line", b->molar_line))
+    jaw_y_refer(c, JAW_YREF_LANDMARK, b->molar_line, jaw_y_loc(c, vl), "molar_line", who);
+  if (vd && vl)
+    jaw_y_error(c, vd, "direction", "give either 'direction' or 'molar_line', not both");
+  if (vd && jaw_y_vec3(c, vd, "direction", b->direction)) {
+    double n2 = 0;
+    for (int a = 0; a < 3; ++a)
+      n2 += b->direction[a] * b->direction[a];
+    if (jaw_y_check(c, vd, "direction", n2 > 1e-18, "a non-zero vector [x, y, z]"))
+      b->has_direction = 1;
+  }
+  if ((v = jaw_ymap_get(&m, "frame")) && jaw_y_enum(c, v, "frame", bolus_frames, &k))
+    b->frame = (jaw_bolus_frame)k;
+  get_num(c, &m, "force_N", "bolus", 0, R_NONNEG, &b->force_N);
+  get_num(c, &m, "onset_mm", "bolus", 0, R_POS, &b->onset_mm);
+  get_num(c, &m, "release_mm", "bolus", 0, R_POS, &b->release_mm);
+  get_num(c, &m, "thickness_mm", "bolus", 0, R_POS, &b->thickness_mm);
+  if (get_num(c, &m, "edge_mm", "bolus", 0, R_POS, &b->edge_mm) &&
+      !(b->edge_mm <= b->thickness_mm)) {
+    char req[64];
+    snprintf(req, sizeof(req), "<= thickness_mm (%g)", b->thickness_mm);
+    jaw_y_check(c, jaw_ymap_get(&m, "edge_mm"), "edge_mm", 0, req);
+  }
+  get_num(c, &m, "max_force_N", "bolus", 0, R_NONNEG, &b->max_force_N);
+  get_num(c, &m, "diameter_mm", "bolus", 0, R_POS, &b->diameter_mm);
+  get_num(c, &m, "resistance_N", "bolus", 0, R_POS, &b->resistance_N);
+  get_num(c, &m, "stiffness_N_mm", "bolus", 0, R_NONNEG, &b->stiffness_N_mm);
+  get_num(c, &m, "damping_N_s_mm", "bolus", 0, R_NONNEG, &b->damping_N_s_mm);
+  if (get_num(c, &m, "residual_mm", "bolus", 0, R_NONNEG, &b->residual_mm) &&
+      !(b->residual_mm < b->diameter_mm)) {
+    char req[64];
+    snprintf(req, sizeof(req), "< diameter_mm (%g)", b->diameter_mm);
+    jaw_y_check(c, jaw_ymap_get(&m, "residual_mm"), "residual_mm", 0, req);
+  }
+}
+
+/* boluses: list of boluses; names unique; appended across files. */
+void jaw_yload_boluses(jaw_yctx *c, yaml_node_t *node) {
+  yaml_node_item_t *items;
+  int n;
+  int too_many = 0;
+  size_t p0 = jaw_y_push(c, "boluses");
+  if (jaw_y_seq(c, node, "boluses", &items, &n)) {
+    for (int i = 0; i < n; ++i) {
+      size_t p1 = jaw_y_push(c, "[%d]", i);
+      yaml_node_t *item = jaw_y_node(c, items[i]);
+      jaw_bolus_def b = jaw_bolus_def_default();
+      load_bolus(c, item, &b);
+      for (int j = 0; j < c->def->num_boluses && b.name[0]; ++j)
+        if (!strcmp(c->def->boluses[j].name, b.name))
+          jaw_y_error(c, item, "name", "duplicate bolus name '%s'", b.name);
+      if (c->def->num_boluses < JAW_MAX_BOLUSES)
+        c->def->boluses[c->def->num_boluses++] = b;
+      else if (!too_many++)
+        jaw_y_error(c, item, NULL, "too many boluses: at most %d (limit JAW_MAX_BOLUSES)",
+                    JAW_MAX_BOLUSES);
+      jaw_y_pop(c, p1);
+    }
+  }
+  jaw_y_pop(c, p0);
+}

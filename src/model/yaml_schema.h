@@ -12,6 +12,8 @@ void jaw_yload_groups(jaw_yctx *c, yaml_node_t *node);
 void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node);
 void jaw_yload_simulation(jaw_yctx *c, yaml_node_t *node);
 void jaw_yload_program(jaw_yctx *c, yaml_node_t *node);
+/* Added (issue 4): food boluses. */
+void jaw_yload_boluses(jaw_yctx *c, yaml_node_t *node);
 
 /* Shared with the ligaments loader (yaml_ligament.c): */
 /* One path point {body, point_mm, unit, frame} (`what`: "via point", "origin", ...;

@@ -83,6 +83,11 @@ static void write_headers(run_files *rf, const jaw_model *model) {
     const char *n = model->def.regions[k].name;
     fprintf(rf->fp[2], ",region_%s_fx_N,region_%s_fy_N,region_%s_fz_N", n, n, n);
   }
+  /* food boluses: force on the mandible, compression, state (0 off, 1 on, 2 collapsed) */
+  for (int k = 0; k < model->def.num_boluses; ++k) {
+    const char *n = model->def.boluses[k].name;
+    fprintf(rf->fp[2], ",%s_fx_N,%s_fy_N,%s_fz_N,%s_compression_mm,%s_state", n, n, n, n, n);
+  }
   fputc('\n', rf->fp[2]);
   /* ligaments.csv: length, strain and tension of every ligament */
   fprintf(rf->fp[3], "time_s");
@@ -105,7 +110,8 @@ static void write_ligament_row(run_files *rf, double t, const jaw_ligament_probe
   fputc('\n', f);
 }
 
-static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_probe *mp, int nm) {
+static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_probe *mp, int nm,
+                       const jaw_bolus_probe *bp, int nb) {
   FILE *f = rf->fp[0];
   fprintf(f, "%.6f", st->time_s);
   for (int k = 0; k < 3; ++k)
@@ -148,6 +154,12 @@ static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_
   for (int k = 0; k < st->num_regions; ++k)
     for (int i = 0; i < 3; ++i)
       put_num(f, st->region_force_N[k][i]);
+  for (int k = 0; k < nb; ++k) {
+    for (int i = 0; i < 3; ++i)
+      put_num(f, bp[k].force_N[i]);
+    put_num(f, bp[k].compression_mm);
+    fprintf(f, ",%d", (int)bp[k].state);
+  }
   fputc('\n', f);
 }
 
@@ -172,6 +184,23 @@ static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary
   jaw_json_object_open(&j, "peak_ligament_tension_N");
   for (int k = 0; k < model->def.num_ligaments; ++k)
     jaw_json_number(&j, model->def.ligaments[k].name, peak_ligament_N[k]);
+  jaw_json_object_close(&j);
+  /* food boluses: peak force, largest compression, hits and collapses per bolus */
+  jaw_json_object_open(&j, "peak_bolus_force_N");
+  for (int k = 0; k < s->num_boluses; ++k)
+    jaw_json_number(&j, model->def.boluses[k].name, s->peak_bolus_force_N[k]);
+  jaw_json_object_close(&j);
+  jaw_json_object_open(&j, "max_bolus_compression_mm");
+  for (int k = 0; k < s->num_boluses; ++k)
+    jaw_json_number(&j, model->def.boluses[k].name, s->max_bolus_compression_mm[k]);
+  jaw_json_object_close(&j);
+  jaw_json_object_open(&j, "bolus_hits");
+  for (int k = 0; k < s->num_boluses; ++k)
+    jaw_json_int(&j, model->def.boluses[k].name, s->bolus_hits[k]);
+  jaw_json_object_close(&j);
+  jaw_json_object_open(&j, "bolus_collapses");
+  for (int k = 0; k < s->num_boluses; ++k)
+    jaw_json_int(&j, model->def.boluses[k].name, s->bolus_collapses[k]);
   jaw_json_object_close(&j);
   jaw_json_number(&j, "max_penetration_mm", s->max_penetration_mm);
   jaw_json_number(&j, "final_incisal_offset_mm", s->final_incisal_offset_mm);
@@ -247,10 +276,13 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "run: out of memory");
   }
   jaw_sim_state s0, s;
+  jaw_bolus_probe bp[JAW_MAX_BOLUSES];
+  int nb = jaw_sim_get_boluses(sim, bp);
+  sum.num_boluses = nb;
   jaw_sim_get_state(sim, &s0);
   jaw_sim_get_muscles(sim, mp);
   jaw_sim_get_ligaments(sim, lp);
-  if (write) write_rows(&rf, &s0, mp, nm);
+  if (write) write_rows(&rf, &s0, mp, nm, bp, nb);
   if (write) write_ligament_row(&rf, s0.time_s, lp, nl);
   double duration = model->def.sim.duration_s;
   long nsteps = (long)floor(duration / model->def.sim.step_s + 0.5);
@@ -262,10 +294,19 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     jaw_sim_get_state(sim, &s);
     jaw_sim_get_muscles(sim, mp);
     jaw_sim_get_ligaments(sim, lp);
-    if (write) write_rows(&rf, &s, mp, nm);
+    jaw_sim_get_boluses(sim, bp);
+    if (write) write_rows(&rf, &s, mp, nm, bp, nb);
     if (write) write_ligament_row(&rf, s.time_s, lp, nl);
     for (int k = 0; k < nl; ++k)
       if (lp[k].tension_N > peak_lig[k]) peak_lig[k] = lp[k].tension_N;
+    for (int k = 0; k < nb; ++k) {
+      if (bp[k].force_mag_N > sum.peak_bolus_force_N[k])
+        sum.peak_bolus_force_N[k] = bp[k].force_mag_N;
+      if (bp[k].compression_mm > sum.max_bolus_compression_mm[k])
+        sum.max_bolus_compression_mm[k] = bp[k].compression_mm;
+      sum.bolus_hits[k] = bp[k].hits;
+      sum.bolus_collapses[k] = bp[k].collapses;
+    }
     /* summary extrema */
     double open = dist3(s.incisal_mm, s0.incisal_mm);
     if (open > sum.max_opening_mm) sum.max_opening_mm = open;

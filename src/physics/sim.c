@@ -14,6 +14,7 @@
 #include "jawsim/sim.h"
 #include "model/contact_data.h"
 #include "muscle/ligament.h"
+#include "physics/sim_bolus.h"
 #include "physics/world.h"
 
 /* Runaway guard: angular speed counts as the speed of a point this far (mm)
@@ -71,6 +72,8 @@ struct jaw_sim {
   jaw_v3 lig_p[JAW_MAX_LIGAMENTS][JAW_MAX_VIA + 2];
   jaw_ligament_params lig_params[JAW_MAX_LIGAMENTS];
   jaw_ligament_probe lig_probe[JAW_MAX_LIGAMENTS];
+  /* ---- Added (issue 4): food boluses (applied after the muscles and ligaments) ---- */
+  jaw_sim_boluses boluses;
 };
 
 jaw_sim_def jaw_sim_def_default(void) {
@@ -294,6 +297,13 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   sim_muscles(s, 0);
   sim_ligaments_init(s);
   sim_ligaments(s, 0);
+  /* food boluses: geometry, stiffness check and initial readout */
+  st = jaw_sim_boluses_init(&s->boluses, model, s->Rp, s->com, b->mass.mass_kg, w, s->h,
+                            &s->warnings, err);
+  if (st != JAW_OK) {
+    jaw_sim_destroy(s);
+    return st;
+  }
   *out = s;
   return JAW_OK;
 }
@@ -501,11 +511,19 @@ void jaw_sim_get_ligaments(const jaw_sim *s, jaw_ligament_probe *out) {
   memcpy(out, s->lig_probe, sizeof(jaw_ligament_probe) * (size_t)s->nl);
 }
 
-/* Bullet pre-tick: steps 1-5 of the substep (muscles, then ligaments). */
+/* Bullet pre-tick: steps 1-5 of the substep (muscles, ligaments, then food
+ * boluses, whose reactions join the muscles' and ligaments' on the skull). */
 static void sim_pretick(void *user, double dt) {
   (void)dt;
-  sim_muscles(user, 1);
-  sim_ligaments(user, 1);
+  jaw_sim *s = user;
+  sim_muscles(s, 1);
+  sim_ligaments(s, 1);
+  if (s->boluses.n > 0) {
+    body_pose bp;
+    get_pose(s, &bp);
+    jaw_sim_boluses_eval(&s->boluses, bp.R, bp.p, bp.v, bp.w, s->world);
+    s->skull_reaction_mN = jaw_v3_add(s->skull_reaction_mN, s->boluses.reaction_mN);
+  }
 }
 
 static int finite3(jaw_v3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
@@ -612,6 +630,8 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
     if (s->muscle_probe[m].force_N > largest) largest = s->muscle_probe[m].force_N;
   for (int i = 0; i < s->nl; ++i) /* ligament tensions are applied forces too */
     if (s->lig_probe[i].tension_N > largest) largest = s->lig_probe[i].tension_N;
+  for (int i = 0; i < s->boluses.n; ++i) /* so are food bolus forces (issue 4) */
+    if (s->boluses.b[i].probe.force_mag_N > largest) largest = s->boluses.b[i].probe.force_mag_N;
   out->largest_force_N = largest;
   out->num_regions = s->contacts->num_regions;
   for (int k = 0; k < out->num_regions; ++k) {
@@ -637,6 +657,14 @@ void jaw_sim_set_excitation(jaw_sim *s, int m, double e) {
 }
 
 const jaw_warnings *jaw_sim_warnings(const jaw_sim *s) { return &s->warnings; }
+
+/* ---- Added (issue 4): food bolus readout ---- */
+int jaw_sim_get_boluses(const jaw_sim *s, jaw_bolus_probe *out) {
+  if (out)
+    for (int i = 0; i < s->boluses.n; ++i)
+      out[i] = s->boluses.b[i].probe;
+  return s->boluses.n;
+}
 
 int jaw_sim_contact_timings(const jaw_sim *s, const double **seconds) {
   *seconds = s->timings;
