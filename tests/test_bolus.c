@@ -147,7 +147,12 @@ static void test_constant_switching(void **state) {
   o = step(&b, 0, &m, 2.0, 2.0, 0);
   o = step(&b, 0, &m, 2.8, 2.8, -20);
   assert_int_equal(o.state, JAW_BOLUS_ON);
-  o = step(&b, 0, &m, 3.1, 3.1, -20); /* out of the zone: off, but still armed */
+  o = step(&b, 0, &m, 3.4, 3.4, -20); /* pushed out, within 0.5 mm of the zone: held */
+  assert_int_equal(o.state, JAW_BOLUS_ON);
+  NEAR(o.compression_mm, 0, 0);
+  o = step(&b, 0, &m, 3.55, 3.55, -20); /* pushed off the bolus: off, but still armed */
+  assert_int_equal(o.state, JAW_BOLUS_OFF);
+  o = step(&b, 0, &m, 3.1, 3.1, 20); /* outside: stays off */
   assert_int_equal(o.state, JAW_BOLUS_OFF);
   o = step(&b, 0, &m, 2.95, 2.95, 20);
   assert_int_equal(o.state, JAW_BOLUS_ON);

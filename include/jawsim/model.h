@@ -312,16 +312,18 @@ typedef struct jaw_ligament_def {
  *   CONSTANT (seed 003): force_N (75 N) while on. Armed once the bite
  *     point is further than onset_mm (3 mm, Euclidean distance from its
  *     rest position); on when it comes back within onset_mm (closing);
- *     off when it leaves that zone again, or when opening starts after the
- *     teeth came through the bolus (closest approach within release_mm of
- *     the rest position, then release_mm of opening), disarmed until the
- *     bite point is again beyond onset_mm.
+ *     off when it is pushed back out beyond onset_mm + release_mm (still
+ *     armed), or when opening starts after the teeth came through the bolus
+ *     (closest approach within release_mm of the rest position, then
+ *     release_mm of opening), then disarmed until the bite point is again
+ *     beyond onset_mm.
  *   SOFT_EDGE (seed 004): thickness_mm (3 mm) thick; compression c =
  *     thickness_mm - gap_mm; force rises as the ADAMS STEP cubic from 0 at
  *     c = 0 to max_force_N (60 N) at c = edge_mm (1.5 mm) and stays there.
- *     Switching as CONSTANT on the gap with zone thickness_mm: a fresh bolus
- *     once the gap opened beyond thickness_mm, spent (no rebound) when
- *     opening starts after full compression.
+ *     Switching as CONSTANT on the gap with zone thickness_mm (off as soon
+ *     as the gap reaches thickness_mm): a fresh bolus once the gap opened
+ *     beyond thickness_mm, spent (no rebound) when opening starts after
+ *     full compression.
  *   COLLAPSING (seed 001 / ArtiSynth FoodBolus): diameter_mm, resistance_N;
  *     linear spring stiffness_N_mm (0: resistance_N / diameter_mm, as in
  *     ArtiSynth) on c = diameter_mm - gap_mm, plus damping_N_s_mm times the

@@ -78,40 +78,46 @@ void jaw_bolus_memory_init(const jaw_bolus_def *d, jaw_bolus_input in, jaw_bolus
 
 /* Switching shared by the constant and soft-edged boluses, on a measure x
  * of the bite point (distance or gap from intercuspation, mm): armed once x
- * exceeds `zone`; on while x < zone (the constant bolus: x <= zone); off
- * again when x leaves the zone (still armed) or when opening starts after the
- * teeth came through the bolus: the closest approach since switching on came
- * within release_mm of intercuspation and x has grown release_mm above it
- * (then disarmed until x exceeds `zone` again). Returns 1 while on. */
-static int switch_zone(jaw_bolus_memory *m, double x, double zone, int inclusive, double release) {
+ * exceeds `zone`; on when x comes back inside (x <= zone if `inclusive`,
+ * else x < zone); off again when x leaves the zone by more than `hold` (still
+ * armed), or when opening starts after the teeth came through the bolus: the
+ * closest approach since switching on came within release_mm of
+ * intercuspation and x has grown release_mm above it (then disarmed until x
+ * exceeds `zone` again). Returns 1 while on. */
+static int switch_zone(jaw_bolus_memory *m, double x, double zone, int inclusive, double hold,
+                       double release) {
   if (!m->placed) {
     m->placed = x > zone;
     return 0;
   }
   int inside = inclusive ? x <= zone : x < zone;
-  if (!inside) {
-    m->on = 0;
-    return 0;
-  }
-  if (!m->on) {
+  if (!m->on && inside) {
     m->on = 1;
     m->min_distance_mm = x;
     m->hits++;
   }
+  if (!m->on) return 0;
+  int out = hold > 0 ? x > zone + hold : !inside;
+  if (out) {
+    m->on = 0; /* pushed off the bolus */
+    return 0;
+  }
   if (x < m->min_distance_mm) m->min_distance_mm = x;
   if (m->min_distance_mm < release && x > m->min_distance_mm + release) {
-    m->on = 0;
+    m->on = 0; /* opening after the bite */
     m->placed = 0;
   }
   return m->on;
 }
 
-/* Constant bolus of 003: force_N while on, on the distance from intercuspation. */
+/* Constant bolus of 003: force_N while on, on the distance from
+ * intercuspation; a jaw pushed back out stays on it for release_mm beyond the
+ * 3 mm zone (no on/off chatter at the zone's edge). */
 static jaw_bolus_output step_constant(const jaw_bolus_def *d, jaw_bolus_memory *m,
                                       jaw_bolus_input in) {
   jaw_bolus_output o = {0.0, 0.0, JAW_BOLUS_OFF};
   double dist = in.distance_mm;
-  if (switch_zone(m, dist, d->onset_mm, 1, d->release_mm)) {
+  if (switch_zone(m, dist, d->onset_mm, 1, d->release_mm, d->release_mm)) {
     o.force_N = d->force_N;
     o.compression_mm = d->onset_mm - dist > 0 ? d->onset_mm - dist : 0.0;
     o.state = JAW_BOLUS_ON;
@@ -124,7 +130,7 @@ static jaw_bolus_output step_constant(const jaw_bolus_def *d, jaw_bolus_memory *
 static jaw_bolus_output step_soft_edge(const jaw_bolus_def *d, jaw_bolus_memory *m,
                                        jaw_bolus_input in) {
   jaw_bolus_output o = {0.0, 0.0, JAW_BOLUS_OFF};
-  if (switch_zone(m, in.gap_mm, d->thickness_mm, 0, d->release_mm)) {
+  if (switch_zone(m, in.gap_mm, d->thickness_mm, 0, 0.0, d->release_mm)) {
     o.compression_mm = d->thickness_mm - in.gap_mm;
     o.force_N = jaw_bolus_soft_edge_force(d, o.compression_mm);
     o.state = JAW_BOLUS_ON;

@@ -1,0 +1,289 @@
+/* Food boluses on the default anatomy (real Bullet runs): the constant
+ * bolus of 003 in chewing (examples/chew_bolus.yaml: 75 N within 3 mm,
+ * overcome by the closers, off when opening starts; weaker closers are
+ * stopped by it), the soft-edged bolus of 004 (force = its law of the
+ * compression; incomplete compression below 60 N), and the collapsing bolus
+ * of 001 (collapses at its resistance; with a huge resistance,
+ * examples/max_bite_bolus.yaml, the teeth never meet and the bolus reads the
+ * maximum bite force, compared with a full clench). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "jawsim/jawsim.h"
+#include "muscle/bolus.h"
+#include "sim_util.h"
+
+#define MAX_STEPS 2200
+
+/* What one run recorded at every output step. */
+typedef struct run_rec {
+  int n;
+  double t[MAX_STEPS];
+  jaw_bolus_probe b[MAX_STEPS];
+  double occlusal_N[MAX_STEPS]; /* |occlusal contact force| */
+  jaw_bolus_def def;            /* the model's bolus */
+  int has_bolus;
+} run_rec;
+
+static run_rec g_rec;
+
+/* Run the model at `path` for `steps` output steps (all if <= 0) into g_rec. */
+static void run_path(const char *path, int steps) {
+  jaw_model *m = NULL;
+  jaw_error err;
+  jaw_status st = jaw_model_load(path, &m, &err);
+  if (st) print_message("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
+  assert_int_equal(st, JAW_OK);
+  jaw_sim *sim = NULL;
+  assert_int_equal(jaw_sim_create(m, NULL, &sim, &err), JAW_OK);
+  if (steps <= 0) steps = (int)floor(m->def.sim.duration_s / m->def.sim.step_s + 0.5);
+  assert_true(steps <= MAX_STEPS);
+  memset(&g_rec, 0, sizeof(g_rec));
+  g_rec.has_bolus = m->def.num_boluses > 0;
+  if (g_rec.has_bolus) g_rec.def = m->def.boluses[0];
+  for (int i = 0; i < steps; ++i) {
+    st = jaw_sim_step(sim, &err);
+    if (st) print_message("%s\n", err.message);
+    assert_int_equal(st, JAW_OK);
+    jaw_sim_state s;
+    jaw_sim_get_state(sim, &s);
+    g_rec.t[i] = s.time_s;
+    const double *f = s.contact[JAW_CONTACT_OCCLUSION].force_N;
+    g_rec.occlusal_N[i] = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    if (g_rec.has_bolus) jaw_sim_get_boluses(sim, &g_rec.b[i]);
+  }
+  g_rec.n = steps;
+  jaw_sim_destroy(sim);
+  jaw_model_destroy(m);
+}
+
+/* Write `text` (which includes the default anatomy) to a temp model and run it. */
+static void run_text(const char *text, int steps) {
+  char dir[] = "/tmp/jawsim-simbolus-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  char path[512];
+  snprintf(path, sizeof(path), "%s/m.yaml", dir);
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fprintf(f, "include: %s/examples/jaw_default.yaml\n%s", JAW_SOURCE_DIR, text);
+  fclose(f);
+  run_path(path, steps);
+  rm_rf(dir);
+}
+
+static void run_example(const char *name, int steps) {
+  char path[512];
+  snprintf(path, sizeof(path), "%s/examples/%s", JAW_SOURCE_DIR, name);
+  run_path(path, steps);
+}
+
+/* 003's constant bolus in chewing: 75 N only within 3 mm, switched on while
+ * closing, overcome by the closers (the teeth meet under it), switched off
+ * right after each cycle's opening starts; one hit per cycle. */
+static void test_constant_chewing(void **state) {
+  (void)state;
+  run_example("chew_bolus.yaml", 0);
+  const run_rec *r = &g_rec;
+  int hits = 0, on_prev = 0;
+  double occl_on = 0;
+  for (int i = 0; i < r->n; ++i) {
+    const jaw_bolus_probe *b = &r->b[i];
+    int on = b->state == JAW_BOLUS_ON;
+    if (on) {
+      double fm = sqrt(b->force_N[0] * b->force_N[0] + b->force_N[1] * b->force_N[1] +
+                       b->force_N[2] * b->force_N[2]);
+      assert_true(fabs(fm - 75.0) < 1e-9);
+      assert_true(fabs(b->force_mag_N - 75.0) < 1e-12);
+      assert_true(b->force_N[2] < -70.0); /* against closing, tilted off -z by the molar line */
+      assert_true(b->distance_mm <= 3.5); /* onset + release */
+      if (r->occlusal_N[i] > occl_on) occl_on = r->occlusal_N[i];
+    }
+    if (on && !on_prev) {
+      ++hits;
+      /* switched on while closing, coming from beyond 3 mm */
+      assert_true(i > 0 && r->b[i - 1].distance_mm > 3.0);
+      print_message("bolus hit at %.3f s (distance %.2f mm)\n", r->t[i], b->distance_mm);
+    }
+    if (!on && on_prev) {
+      /* off when the next cycle's opening starts (cycles start every 0.7 s) */
+      double phase = fmod(r->t[i], 0.7);
+      print_message("bolus off at %.3f s (distance %.2f mm)\n", r->t[i], b->distance_mm);
+      assert_true(phase < 0.08);
+      assert_true(b->distance_mm > 0.4);
+    }
+    on_prev = on;
+  }
+  print_message("constant bolus: %d hits, occlusal force under the bolus up to %.1f N\n", hits,
+                occl_on);
+  assert_int_equal(hits, 3);
+  assert_int_equal(r->b[r->n - 1].hits, 3);
+  assert_true(occl_on > 50.0); /* the closers overcame the 75 N: the teeth met */
+}
+
+/* Closers too weak for the 75 N (at most 0.1 activation, about 55 N of bite
+ * force): the jaw stops at the bolus and the teeth never meet (it hovers at
+ * the edge of the 3 mm zone, the bolus switching on and off there). */
+static void test_constant_stops_weak_closing(void **state) {
+  (void)state;
+  run_text("name: weak\n"
+           "simulation: {step_s: 0.001, substeps: 2, duration_s: 0.7}\n"
+           "boluses:\n"
+           "  - {name: b, bite_point: first_molar_right, molar_line: second_molar_right}\n"
+           "program:\n"
+           "  - {target: digastrics, bspline: {degree: 3, start_s: 0.0, end_s: 0.45, points: [0, "
+           "0.35, 0.6, 0.2, 0]}}\n"
+           "  - {target: closers, bspline: {degree: 3, start_s: 0.3, end_s: 0.7, points: [0, 0.08, "
+           "0.1, 0.1, 0.1]}}\n",
+           0);
+  double min_dist = 1e9, occl = 0;
+  int on = 0;
+  for (int i = 0; i < g_rec.n; ++i) {
+    if (g_rec.b[i].state != JAW_BOLUS_ON) continue;
+    on++;
+    if (g_rec.b[i].distance_mm < min_dist) min_dist = g_rec.b[i].distance_mm;
+    if (g_rec.occlusal_N[i] > occl) occl = g_rec.occlusal_N[i];
+  }
+  print_message("weak closers: on for %d ms, closest approach %.2f mm, occlusal %.1f N, %d hits\n",
+                on, min_dist, occl, g_rec.b[g_rec.n - 1].hits);
+  assert_true(on > 100);
+  assert_true(min_dist > 1.0);
+  assert_true(occl < 1e-9);
+}
+
+/* Soft-edged bolus runs: open 18 mm, close with closers at `closers`. */
+static void run_soft(double closers) {
+  char text[1024];
+  snprintf(text, sizeof(text),
+           "name: soft\n"
+           "simulation: {step_s: 0.001, substeps: 2, duration_s: 0.7}\n"
+           "boluses:\n"
+           "  - {name: b, model: soft_edge, bite_point: first_molar_right, molar_line: "
+           "second_molar_right}\n"
+           "program:\n"
+           "  - {target: digastrics, keyframes: [[0.0, 0.0], [0.05, 0.4], [0.15, 0.4], [0.2, "
+           "0.0]]}\n"
+           "  - {target: closers, keyframes: [[0.0, 0.0], [0.2, 0.0], [0.35, %g], [0.7, %g]]}\n",
+           closers, closers);
+  run_text(text, 0);
+}
+
+/* 004's soft edge: the force is its law of the compression at every step;
+ * 60 N and full compression with enough closing force, incomplete
+ * compression (and no tooth contact) with less. */
+static void test_soft_edge(void **state) {
+  (void)state;
+  double cl[2] = {0.05, 0.3};
+  for (int k = 0; k < 2; ++k) {
+    run_soft(cl[k]);
+    double fmax = 0, cmax = 0, occl_on = 0;
+    for (int i = 0; i < g_rec.n; ++i) {
+      const jaw_bolus_probe *b = &g_rec.b[i];
+      if (b->state != JAW_BOLUS_ON) {
+        assert_true(b->force_mag_N == 0.0);
+        continue;
+      }
+      double law = jaw_bolus_soft_edge_force(&g_rec.def, b->compression_mm);
+      assert_true(fabs(b->force_mag_N - law) < 1e-12);
+      assert_true(fabs(b->compression_mm - (3.0 - b->gap_mm)) < 1e-12);
+      assert_true(b->force_N[2] < 0);
+      if (b->force_mag_N > fmax) fmax = b->force_mag_N;
+      if (b->compression_mm > cmax) cmax = b->compression_mm;
+      if (g_rec.occlusal_N[i] > occl_on) occl_on = g_rec.occlusal_N[i];
+    }
+    print_message("soft edge, closers %.2f: peak %.2f N, compression %.2f mm, occlusal %.1f N\n",
+                  cl[k], fmax, cmax, occl_on);
+    if (k == 0) {
+      assert_true(fmax > 5.0 && fmax < 59.0);
+      assert_true(cmax < 1.5);
+      assert_true(occl_on == 0.0);
+    } else {
+      assert_true(fabs(fmax - 60.0) < 1e-9);
+      assert_true(cmax > 2.9);
+      assert_true(occl_on > 20.0); /* compressed through: teeth in contact under 60 N */
+    }
+  }
+}
+
+/* 001's collapsing bolus: crushed once the bite force reaches 35 N, then
+ * the teeth close on it and it pushes no more. */
+static void test_collapsing(void **state) {
+  (void)state;
+  run_text("name: col\n"
+           "simulation: {step_s: 0.001, substeps: 2, duration_s: 0.6}\n"
+           "boluses:\n"
+           "  - {name: b, model: collapsing, bite_point: first_molar_right, molar_line: "
+           "second_molar_right, diameter_mm: 8, resistance_N: 35}\n"
+           "program:\n"
+           "  - {target: digastrics, keyframes: [[0.0, 0.0], [0.05, 0.6], [0.15, 0.6], [0.2, "
+           "0.0]]}\n"
+           "  - {target: closers, keyframes: [[0.0, 0.0], [0.2, 0.0], [0.35, 0.3], [0.6, 0.3]]}\n",
+           0);
+  int collapse_at = -1;
+  double fpeak = 0, occl_after = 0;
+  for (int i = 0; i < g_rec.n; ++i) {
+    const jaw_bolus_probe *b = &g_rec.b[i];
+    if (b->state == JAW_BOLUS_ON) {
+      /* spring 35 N / 8 mm plus closing damping */
+      assert_true(b->force_mag_N >= 35.0 / 8.0 * b->compression_mm - 1e-9);
+      assert_true(35.0 / 8.0 * b->compression_mm < 35.0);
+    }
+    if (b->force_mag_N > fpeak) fpeak = b->force_mag_N;
+    if (collapse_at < 0 && b->state == JAW_BOLUS_COLLAPSED) collapse_at = i;
+    if (collapse_at >= 0) {
+      assert_int_equal(b->state, JAW_BOLUS_COLLAPSED);
+      assert_true(b->force_mag_N == 0.0);
+      if (g_rec.occlusal_N[i] > occl_after) occl_after = g_rec.occlusal_N[i];
+    }
+  }
+  print_message("collapsing bolus: peak %.2f N, collapsed at %.3f s, occlusal after %.1f N\n",
+                fpeak, collapse_at >= 0 ? g_rec.t[collapse_at] : -1.0, occl_after);
+  assert_true(collapse_at > 0);
+  assert_int_equal(g_rec.b[g_rec.n - 1].collapses, 1);
+  assert_true(fpeak > 33.0 && fpeak < 45.0);
+  assert_true(occl_after > 50.0);
+}
+
+/* A bolus that cannot be crushed reads the maximum bite force: the teeth
+ * never meet and its steady force is that of the closers at full activation
+ * (compared with the occlusal force of a full clench, examples/clench.yaml). */
+static void test_max_bite_force(void **state) {
+  (void)state;
+  run_example("clench.yaml", 0);
+  double clench = g_rec.occlusal_N[g_rec.n - 1];
+  run_example("max_bite_bolus.yaml", 0);
+  const run_rec *r = &g_rec;
+  int placed = -1;
+  double occl = 0, f_end = r->b[r->n - 1].force_mag_N, fmin = 1e9, fmax = 0;
+  for (int i = 0; i < r->n; ++i) {
+    assert_true(r->b[i].state != JAW_BOLUS_COLLAPSED);
+    if (placed < 0 && r->b[i].gap_mm > r->def.diameter_mm) placed = i;
+    if (placed >= 0 && r->occlusal_N[i] > occl) occl = r->occlusal_N[i];
+    if (r->t[i] > r->t[r->n - 1] - 0.1) {
+      if (r->b[i].force_mag_N < fmin) fmin = r->b[i].force_mag_N;
+      if (r->b[i].force_mag_N > fmax) fmax = r->b[i].force_mag_N;
+    }
+  }
+  print_message("max bite: bolus %.1f N (last 0.1 s %.1f..%.1f N, compression %.2f mm), clench "
+                "%.1f N, ratio %.3f, occlusal force after placing %.3f N\n",
+                f_end, fmin, fmax, r->b[r->n - 1].compression_mm, clench, f_end / clench, occl);
+  assert_true(placed > 0);
+  assert_int_equal(r->b[r->n - 1].collapses, 0);
+  assert_true(occl < 1e-9);                /* the teeth never met */
+  assert_true(fmax - fmin < 0.02 * f_end); /* a steady reading */
+  assert_true(f_end > 0.95 * clench && f_end < 1.5 * clench);
+  assert_true(f_end > 500.0 && f_end < 800.0); /* 001: 650 N at the molars */
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_constant_chewing), cmocka_unit_test(test_constant_stops_weak_closing),
+      cmocka_unit_test(test_soft_edge),        cmocka_unit_test(test_collapsing),
+      cmocka_unit_test(test_max_bite_force),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
