@@ -18,7 +18,7 @@
 #include "muscle/bolus.h"
 #include "sim_util.h"
 
-#define MAX_STEPS 2200
+#define MAX_STEPS 1500
 
 /* What one run recorded at every output step. */
 typedef struct run_rec {
@@ -27,27 +27,56 @@ typedef struct run_rec {
   jaw_bolus_probe b[MAX_STEPS];
   double occlusal_N[MAX_STEPS]; /* |occlusal contact force| */
   jaw_bolus_def def;            /* the model's bolus */
-  int has_bolus;
 } run_rec;
 
 static run_rec g_rec;
 
-/* Run the model at `path` for `steps` output steps (all if <= 0) into g_rec. */
-static void run_path(const char *path, int steps) {
-  jaw_model *m = NULL;
-  jaw_error err;
-  jaw_status st = jaw_model_load(path, &m, &err);
-  if (st) print_message("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
-  assert_int_equal(st, JAW_OK);
+/* Piecewise-linear excitations (time s, excitation) of up to three groups,
+ * set from the test instead of the model's program (one compiled model
+ * serves several tasks). */
+typedef struct drive {
+  const char *group[3];
+  int nkey[3];
+  double key[3][6][2];
+} drive;
+
+static double keyed(const double (*k)[2], int n, double t) {
+  if (t <= k[0][0]) return k[0][1];
+  for (int i = 1; i < n; ++i)
+    if (t <= k[i][0])
+      return k[i - 1][1] + (k[i][1] - k[i - 1][1]) * (t - k[i - 1][0]) / (k[i][0] - k[i - 1][0]);
+  return k[n - 1][1];
+}
+
+/* Excitations of every muscle at time t under drive d. */
+static void apply_drive(const jaw_model *m, jaw_sim *sim, const drive *d, double t) {
+  for (int mu = 0; mu < m->def.num_muscles; ++mu) {
+    double e = 0;
+    for (int g = 0; g < 3 && d->group[g]; ++g) {
+      int gi = jaw_model_find_group(m, d->group[g]);
+      assert_true(gi >= 0);
+      if (m->group_muscles[gi][mu]) e += keyed(d->key[g], d->nkey[g], t);
+    }
+    jaw_sim_set_excitation(sim, mu, e);
+  }
+}
+
+/* Run m for `steps` output steps (all if <= 0) into g_rec: with its program,
+ * or with drive d. */
+static void run(const jaw_model *m, int steps, const drive *d) {
   jaw_sim *sim = NULL;
-  assert_int_equal(jaw_sim_create(m, NULL, &sim, &err), JAW_OK);
+  jaw_error err;
+  jaw_sim_def sd = jaw_sim_def_default();
+  sd.use_program = d == NULL;
+  assert_int_equal(jaw_sim_create(m, &sd, &sim, &err), JAW_OK);
   if (steps <= 0) steps = (int)floor(m->def.sim.duration_s / m->def.sim.step_s + 0.5);
   assert_true(steps <= MAX_STEPS);
+  assert_int_equal(m->def.num_boluses, 1);
   memset(&g_rec, 0, sizeof(g_rec));
-  g_rec.has_bolus = m->def.num_boluses > 0;
-  if (g_rec.has_bolus) g_rec.def = m->def.boluses[0];
+  g_rec.def = m->def.boluses[0];
   for (int i = 0; i < steps; ++i) {
-    st = jaw_sim_step(sim, &err);
+    if (d) apply_drive(m, sim, d, jaw_sim_time(sim));
+    jaw_status st = jaw_sim_step(sim, &err);
     if (st) print_message("%s\n", err.message);
     assert_int_equal(st, JAW_OK);
     jaw_sim_state s;
@@ -55,15 +84,23 @@ static void run_path(const char *path, int steps) {
     g_rec.t[i] = s.time_s;
     const double *f = s.contact[JAW_CONTACT_OCCLUSION].force_N;
     g_rec.occlusal_N[i] = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-    if (g_rec.has_bolus) jaw_sim_get_boluses(sim, &g_rec.b[i]);
+    jaw_sim_get_boluses(sim, &g_rec.b[i]);
   }
   g_rec.n = steps;
   jaw_sim_destroy(sim);
-  jaw_model_destroy(m);
 }
 
-/* Write `text` (which includes the default anatomy) to a temp model and run it. */
-static void run_text(const char *text, int steps) {
+static jaw_model *load_path(const char *path) {
+  jaw_model *m = NULL;
+  jaw_error err;
+  jaw_status st = jaw_model_load(path, &m, &err);
+  if (st) print_message("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
+  assert_int_equal(st, JAW_OK);
+  return m;
+}
+
+/* A model of the default anatomy plus `text`, through a temporary file. */
+static jaw_model *load_text(const char *text) {
   char dir[] = "/tmp/jawsim-simbolus-XXXXXX";
   assert_non_null(mkdtemp(dir));
   char path[512];
@@ -72,22 +109,41 @@ static void run_text(const char *text, int steps) {
   assert_non_null(f);
   fprintf(f, "include: %s/examples/jaw_default.yaml\n%s", JAW_SOURCE_DIR, text);
   fclose(f);
-  run_path(path, steps);
+  jaw_model *m = load_path(path);
   rm_rf(dir);
+  return m;
 }
 
-static void run_example(const char *name, int steps) {
+static jaw_model *load_example(const char *name) {
   char path[512];
   snprintf(path, sizeof(path), "%s/examples/%s", JAW_SOURCE_DIR, name);
-  run_path(path, steps);
+  return load_path(path);
+}
+
+/* Open with the digastrics (excitation `open`) for 0.2 s, then closers to
+ * `close` from 0.2 to 0.35 s, held. */
+static drive open_close_drive(double open, double close) {
+  drive d;
+  memset(&d, 0, sizeof(d));
+  d.group[0] = "digastrics";
+  d.nkey[0] = 4;
+  double k0[4][2] = {{0, 0}, {0.05, open}, {0.15, open}, {0.2, 0}};
+  memcpy(d.key[0], k0, sizeof(k0));
+  d.group[1] = "closers";
+  d.nkey[1] = 3;
+  double k1[3][2] = {{0.2, 0}, {0.35, close}, {1.0, close}};
+  memcpy(d.key[1], k1, sizeof(k1));
+  return d;
 }
 
 /* 003's constant bolus in chewing: 75 N only within 3 mm, switched on while
  * closing, overcome by the closers (the teeth meet under it), switched off
- * right after each cycle's opening starts; one hit per cycle. */
+ * right after each cycle's opening starts; one hit per cycle. Weaker
+ * closers are stopped by it. */
 static void test_constant_chewing(void **state) {
   (void)state;
-  run_example("chew_bolus.yaml", 0);
+  jaw_model *m = load_example("chew_bolus.yaml");
+  run(m, 1450, NULL); /* two cycles and the start of the third */
   const run_rec *r = &g_rec;
   int hits = 0, on_prev = 0;
   double occl_on = 0;
@@ -120,26 +176,15 @@ static void test_constant_chewing(void **state) {
   }
   print_message("constant bolus: %d hits, occlusal force under the bolus up to %.1f N\n", hits,
                 occl_on);
-  assert_int_equal(hits, 3);
-  assert_int_equal(r->b[r->n - 1].hits, 3);
+  assert_int_equal(hits, 2);
+  assert_int_equal(r->b[r->n - 1].hits, 2);
   assert_true(occl_on > 50.0); /* the closers overcame the 75 N: the teeth met */
-}
 
-/* Closers too weak for the 75 N (at most 0.1 activation, about 55 N of bite
- * force): the jaw stops at the bolus and the teeth never meet (it hovers at
- * the edge of the 3 mm zone, the bolus switching on and off there). */
-static void test_constant_stops_weak_closing(void **state) {
-  (void)state;
-  run_text("name: weak\n"
-           "simulation: {step_s: 0.001, substeps: 2, duration_s: 0.7}\n"
-           "boluses:\n"
-           "  - {name: b, bite_point: first_molar_right, molar_line: second_molar_right}\n"
-           "program:\n"
-           "  - {target: digastrics, bspline: {degree: 3, start_s: 0.0, end_s: 0.45, points: [0, "
-           "0.35, 0.6, 0.2, 0]}}\n"
-           "  - {target: closers, bspline: {degree: 3, start_s: 0.3, end_s: 0.7, points: [0, 0.08, "
-           "0.1, 0.1, 0.1]}}\n",
-           0);
+  /* Closers too weak for the 75 N (0.1 activation, about 55 N of bite
+   * force): the jaw stops at the bolus and the teeth never meet (it hovers
+   * at the edge of the 3 mm zone, the bolus switching on and off there). */
+  drive d = open_close_drive(0.6, 0.1);
+  run(m, 700, &d);
   double min_dist = 1e9, occl = 0;
   int on = 0;
   for (int i = 0; i < g_rec.n; ++i) {
@@ -152,24 +197,8 @@ static void test_constant_stops_weak_closing(void **state) {
                 on, min_dist, occl, g_rec.b[g_rec.n - 1].hits);
   assert_true(on > 100);
   assert_true(min_dist > 1.0);
-  assert_true(occl < 1e-9);
-}
-
-/* Soft-edged bolus runs: open 18 mm, close with closers at `closers`. */
-static void run_soft(double closers) {
-  char text[1024];
-  snprintf(text, sizeof(text),
-           "name: soft\n"
-           "simulation: {step_s: 0.001, substeps: 2, duration_s: 0.7}\n"
-           "boluses:\n"
-           "  - {name: b, model: soft_edge, bite_point: first_molar_right, molar_line: "
-           "second_molar_right}\n"
-           "program:\n"
-           "  - {target: digastrics, keyframes: [[0.0, 0.0], [0.05, 0.4], [0.15, 0.4], [0.2, "
-           "0.0]]}\n"
-           "  - {target: closers, keyframes: [[0.0, 0.0], [0.2, 0.0], [0.35, %g], [0.7, %g]]}\n",
-           closers, closers);
-  run_text(text, 0);
+  assert_true(occl == 0.0);
+  jaw_model_destroy(m);
 }
 
 /* 004's soft edge: the force is its law of the compression at every step;
@@ -177,9 +206,14 @@ static void run_soft(double closers) {
  * compression (and no tooth contact) with less. */
 static void test_soft_edge(void **state) {
   (void)state;
+  jaw_model *m = load_text("name: soft\n"
+                           "boluses:\n"
+                           "  - {name: b, model: soft_edge, bite_point: first_molar_right, "
+                           "molar_line: second_molar_right}\n");
   double cl[2] = {0.05, 0.3};
   for (int k = 0; k < 2; ++k) {
-    run_soft(cl[k]);
+    drive d = open_close_drive(0.4, cl[k]);
+    run(m, 700, &d);
     double fmax = 0, cmax = 0, occl_on = 0;
     for (int i = 0; i < g_rec.n; ++i) {
       const jaw_bolus_probe *b = &g_rec.b[i];
@@ -207,22 +241,20 @@ static void test_soft_edge(void **state) {
       assert_true(occl_on > 20.0); /* compressed through: teeth in contact under 60 N */
     }
   }
+  jaw_model_destroy(m);
 }
 
 /* 001's collapsing bolus: crushed once the bite force reaches 35 N, then
  * the teeth close on it and it pushes no more. */
 static void test_collapsing(void **state) {
   (void)state;
-  run_text("name: col\n"
-           "simulation: {step_s: 0.001, substeps: 2, duration_s: 0.6}\n"
-           "boluses:\n"
-           "  - {name: b, model: collapsing, bite_point: first_molar_right, molar_line: "
-           "second_molar_right, diameter_mm: 8, resistance_N: 35}\n"
-           "program:\n"
-           "  - {target: digastrics, keyframes: [[0.0, 0.0], [0.05, 0.6], [0.15, 0.6], [0.2, "
-           "0.0]]}\n"
-           "  - {target: closers, keyframes: [[0.0, 0.0], [0.2, 0.0], [0.35, 0.3], [0.6, 0.3]]}\n",
-           0);
+  jaw_model *m = load_text("name: col\n"
+                           "boluses:\n"
+                           "  - {name: b, model: collapsing, bite_point: first_molar_right, "
+                           "molar_line: second_molar_right, diameter_mm: 8, resistance_N: 35}\n");
+  drive d = open_close_drive(0.6, 0.3);
+  run(m, 600, &d);
+  jaw_model_destroy(m);
   int collapse_at = -1;
   double fpeak = 0, occl_after = 0;
   for (int i = 0; i < g_rec.n; ++i) {
@@ -253,9 +285,22 @@ static void test_collapsing(void **state) {
  * (compared with the occlusal force of a full clench, examples/clench.yaml). */
 static void test_max_bite_force(void **state) {
   (void)state;
-  run_example("clench.yaml", 0);
+  jaw_model *m = load_example("max_bite_bolus.yaml");
+  /* the reference: a clench of the same model (closers to full activation
+   * in 0.3 s with the jaw closed: the bolus is never placed) */
+  drive d;
+  memset(&d, 0, sizeof(d));
+  d.group[0] = "closers";
+  d.nkey[0] = 2;
+  d.key[0][0][0] = 0.0;
+  d.key[0][1][0] = 0.3;
+  d.key[0][1][1] = 1.0;
+  run(m, 500, &d);
   double clench = g_rec.occlusal_N[g_rec.n - 1];
-  run_example("max_bite_bolus.yaml", 0);
+  for (int i = 0; i < g_rec.n; ++i)
+    assert_true(g_rec.b[i].force_mag_N == 0.0);
+  run(m, 0, NULL);
+  jaw_model_destroy(m);
   const run_rec *r = &g_rec;
   int placed = -1;
   double occl = 0, f_end = r->b[r->n - 1].force_mag_N, fmin = 1e9, fmax = 0;
@@ -281,8 +326,9 @@ static void test_max_bite_force(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_constant_chewing), cmocka_unit_test(test_constant_stops_weak_closing),
-      cmocka_unit_test(test_soft_edge),        cmocka_unit_test(test_collapsing),
+      cmocka_unit_test(test_constant_chewing),
+      cmocka_unit_test(test_soft_edge),
+      cmocka_unit_test(test_collapsing),
       cmocka_unit_test(test_max_bite_force),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
