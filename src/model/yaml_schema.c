@@ -513,12 +513,27 @@ void jaw_yload_side(jaw_yctx *c, const jaw_ymap *m, const char *name, char side[
     snprintf(side, 8, "%s", side_names[k]);
 }
 
-/* Muscle keys that only some Hill models use (bit 1 << jaw_hill_kind). */
-static const struct {
+/* A key that only some models of a section use (bit 1 << model kind). */
+typedef struct ymodel_key {
   const char *key;
   unsigned kinds;
   const char *models;
-} hill_model_keys[] = {
+} ymodel_key;
+
+/* Keys of `rules` given in m for a model that does not use them are errors
+ * (they would do nothing): "'key' applies to <what> <models>, not <name>". */
+static void check_model_keys(jaw_yctx *c, const jaw_ymap *m, const ymodel_key *rules, size_t n,
+                             unsigned kind, const char *what, const char *name) {
+  for (size_t i = 0; i < n; ++i) {
+    yaml_node_t *v = jaw_ymap_get(m, rules[i].key);
+    if (v && !(rules[i].kinds & (1u << kind)))
+      jaw_y_error(c, v, rules[i].key, "'%s' applies to %s %s, not %s", rules[i].key, what,
+                  rules[i].models, name);
+  }
+}
+
+/* Muscle keys that only some Hill models use (bit 1 << jaw_hill_kind). */
+static const ymodel_key hill_model_keys[] = {
     {"opt_length_mm", 0x3, "peck and zajac"},
     {"max_length_mm", 0x3, "peck and zajac"},
     {"tendon_ratio", 0x7, "peck, zajac and three_element"},
@@ -542,12 +557,8 @@ static const struct {
 
 /* A key given for a model that does not use it is an error (it would do nothing). */
 static void load_hill_model_keys(jaw_yctx *c, const jaw_ymap *m, jaw_hill_kind kind) {
-  for (size_t i = 0; i < sizeof(hill_model_keys) / sizeof(hill_model_keys[0]); ++i) {
-    yaml_node_t *v = jaw_ymap_get(m, hill_model_keys[i].key);
-    if (v && !(hill_model_keys[i].kinds & (1u << (unsigned)kind)))
-      jaw_y_error(c, v, hill_model_keys[i].key, "'%s' applies to model %s, not %s",
-                  hill_model_keys[i].key, hill_model_keys[i].models, jaw_hill_kind_name(kind));
-  }
+  check_model_keys(c, m, hill_model_keys, sizeof(hill_model_keys) / sizeof(hill_model_keys[0]),
+                   (unsigned)kind, "model", jaw_hill_kind_name(kind));
 }
 
 /* The issue-3 Hill parameters: activation dynamics and the model constants. */
@@ -1154,11 +1165,7 @@ static const char *const bolus_models[] = {"constant", "soft_edge", "collapsing"
 static const char *const bolus_frames[] = {"auto", "mandible", "skull", NULL};
 
 /* Bolus keys that only some models use (bit 1 << jaw_bolus_kind). */
-static const struct {
-  const char *key;
-  unsigned kinds;
-  const char *models;
-} bolus_model_keys[] = {
+static const ymodel_key bolus_model_keys[] = {
     {"force_N", 0x1, "constant"},
     {"onset_mm", 0x1, "constant"},
     {"release_mm", 0x3, "constant and soft_edge"},
@@ -1172,6 +1179,17 @@ static const struct {
     {"residual_mm", 0x4, "collapsing"},
 };
 
+/* An optional bolus number in range r that must also be below `bound`
+ * (`rel` is "<= name" or "< name"). */
+static void get_bolus_bounded(jaw_yctx *c, const jaw_ymap *m, const char *key, yrange r,
+                              double *dst, double bound, const char *rel) {
+  if (!get_num(c, m, key, "bolus", 0, r, dst)) return;
+  int ok = rel[1] == '=' ? *dst <= bound : *dst < bound;
+  char req[64];
+  snprintf(req, sizeof(req), "%s (%g)", rel, bound);
+  jaw_y_check(c, jaw_ymap_get(m, key), key, ok, req);
+}
+
 /* One bolus {name, model, bite_point, ...}: the model's parameters only. */
 static void load_bolus(jaw_yctx *c, yaml_node_t *node, jaw_bolus_def *b) {
   jaw_ymap m;
@@ -1181,12 +1199,8 @@ static void load_bolus(jaw_yctx *c, yaml_node_t *node, jaw_bolus_def *b) {
   int k;
   if ((v = jaw_ymap_get(&m, "model")) && jaw_y_enum(c, v, "model", bolus_models, &k))
     b->kind = (jaw_bolus_kind)k;
-  for (size_t i = 0; i < sizeof(bolus_model_keys) / sizeof(bolus_model_keys[0]); ++i)
-    if ((v = jaw_ymap_get(&m, bolus_model_keys[i].key)) &&
-        !(bolus_model_keys[i].kinds & (1u << (unsigned)b->kind)))
-      jaw_y_error(c, v, bolus_model_keys[i].key, "'%s' applies to bolus model %s, not %s",
-                  bolus_model_keys[i].key, bolus_model_keys[i].models,
-                  jaw_bolus_kind_name(b->kind));
+  check_model_keys(c, &m, bolus_model_keys, sizeof(bolus_model_keys) / sizeof(bolus_model_keys[0]),
+                   (unsigned)b->kind, "bolus model", jaw_bolus_kind_name(b->kind));
   char who[96];
   snprintf(who, sizeof(who), "bolus '%s'", b->name);
   get_ref(c, &m, "bite_point", "bolus", JAW_YREF_LANDMARK, who, b->bite_point);
@@ -1208,23 +1222,14 @@ static void load_bolus(jaw_yctx *c, yaml_node_t *node, jaw_bolus_def *b) {
   get_num(c, &m, "onset_mm", "bolus", 0, R_POS, &b->onset_mm);
   get_num(c, &m, "release_mm", "bolus", 0, R_POS, &b->release_mm);
   get_num(c, &m, "thickness_mm", "bolus", 0, R_POS, &b->thickness_mm);
-  if (get_num(c, &m, "edge_mm", "bolus", 0, R_POS, &b->edge_mm) &&
-      !(b->edge_mm <= b->thickness_mm)) {
-    char req[64];
-    snprintf(req, sizeof(req), "<= thickness_mm (%g)", b->thickness_mm);
-    jaw_y_check(c, jaw_ymap_get(&m, "edge_mm"), "edge_mm", 0, req);
-  }
+  get_bolus_bounded(c, &m, "edge_mm", R_POS, &b->edge_mm, b->thickness_mm, "<= thickness_mm");
   get_num(c, &m, "max_force_N", "bolus", 0, R_NONNEG, &b->max_force_N);
   get_num(c, &m, "diameter_mm", "bolus", 0, R_POS, &b->diameter_mm);
   get_num(c, &m, "resistance_N", "bolus", 0, R_POS, &b->resistance_N);
   get_num(c, &m, "stiffness_N_mm", "bolus", 0, R_NONNEG, &b->stiffness_N_mm);
   get_num(c, &m, "damping_N_s_mm", "bolus", 0, R_NONNEG, &b->damping_N_s_mm);
-  if (get_num(c, &m, "residual_mm", "bolus", 0, R_NONNEG, &b->residual_mm) &&
-      !(b->residual_mm < b->diameter_mm)) {
-    char req[64];
-    snprintf(req, sizeof(req), "< diameter_mm (%g)", b->diameter_mm);
-    jaw_y_check(c, jaw_ymap_get(&m, "residual_mm"), "residual_mm", 0, req);
-  }
+  get_bolus_bounded(c, &m, "residual_mm", R_NONNEG, &b->residual_mm, b->diameter_mm,
+                    "< diameter_mm");
 }
 
 /* boluses: list of boluses; names unique; appended across files. */

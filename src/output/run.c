@@ -163,6 +163,19 @@ static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_
   fputc('\n', f);
 }
 
+/* An object `key` {bolus name: value} of numbers (dv) or integers (iv). */
+static void json_per_bolus(jaw_json *j, const jaw_model *model, const char *key, const double *dv,
+                           const int *iv, int n) {
+  jaw_json_object_open(j, key);
+  for (int k = 0; k < n; ++k) {
+    if (dv)
+      jaw_json_number(j, model->def.boluses[k].name, dv[k]);
+    else
+      jaw_json_int(j, model->def.boluses[k].name, iv[k]);
+  }
+  jaw_json_object_close(j);
+}
+
 static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary *s,
                           const double *peak_ligament_N) {
   jaw_json j;
@@ -186,22 +199,11 @@ static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary
     jaw_json_number(&j, model->def.ligaments[k].name, peak_ligament_N[k]);
   jaw_json_object_close(&j);
   /* food boluses: peak force, largest compression, hits and collapses per bolus */
-  jaw_json_object_open(&j, "peak_bolus_force_N");
-  for (int k = 0; k < s->num_boluses; ++k)
-    jaw_json_number(&j, model->def.boluses[k].name, s->peak_bolus_force_N[k]);
-  jaw_json_object_close(&j);
-  jaw_json_object_open(&j, "max_bolus_compression_mm");
-  for (int k = 0; k < s->num_boluses; ++k)
-    jaw_json_number(&j, model->def.boluses[k].name, s->max_bolus_compression_mm[k]);
-  jaw_json_object_close(&j);
-  jaw_json_object_open(&j, "bolus_hits");
-  for (int k = 0; k < s->num_boluses; ++k)
-    jaw_json_int(&j, model->def.boluses[k].name, s->bolus_hits[k]);
-  jaw_json_object_close(&j);
-  jaw_json_object_open(&j, "bolus_collapses");
-  for (int k = 0; k < s->num_boluses; ++k)
-    jaw_json_int(&j, model->def.boluses[k].name, s->bolus_collapses[k]);
-  jaw_json_object_close(&j);
+  json_per_bolus(&j, model, "peak_bolus_force_N", s->peak_bolus_force_N, NULL, s->num_boluses);
+  json_per_bolus(&j, model, "max_bolus_compression_mm", s->max_bolus_compression_mm, NULL,
+                 s->num_boluses);
+  json_per_bolus(&j, model, "bolus_hits", NULL, s->bolus_hits, s->num_boluses);
+  json_per_bolus(&j, model, "bolus_collapses", NULL, s->bolus_collapses, s->num_boluses);
   jaw_json_number(&j, "max_penetration_mm", s->max_penetration_mm);
   jaw_json_number(&j, "final_incisal_offset_mm", s->final_incisal_offset_mm);
   jaw_json_number(&j, "final_occlusal_force_N", s->final_occlusal_force_N);
