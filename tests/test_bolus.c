@@ -577,6 +577,56 @@ static void test_sim_box(void **state) {
   rm_rf(dir);
 }
 
+/* jaw_run writes the bolus columns to contacts.csv and its peak, compression,
+ * hits and collapses to summary.json (box model driven by its program). */
+static void test_run_outputs(void **state) {
+  (void)state;
+  char dir[] = "/tmp/jawsim-bolus-run-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  write_box(dir, "jaw.obj", 0);
+  write_box(dir, "skull.obj", 40);
+  jaw_model *m = box_model(dir, "1",
+                           "boluses:\n  - {name: b, model: collapsing, bite_point: bite,\n"
+                           "     diameter_mm: 5, resistance_N: 20, damping_N_s_mm: 0.02}\n"
+                           "program:\n"
+                           "  - {target: opener, keyframes: [[0, 0.5], [0.04, 0.5], [0.041, 0]]}\n"
+                           "  - {target: closer, keyframes: [[0.04, 0], [0.041, 1]]}\n");
+  char out[600];
+  snprintf(out, sizeof(out), "%s/out", dir);
+  jaw_run_def rd = jaw_run_def_default();
+  rd.out_dir = out;
+  jaw_run_summary sum;
+  jaw_error e;
+  assert_int_equal(jaw_run(m, &rd, &sum, &e), JAW_OK);
+  assert_int_equal(sum.num_boluses, 1);
+  assert_true(sum.peak_bolus_force_N[0] > 1.0);
+  assert_true(sum.max_bolus_compression_mm[0] > 0.25);
+  assert_true(sum.bolus_hits[0] >= 1);
+  assert_int_equal(sum.bolus_collapses[0], 0);
+  char p[700];
+  snprintf(p, sizeof(p), "%s/contacts.csv", out);
+  char *csv = read_all(p, NULL);
+  assert_non_null(csv);
+  assert_non_null(strstr(csv, ",b_fx_N,b_fy_N,b_fz_N,b_compression_mm,b_state\n"));
+  /* the last row ends with the bolus: on (state 1) */
+  size_t len = strlen(csv);
+  assert_true(len > 3 && csv[len - 1] == '\n' && csv[len - 2] == '1' && csv[len - 3] == ',');
+  free(csv);
+  snprintf(p, sizeof(p), "%s/summary.json", out);
+  char *js = read_all(p, NULL);
+  assert_non_null(js);
+  const char *pk = strstr(js, "\"peak_bolus_force_N\"");
+  assert_non_null(pk);
+  NEAR(json_number(pk, "b"), sum.peak_bolus_force_N[0], 1e-6 * sum.peak_bolus_force_N[0]);
+  assert_non_null(strstr(js, "\"bolus_hits\""));
+  const char *co = strstr(js, "\"bolus_collapses\"");
+  assert_non_null(co);
+  NEAR(json_number(co, "b"), 0, 0);
+  free(js);
+  jaw_model_destroy(m);
+  rm_rf(dir);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_soft_edge_law),
@@ -587,6 +637,7 @@ int main(void) {
       cmocka_unit_test(test_collapsing),
       cmocka_unit_test(test_yaml),
       cmocka_unit_test(test_sim_box),
+      cmocka_unit_test(test_run_outputs),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
