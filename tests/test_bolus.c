@@ -13,8 +13,8 @@
 #include <cmocka.h>
 
 #include "jawsim/jawsim.h"
+#include "model_util.h"
 #include "muscle/bolus.h"
-#include "sim_util.h"
 
 #define NEAR(a, b, tol) assert_true(fabs((a) - (b)) <= (tol))
 
@@ -255,20 +255,11 @@ static void test_collapsing(void **state) {
 
 /* ---- YAML and compile ------------------------------------------------------ */
 
-/* A closed 20 mm box centred at c, as OBJ. */
-static void write_box(const char *dir, const char *name, double cz) {
-  char p[512];
-  snprintf(p, sizeof(p), "%s/%s", dir, name);
-  assert_int_equal(write_box_obj(p, 0, 0, cz, 10), 0);
-}
-
+/* DIR/name holding `text`, beside the two box meshes (jaw.obj, skull.obj); returns its path. */
 static const char *write_text(const char *dir, const char *name, const char *text) {
   static char p[512];
+  test_write_box_model(dir, name, text);
   snprintf(p, sizeof(p), "%s/%s", dir, name);
-  FILE *f = fopen(p, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
   return p;
 }
 
@@ -426,8 +417,6 @@ static void test_yaml(void **state) {
   free(d);
 
   /* compile: a bite point on the skull, and a molar line along z */
-  write_box(dir, "jaw.obj", 0);
-  write_box(dir, "skull.obj", 40);
   char text[4096];
   jaw_model *m = NULL;
   model_text(text, sizeof(text), "1", "boluses:\n  - {name: b, bite_point: top}\n");
@@ -472,12 +461,7 @@ static void test_yaml(void **state) {
 static jaw_model *box_model(const char *dir, const char *closer_N, const char *boluses) {
   char text[4096];
   model_text(text, sizeof(text), closer_N, boluses);
-  jaw_model *m = NULL;
-  jaw_error e;
-  jaw_status st = jaw_model_load(write_text(dir, "box.yaml", text), &m, &e);
-  if (st) print_message("%s:%d:%d: %s\n", e.file, e.line, e.column, e.message);
-  assert_int_equal(st, JAW_OK);
-  return m;
+  return test_load_model(write_text(dir, "box.yaml", text));
 }
 
 /* Open with the opener until the bolus is placed, then close with the
@@ -513,8 +497,6 @@ static void test_sim_box(void **state) {
   (void)state;
   char dir[] = "/tmp/jawsim-bolus-sim-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  write_box(dir, "jaw.obj", 0);
-  write_box(dir, "skull.obj", 40);
   /* D = 5 mm, R = 20 N -> k = 4 N/mm; closer 1 N */
   jaw_model *m = box_model(dir, "1",
                            "boluses:\n  - {name: b, model: collapsing, bite_point: bite,\n"
@@ -538,6 +520,13 @@ static void test_sim_box(void **state) {
   /* skull: -(muscle forces on the jaw) - bolus force, all along z */
   NEAR(st.skull_reaction_N[2], mp[0].force_N - mp[1].force_N - bp.force_N[2], 1e-9);
   NEAR(st.skull_reaction_N[0], 0, 1e-9);
+  /* force balance: the bolus force is an applied force (at rest the residual is ~0, not the
+   * closer's tension) and a candidate for the largest force */
+  print_message("box on bolus: bolus %.6f N, closer %.6f N, residual z %.3g N, largest %.6f N\n",
+                bp.force_mag_N, mp[1].force_N, st.force_residual_N[2], st.largest_force_N);
+  NEAR(st.force_residual_N[2], -mp[0].force_N + mp[1].force_N + bp.force_N[2], 1e-9);
+  NEAR(st.force_residual_N[2], 0, 0.02 * bp.force_mag_N);
+  NEAR(st.largest_force_N, fmax(bp.force_mag_N, fmax(mp[0].force_N, mp[1].force_N)), 1e-12);
   jaw_sim_destroy(s);
   jaw_model_destroy(m);
 
@@ -583,8 +572,6 @@ static void test_run_outputs(void **state) {
   (void)state;
   char dir[] = "/tmp/jawsim-bolus-run-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  write_box(dir, "jaw.obj", 0);
-  write_box(dir, "skull.obj", 40);
   jaw_model *m = box_model(dir, "1",
                            "boluses:\n  - {name: b, model: collapsing, bite_point: bite,\n"
                            "     diameter_mm: 5, resistance_N: 20, damping_N_s_mm: 0.02}\n"

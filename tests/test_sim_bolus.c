@@ -15,8 +15,8 @@
 #include <cmocka.h>
 
 #include "jawsim/jawsim.h"
+#include "model_util.h"
 #include "muscle/bolus.h"
-#include "sim_util.h"
 
 #define MAX_STEPS 1500
 
@@ -26,6 +26,8 @@ typedef struct run_rec {
   double t[MAX_STEPS];
   jaw_bolus_probe b[MAX_STEPS];
   double occlusal_N[MAX_STEPS]; /* |occlusal contact force| */
+  double residual_N[MAX_STEPS]; /* |force balance residual| */
+  double largest_N[MAX_STEPS];  /* largest single reported force */
   jaw_bolus_def def;            /* the model's bolus */
 } run_rec;
 
@@ -84,19 +86,13 @@ static void run(const jaw_model *m, int steps, const drive *d) {
     g_rec.t[i] = s.time_s;
     const double *f = s.contact[JAW_CONTACT_OCCLUSION].force_N;
     g_rec.occlusal_N[i] = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    const double *rs = s.force_residual_N;
+    g_rec.residual_N[i] = sqrt(rs[0] * rs[0] + rs[1] * rs[1] + rs[2] * rs[2]);
+    g_rec.largest_N[i] = s.largest_force_N;
     jaw_sim_get_boluses(sim, &g_rec.b[i]);
   }
   g_rec.n = steps;
   jaw_sim_destroy(sim);
-}
-
-static jaw_model *load_path(const char *path) {
-  jaw_model *m = NULL;
-  jaw_error err;
-  jaw_status st = jaw_model_load(path, &m, &err);
-  if (st) print_message("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
-  assert_int_equal(st, JAW_OK);
-  return m;
 }
 
 /* A model of the default anatomy plus `text`, through a temporary file. */
@@ -109,7 +105,7 @@ static jaw_model *load_text(const char *text) {
   assert_non_null(f);
   fprintf(f, "include: %s/examples/jaw_default.yaml\n%s", JAW_SOURCE_DIR, text);
   fclose(f);
-  jaw_model *m = load_path(path);
+  jaw_model *m = test_load_model(path);
   rm_rf(dir);
   return m;
 }
@@ -117,7 +113,7 @@ static jaw_model *load_text(const char *text) {
 static jaw_model *load_example(const char *name) {
   char path[512];
   snprintf(path, sizeof(path), "%s/examples/%s", JAW_SOURCE_DIR, name);
-  return load_path(path);
+  return test_load_model(path);
 }
 
 /* Open with the digastrics (excitation `open`) for 0.2 s, then closers to
@@ -313,15 +309,22 @@ static void test_max_bite_force(void **state) {
       if (r->b[i].force_mag_N > fmax) fmax = r->b[i].force_mag_N;
     }
   }
+  double res_end = r->residual_N[r->n - 1], big_end = r->largest_N[r->n - 1];
   print_message("max bite: bolus %.1f N (last 0.1 s %.1f..%.1f N, compression %.2f mm), clench "
                 "%.1f N, ratio %.3f, occlusal force after placing %.3f N\n",
                 f_end, fmin, fmax, r->b[r->n - 1].compression_mm, clench, f_end / clench, occl);
+  print_message("max bite: force balance residual %.3g N, largest force %.1f N\n", res_end,
+                big_end);
   assert_true(placed > 0);
   assert_int_equal(r->b[r->n - 1].collapses, 0);
   assert_true(occl < 1e-9);                /* the teeth never met */
   assert_true(fmax - fmin < 0.02 * f_end); /* a steady reading */
   assert_true(f_end > 0.95 * clench && f_end < 1.5 * clench);
   assert_true(f_end > 500.0 && f_end < 800.0); /* 001: 650 N at the molars */
+  /* force balance at the steady bite: the bolus force is counted (an applied force) and it
+   * is the largest single force on the mandible */
+  assert_true(big_end == f_end);
+  assert_true(res_end < 0.01 * f_end);
 }
 
 int main(void) {

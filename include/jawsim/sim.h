@@ -49,7 +49,7 @@ typedef struct jaw_sim_state {
   double condyle_right_mm[3];
   jaw_contact_probe contact[4];            /* indexed by jaw_contact_kind */
   double max_penetration_mm;               /* deepest penetration anywhere at the last substep */
-  double skull_reaction_N[3];              /* muscle and bolus reactions on static bodies */
+  double skull_reaction_N[3];              /* muscle, ligament, bolus reactions on static bodies */
   int num_probes;                          /* force probes of the model (contact.probes) */
   double probe_force_N[JAW_MAX_PROBES][3]; /* force on the mandible from each probe's patches, N */
   /* Force balance of the mandible at the last substep (issue 4): the sum of every force the
