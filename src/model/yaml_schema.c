@@ -514,12 +514,27 @@ void jaw_yload_side(jaw_yctx *c, const jaw_ymap *m, const char *name, char side[
     snprintf(side, 8, "%s", side_names[k]);
 }
 
-/* Muscle keys that only some Hill models use (bit 1 << jaw_hill_kind). */
-static const struct {
+/* A key that only some models of a section use (bit 1 << model kind). */
+typedef struct ymodel_key {
   const char *key;
   unsigned kinds;
   const char *models;
-} hill_model_keys[] = {
+} ymodel_key;
+
+/* Keys of `rules` given in m for a model that does not use them are errors
+ * (they would do nothing): "'key' applies to <what> <models>, not <name>". */
+static void check_model_keys(jaw_yctx *c, const jaw_ymap *m, const ymodel_key *rules, size_t n,
+                             unsigned kind, const char *what, const char *name) {
+  for (size_t i = 0; i < n; ++i) {
+    yaml_node_t *v = jaw_ymap_get(m, rules[i].key);
+    if (v && !(rules[i].kinds & (1u << kind)))
+      jaw_y_error(c, v, rules[i].key, "'%s' applies to %s %s, not %s", rules[i].key, what,
+                  rules[i].models, name);
+  }
+}
+
+/* Muscle keys that only some Hill models use (bit 1 << jaw_hill_kind). */
+static const ymodel_key hill_model_keys[] = {
     {"opt_length_mm", 0x3, "peck and zajac"},
     {"max_length_mm", 0x3, "peck and zajac"},
     {"tendon_ratio", 0x7, "peck, zajac and three_element"},
@@ -543,12 +558,8 @@ static const struct {
 
 /* A key given for a model that does not use it is an error (it would do nothing). */
 static void load_hill_model_keys(jaw_yctx *c, const jaw_ymap *m, jaw_hill_kind kind) {
-  for (size_t i = 0; i < sizeof(hill_model_keys) / sizeof(hill_model_keys[0]); ++i) {
-    yaml_node_t *v = jaw_ymap_get(m, hill_model_keys[i].key);
-    if (v && !(hill_model_keys[i].kinds & (1u << (unsigned)kind)))
-      jaw_y_error(c, v, hill_model_keys[i].key, "'%s' applies to model %s, not %s",
-                  hill_model_keys[i].key, hill_model_keys[i].models, jaw_hill_kind_name(kind));
-  }
+  check_model_keys(c, m, hill_model_keys, sizeof(hill_model_keys) / sizeof(hill_model_keys[0]),
+                   (unsigned)kind, "model", jaw_hill_kind_name(kind));
 }
 
 /* The issue-3 Hill parameters: activation dynamics and the model constants. */
@@ -1156,6 +1167,110 @@ void jaw_yload_program(jaw_yctx *c, yaml_node_t *node) {
                "JAW_MAX_CHANNELS", item))
         c->def->channels[c->def->num_channels++] = *ch;
       free(ch);
+      jaw_y_pop(c, p1);
+    }
+  }
+  jaw_y_pop(c, p0);
+}
+
+/* ---- Added (issue 4): food boluses ---- */
+
+static const char *const bolus_keys[] = {
+    "name",        "model",        "bite_point",     "molar_line",     "direction",   "frame",
+    "force_N",     "onset_mm",     "release_mm",     "thickness_mm",   "edge_mm",     "max_force_N",
+    "diameter_mm", "resistance_N", "stiffness_N_mm", "damping_N_s_mm", "residual_mm", NULL};
+/* Bolus model names in jaw_bolus_kind order; direction frames after "auto". */
+static const char *const bolus_models[] = {"constant", "soft_edge", "collapsing", NULL};
+static const char *const bolus_frames[] = {"auto", "mandible", "skull", NULL};
+
+/* Bolus keys that only some models use (bit 1 << jaw_bolus_kind). */
+static const ymodel_key bolus_model_keys[] = {
+    {"force_N", 0x1, "constant"},
+    {"onset_mm", 0x1, "constant"},
+    {"release_mm", 0x3, "constant and soft_edge"},
+    {"thickness_mm", 0x2, "soft_edge"},
+    {"edge_mm", 0x2, "soft_edge"},
+    {"max_force_N", 0x2, "soft_edge"},
+    {"diameter_mm", 0x4, "collapsing"},
+    {"resistance_N", 0x4, "collapsing"},
+    {"stiffness_N_mm", 0x4, "collapsing"},
+    {"damping_N_s_mm", 0x4, "collapsing"},
+    {"residual_mm", 0x4, "collapsing"},
+};
+
+/* An optional bolus number in range r that must also be below `bound`
+ * (`rel` is "<= name" or "< name"). */
+static void get_bolus_bounded(jaw_yctx *c, const jaw_ymap *m, const char *key, yrange r,
+                              double *dst, double bound, const char *rel) {
+  if (!get_num(c, m, key, "bolus", 0, r, dst)) return;
+  int ok = rel[1] == '=' ? *dst <= bound : *dst < bound;
+  char req[64];
+  snprintf(req, sizeof(req), "%s (%g)", rel, bound);
+  jaw_y_check(c, jaw_ymap_get(m, key), key, ok, req);
+}
+
+/* One bolus {name, model, bite_point, ...}: the model's parameters only. */
+static void load_bolus(jaw_yctx *c, yaml_node_t *node, jaw_bolus_def *b) {
+  jaw_ymap m;
+  if (!jaw_ymap_open(c, node, "bolus", bolus_keys, &m)) return;
+  yaml_node_t *v = jaw_ymap_need(c, &m, "name", "bolus");
+  if (v) jaw_y_name(c, v, "name", b->name);
+  int k;
+  if ((v = jaw_ymap_get(&m, "model")) && jaw_y_enum(c, v, "model", bolus_models, &k))
+    b->kind = (jaw_bolus_kind)k;
+  check_model_keys(c, &m, bolus_model_keys, sizeof(bolus_model_keys) / sizeof(bolus_model_keys[0]),
+                   (unsigned)b->kind, "bolus model", jaw_bolus_kind_name(b->kind));
+  char who[96];
+  snprintf(who, sizeof(who), "bolus '%s'", b->name);
+  get_ref(c, &m, "bite_point", "bolus", JAW_YREF_LANDMARK, who, b->bite_point);
+  yaml_node_t *vl = jaw_ymap_get(&m, "molar_line"), *vd = jaw_ymap_get(&m, "direction");
+  if (vl && jaw_y_name(c, vl, "molar_line", b->molar_line))
+    jaw_y_refer(c, JAW_YREF_LANDMARK, b->molar_line, jaw_y_loc(c, vl), "molar_line", who);
+  if (vd && vl)
+    jaw_y_error(c, vd, "direction", "give either 'direction' or 'molar_line', not both");
+  if (vd && jaw_y_vec3(c, vd, "direction", b->direction)) {
+    double n2 = 0;
+    for (int a = 0; a < 3; ++a)
+      n2 += b->direction[a] * b->direction[a];
+    if (jaw_y_check(c, vd, "direction", n2 > 1e-18, "a non-zero vector [x, y, z]"))
+      b->has_direction = 1;
+  }
+  if ((v = jaw_ymap_get(&m, "frame")) && jaw_y_enum(c, v, "frame", bolus_frames, &k))
+    b->frame = (jaw_bolus_frame)k;
+  get_num(c, &m, "force_N", "bolus", 0, R_NONNEG, &b->force_N);
+  get_num(c, &m, "onset_mm", "bolus", 0, R_POS, &b->onset_mm);
+  get_num(c, &m, "release_mm", "bolus", 0, R_POS, &b->release_mm);
+  get_num(c, &m, "thickness_mm", "bolus", 0, R_POS, &b->thickness_mm);
+  get_bolus_bounded(c, &m, "edge_mm", R_POS, &b->edge_mm, b->thickness_mm, "<= thickness_mm");
+  get_num(c, &m, "max_force_N", "bolus", 0, R_NONNEG, &b->max_force_N);
+  get_num(c, &m, "diameter_mm", "bolus", 0, R_POS, &b->diameter_mm);
+  get_num(c, &m, "resistance_N", "bolus", 0, R_POS, &b->resistance_N);
+  get_num(c, &m, "stiffness_N_mm", "bolus", 0, R_NONNEG, &b->stiffness_N_mm);
+  get_num(c, &m, "damping_N_s_mm", "bolus", 0, R_NONNEG, &b->damping_N_s_mm);
+  get_bolus_bounded(c, &m, "residual_mm", R_NONNEG, &b->residual_mm, b->diameter_mm,
+                    "< diameter_mm");
+}
+
+/* boluses: list of boluses; names unique; appended across files. */
+void jaw_yload_boluses(jaw_yctx *c, yaml_node_t *node) {
+  yaml_node_item_t *items;
+  int n;
+  int too_many = 0;
+  size_t p0 = jaw_y_push(c, "boluses");
+  if (jaw_y_seq(c, node, "boluses", &items, &n)) {
+    for (int i = 0; i < n; ++i) {
+      size_t p1 = jaw_y_push(c, "[%d]", i);
+      yaml_node_t *item = jaw_y_node(c, items[i]);
+      jaw_bolus_def b = jaw_bolus_def_default();
+      load_bolus(c, item, &b);
+      for (int j = 0; j < c->def->num_boluses && b.name[0]; ++j)
+        if (!strcmp(c->def->boluses[j].name, b.name))
+          jaw_y_error(c, item, "name", "duplicate bolus name '%s'", b.name);
+      if (c->def->num_boluses < JAW_MAX_BOLUSES)
+        c->def->boluses[c->def->num_boluses++] = b;
+      else if (!too_many++)
+        jaw_y_error(c, item, NULL, "too many boluses: at most %d (limit JAW_MAX_BOLUSES)",
+                    JAW_MAX_BOLUSES);
       jaw_y_pop(c, p1);
     }
   }
