@@ -170,6 +170,8 @@ typedef struct jaw_region_def {
   char landmark[JAW_NAME_LEN]; /* a landmark of the dynamic body: the region's seed */
 } jaw_region_def;
 
+#define JAW_MAX_PRESSURE_TIMES 16
+
 /* Contact solver (YAML contact.solver): IMPLICIT, every pair an elastic foundation solved by
  * backward Euler with the body (exact, any stiffness); BULLET, Bullet's sequential-impulse
  * solver with speculative rigid contacts (the law of each pair is ignored). */
@@ -187,6 +189,10 @@ typedef struct jaw_contact_settings {
   /* ---- Added (issue 4) ---- */
   jaw_contact_solver solver;    /* IMPLICIT (default) or BULLET (rigid, sequential impulses) */
   double rigid_stiffness_N_mm3; /* foundation stiffness of RIGID pairs, N/mm^3 (default 2000) */
+  /* jaw_run writes a pressure map of every pair (PLY) and the loaded contact points
+   * (contact_points.csv) at the first output step at or after each of these times, s */
+  int num_pressure_times;
+  double pressure_times_s[JAW_MAX_PRESSURE_TIMES];
 } jaw_contact_settings;
 
 /* An activation channel: a time function that adds excitation to its target. */

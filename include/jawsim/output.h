@@ -97,6 +97,15 @@ jaw_sweep_def jaw_sweep_def_default(void);
 jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sweep,
                               jaw_run_summary *summaries, jaw_error *err);
 
+/* ---- Added (issue 4): contact pressure maps (src/output/pressure.c) ----
+ * Write the moving mesh of contact pair `pair` (model def index), posed as in `sim` now
+ * (world frame, mm), as a binary PLY with a per-vertex pressure_MPa property (N/mm^2,
+ * from the pair's contact law at each vertex's penetration of the fixed mesh's distance
+ * grid) and vertex colours on a scale from 0 (grey) through blue, cyan, green and yellow
+ * to red at the map's largest pressure, written to *max_MPa (may be NULL). */
+jaw_status jaw_pressure_map_write(const jaw_model *model, const jaw_sim *sim, int pair,
+                                  const char *path, double *max_MPa, jaw_error *err);
+
 #ifdef __cplusplus
 }
 #endif

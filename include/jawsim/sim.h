@@ -136,6 +136,19 @@ typedef struct jaw_bolus_probe {
  * Returns the number of boluses. */
 int jaw_sim_get_boluses(const jaw_sim *sim, jaw_bolus_probe *out);
 
+/* ---- Added (issue 4): contact points of the last substep ---- */
+typedef struct jaw_contact_point {
+  int pair;           /* contact pair index (model def order) */
+  int region;         /* contact region (model def index, e.g. a tooth) or -1 */
+  double point_mm[3]; /* contact point on the mandible, world, mm */
+  double normal[3];   /* unit normal pushing the mandible, world */
+  double depth_mm;    /* penetration (negative: a speculative gap), mm */
+  double force_N;     /* normal force on the mandible, N (>= 0) */
+} jaw_contact_point;
+/* Copy up to `cap` loaded contact points (force > 0) of the last substep into `out`
+ * (may be NULL with cap 0); returns how many there were. */
+int jaw_sim_get_contact_points(const jaw_sim *sim, jaw_contact_point *out, int cap);
+
 #ifdef __cplusplus
 }
 #endif

@@ -62,6 +62,7 @@ static const char *const contact_keys[] = {"grid_cell_mm",
                                            "region_max_distance_mm",
                                            "solver",
                                            "rigid_stiffness_N_mm3",
+                                           "pressure_maps_s",
                                            NULL};
 static const char *const contact_region_keys[] = {"name", "pair", "landmark", NULL};
 static const char *const probe_keys[] = {"name", "pair", "landmark", "radius_mm", NULL};
@@ -796,6 +797,29 @@ void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node) {
   yaml_node_t *vs = jaw_ymap_get(&m, "solver");
   if (vs && jaw_y_enum(c, vs, "solver", solver_names, &kk)) s->solver = (jaw_contact_solver)kk;
   get_num(c, &m, "rigid_stiffness_N_mm3", "contact", 0, R_POS, &s->rigid_stiffness_N_mm3);
+  /* pressure_maps_s: [t, ...], increasing, >= 0 */
+  yaml_node_t *vp = jaw_ymap_get(&m, "pressure_maps_s");
+  yaml_node_item_t *pit;
+  int np;
+  if (vp && jaw_y_seq(c, vp, "pressure_maps_s", &pit, &np)) {
+    s->num_pressure_times = 0;
+    for (int i = 0; i < np; ++i) {
+      yaml_node_t *e = jaw_y_node(c, pit[i]);
+      double t;
+      if (!jaw_y_double(c, e, "pressure_maps_s", &t)) continue;
+      if (!(t >= 0) ||
+          (s->num_pressure_times > 0 && !(t > s->pressure_times_s[s->num_pressure_times - 1]))) {
+        jaw_y_error(c, e, "pressure_maps_s", "times must be >= 0 and increasing, got %g", t);
+        continue;
+      }
+      if (s->num_pressure_times == JAW_MAX_PRESSURE_TIMES) {
+        jaw_y_error(c, e, "pressure_maps_s", "at most JAW_MAX_PRESSURE_TIMES = %d times",
+                    JAW_MAX_PRESSURE_TIMES);
+        break;
+      }
+      s->pressure_times_s[s->num_pressure_times++] = t;
+    }
+  }
   yaml_node_t *v = jaw_ymap_get(&m, "pairs");
   yaml_node_item_t *items;
   int n;

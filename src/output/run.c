@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "jawsim/output.h"
+#include "model/contact_data.h"
 #include "output/fs.h"
 #include "output/json.h"
 
@@ -46,6 +47,101 @@ static void files_abort(run_files *rf) {
     rf->fp[i] = NULL;
     if (rf->tmp[i][0]) unlink(rf->tmp[i]);
   }
+}
+
+static void put_num(FILE *f, double v);
+
+/* Pressure maps and contact points at the model's contact.pressure_maps_s times: written to
+ * temporary names during the run, renamed with the other files at its end. */
+typedef struct map_files {
+  int n, cap;
+  char (*tmp)[1200];
+  char (*final)[1200];
+  FILE *points; /* contact_points.csv (tmp), opened at the first map time */
+  char points_tmp[1200], points_final[1200];
+  int next;              /* next pressure time index */
+  jaw_contact_point *cp; /* readout buffer */
+  int cp_cap;
+} map_files;
+
+static void maps_abort(map_files *mf) {
+  for (int i = 0; i < mf->n; ++i)
+    unlink(mf->tmp[i]);
+  if (mf->points) fclose(mf->points);
+  mf->points = NULL;
+  if (mf->points_tmp[0]) unlink(mf->points_tmp);
+  mf->n = 0;
+}
+
+static void maps_free(map_files *mf) {
+  free(mf->tmp);
+  free(mf->final);
+  free(mf->cp);
+}
+
+/* At the first output step at or after the next requested time: one PLY per pair, and the
+ * loaded contact points appended to contact_points.csv. */
+static jaw_status maps_write(map_files *mf, const jaw_model *model, const jaw_sim *sim,
+                             const char *dir, double t, jaw_error *err) {
+  const jaw_contact_settings *cs = &model->def.contact;
+  double eps = 1e-9;
+  if (mf->next >= cs->num_pressure_times || t + eps < cs->pressure_times_s[mf->next]) return JAW_OK;
+  while (mf->next < cs->num_pressure_times && t + eps >= cs->pressure_times_s[mf->next])
+    mf->next++;
+  for (int p = 0; p < model->def.num_contacts && mf->n < mf->cap; ++p) {
+    snprintf(mf->final[mf->n], sizeof(mf->final[0]), "%s/pressure_%s_%.4fs.ply", dir,
+             model->def.contacts[p].name, t);
+    snprintf(mf->tmp[mf->n], sizeof(mf->tmp[0]), "%s/.pressure_%s_%.4fs.ply.tmp.%ld", dir,
+             model->def.contacts[p].name, t, (long)getpid());
+    double pmax;
+    jaw_status st = jaw_pressure_map_write(model, sim, p, mf->tmp[mf->n], &pmax, err);
+    if (st != JAW_OK) return st;
+    mf->n++;
+  }
+  if (!mf->points) {
+    snprintf(mf->points_final, sizeof(mf->points_final), "%s/contact_points.csv", dir);
+    snprintf(mf->points_tmp, sizeof(mf->points_tmp), "%s/.contact_points.csv.tmp.%ld", dir,
+             (long)getpid());
+    mf->points = fopen(mf->points_tmp, "w");
+    if (!mf->points)
+      return jaw_error_set(err, JAW_ERR_IO, mf->points_tmp, -1, -1, "cannot write: %s",
+                           strerror(errno));
+    fprintf(mf->points, "time_s,pair,region,x_mm,y_mm,z_mm,nx,ny,nz,depth_mm,force_N\n");
+  }
+  int n = jaw_sim_get_contact_points(sim, mf->cp, mf->cp_cap);
+  for (int i = 0; i < n && i < mf->cp_cap; ++i) {
+    const jaw_contact_point *c = &mf->cp[i];
+    fprintf(mf->points, "%.6f,%s,%s", t, model->def.contacts[c->pair].name,
+            c->region >= 0 ? model->def.regions[c->region].name : "");
+    for (int k = 0; k < 3; ++k)
+      put_num(mf->points, c->point_mm[k]);
+    for (int k = 0; k < 3; ++k)
+      put_num(mf->points, c->normal[k]);
+    put_num(mf->points, c->depth_mm);
+    put_num(mf->points, c->force_N);
+    fputc('\n', mf->points);
+  }
+  return JAW_OK;
+}
+
+/* Close contact_points.csv and rename every map file into place. */
+static jaw_status maps_finish(map_files *mf, jaw_error *err) {
+  if (mf->points) {
+    int bad = ferror(mf->points) != 0;
+    bad |= fclose(mf->points) != 0;
+    mf->points = NULL;
+    if (bad) return jaw_error_set(err, JAW_ERR_IO, mf->points_tmp, -1, -1, "write failed");
+    if (rename(mf->points_tmp, mf->points_final) != 0)
+      return jaw_error_set(err, JAW_ERR_IO, mf->points_final, -1, -1, "cannot rename: %s",
+                           strerror(errno));
+    mf->points_tmp[0] = 0;
+  }
+  for (int i = 0; i < mf->n; ++i)
+    if (rename(mf->tmp[i], mf->final[i]) != 0)
+      return jaw_error_set(err, JAW_ERR_IO, mf->final[i], -1, -1, "cannot rename: %s",
+                           strerror(errno));
+  mf->n = 0;
+  return JAW_OK;
 }
 
 static double dist3(const double *a, const double *b) {
@@ -281,6 +377,24 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   jaw_bolus_probe bp[JAW_MAX_BOLUSES];
   int nb = jaw_sim_get_boluses(sim, bp);
   sum.num_boluses = nb;
+  map_files mf;
+  memset(&mf, 0, sizeof(mf));
+  if (write && model->def.contact.num_pressure_times > 0) {
+    mf.cap = model->def.contact.num_pressure_times *
+             (model->def.num_contacts ? model->def.num_contacts : 1);
+    mf.tmp = calloc((size_t)mf.cap, sizeof(*mf.tmp));
+    mf.final = calloc((size_t)mf.cap, sizeof(*mf.final));
+    for (int i = 0; i < model->contact_data->num_pairs; ++i)
+      mf.cp_cap += model->contact_data->pairs[i].num_patches;
+    mf.cp = calloc((size_t)(mf.cp_cap ? mf.cp_cap : 1), sizeof(jaw_contact_point));
+    if (!mf.tmp || !mf.final || !mf.cp) {
+      maps_free(&mf);
+      free(mp);
+      jaw_sim_destroy(sim);
+      files_abort(&rf);
+      return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "run: out of memory");
+    }
+  }
   jaw_sim_get_state(sim, &s0);
   jaw_sim_get_muscles(sim, mp);
   jaw_sim_get_ligaments(sim, lp);
@@ -290,10 +404,12 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   long nsteps = (long)floor(duration / model->def.sim.step_s + 0.5);
   long report_every = nsteps / 100 > 0 ? nsteps / 100 : 1;
   s = s0;
-  for (long i = 0; i < nsteps; ++i) {
+  if (mf.cap) st = maps_write(&mf, model, sim, d.out_dir, s0.time_s, err);
+  for (long i = 0; i < nsteps && st == JAW_OK; ++i) {
     st = jaw_sim_step(sim, err);
     if (st != JAW_OK) break;
     jaw_sim_get_state(sim, &s);
+    if (mf.cap && (st = maps_write(&mf, model, sim, d.out_dir, s.time_s, err)) != JAW_OK) break;
     jaw_sim_get_muscles(sim, mp);
     jaw_sim_get_ligaments(sim, lp);
     jaw_sim_get_boluses(sim, bp);
@@ -368,6 +484,8 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   free(mp);
   if (st != JAW_OK) {
     files_abort(&rf);
+    maps_abort(&mf);
+    maps_free(&mf);
     if (summary) *summary = sum;
     return st;
   }
@@ -376,6 +494,8 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     if (!rf.fp[SUMMARY]) {
       jaw_error_set(err, JAW_ERR_IO, rf.tmp[SUMMARY], -1, -1, "cannot write: %s", strerror(errno));
       files_abort(&rf);
+      maps_abort(&mf);
+      maps_free(&mf);
       return JAW_ERR_IO;
     }
     write_summary(rf.fp[SUMMARY], model, &sum, peak_lig);
@@ -386,6 +506,8 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
       if (bad) {
         jaw_error_set(err, JAW_ERR_IO, rf.tmp[i], -1, -1, "write failed");
         files_abort(&rf);
+        maps_abort(&mf);
+        maps_free(&mf);
         return JAW_ERR_IO;
       }
     }
@@ -393,9 +515,15 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
       if (rename(rf.tmp[i], rf.final[i]) != 0) {
         jaw_error_set(err, JAW_ERR_IO, rf.final[i], -1, -1, "cannot rename: %s", strerror(errno));
         files_abort(&rf);
+        maps_abort(&mf);
+        maps_free(&mf);
         return JAW_ERR_IO;
       }
+    st = maps_finish(&mf, err);
+    if (st != JAW_OK) maps_abort(&mf);
   }
+  maps_free(&mf);
+  if (st != JAW_OK) return st;
   if (summary) *summary = sum;
   return JAW_OK;
 }

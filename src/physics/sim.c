@@ -57,9 +57,11 @@ struct jaw_sim {
   int failed;
   const char *stiff_hint; /* appended to blow-up messages when stateful muscles are in use */
   jaw_v3 skull_reaction_mN;
-  int warned_unconverged; /* the implicit contact solve hit its iteration limit once */
-  double mass_kg;         /* of the dynamic body */
-  double gravity[3];      /* mm/s^2 */
+  int warned_unconverged;  /* the implicit contact solve hit its iteration limit once */
+  jaw_world_contact *cbuf; /* contact points readout (one per patch at most) */
+  int cbuf_cap;
+  double mass_kg;    /* of the dynamic body */
+  double gravity[3]; /* mm/s^2 */
   jaw_warnings warnings;
   /* via points of each muscle: body-local (principal frame) if on the dynamic body, else world */
   int via_n[JAW_MAX_MUSCLES];
@@ -127,6 +129,7 @@ void jaw_sim_destroy(jaw_sim *s) {
   free(s->muscle_probe);
   free(s->timings);
   free(s->muscle_timings);
+  free(s->cbuf);
   free(s);
 }
 
@@ -212,7 +215,11 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   s->override_exc = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
   s->activation = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
   s->muscle_probe = calloc((size_t)(s->nm ? s->nm : 1), sizeof(jaw_muscle_probe));
-  if (!s->fibres || !s->excitation || !s->override_exc || !s->activation || !s->muscle_probe) {
+  for (int i = 0; i < model->contact_data->num_pairs; ++i)
+    s->cbuf_cap += model->contact_data->pairs[i].num_patches;
+  s->cbuf = calloc((size_t)(s->cbuf_cap ? s->cbuf_cap : 1), sizeof(jaw_world_contact));
+  if (!s->fibres || !s->excitation || !s->override_exc || !s->activation || !s->muscle_probe ||
+      !s->cbuf) {
     jaw_sim_destroy(s);
     return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
   }
@@ -677,6 +684,24 @@ int jaw_sim_get_boluses(const jaw_sim *s, jaw_bolus_probe *out) {
     for (int i = 0; i < s->boluses.n; ++i)
       out[i] = s->boluses.b[i].probe;
   return s->boluses.n;
+}
+
+int jaw_sim_get_contact_points(const jaw_sim *s, jaw_contact_point *out, int cap) {
+  int n = jaw_world_contacts(s->world, s->cbuf, s->cbuf_cap, 1);
+  if (n > s->cbuf_cap) n = s->cbuf_cap;
+  for (int i = 0; i < n && i < cap; ++i) {
+    const jaw_world_contact *c = &s->cbuf[i];
+    const jaw_contact_pair_data *pd = &s->contacts->pairs[c->pair];
+    out[i].pair = c->pair;
+    out[i].region = pd->patch_region ? pd->patch_region[c->patch] : -1;
+    for (int k = 0; k < 3; ++k) {
+      out[i].point_mm[k] = c->point[k];
+      out[i].normal[k] = c->normal[k];
+    }
+    out[i].depth_mm = c->depth;
+    out[i].force_N = c->force * JAW_N_PER_MN;
+  }
+  return n;
 }
 
 int jaw_sim_contact_timings(const jaw_sim *s, const double **seconds) {

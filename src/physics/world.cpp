@@ -575,6 +575,49 @@ extern "C" void jaw_world_solver_stats(const jaw_world *w, int *iterations, int 
   *unconverged = w->unconverged;
 }
 
+extern "C" int jaw_world_contacts(const jaw_world *w, jaw_world_contact *out, int cap,
+                                  int loaded_only) {
+  int n = 0;
+  auto put = [&](int pair, int patch, const btVector3 &p, const btVector3 &nrm, double depth,
+                 double f) {
+    if (loaded_only && !(f > 0)) return;
+    if (n < cap) {
+      jaw_world_contact &c = out[n];
+      c.pair = pair;
+      c.patch = patch;
+      for (int k = 0; k < 3; ++k) {
+        c.point[k] = p[k];
+        c.normal[k] = nrm[k];
+      }
+      c.depth = depth;
+      c.force = f;
+    }
+    n++;
+  };
+  if (w->implicit) {
+    for (int i = 0; i < w->n_all; ++i) {
+      const jaw_csolve_contact &cc = w->all[(size_t)i];
+      put(w->all_pair[(size_t)i], w->all_patch[(size_t)i],
+          w->prev_T.getOrigin() + btVector3(cc.r[0], cc.r[1], cc.r[2]),
+          btVector3(cc.n[0], cc.n[1], cc.n[2]), cc.depth, cc.force);
+    }
+  } else {
+    for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
+      const PairState &ps = w->pairs[pi];
+      int nm = (ps.used + kPointsPerManifold - 1) / kPointsPerManifold;
+      for (int mi = 0; mi < nm; ++mi) {
+        const btPersistentManifold *m = ps.manifolds[(size_t)mi];
+        for (int k = 0; k < m->getNumContacts(); ++k) {
+          const btManifoldPoint &cp = m->getContactPoint(k);
+          put((int)pi, cp.m_index0, cp.m_positionWorldOnA, cp.m_normalWorldOnB, -cp.getDistance(),
+              cp.getAppliedImpulse() / w->dt);
+        }
+      }
+    }
+  }
+  return n;
+}
+
 extern "C" void jaw_world_applied_force(const jaw_world *w, double force[3]) {
   for (int k = 0; k < 3; ++k)
     force[k] = w->applied[k];

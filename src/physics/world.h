@@ -63,6 +63,17 @@ void jaw_world_region_force(const jaw_world *w, int k, double force[3]);
  * many implicit solves so far stopped at the iteration limit (their answer is still a
  * descent of the convex problem, but not exact). */
 void jaw_world_solver_stats(const jaw_world *w, int *iterations, int *active, long *unconverged);
+/* One contact point of the last substep (engine units). */
+typedef struct jaw_world_contact {
+  int pair, patch;  /* contact pair index, patch index in the pair's data */
+  double point[3];  /* on the moving body at the start of the substep, world, mm */
+  double normal[3]; /* unit, pushing the moving body, world */
+  double depth;     /* penetration at the start of the substep (negative: a gap), mm */
+  double force;     /* normal force, kg mm/s^2 (>= 0) */
+} jaw_world_contact;
+/* Copy up to `cap` contact points of the last substep (those with a positive force when
+ * `loaded_only`); returns how many there were in all. */
+int jaw_world_contacts(const jaw_world *w, jaw_world_contact *out, int cap, int loaded_only);
 /* Sum of the forces applied with jaw_world_apply_force in the last pre-tick (kg mm/s^2, world). */
 void jaw_world_applied_force(const jaw_world *w, double force[3]);
 
