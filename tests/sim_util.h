@@ -37,6 +37,19 @@ static inline double json_number(const char *json, const char *key) {
   return strtod(p + strlen(pat), NULL);
 }
 
+/* A model file that includes examples/<example> and adds `extra`, in a new temporary
+ * directory: dir gets the directory (remove it with rm_rf), path the file. 0 on success. */
+static inline int write_example_model(char dir[64], char path[600], const char *example,
+                                      const char *extra) {
+  snprintf(dir, 64, "/tmp/jawsim-test-XXXXXX");
+  if (!mkdtemp(dir)) return -1;
+  snprintf(path, 600, "%s/m.yaml", dir);
+  FILE *f = fopen(path, "w");
+  if (!f) return -1;
+  fprintf(f, "include: %s/examples/%s\n%s", JAW_SOURCE_DIR, example, extra);
+  return fclose(f) == 0 ? 0 : -1;
+}
+
 static inline void rm_rf(const char *dir) {
   char cmd[1200];
   snprintf(cmd, sizeof(cmd), "rm -rf '%s'", dir);

@@ -22,14 +22,8 @@ typedef struct clench_result {
  * numbers. */
 static jaw_status clench(const char *extra, int law, double stiffness, double friction,
                          clench_result *out, jaw_error *err) {
-  char dir[] = "/tmp/jawsim-laws-XXXXXX";
-  assert_non_null(mkdtemp(dir));
-  char path[600];
-  snprintf(path, sizeof(path), "%s/m.yaml", dir);
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  fprintf(f, "include: %s/examples/clench.yaml\n%s", JAW_SOURCE_DIR, extra);
-  fclose(f);
+  char dir[64], path[600];
+  assert_int_equal(write_example_model(dir, path, "clench.yaml", extra), 0);
   jaw_model_def *d = jaw_model_def_create();
   jaw_warnings problems;
   jaw_status st = jaw_model_def_load(path, d, &problems, err);

@@ -38,14 +38,9 @@ static double *read_pressures(const char *path, int *nv) {
 
 static void test_maps(void **state) {
   (void)state;
-  char dir[] = "/tmp/jawsim-pressure-XXXXXX";
-  assert_non_null(mkdtemp(dir));
-  char path[700], out[700];
-  snprintf(path, sizeof(path), "%s/m.yaml", dir);
-  FILE *f = fopen(path, "w");
-  fprintf(f, "include: %s/examples/clench.yaml\ncontact: {pressure_maps_s: [0.3, 0.6]}\n",
-          JAW_SOURCE_DIR);
-  fclose(f);
+  char dir[64], path[600], out[700];
+  assert_int_equal(
+      write_example_model(dir, path, "clench.yaml", "contact: {pressure_maps_s: [0.3, 0.6]}\n"), 0);
   jaw_model_def *d = test_load_def(path);
   for (int i = 0; i < d->num_contacts; ++i)
     if (d->contacts[i].kind == JAW_CONTACT_OCCLUSION) {
@@ -141,14 +136,10 @@ static void test_maps(void **state) {
 
 static void test_bad_times(void **state) {
   (void)state;
-  char dir[] = "/tmp/jawsim-pressure-XXXXXX";
-  assert_non_null(mkdtemp(dir));
-  char path[700];
-  snprintf(path, sizeof(path), "%s/m.yaml", dir);
-  FILE *f = fopen(path, "w");
-  fprintf(f, "include: %s/examples/clench.yaml\ncontact:\n  pressure_maps_s: [0.3, 0.2]\n",
-          JAW_SOURCE_DIR);
-  fclose(f);
+  char dir[64], path[600];
+  assert_int_equal(
+      write_example_model(dir, path, "clench.yaml", "contact:\n  pressure_maps_s: [0.3, 0.2]\n"),
+      0);
   jaw_model *m = NULL;
   jaw_error err;
   assert_int_equal(jaw_model_load(path, &m, &err), JAW_ERR_INVALID);

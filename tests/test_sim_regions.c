@@ -15,14 +15,8 @@
 
 /* Load the default model plus `extra` YAML (a contact: block) from a temp file. */
 static jaw_status load_with(const char *extra, jaw_model **m, jaw_error *err) {
-  char dir[] = "/tmp/jawsim-regions-XXXXXX";
-  assert_non_null(mkdtemp(dir));
-  char path[600];
-  snprintf(path, sizeof(path), "%s/m.yaml", dir);
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  fprintf(f, "include: %s/examples/clench.yaml\n%s", JAW_SOURCE_DIR, extra);
-  fclose(f);
+  char dir[64], path[600];
+  assert_int_equal(write_example_model(dir, path, "clench.yaml", extra), 0);
   jaw_status st = jaw_model_load(path, m, err);
   rm_rf(dir);
   return st;
