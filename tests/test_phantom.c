@@ -369,7 +369,7 @@ static void test_write_formats(void **state) {
   assert_non_null(f);
   assert_true(fread(head, 1, sizeof(head) - 1, f) > 0);
   fclose(f);
-  assert_memory_equal(head, "ply\nformat binary_little_endian 1.0\ncomment jawsim\n", 51);
+  assert_memory_equal(head, "ply\nformat binary_big_endian 1.0\ncomment jawsim\n", 48);
   assert_non_null(
       strstr(head, "property list uchar int vertex_indices\nproperty int label\nend_header\n"));
   long hl = (long)(strstr(head, "end_header\n") - head) + 11;
@@ -388,11 +388,39 @@ static void test_write_formats(void **state) {
   snprintf(path, sizeof(path), "%s/nolabel.ply", g_dir);
   assert_int_equal(jaw_mesh_write(m, path, NULL), JAW_OK);
   assert_int_equal(file_size(path),
-                   (long)strlen("ply\nformat binary_little_endian 1.0\ncomment jawsim\n"
+                   (long)strlen("ply\nformat binary_big_endian 1.0\ncomment jawsim\n"
                                 "element vertex 4\nproperty float x\nproperty float y\n"
                                 "property float z\nelement face 4\nproperty list uchar "
                                 "int vertex_indices\nend_header\n") +
                        4 * 12 + 4 * 13);
+  jaw_mesh_destroy(m);
+}
+
+/* A PLY whose first coordinate's bytes look like a newline to assimp (0x42a1950a = 80.79 mm:
+ * 0x0a first in little-endian order) reads back exactly. */
+static void test_ply_first_byte(void **state) {
+  (void)state;
+  uint32_t u = 0x42a1950au;
+  float x;
+  memcpy(&x, &u, 4);
+  double v[12] = {x, 0, 0, x + 10, 0, 0, x, 10, 0, x, 0, 10};
+  int t[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  jaw_mesh *m = NULL, *back = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_mesh_create(4, v, 4, t, &m, &err), JAW_OK);
+  char path[256];
+  snprintf(path, sizeof(path), "%s/newline.ply", g_dir);
+  assert_int_equal(jaw_mesh_write(m, path, &err), JAW_OK);
+  jaw_mesh_load_def ld = jaw_mesh_load_def_default();
+  ld.repair = 0;
+  jaw_warnings w;
+  memset(&w, 0, sizeof(w));
+  assert_int_equal(jaw_mesh_load(path, &ld, &back, NULL, &w, &err), JAW_OK);
+  assert_int_equal(back->num_vertices, 4);
+  assert_int_equal(back->num_triangles, 4);
+  for (int i = 0; i < 12; ++i)
+    assert_true(back->vertices[i] == (double)(float)v[i]);
+  jaw_mesh_destroy(back);
   jaw_mesh_destroy(m);
 }
 
@@ -1014,15 +1042,15 @@ static void test_committed_meshes(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_write_formats),    cmocka_unit_test(test_write_errors),
-      cmocka_unit_test(test_parts_valid),      cmocka_unit_test(test_mirror_symmetry),
-      cmocka_unit_test(test_bite_points),      cmocka_unit_test(test_crowns_disjoint),
-      cmocka_unit_test(test_condyles_exact),   cmocka_unit_test(test_condyle_path),
-      cmocka_unit_test(test_fossa_cg),         cmocka_unit_test(test_fossa_rg),
-      cmocka_unit_test(test_fossa_tg),         cmocka_unit_test(test_mandible_landmarks),
-      cmocka_unit_test(test_clearances),       cmocka_unit_test(test_mtet_skip_exact),
-      cmocka_unit_test(test_budget),           cmocka_unit_test(test_determinism),
-      cmocka_unit_test(test_committed_meshes),
+      cmocka_unit_test(test_write_formats),      cmocka_unit_test(test_ply_first_byte),
+      cmocka_unit_test(test_write_errors),       cmocka_unit_test(test_parts_valid),
+      cmocka_unit_test(test_mirror_symmetry),    cmocka_unit_test(test_bite_points),
+      cmocka_unit_test(test_crowns_disjoint),    cmocka_unit_test(test_condyles_exact),
+      cmocka_unit_test(test_condyle_path),       cmocka_unit_test(test_fossa_cg),
+      cmocka_unit_test(test_fossa_rg),           cmocka_unit_test(test_fossa_tg),
+      cmocka_unit_test(test_mandible_landmarks), cmocka_unit_test(test_clearances),
+      cmocka_unit_test(test_mtet_skip_exact),    cmocka_unit_test(test_budget),
+      cmocka_unit_test(test_determinism),        cmocka_unit_test(test_committed_meshes),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

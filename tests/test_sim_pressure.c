@@ -28,8 +28,10 @@ static double *read_pressures(const char *path, int *nv) {
   const unsigned char *v = (const unsigned char *)end + 11;
   double *p = malloc(sizeof(double) * (size_t)*nv);
   for (int i = 0; i < *nv; ++i) { /* x y z (3 floats), r g b, pressure (float): 19 bytes */
+    const unsigned char *q = v + 19 * (size_t)i + 15; /* big-endian float */
+    uint32_t u = (uint32_t)q[0] << 24 | (uint32_t)q[1] << 16 | (uint32_t)q[2] << 8 | q[3];
     float x;
-    memcpy(&x, v + 19 * (size_t)i + 15, 4);
+    memcpy(&x, &u, 4);
     p[i] = x;
   }
   free(b);

@@ -99,7 +99,7 @@ void jaw_mesh_bounds(const jaw_mesh *m, double lo[3], double hi[3]);
 /* Apply x' = R x + t (R row-major 3x3, t mm) to every vertex. */
 void jaw_mesh_transform(jaw_mesh *m, const double R[9], const double t[3]);
 
-/* Write a mesh; format from the extension: .ply (binary little-endian),
+/* Write a mesh; format from the extension: .ply (binary big-endian),
  * .stl (binary), .obj. Written to a temporary name and renamed. */
 jaw_status jaw_mesh_write(const jaw_mesh *m, const char *path, jaw_error *err);
 

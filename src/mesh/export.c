@@ -77,27 +77,43 @@ static void writer_f32(jaw_writer *w, double v) {
   memcpy(&u, &f, 4);
   writer_u32(w, u);
 }
-static void writer_i32(jaw_writer *w, int v) { writer_u32(w, (uint32_t)v); }
+
+/* Big-endian scalars (PLY; see write_ply). */
+static void writer_u32_be(jaw_writer *w, uint32_t v) {
+  unsigned char b[4] = {(unsigned char)(v >> 24), (unsigned char)(v >> 16), (unsigned char)(v >> 8),
+                        (unsigned char)v};
+  writer_bytes(w, b, 4);
+}
+static void writer_f32_be(jaw_writer *w, double v) {
+  float f = (float)v;
+  uint32_t u;
+  memcpy(&u, &f, 4);
+  writer_u32_be(w, u);
+}
 
 static void writer_str(jaw_writer *w, const char *s) { writer_bytes(w, s, strlen(s)); }
 
-/* Binary little-endian PLY; labels become an extra face property "label". */
+/* Binary big-endian PLY; labels become an extra face property "label". Big-endian because
+ * assimp (5.2) skips whitespace bytes after end_header, so a little-endian file whose first
+ * float starts with 0x0a, 0x0d, 0x20 or 0x09 is read shifted by a byte; a big-endian float's
+ * first byte is its sign and exponent, which are never whitespace for coordinates between
+ * 1e-18 and 1e38 mm in size (or 0). */
 static void write_ply(jaw_writer *w, const jaw_mesh *m) {
   char head[512];
   snprintf(head, sizeof(head),
-           "ply\nformat binary_little_endian 1.0\ncomment jawsim\nelement vertex %d\n"
+           "ply\nformat binary_big_endian 1.0\ncomment jawsim\nelement vertex %d\n"
            "property float x\nproperty float y\nproperty float z\nelement face %d\n"
            "property list uchar int vertex_indices\n%send_header\n",
            m->num_vertices, m->num_triangles, m->labels ? "property int label\n" : "");
   writer_str(w, head);
   for (int i = 0; i < 3 * m->num_vertices; ++i)
-    writer_f32(w, m->vertices[i]);
+    writer_f32_be(w, m->vertices[i]);
   for (int t = 0; t < m->num_triangles; ++t) {
     unsigned char three = 3;
     writer_bytes(w, &three, 1);
     for (int k = 0; k < 3; ++k)
-      writer_i32(w, m->triangles[3 * t + k]);
-    if (m->labels) writer_i32(w, m->labels[t]);
+      writer_u32_be(w, (uint32_t)m->triangles[3 * t + k]);
+    if (m->labels) writer_u32_be(w, (uint32_t)m->labels[t]);
   }
 }
 

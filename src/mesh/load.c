@@ -67,7 +67,9 @@ typedef struct merge_ctx {
   int corrupt;    /* a face index was out of range */
 } merge_ctx;
 
-/* Append one aiMesh, transformed by `xf`; only triangular faces are kept. */
+/* Append one aiMesh, transformed by `xf`. Polygons are split into fans here (assimp's own
+ * triangulation step aborts the process on some valid large PLY files, issue-tracked
+ * upstream); points and lines are dropped. */
 static void merge_mesh(merge_ctx *c, const struct aiMesh *am, const mat4 *xf) {
   long base = c->nv;
   if (c->mesh) {
@@ -82,19 +84,22 @@ static void merge_mesh(merge_ctx *c, const struct aiMesh *am, const mat4 *xf) {
   int mirror = mat4_det3(xf) < 0;
   for (unsigned f = 0; f < am->mNumFaces; ++f) {
     const struct aiFace *face = &am->mFaces[f];
-    if (face->mNumIndices != 3) continue; /* points and lines */
-    if (c->mesh) {
-      int *t = &c->mesh->triangles[3 * c->nt];
-      for (int k = 0; k < 3; ++k) {
-        unsigned idx = face->mIndices[mirror && k ? 3 - k : k];
-        if (idx >= am->mNumVertices) {
-          c->corrupt = 1;
-          idx = 0;
+    if (face->mNumIndices < 3) continue; /* points and lines */
+    for (unsigned j = 1; j + 1 < face->mNumIndices; ++j) { /* fan (0, j, j + 1) */
+      if (c->mesh) {
+        unsigned fan[3] = {0, j, j + 1};
+        int *t = &c->mesh->triangles[3 * c->nt];
+        for (int k = 0; k < 3; ++k) {
+          unsigned idx = face->mIndices[fan[mirror && k ? 3 - k : k]];
+          if (idx >= am->mNumVertices) {
+            c->corrupt = 1;
+            idx = 0;
+          }
+          t[k] = (int)(base + (long)idx);
         }
-        t[k] = (int)(base + (long)idx);
       }
+      c->nt++;
     }
-    c->nt++;
   }
 }
 
@@ -176,7 +181,7 @@ static const struct aiScene *import_scene(const char *path, const char *label, j
                                  aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
                                  aiComponent_TEXTURES | aiComponent_LIGHTS | aiComponent_CAMERAS);
   const struct aiScene *s = aiImportFileExWithProperties(
-      path, aiProcess_Triangulate | aiProcess_RemoveComponent, NULL, props);
+      path, aiProcess_RemoveComponent, NULL, props);
   aiReleasePropertyStore(props);
   if (!s) {
     const char *msg = aiGetErrorString();
@@ -187,6 +192,27 @@ static const struct aiScene *import_scene(const char *path, const char *label, j
       *st = jaw_error_set(err, JAW_ERR_FORMAT, path, -1, -1, "cannot read mesh file '%s': %s", path,
                           msg && *msg ? msg : "unknown format");
     return NULL;
+  }
+  /* assimp's importers can misread a valid file (its binary PLY reader on some large files)
+   * and its post-processing then crashes the process: check every face first */
+  for (unsigned mi = 0; mi < s->mNumMeshes; ++mi) {
+    const struct aiMesh *am = s->mMeshes[mi];
+    for (unsigned f = 0; am && f < am->mNumFaces; ++f) {
+      const struct aiFace *face = &am->mFaces[f];
+      int bad = face->mNumIndices == 0 || !face->mIndices;
+      for (unsigned k = 0; !bad && k < face->mNumIndices; ++k)
+        bad = face->mIndices[k] >= am->mNumVertices;
+      if (bad) {
+        *st = jaw_error_set(err, JAW_ERR_FORMAT, path, -1, -1,
+                            "assimp misread '%s': face %u of mesh %u refers to vertex %u of %u "
+                            "(a known assimp fault with some binary PLY files); save the mesh "
+                            "as STL or OBJ and load that",
+                            path, f, mi, face->mNumIndices ? face->mIndices[0] : 0u,
+                            am->mNumVertices);
+        aiReleaseImport(s);
+        return NULL;
+      }
+    }
   }
   double raw_xyz[3];
   long raw_bad = scene_find_nonfinite(s, raw_xyz);

@@ -40,7 +40,7 @@ static void put_f32(FILE *f, double v) {
   uint32_t u;
   memcpy(&u, &x, 4);
   for (int k = 0; k < 4; ++k)
-    b[k] = (unsigned char)(u >> (8 * k)); /* little endian */
+    b[k] = (unsigned char)(u >> (24 - 8 * k)); /* big endian: see mesh/export.c write_ply */
   fwrite(b, 1, 4, f);
 }
 
@@ -48,7 +48,7 @@ static void put_i32(FILE *f, int v) {
   uint32_t u = (uint32_t)v;
   unsigned char b[4];
   for (int k = 0; k < 4; ++k)
-    b[k] = (unsigned char)(u >> (8 * k));
+    b[k] = (unsigned char)(u >> (24 - 8 * k));
   fwrite(b, 1, 4, f);
 }
 
@@ -85,7 +85,7 @@ jaw_status jaw_pressure_map_write(const jaw_model *model, const jaw_sim *sim, in
   FILE *f = fopen(path, "wb");
   if (!f) return jaw_error_set(err, JAW_ERR_IO, path, -1, -1, "cannot write: %s", strerror(errno));
   fprintf(f,
-          "ply\nformat binary_little_endian 1.0\n"
+          "ply\nformat binary_big_endian 1.0\n"
           "comment jawsim contact pressure: pair %s, mesh %s, t = %.6f s, world frame, mm\n"
           "comment colour scale: grey = 0, blue -> cyan -> green -> yellow -> red = 0 .. %.6g "
           "MPa\n"
