@@ -8,5 +8,6 @@
 #include "muscle.h"
 #include "output.h"
 #include "sim.h"
+#include "tmj.h"
 #define JAWSIM_VERSION "0.1.0"
 #endif

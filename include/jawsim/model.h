@@ -10,6 +10,7 @@
 #include "error.h"
 #include "mesh.h"
 #include "muscle.h"
+#include "tmj.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -443,6 +444,11 @@ typedef struct jaw_model_def {
   /* ---- Added (issue 4): food boluses (see jaw_bolus_def) ---- */
   int num_boluses; /* 0..JAW_MAX_BOLUSES */
   jaw_bolus_def boluses[JAW_MAX_BOLUSES];
+  /* ---- Added (issue 4): condylar guidance ----
+   * How each temporomandibular joint is modelled (jawsim/tmj.h): tmj[0] the
+   * left joint, tmj[1] the right. Default: mesh contact with the fossa
+   * meshes as loaded (jaw_tmj_def_default). */
+  jaw_tmj_def tmj[2];
 } jaw_model_def;
 
 /* Defaults for every def struct. */

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/condylar_path.h"
+#include "jawsim/tmj.h"
 #include "mesh/phantom.h"
 
 /* Fossa block: flat top, lowest roof, footprint half-width and margins, mm. */
@@ -48,37 +50,41 @@ int jaw_slope_group_parse(const char *s, jaw_slope_group *out) {
   return 0;
 }
 
-static double slope_tan(const jaw_slope_params *sp) {
-  return tan(sp->alpha_deg * 3.14159265358979323846 / 180.0);
-}
-
 double jaw_phantom_condyle_path_z(jaw_slope_group g, double s_mm) {
   jaw_slope_params sp = jaw_phantom_slope_params(g);
-  double T = slope_tan(&sp), s = fabs(s_mm);
-  if (s <= 1) return -0.5 * T * s * s;
-  if (s <= sp.x_ats) return -T * (s - 0.5);
-  double pa = -T * (sp.x_ats - 0.5), u = s - sp.x_ats;
-  if (u <= sp.x_atc) return pa - T * u + T * u * u / (2 * sp.x_atc);
-  return pa - 0.5 * T * sp.x_atc;
+  return jaw_path_phantom_profile(jaw_path_tan_deg(sp.alpha_deg), sp.x_ats, sp.x_atc, s_mm, NULL,
+                                  NULL);
 }
 
 double jaw_phantom_condyle_path_dz(jaw_slope_group g, double s_mm) {
   jaw_slope_params sp = jaw_phantom_slope_params(g);
-  double T = slope_tan(&sp), s = fabs(s_mm), d;
-  if (s <= 1)
-    d = -T * s;
-  else if (s <= sp.x_ats)
-    d = -T;
-  else if (s - sp.x_ats <= sp.x_atc)
-    d = -T + T * (s - sp.x_ats) / sp.x_atc;
-  else
-    d = 0;
-  return s_mm < 0 ? -d : d;
+  double d;
+  jaw_path_phantom_profile(jaw_path_tan_deg(sp.alpha_deg), sp.x_ats, sp.x_atc, s_mm, &d, NULL);
+  return d;
 }
 
 double jaw_phantom_path_end(jaw_slope_group g) {
   jaw_slope_params sp = jaw_phantom_slope_params(g);
   return sp.x_ats + sp.x_atc + sp.x_pp + FOSSA_X_MARGIN;
+}
+
+/* What the cavity follows: a condylar path, or (path NULL) the phantom
+ * profile of slope group g; `travel` is the forward extent, mm. */
+typedef struct fossa_profile {
+  const jaw_condylar_path_def *path;
+  jaw_slope_group g;
+  double travel;
+} fossa_profile;
+
+static fossa_profile profile_of_group(jaw_slope_group g) {
+  jaw_slope_params sp = jaw_phantom_slope_params(g);
+  fossa_profile pr = {NULL, g, sp.x_ats + sp.x_atc + sp.x_pp};
+  return pr;
+}
+
+static double profile_z(const fossa_profile *pr, double s) {
+  return pr->path ? jaw_condylar_path_z(pr->path, s, NULL, NULL)
+                  : jaw_phantom_condyle_path_z(pr->g, s);
 }
 
 /* The sampled path and per-chunk maxima for bounding. */
@@ -92,9 +98,9 @@ typedef struct fossa_path {
   double yc;     /* fossa centre y */
 } fossa_path;
 
-static int fossa_path_init(fossa_path *fp, jaw_slope_group g, double yc) {
+static int fossa_path_init(fossa_path *fp, const fossa_profile *pr, double yc) {
   memset(fp, 0, sizeof(*fp));
-  double xend = jaw_phantom_path_end(g);
+  double xend = pr->travel + FOSSA_X_MARGIN;
   int k = (int)ceil(xend / FOSSA_DS);
   fp->n = k + 1;
   fp->ds = xend / k;
@@ -103,7 +109,7 @@ static int fossa_path_init(fossa_path *fp, jaw_slope_group g, double yc) {
   fp->cmax = malloc(sizeof(double) * (size_t)fp->nchunk);
   if (!fp->p || !fp->cmax) return -1;
   for (int i = 0; i < fp->n; ++i)
-    fp->p[i] = jaw_phantom_condyle_path_z(g, i * fp->ds);
+    fp->p[i] = profile_z(pr, i * fp->ds);
   for (int c = 0; c < fp->nchunk; ++c) {
     double m = -INFINITY;
     for (int i = c * FOSSA_CHUNK; i < fp->n && i < (c + 1) * FOSSA_CHUNK; ++i)
@@ -163,7 +169,8 @@ static double fossa_h(const fossa_path *fp, double x, double y) {
 
 double jaw_phantom_fossa_height(jaw_slope_group g, double x, double y) {
   fossa_path fp;
-  if (fossa_path_init(&fp, g, JAW_PHANTOM_CONDYLE_Y) != 0) {
+  fossa_profile pr = profile_of_group(g);
+  if (fossa_path_init(&fp, &pr, JAW_PHANTOM_CONDYLE_Y) != 0) {
     fossa_path_free(&fp);
     return NAN;
   }
@@ -211,16 +218,15 @@ static void axis_nodes(double lo, double hi, double a, double b, int n, double *
 /* Triangles of an nx x ny heightfield block (bottom, walls, strip top). */
 static long fossa_tris(long nx, long ny) { return 2 * nx * ny + 4 * (nx + ny) + 2 * (nx + ny) - 2; }
 
-jaw_status jaw_phantom_fossa_build(jaw_slope_group g, int side, int triangles, jaw_mesh **out,
-                                   jaw_error *err) {
+/* The fossa of a profile for the condyle at (0, yc, 0) (left; side -1 mirrors). */
+static jaw_status fossa_build(const fossa_profile *pr, double yc, int side, int triangles,
+                              jaw_mesh **out, jaw_error *err) {
   *out = NULL;
-  jaw_slope_params sp = jaw_phantom_slope_params(g);
-  double yc = JAW_PHANTOM_CONDYLE_Y;
   double ax = JAW_PHANTOM_CONDYLE_AX + JAW_PHANTOM_FOSSA_CLEARANCE;
-  double xlo = FOSSA_X_MIN, xhi = fmin(jaw_phantom_path_end(g) + FOSSA_X_MARGIN, FOSSA_X_MAX);
+  double xlo = FOSSA_X_MIN, xhi = fmin(pr->travel + FOSSA_X_MARGIN + FOSSA_X_MARGIN, FOSSA_X_MAX);
   double ylo = yc - FOSSA_HALF_Y, yhi = yc + FOSSA_HALF_Y;
   /* Dense where the condyle can touch: behind it at rest to in front of the path end. */
-  double dxa = -ax, dxb = fmin(sp.x_ats + sp.x_atc + sp.x_pp + ax, xhi);
+  double dxa = -ax, dxb = fmin(pr->travel + ax, xhi);
   double dya = yc - 9.0, dyb = yc + 9.0;
   double Fx = density_integral(xlo, xhi, dxa, dxb), Fy = density_integral(ylo, yhi, dya, dyb);
   /* Spacing (in density measure) that meets the budget, by bisection. */
@@ -248,7 +254,7 @@ jaw_status jaw_phantom_fossa_build(jaw_slope_group g, int side, int triangles, j
   int *Tr = malloc(sizeof(int) * 3 * (size_t)ntri);
   unsigned char *diag = malloc((size_t)nx * ny);
   fossa_path fp;
-  int pok = fossa_path_init(&fp, g, yc) == 0;
+  int pok = fossa_path_init(&fp, pr, yc) == 0;
   jaw_status st = JAW_OK;
   if (!xs || !ys || !H || !lift || !eh || !ev || !V || !Tr || !diag || !pok) {
     st = jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "phantom: out of memory (fossa)");
@@ -411,5 +417,38 @@ done:
   free(V);
   free(Tr);
   free(diag);
+  return st;
+}
+
+jaw_status jaw_phantom_fossa_build(jaw_slope_group g, int side, int triangles, jaw_mesh **out,
+                                   jaw_error *err) {
+  fossa_profile pr = profile_of_group(g);
+  return fossa_build(&pr, JAW_PHANTOM_CONDYLE_Y, side, triangles, out, err);
+}
+
+/* Public (jawsim/tmj.h): a fossa following a condylar path. */
+jaw_status jaw_phantom_fossa_generate(const jaw_condylar_path_def *path, const double condyle_mm[3],
+                                      int triangles, jaw_mesh **out, jaw_error *err) {
+  if (out) *out = NULL;
+  if (!path || !out)
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1, "fossa: no path or output");
+  jaw_status st = jaw_condylar_path_check(path, err);
+  if (st != JAW_OK) return st;
+  double c[3] = {0, JAW_PHANTOM_CONDYLE_Y, 0};
+  if (condyle_mm) memcpy(c, condyle_mm, sizeof(c));
+  if (!isfinite(c[0]) || !isfinite(c[1]) || !isfinite(c[2]) || c[1] == 0)
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
+                         "fossa: the condyle centre must be finite and off the midline (y != 0)");
+  if (triangles < 200)
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
+                         "fossa: at least 200 triangles, got %d", triangles);
+  fossa_profile pr = {path, JAW_SLOPE_CG, jaw_condylar_path_length(path)};
+  st = fossa_build(&pr, fabs(c[1]), c[1] > 0 ? 1 : -1, triangles, out, err);
+  /* the condyle's rest position in x and z (the cavity was built at x = z = 0) */
+  if (st == JAW_OK && (c[0] != 0 || c[2] != 0))
+    for (int v = 0; v < (*out)->num_vertices; ++v) {
+      (*out)->vertices[3 * v] += c[0];
+      (*out)->vertices[3 * v + 2] += c[2];
+    }
   return st;
 }

@@ -12,6 +12,7 @@
 #include "model/contact_data.h"
 #include "model/ligament_spec.h"
 #include "model/model_internal.h"
+#include "model/tmj.h"
 #include "muscle/bolus.h"
 
 /* Set err (file: the model file, if any); returns status. */
@@ -421,6 +422,7 @@ jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_erro
   if (st == JAW_OK) st = resolve_groups(m, err);
   if (st == JAW_OK) st = resolve_contacts(m, err);
   if (st == JAW_OK) st = resolve_boluses(m, err);
+  if (st == JAW_OK) st = jaw_tmj_compile(m, err);
   if (st == JAW_OK) st = load_inputs(m, err);
   if (st == JAW_OK) st = apply_strength(m, err);
   if (st == JAW_OK) st = jaw_contact_data_build(m, &m->contact_data, &m->warnings, err);

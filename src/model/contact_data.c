@@ -6,6 +6,7 @@
 
 #include "core/vec.h"
 #include "model/contact_data.h"
+#include "model/tmj.h"
 
 void jaw_contact_data_destroy(jaw_contact_data *c) {
   if (!c) return;
@@ -155,6 +156,8 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
       p->exp_len_mm = cd->exp_depth_mm / cd->exp_shape;
     }
     p->margin_mm = cd->margin_mm;
+    /* a joint in analytic mode has no mesh contact: the pair stays empty */
+    if (jaw_tmj_pair_is_analytic(&model->def, cd->kind)) continue;
     int mi = jaw_model_find_mesh(model, cd->moving_mesh);
     int fi = jaw_model_find_mesh(model, cd->fixed_mesh);
     if (mi < 0 || fi < 0) {

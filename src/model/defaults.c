@@ -94,6 +94,7 @@ void jaw_model_def_init(jaw_model_def *def) {
   def->contact = jaw_contact_settings_default();
   def->sim = jaw_sim_settings_default();
   def->region_max_distance_mm = 12.0;
+  def->tmj[0] = def->tmj[1] = jaw_tmj_def_default();
 }
 
 /* Heap-allocated empty model (the struct is large: keep it off the stack). */

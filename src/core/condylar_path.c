@@ -1,0 +1,291 @@
+/* Condylar paths Z(X) in the sagittal plane: presets of condylar_slopes.csv,
+ * parsing, checks, evaluation and the signed distance to the path curve (see
+ * jawsim/tmj.h). Pure functions; nothing here allocates. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/condylar_path.h"
+#include "jawsim/tmj.h"
+
+/* Default forward extent of LINE and CUBIC paths, mm (001 Sec. 4.2.2). */
+#define PATH_DEFAULT_LENGTH_MM 15.0
+/* Newton iterations of the nearest-point search, and its largest step, mm. */
+#define PATH_NEWTON_ITERS 24
+#define PATH_NEWTON_MAX_STEP 2.0
+
+double jaw_path_tan_deg(double alpha_deg) {
+  return tan(alpha_deg * 3.14159265358979323846 / 180.0);
+}
+
+/* The phantom profile: the arithmetic of the original phantom generator (the
+ * default fossa meshes depend on its exact bits). */
+double jaw_path_phantom_profile(double T, double x_ats, double x_atc, double s_mm, double *dz,
+                                double *ddz) {
+  double s = fabs(s_mm), z, d, dd;
+  if (s <= 1) {
+    z = -0.5 * T * s * s;
+    d = -T * s;
+    dd = -T;
+  } else if (s <= x_ats) {
+    z = -T * (s - 0.5);
+    d = -T;
+    dd = 0;
+  } else {
+    double pa = -T * (x_ats - 0.5), u = s - x_ats;
+    if (u <= x_atc) {
+      z = pa - T * u + T * u * u / (2 * x_atc);
+      d = -T + T * u / x_atc;
+      dd = T / x_atc;
+    } else {
+      z = pa - 0.5 * T * x_atc;
+      d = 0;
+      dd = 0;
+    }
+  }
+  if (dz) *dz = s_mm < 0 ? -d : d;
+  if (ddz) *ddz = dd;
+  return z;
+}
+
+/* Slope-group parameters of condylar_slopes.csv (001 Sec. 4.2.2): alpha, x_ATS, x_PP. */
+static int slope_group(const char *name, double *alpha, double *x_ats, double *x_pp) {
+  static const struct {
+    const char *name;
+    double alpha, x_ats, x_pp;
+  } groups[] = {{"RG", 47.25, 6.12, 3.75}, {"CG", 30.42, 10.52, 4.52}, {"TG", 18.28, 11.42, 9.5}};
+  for (size_t i = 0; i < sizeof(groups) / sizeof(groups[0]); ++i)
+    if (!strcmp(name, groups[i].name)) {
+      *alpha = groups[i].alpha;
+      *x_ats = groups[i].x_ats;
+      *x_pp = groups[i].x_pp;
+      return 0;
+    }
+  return -1;
+}
+
+int jaw_condylar_path_preset(const char *kind, const char *name, jaw_condylar_path_def *out) {
+  if (!kind || !out) return -1;
+  if (!name) name = "";
+  jaw_condylar_path_def p;
+  memset(&p, 0, sizeof(p));
+  if (!strcmp(kind, "slope_group") || !strcmp(kind, "phantom")) {
+    p.kind = kind[0] == 's' ? JAW_PATH_PIECEWISE : JAW_PATH_PHANTOM;
+    if (slope_group(name, &p.alpha_deg, &p.x_ats_mm, &p.x_pp_mm) != 0) return -1;
+    p.x_atc_mm = 2.0; /* 001: x_ATC chosen as 2 mm */
+  } else if (!strcmp(kind, "cubic")) {
+    p.kind = JAW_PATH_CUBIC;
+    if (!strcmp(name, "wen")) { /* 001 Eq. 3.1 (Wen et al. jaw robot) */
+      p.a = 0.0052, p.b = -0.072, p.c = -0.3837;
+    } else if (!strcmp(name, "artisynth")) { /* 001 Sec. 6.1 (original ArtiSynth slope) */
+      p.a = -0.0003, p.b = 0.0247, p.c = -0.6981;
+    } else {
+      return -1;
+    }
+  } else if (!strcmp(kind, "line")) {
+    if (name[0] && strcmp(name, "oop_line")) return -1;
+    p.kind = JAW_PATH_LINE;
+    p.angle_deg = 30.0; /* 003 Sec. 2.7 */
+  } else {
+    return -1;
+  }
+  snprintf(p.name, sizeof(p.name), "%s", name);
+  *out = p;
+  return 0;
+}
+
+/* Up to `max` comma-separated numbers of s; their count, or -1 on junk. */
+static int parse_numbers(const char *s, double *v, int max) {
+  int n = 0;
+  while (*s) {
+    char *end;
+    double x = strtod(s, &end);
+    if (end == s || n >= max || !isfinite(x)) return -1;
+    v[n++] = x;
+    s = end;
+    if (*s == ',')
+      ++s;
+    else if (*s)
+      return -1;
+  }
+  return n;
+}
+
+int jaw_condylar_path_parse(const char *spec, jaw_condylar_path_def *out) {
+  if (!spec || !out) return -1;
+  const char *colon = strchr(spec, ':');
+  if (!colon) return jaw_condylar_path_preset("slope_group", spec, out);
+  char kind[32];
+  size_t kl = (size_t)(colon - spec);
+  if (kl >= sizeof(kind)) return -1;
+  memcpy(kind, spec, kl);
+  kind[kl] = 0;
+  const char *rest = colon + 1;
+  if (jaw_condylar_path_preset(kind, rest, out) == 0) return 0;
+  double v[4];
+  int n = parse_numbers(rest, v, 4);
+  jaw_condylar_path_def p;
+  memset(&p, 0, sizeof(p));
+  if (!strcmp(kind, "line") && n == 1) {
+    p.kind = JAW_PATH_LINE;
+    p.angle_deg = v[0];
+  } else if (!strcmp(kind, "cubic") && n == 4) {
+    p.kind = JAW_PATH_CUBIC;
+    p.a = v[0], p.b = v[1], p.c = v[2], p.d = v[3];
+  } else if (!strcmp(kind, "piecewise") && (n == 3 || n == 4)) {
+    p.kind = JAW_PATH_PIECEWISE;
+    p.alpha_deg = v[0], p.x_ats_mm = v[1], p.x_pp_mm = v[2];
+    p.x_atc_mm = n == 4 ? v[3] : 2.0;
+  } else {
+    return -1;
+  }
+  *out = p;
+  return 0;
+}
+
+jaw_status jaw_condylar_path_check(const jaw_condylar_path_def *p, jaw_error *err) {
+  const char *bad = NULL, *need = "";
+  switch (p->kind) {
+  case JAW_PATH_LINE:
+    if (!(fabs(p->angle_deg) < 90)) bad = "angle_deg", need = "in (-90, 90) degrees";
+    break;
+  case JAW_PATH_CUBIC:
+    if (!isfinite(p->a) || !isfinite(p->b) || !isfinite(p->c) || !isfinite(p->d))
+      bad = "a, b, c, d", need = "finite";
+    break;
+  case JAW_PATH_PIECEWISE:
+  case JAW_PATH_PHANTOM:
+    if (!(p->alpha_deg > 0 && p->alpha_deg < 90))
+      bad = "alpha_deg", need = "in (0, 90) degrees";
+    else if (!(p->x_ats_mm > 0) || !isfinite(p->x_ats_mm))
+      bad = "x_ats_mm", need = "> 0 mm";
+    else if (!(p->x_atc_mm > 0) || !isfinite(p->x_atc_mm))
+      bad = "x_atc_mm", need = "> 0 mm";
+    else if (!(p->x_pp_mm >= 0) || !isfinite(p->x_pp_mm))
+      bad = "x_pp_mm", need = ">= 0 mm";
+    break;
+  default: bad = "kind", need = "line, cubic, piecewise or phantom"; break;
+  }
+  if (!bad && !(p->length_mm >= 0 && isfinite(p->length_mm))) bad = "length_mm", need = ">= 0 mm";
+  if (!bad) return JAW_OK;
+  jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1, "condylar path: %s must be %s", bad, need);
+  if (err) snprintf(err->key, sizeof(err->key), "path.%s", bad);
+  return JAW_ERR_INVALID;
+}
+
+/* Eq. 4.1 branch `piece` (0: slope line, 1: crest parabola), extended over every X. */
+static double piecewise_branch(const jaw_condylar_path_def *p, int piece, double x, double *dz,
+                               double *ddz) {
+  double T = jaw_path_tan_deg(p->alpha_deg);
+  if (piece == 0) {
+    *dz = -T;
+    *ddz = 0;
+    return -T * x;
+  }
+  double k = T / (2 * p->x_ats_mm), u = x - (p->x_ats_mm + p->x_atc_mm);
+  double h = -T * (p->x_ats_mm + p->x_atc_mm * p->x_atc_mm / (2 * p->x_ats_mm));
+  *dz = 2 * k * u;
+  *ddz = 2 * k;
+  return k * u * u + h;
+}
+
+/* The path on one of its smooth pieces (PIECEWISE has two; others one). */
+static double piece_z(const jaw_condylar_path_def *p, int piece, double x, double *dz,
+                      double *ddz) {
+  switch (p->kind) {
+  case JAW_PATH_LINE: {
+    double t = jaw_path_tan_deg(p->angle_deg);
+    *dz = -t;
+    *ddz = 0;
+    return -t * x;
+  }
+  case JAW_PATH_CUBIC:
+    *dz = (3 * p->a * x + 2 * p->b) * x + p->c;
+    *ddz = 6 * p->a * x + 2 * p->b;
+    return ((p->a * x + p->b) * x + p->c) * x + p->d;
+  case JAW_PATH_PIECEWISE: return piecewise_branch(p, piece, x, dz, ddz);
+  case JAW_PATH_PHANTOM:
+    return jaw_path_phantom_profile(jaw_path_tan_deg(p->alpha_deg), p->x_ats_mm, p->x_atc_mm, x, dz,
+                                    ddz);
+  }
+  *dz = *ddz = 0;
+  return 0;
+}
+
+double jaw_condylar_path_z(const jaw_condylar_path_def *p, double x_mm, double *dz, double *ddz) {
+  double d, dd;
+  int piece = p->kind == JAW_PATH_PIECEWISE && x_mm >= p->x_ats_mm;
+  double z = piece_z(p, piece, x_mm, &d, &dd);
+  if (dz) *dz = d;
+  if (ddz) *ddz = dd;
+  return z;
+}
+
+double jaw_condylar_path_length(const jaw_condylar_path_def *p) {
+  if (p->length_mm > 0) return p->length_mm;
+  if (p->kind == JAW_PATH_PIECEWISE || p->kind == JAW_PATH_PHANTOM)
+    return p->x_ats_mm + p->x_atc_mm + p->x_pp_mm;
+  return PATH_DEFAULT_LENGTH_MM;
+}
+
+/* Nearest point of piece `piece` over [lo, hi] to (X, Z) by Newton's method
+ * on the squared distance (Gauss-Newton where the curvature term would make
+ * it indefinite); returns the squared distance and the foot abscissa. */
+static double piece_nearest(const jaw_condylar_path_def *p, int piece, double lo, double hi,
+                            double X, double Z, double *xf) {
+  double x = X < lo ? lo : (X > hi ? hi : X);
+  for (int it = 0; it < PATH_NEWTON_ITERS; ++it) {
+    double dz, ddz, z = piece_z(p, piece, x, &dz, &ddz);
+    double f = (x - X) + (z - Z) * dz;
+    double fp = 1 + dz * dz + (z - Z) * ddz;
+    if (fp < 0.5 * (1 + dz * dz)) fp = 1 + dz * dz;
+    double step = -f / fp;
+    if (step > PATH_NEWTON_MAX_STEP) step = PATH_NEWTON_MAX_STEP;
+    if (step < -PATH_NEWTON_MAX_STEP) step = -PATH_NEWTON_MAX_STEP;
+    double xn = x + step;
+    xn = xn < lo ? lo : (xn > hi ? hi : xn);
+    double moved = fabs(xn - x);
+    x = xn;
+    if (moved < 1e-13) break;
+  }
+  double dz, ddz, z = piece_z(p, piece, x, &dz, &ddz);
+  *xf = x;
+  return (x - X) * (x - X) + (z - Z) * (z - Z);
+}
+
+double jaw_condylar_path_distance(const jaw_condylar_path_def *p, double x_mm, double z_mm,
+                                  double foot[2], double normal[2]) {
+  /* nearest point over the smooth pieces */
+  int npieces = p->kind == JAW_PATH_PIECEWISE ? 2 : 1, best_piece = 0;
+  double best = INFINITY, xf = x_mm;
+  for (int k = 0; k < npieces; ++k) {
+    double lo = -INFINITY, hi = INFINITY, xk;
+    if (p->kind == JAW_PATH_PIECEWISE) {
+      if (k == 0) hi = p->x_ats_mm;
+      if (k == 1) lo = p->x_ats_mm;
+    }
+    double d2 = piece_nearest(p, k, lo, hi, x_mm, z_mm, &xk);
+    if (d2 < best) {
+      best = d2;
+      xf = xk;
+      best_piece = k;
+    }
+  }
+  double dz, ddz, zf = piece_z(p, best_piece, xf, &dz, &ddz);
+  double d = sqrt(best);
+  /* the free side is below the path at the point's own X */
+  double sign = z_mm <= jaw_condylar_path_z(p, x_mm, NULL, NULL) ? 1.0 : -1.0;
+  double nx, nz;
+  if (d > 1e-9) {
+    nx = sign * (x_mm - xf) / d;
+    nz = sign * (z_mm - zf) / d;
+  } else {
+    double len = sqrt(1 + dz * dz);
+    nx = dz / len;
+    nz = -1 / len;
+  }
+  if (foot) foot[0] = xf, foot[1] = zf;
+  if (normal) normal[0] = nx, normal[1] = nz;
+  return sign * d;
+}

@@ -1,0 +1,134 @@
+/* TMJ modes at compile time: defaults, checks, the analytic joints'
+ * landmarks and fossa meshes generated to follow a condylar path. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "model/tmj.h"
+
+/* Default triangle count of a generated fossa (the phantom's share of 40k). */
+#define TMJ_FOSSA_TRIANGLES 4000
+/* Accepted triangle counts of a generated fossa. */
+#define TMJ_FOSSA_MIN_TRIANGLES 200
+#define TMJ_FOSSA_MAX_TRIANGLES 2000000
+
+static const char *const SIDE_NAMES[2] = {"left", "right"};
+
+jaw_tmj_def jaw_tmj_def_default(void) {
+  jaw_tmj_def t;
+  memset(&t, 0, sizeof(t));
+  t.mode = JAW_TMJ_MESH;
+  jaw_condylar_path_preset("slope_group", "CG", &t.path); /* 001: the most prevalent group */
+  t.fossa = JAW_TMJ_FOSSA_FILE;
+  t.fossa_triangles = TMJ_FOSSA_TRIANGLES;
+  t.medial_wall = 0;
+  t.medial_clearance_mm = 0.0;
+  t.margin_mm = 0.25;
+  return t;
+}
+
+int jaw_tmj_side_of_kind(jaw_contact_kind kind) {
+  return kind == JAW_CONTACT_TMJ_LEFT ? 0 : (kind == JAW_CONTACT_TMJ_RIGHT ? 1 : -1);
+}
+
+int jaw_tmj_pair_is_analytic(const jaw_model_def *def, jaw_contact_kind kind) {
+  int s = jaw_tmj_side_of_kind(kind);
+  return s >= 0 && def->tmj[s].mode == JAW_TMJ_ANALYTIC;
+}
+
+/* Error for joint `side` at key tmj.<side>.<key>. */
+static jaw_status tmj_fail(const jaw_model *m, jaw_error *err, jaw_status st, int side,
+                           const char *key, const char *msg) {
+  jaw_error_set(err, st, m->def.source_file[0] ? m->def.source_file : NULL, -1, -1,
+                "model: tmj %s: %s", SIDE_NAMES[side], msg);
+  if (err) snprintf(err->key, sizeof(err->key), "tmj.%s.%s", SIDE_NAMES[side], key);
+  return st;
+}
+
+/* Ranges of one joint's def. */
+static jaw_status check_joint(const jaw_model *m, int side, jaw_error *err) {
+  const jaw_tmj_def *t = &m->def.tmj[side];
+  char msg[512];
+  if (t->mode != JAW_TMJ_MESH && t->mode != JAW_TMJ_ANALYTIC)
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, "mode", "mode must be mesh or analytic");
+  if (t->fossa != JAW_TMJ_FOSSA_FILE && t->fossa != JAW_TMJ_FOSSA_GENERATE)
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, "fossa", "fossa must be file or generate");
+  jaw_error e;
+  jaw_error_clear(&e);
+  if (jaw_condylar_path_check(&t->path, &e) != JAW_OK)
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, e.key, e.message);
+  if (!(t->margin_mm >= 0) || !isfinite(t->margin_mm) || !(t->medial_clearance_mm >= 0) ||
+      !isfinite(t->medial_clearance_mm))
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, "margin_mm",
+                    "margin_mm and medial_clearance_mm must be >= 0 mm");
+  if (t->fossa == JAW_TMJ_FOSSA_GENERATE && (t->fossa_triangles < TMJ_FOSSA_MIN_TRIANGLES ||
+                                             t->fossa_triangles > TMJ_FOSSA_MAX_TRIANGLES)) {
+    snprintf(msg, sizeof(msg), "fossa_triangles must be in %d..%d, got %d", TMJ_FOSSA_MIN_TRIANGLES,
+             TMJ_FOSSA_MAX_TRIANGLES, t->fossa_triangles);
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, "fossa_triangles", msg);
+  }
+  return JAW_OK;
+}
+
+/* Replace the fixed mesh of every contact pair of the joint by a generated fossa. */
+static jaw_status generate_fossa(jaw_model *m, int side, const double condyle[3], jaw_error *err) {
+  const jaw_tmj_def *t = &m->def.tmj[side];
+  int pairs = 0;
+  for (int i = 0; i < m->def.num_contacts; ++i) {
+    const jaw_contact_def *c = &m->def.contacts[i];
+    if (jaw_tmj_side_of_kind(c->kind) != side) continue;
+    int fi = jaw_model_find_mesh(m, c->fixed_mesh);
+    if (fi < 0) continue; /* resolve_contacts has reported it */
+    jaw_mesh *mesh = NULL;
+    jaw_error e;
+    jaw_error_clear(&e);
+    jaw_status st = jaw_phantom_fossa_generate(&t->path, condyle, t->fossa_triangles, &mesh, &e);
+    if (st != JAW_OK) return tmj_fail(m, err, st, side, "fossa", e.message);
+    jaw_mesh_destroy(m->meshes[fi].mesh);
+    m->meshes[fi].mesh = mesh;
+    jaw_mesh_analyze(mesh, &m->meshes[fi].report);
+    pairs++;
+  }
+  if (pairs == 0)
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, "fossa",
+                    side == 0 ? "fossa: generate needs a contact pair of kind tmj_left"
+                              : "fossa: generate needs a contact pair of kind tmj_right");
+  return JAW_OK;
+}
+
+jaw_status jaw_tmj_compile(jaw_model *m, jaw_error *err) {
+  for (int side = 0; side < 2; ++side) {
+    const jaw_tmj_def *t = &m->def.tmj[side];
+    jaw_status st = check_joint(m, side, err);
+    if (st != JAW_OK) return st;
+    int needs_condyle = t->mode == JAW_TMJ_ANALYTIC ||
+                        (t->mode == JAW_TMJ_MESH && t->fossa == JAW_TMJ_FOSSA_GENERATE);
+    if (!needs_condyle) continue;
+    int li = side == 0 ? m->landmark_condyle_left : m->landmark_condyle_right;
+    if (li < 0)
+      return tmj_fail(m, err, JAW_ERR_INVALID, side, "mode",
+                      side == 0 ? "an analytic joint or generated fossa needs the landmark "
+                                  "'condyle_left' (the condyle centre at rest)"
+                                : "an analytic joint or generated fossa needs the landmark "
+                                  "'condyle_right' (the condyle centre at rest)");
+    const double *c = m->def.landmarks[li].point_mm;
+    if (t->mode == JAW_TMJ_ANALYTIC && t->medial_wall && !(fabs(c[1]) > 0))
+      return tmj_fail(m, err, JAW_ERR_INVALID, side, "medial_wall",
+                      "a medial wall needs the condyle off the midline (y != 0)");
+    if (t->mode == JAW_TMJ_MESH) {
+      if ((side == 0) != (c[1] > 0))
+        return tmj_fail(m, err, JAW_ERR_INVALID, side, "fossa",
+                        "a generated fossa needs the left condyle at y > 0 and the right at y < 0");
+      st = generate_fossa(m, side, c, err);
+      if (st != JAW_OK) return st;
+    } else {
+      double z0 = jaw_condylar_path_z(&t->path, 0.0, NULL, NULL);
+      if (fabs(z0) > 1e-6)
+        jaw_warnings_add(&m->warnings,
+                         "tmj %s: the path passes %.3f mm %s the condyle centre at rest (Z(0) = "
+                         "%g mm); the path is placed relative to the rest centre",
+                         SIDE_NAMES[side], fabs(z0), z0 > 0 ? "above" : "below", z0);
+    }
+  }
+  return JAW_OK;
+}
