@@ -18,7 +18,9 @@
 extern "C" {
 #endif
 
-/* Shape of a condylar path Z(X). */
+/* Shape of a condylar path Z(X). CUBIC and PIECEWISE paths continue along
+ * their tangent beyond X = length (see length_mm), as a path sampled up to
+ * its end would; LINE and PHANTOM are defined for every X as given. */
 typedef enum jaw_condylar_path_kind {
   /* Z = -tan(angle_deg) X for every X (003 Sec. 2.7: 30 degrees). */
   JAW_PATH_LINE = 0,
@@ -48,9 +50,12 @@ typedef struct jaw_condylar_path_def {
   double x_ats_mm;   /* PIECEWISE, PHANTOM: articular tubercle slope length, mm, > 0 */
   double x_atc_mm;   /* PIECEWISE, PHANTOM: crest length, mm, > 0 (001: 2) */
   double x_pp_mm;    /* PIECEWISE, PHANTOM: preglenoid plane length, mm, >= 0 */
-  double length_mm;  /* forward extent the condyle travels (fossa generation),
-                        mm; 0 = default: x_ATS + x_ATC + x_PP, or 15 for
-                        LINE and CUBIC (001 Sec. 4.2.2: 15 mm at most) */
+  double length_mm;  /* end of the given path, mm: beyond it CUBIC and PIECEWISE
+                        continue along their tangent, and a generated fossa is
+                        swept to it + 6 mm; 0 = default: x_ATS + x_ATC + x_PP
+                        (the domain of 001 Eq. 4.1), or 15 for LINE and CUBIC
+                        (001 Sec. 4.2.2: 15 mm of condyle travel at most);
+                        PIECEWISE: 0 or >= x_ats_mm */
 } jaw_condylar_path_def;
 
 /* Presets of condylar_slopes.csv: kind "slope_group" with name RG, CG or TG

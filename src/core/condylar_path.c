@@ -168,6 +168,8 @@ jaw_status jaw_condylar_path_check(const jaw_condylar_path_def *p, jaw_error *er
   default: bad = "kind", need = "line, cubic, piecewise or phantom"; break;
   }
   if (!bad && !(p->length_mm >= 0 && isfinite(p->length_mm))) bad = "length_mm", need = ">= 0 mm";
+  if (!bad && p->kind == JAW_PATH_PIECEWISE && p->length_mm > 0 && p->length_mm < p->x_ats_mm)
+    bad = "length_mm", need = "0 or >= x_ats_mm";
   if (!bad) return JAW_OK;
   jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1, "condylar path: %s must be %s", bad, need);
   if (err) snprintf(err->key, sizeof(err->key), "path.%s", bad);
@@ -190,9 +192,9 @@ static double piecewise_branch(const jaw_condylar_path_def *p, int piece, double
   return k * u * u + h;
 }
 
-/* The path on one of its smooth pieces (PIECEWISE has two; others one). */
-static double piece_z(const jaw_condylar_path_def *p, int piece, double x, double *dz,
-                      double *ddz) {
+/* The formula of one smooth piece (PIECEWISE has two; others one), over every X. */
+static double formula_z(const jaw_condylar_path_def *p, int piece, double x, double *dz,
+                        double *ddz) {
   switch (p->kind) {
   case JAW_PATH_LINE: {
     double t = jaw_path_tan_deg(p->angle_deg);
@@ -211,6 +213,18 @@ static double piece_z(const jaw_condylar_path_def *p, int piece, double x, doubl
   }
   *dz = *ddz = 0;
   return 0;
+}
+
+/* A piece of the path: the formula up to the path length, then (CUBIC,
+ * PIECEWISE) its tangent there (C1), as beyond the end of a sampled path. */
+static double piece_z(const jaw_condylar_path_def *p, int piece, double x, double *dz,
+                      double *ddz) {
+  double L = jaw_condylar_path_length(p);
+  int extend = (p->kind == JAW_PATH_CUBIC || p->kind == JAW_PATH_PIECEWISE) && x > L;
+  if (!extend) return formula_z(p, piece, x, dz, ddz);
+  double zl = formula_z(p, piece, L, dz, ddz);
+  *ddz = 0;
+  return zl + *dz * (x - L);
 }
 
 double jaw_condylar_path_z(const jaw_condylar_path_def *p, double x_mm, double *dz, double *ddz) {

@@ -12,6 +12,7 @@
 #include "model/yaml_doc.h"
 #include "model/yaml_frames.h"
 #include "model/yaml_schema.h"
+#include "model/yaml_tmj.h"
 
 #ifndef PATH_MAX
 #define PATH_MAX 4096
@@ -20,7 +21,8 @@
 static const char *const top_keys[] = {"name",       "include",   "templates",   "bodies",
                                        "landmarks",  "muscles",   "groups",      "contact",
                                        "simulation", "program",   "attachments", "strength",
-                                       "frames",     "ligaments", "boluses",     NULL};
+                                       "frames",     "ligaments", "boluses",     "tmj",
+                                       NULL};
 
 /* Slot of jaw_yctx.limit_reported used for the strength limit (the schema uses 0..5). */
 #define JAW_Y_LIMIT_STRENGTH 7
@@ -146,6 +148,8 @@ static void load_root(jaw_yctx *c, yaml_node_t *root) {
       jaw_yload_ligaments(c, val);
     } else if (!strcmp(k, "boluses")) {
       jaw_yload_boluses(c, val);
+    } else if (!strcmp(k, "tmj")) {
+      jaw_yload_tmj(c, val);
     }
     /* "include" and "frames" were handled first; "templates" only holds anchors. */
   }

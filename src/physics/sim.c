@@ -87,6 +87,27 @@ jaw_sim_def jaw_sim_def_default(void) {
 }
 
 static void sim_pretick(void *user, double dt);
+
+/* Analytic TMJs (issue 4): the joints' paths, margins and condyle centres at
+ * rest (world) and in the principal frame. */
+static jaw_v3 to_local(const jaw_sim *s, jaw_v3 x);
+static void sim_tmj_world_def(const jaw_sim *s, jaw_world_def *wd) {
+  const jaw_model *model = s->model;
+  int lm[2] = {model->landmark_condyle_left, model->landmark_condyle_right};
+  for (int j = 0; j < 2; ++j) {
+    const jaw_tmj_def *t = &model->def.tmj[j];
+    jaw_world_tmj_def *w = &wd->tmj[j];
+    if (t->mode != JAW_TMJ_ANALYTIC || lm[j] < 0) continue;
+    w->enabled = 1;
+    w->path = t->path;
+    w->medial_wall = t->medial_wall;
+    w->medial_clearance_mm = t->medial_clearance_mm;
+    w->margin_mm = t->margin_mm;
+    jaw_v3 rest = jaw_v3_load(model->def.landmarks[lm[j]].point_mm);
+    jaw_v3_store(rest, w->rest_mm);
+    jaw_v3_store(to_local(s, rest), w->local_mm);
+  }
+}
 static void sim_muscles(jaw_sim *s, int apply);
 static void sim_ligaments_init(jaw_sim *s);
 static void sim_ligaments(jaw_sim *s, int apply);
@@ -200,6 +221,7 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
       jaw_v3_store(to_local(s, jaw_v3_load(&pd->points_mm[3 * k])), &s->local_points[i][3 * k]);
     wd.local_points[i] = s->local_points[i];
   }
+  sim_tmj_world_def(s, &wd);
   st = jaw_world_create(&wd, &s->world, err);
   if (st != JAW_OK) {
     jaw_sim_destroy(s);
@@ -586,6 +608,16 @@ jaw_status jaw_sim_step(jaw_sim *s, jaw_error *err) {
                            "check muscle forces and contact settings%s",
                            s->t, speed, ss->max_speed_mm_s, s->stiff_hint);
     }
+    const jaw_world_tmj_result *tr = jaw_world_tmj_results(s->world);
+    for (int j = 0; j < 2; ++j)
+      if (tr[j].penetration_mm > model->def.contact.max_penetration_mm) {
+        s->failed = 1;
+        return jaw_error_set(err, JAW_ERR_NUMERIC, model->def.source_file, -1, -1,
+                             "deep penetration at t = %.4f s: the %s condyle is %.3f mm beyond "
+                             "its analytic path (limit max_penetration_mm = %g)",
+                             s->t, j == 0 ? "left" : "right", tr[j].penetration_mm,
+                             model->def.contact.max_penetration_mm);
+      }
     const jaw_world_pair_result *pr = jaw_world_pair_results(s->world);
     for (int i = 0; i < s->contacts->num_pairs; ++i)
       if (pr[i].max_penetration_mm > model->def.contact.max_penetration_mm) {
@@ -633,6 +665,19 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
       cp->max_penetration_mm = pr[i].max_penetration_mm;
     if (pr[i].max_penetration_mm > out->max_penetration_mm)
       out->max_penetration_mm = pr[i].max_penetration_mm;
+  }
+  /* analytic TMJs report into the same TMJ contact outputs */
+  const jaw_world_tmj_result *tr = jaw_world_tmj_results(s->world);
+  for (int j = 0; j < 2; ++j) {
+    if (s->model->def.tmj[j].mode != JAW_TMJ_ANALYTIC) continue;
+    jaw_contact_probe *cp = &out->contact[j == 0 ? JAW_CONTACT_TMJ_LEFT : JAW_CONTACT_TMJ_RIGHT];
+    for (int k = 0; k < 3; ++k)
+      cp->force_N[k] += tr[j].force_mN[k] * JAW_N_PER_MN;
+    cp->count += tr[j].active;
+    if (tr[j].penetration_mm > cp->max_penetration_mm)
+      cp->max_penetration_mm = tr[j].penetration_mm;
+    if (tr[j].penetration_mm > out->max_penetration_mm)
+      out->max_penetration_mm = tr[j].penetration_mm;
   }
   jaw_v3_store(jaw_v3_scale(s->skull_reaction_mN, JAW_N_PER_MN), out->skull_reaction_N);
   /* force balance: applied + gravity + contacts */

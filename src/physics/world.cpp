@@ -16,6 +16,7 @@ extern "C" {
 #include "physics/csolve.h"
 #include "physics/world.h"
 }
+#include "physics/tmj_analytic.h"
 
 static_assert(sizeof(btScalar) == sizeof(double),
               "jawsim needs the double-precision Bullet build (pkg-config bullet-float64)");
@@ -87,6 +88,7 @@ struct jaw_world {
   long unconverged = 0;                   // implicit solves that hit the iteration limit
   btTransform prev_T;                     // body pose at the last contact generation
   bool have_prev = false;                 // prev_T is set
+  JawTmjAnalytic *tmj = nullptr; // analytic TMJs, or null (issue 4)
 };
 
 namespace {
@@ -117,6 +119,7 @@ public:
     double t0 = now_s();
     btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
     generateContacts();
+    if (owner_->tmj) owner_->tmj->generate();
     owner_->detect_s = now_s() - t0;
   }
 
@@ -145,6 +148,7 @@ protected:
       }
       if (!any) break;
     }
+    if (w->tmj) n += w->tmj->manifolds(&w->active[(size_t)n]);
     btCollisionObject *bodies[1] = {w->body};
     m_constraintSolver->prepareSolve(1, n);
     m_constraintSolver->solveGroup(bodies, 1, n ? w->active.data() : nullptr, n, nullptr, 0, info,
@@ -212,6 +216,11 @@ private:
     const double inv_lip = 1.0 / std::sqrt(3.0) * (1.0 - 1e-9); // rounding headroom
     for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
       PairState &ps = w->pairs[pi];
+      if (ps.data->num_patches == 0) { // an empty pair (an analytic TMJ's): nothing to detect
+        w->results[pi].points = 0;
+        w->results[pi].max_penetration_mm = 0;
+        continue;
+      }
       ps.travel += (move_o + move_r * ps.rmax) * (1.0 + 1e-9) + 1e-12;
       // Speculative margin of this substep: as wide as the points can close in two substeps
       // at the current (unconstrained) velocity plus a floor, so resting contacts stay in and
@@ -342,6 +351,7 @@ void destroy_all(jaw_world *w) {
   for (auto &ps : w->pairs)
     for (btPersistentManifold *m : ps.manifolds)
       delete m;
+  delete w->tmj;
   delete w->body;
   delete w->ground;
   delete w->motion;
@@ -431,12 +441,13 @@ extern "C" jaw_status jaw_world_create(const jaw_world_def *def, jaw_world **out
       total_manifolds += nman;
       ps.prev_impulse.assign((size_t)n, 0.0);
       ps.recheck.assign((size_t)n, 0.0);
-      for (int i = 0; i < ps.data->patch_start[n]; ++i) {
+      for (int i = 0; i < (n ? ps.data->patch_start[n] : 0); ++i) {
         const double *l = &ps.local[3 * (size_t)i];
         ps.rmax = std::max(ps.rmax, std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]));
       }
     }
-    w->active.assign(total_manifolds, nullptr);
+    w->active.assign(total_manifolds + JawTmjAnalytic::kManifolds, nullptr);
+    if (JawTmjAnalytic::any(def->tmj)) w->tmj = new JawTmjAnalytic(def->tmj, w->body, w->ground);
     w->implicit = def->implicit_solver != 0;
     size_t total_patches = 0;
     for (auto &ps : w->pairs) {
@@ -534,6 +545,7 @@ extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err)
       }
       res.active = active[pi];
     }
+    if (w->tmj) w->tmj->readback(dt, com);
     return JAW_OK;
   } catch (const std::exception &e) {
     return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "physics: %s", e.what());
@@ -638,3 +650,8 @@ extern "C" void jaw_world_last_timing(const jaw_world *w, double *detect_s, doub
 }
 
 extern "C" double jaw_world_last_pretick_seconds(const jaw_world *w) { return w->pretick_s; }
+
+extern "C" const jaw_world_tmj_result *jaw_world_tmj_results(const jaw_world *w) {
+  static const jaw_world_tmj_result none[2] = {};
+  return w->tmj ? w->tmj->results() : none;
+}

@@ -4,6 +4,7 @@
 #define JAW_PHYSICS_WORLD_H
 
 #include "jawsim/error.h"
+#include "jawsim/tmj.h"
 #include "model/contact_data.h"
 
 #ifdef __cplusplus
@@ -11,6 +12,20 @@ extern "C" {
 #endif
 
 typedef struct jaw_world jaw_world;
+
+/* ---- Added (issue 4): analytic TMJ (tmj_analytic.cpp) ----
+ * One joint: the condyle centre kept on or below `path` (path frame origin
+ * at the rest centre, X along world +x, Z along world +z) by one unilateral
+ * frictionless contact per substep, plus an optional medial wall. */
+typedef struct jaw_world_tmj_def {
+  int enabled;
+  jaw_condylar_path_def path;
+  double rest_mm[3];  /* condyle centre at rest, world (the path origin) */
+  double local_mm[3]; /* condyle centre in the body's principal frame */
+  int medial_wall;
+  double medial_clearance_mm;
+  double margin_mm; /* constraints are created below this gap */
+} jaw_world_tmj_def;
 
 typedef struct jaw_world_def {
   double mass_kg;
@@ -25,6 +40,7 @@ typedef struct jaw_world_def {
   const jaw_contact_data *contacts;
   /* Sample points of each pair in the principal (body) frame, 3 per point. */
   const double *local_points[JAW_MAX_CONTACTS];
+  jaw_world_tmj_def tmj[2]; /* Added (issue 4): analytic joints, [0] left, [1] right */
 } jaw_world_def;
 
 /* Contact totals of one pair after the last substep. */
@@ -76,6 +92,19 @@ typedef struct jaw_world_contact {
 int jaw_world_contacts(const jaw_world *w, jaw_world_contact *out, int cap, int loaded_only);
 /* Sum of the forces applied with jaw_world_apply_force in the last pre-tick (kg mm/s^2, world). */
 void jaw_world_applied_force(const jaw_world *w, double force[3]);
+
+/* ---- Added (issue 4): analytic TMJ results after the last substep ---- */
+typedef struct jaw_world_tmj_result {
+  double force_mN[3];     /* joint force on the mandible (path and wall), world */
+  double torque_mN_mm[3]; /* about the centre of mass, world */
+  int active;             /* constraints with positive normal impulse */
+  double gap_mm;          /* signed path distance of the centre at detection (> 0: free) */
+  double penetration_mm;  /* max(0, -gap) over the path and the wall */
+  double normal[3];       /* path constraint normal at detection (into the free side), world */
+} jaw_world_tmj_result;
+
+/* Results of the two joints ([0] left, [1] right; zero when not analytic). */
+const jaw_world_tmj_result *jaw_world_tmj_results(const jaw_world *w);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,114 @@
+// Analytic TMJ: the condyle centre kept on or below a condylar path by
+// unilateral contact constraints solved with the mesh contacts.
+#include "physics/tmj_analytic.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace {
+
+// Contact slots of a joint's manifold.
+constexpr int kPath = 0;
+constexpr int kWall = 1;
+
+// One frictionless speculative contact: the body's point `local` (principal
+// frame) at world `onA`, the fixed side at `onB`, normal out of the fixed side.
+void add_contact(btPersistentManifold *m, const btVector3 &local, const btVector3 &onA,
+                 const btVector3 &onB, const btVector3 &normal, double gap, double warm, int slot) {
+  btManifoldPoint cp(local, onB, normal, gap);
+  cp.m_positionWorldOnA = onA;
+  cp.m_positionWorldOnB = onB;
+  cp.m_combinedFriction = 0;
+  cp.m_combinedRestitution = 0;
+  cp.m_appliedImpulse = warm;
+  cp.m_index0 = slot;
+  m->addManifoldPoint(cp, false);
+}
+
+} // namespace
+
+bool JawTmjAnalytic::any(const jaw_world_tmj_def defs[2]) {
+  return defs[0].enabled || defs[1].enabled;
+}
+
+JawTmjAnalytic::JawTmjAnalytic(const jaw_world_tmj_def defs[2], btRigidBody *body,
+                               btRigidBody *ground)
+    : body_(body), manifold_{nullptr, nullptr} {
+  std::memcpy(defs_, defs, sizeof(defs_));
+  std::memset(prev_impulse_, 0, sizeof(prev_impulse_));
+  std::memset(results_, 0, sizeof(results_));
+  for (int j = 0; j < 2; ++j)
+    manifold_[j] = new btPersistentManifold(body, ground, 0, BT_LARGE_FLOAT, BT_LARGE_FLOAT);
+}
+
+JawTmjAnalytic::~JawTmjAnalytic() {
+  for (btPersistentManifold *m : manifold_)
+    delete m;
+}
+
+void JawTmjAnalytic::generate() {
+  const btTransform &T = body_->getWorldTransform();
+  for (int j = 0; j < 2; ++j) {
+    btPersistentManifold *m = manifold_[j];
+    m->clearManifold();
+    const jaw_world_tmj_def &d = defs_[j];
+    jaw_world_tmj_result &res = results_[j];
+    if (!d.enabled) continue;
+    const btVector3 local(d.local_mm[0], d.local_mm[1], d.local_mm[2]);
+    const btVector3 rest(d.rest_mm[0], d.rest_mm[1], d.rest_mm[2]);
+    const btVector3 c = T * local;
+    // the path surface: nearest point of the path curve in the joint's sagittal plane
+    double foot[2], n2[2];
+    double gap = jaw_condylar_path_distance(&d.path, c.x() - rest.x(), c.z() - rest.z(), foot, n2);
+    const btVector3 normal(n2[0], 0, n2[1]);
+    res.gap_mm = gap;
+    res.penetration_mm = gap < 0 ? -gap : 0;
+    for (int k = 0; k < 3; ++k)
+      res.normal[k] = normal[k];
+    if (gap < d.margin_mm) {
+      btVector3 onB(rest.x() + foot[0], c.y(), rest.z() + foot[1]);
+      add_contact(m, local, c, onB, normal, gap, prev_impulse_[j][kPath], kPath);
+    }
+    // the medial wall: a plane through the rest centre moved medially by the clearance
+    if (d.medial_wall) {
+      double lateral = rest.y() > 0 ? 1.0 : -1.0;
+      double gw = lateral * (c.y() - rest.y()) + d.medial_clearance_mm;
+      if (gw < 0 && -gw > res.penetration_mm) res.penetration_mm = -gw;
+      if (gw < d.margin_mm) {
+        btVector3 nw(0, lateral, 0);
+        add_contact(m, local, c, c - nw * gw, nw, gw, prev_impulse_[j][kWall], kWall);
+      }
+    }
+  }
+}
+
+int JawTmjAnalytic::manifolds(btPersistentManifold **out) const {
+  int n = 0;
+  for (btPersistentManifold *m : manifold_)
+    if (m->getNumContacts() > 0) out[n++] = m;
+  return n;
+}
+
+void JawTmjAnalytic::readback(double dt, const btVector3 &com) {
+  for (int j = 0; j < 2; ++j) {
+    jaw_world_tmj_result &res = results_[j];
+    btVector3 F(0, 0, 0), M(0, 0, 0);
+    int active = 0;
+    prev_impulse_[j][kPath] = prev_impulse_[j][kWall] = 0;
+    const btPersistentManifold *m = manifold_[j];
+    for (int k = 0; k < m->getNumContacts(); ++k) {
+      const btManifoldPoint &cp = m->getContactPoint(k);
+      double imp = cp.getAppliedImpulse();
+      btVector3 f = cp.m_normalWorldOnB * imp;
+      F += f;
+      M += (cp.m_positionWorldOnA - com).cross(f);
+      if (imp > 0) active++;
+      prev_impulse_[j][cp.m_index0] = imp;
+    }
+    for (int k = 0; k < 3; ++k) {
+      res.force_mN[k] = F[k] / dt;
+      res.torque_mN_mm[k] = M[k] / dt;
+    }
+    res.active = active;
+  }
+}
