@@ -18,9 +18,10 @@
 extern "C" {
 #endif
 
-/* Shape of a condylar path Z(X). CUBIC and PIECEWISE paths continue along
- * their tangent beyond X = length (see length_mm), as a path sampled up to
- * its end would; LINE and PHANTOM are defined for every X as given. */
+/* Shape of a condylar path Z(X) for X >= 0 (for X < 0 see
+ * jaw_path_posterior). CUBIC and PIECEWISE paths continue along their
+ * tangent beyond X = length (see length_mm), as a path sampled up to its end
+ * would; LINE and PHANTOM are defined for every X as given. */
 typedef enum jaw_condylar_path_kind {
   /* Z = -tan(angle_deg) X for every X (003 Sec. 2.7: 30 degrees). */
   JAW_PATH_LINE = 0,
@@ -40,22 +41,32 @@ typedef enum jaw_condylar_path_kind {
   JAW_PATH_PHANTOM
 } jaw_condylar_path_kind;
 
+/* The path behind the rest position (X < 0). */
+typedef enum jaw_path_posterior {
+  /* Z(X) = Z(-X): the fossa's posterior wall mirrors the slope (default), so
+   * the condyle can move back only by moving down, as in a socket. */
+  JAW_PATH_POSTERIOR_MIRROR = 0,
+  /* the formula continues (003's "unlimited" line; Eq. 4.1's Z = -T X). */
+  JAW_PATH_POSTERIOR_EXTEND
+} jaw_path_posterior;
+
 /* A condylar path. Fill with jaw_condylar_path_preset() or by hand. */
 typedef struct jaw_condylar_path_def {
   jaw_condylar_path_kind kind;
-  char name[48];     /* preset name it came from ("RG", "wen", ...) or "" */
-  double angle_deg;  /* LINE: descent below the horizontal, degrees, in (-90, 90) */
-  double a, b, c, d; /* CUBIC: Z = a X^3 + b X^2 + c X + d; a 1/mm^2, b 1/mm, d mm */
-  double alpha_deg;  /* PIECEWISE, PHANTOM: slope inclination, degrees, in (0, 90) */
-  double x_ats_mm;   /* PIECEWISE, PHANTOM: articular tubercle slope length, mm, > 0 */
-  double x_atc_mm;   /* PIECEWISE, PHANTOM: crest length, mm, > 0 (001: 2) */
-  double x_pp_mm;    /* PIECEWISE, PHANTOM: preglenoid plane length, mm, >= 0 */
-  double length_mm;  /* end of the given path, mm: beyond it CUBIC and PIECEWISE
-                        continue along their tangent, and a generated fossa is
-                        swept to it + 6 mm; 0 = default: x_ATS + x_ATC + x_PP
-                        (the domain of 001 Eq. 4.1), or 15 for LINE and CUBIC
-                        (001 Sec. 4.2.2: 15 mm of condyle travel at most);
-                        PIECEWISE: 0 or >= x_ats_mm */
+  char name[48];                /* preset name it came from ("RG", "wen", ...) or "" */
+  double angle_deg;             /* LINE: descent below the horizontal, degrees, in (-90, 90) */
+  double a, b, c, d;            /* CUBIC: Z = a X^3 + b X^2 + c X + d; a 1/mm^2, b 1/mm, d mm */
+  double alpha_deg;             /* PIECEWISE, PHANTOM: slope inclination, degrees, in (0, 90) */
+  double x_ats_mm;              /* PIECEWISE, PHANTOM: articular tubercle slope length, mm, > 0 */
+  double x_atc_mm;              /* PIECEWISE, PHANTOM: crest length, mm, > 0 (001: 2) */
+  double x_pp_mm;               /* PIECEWISE, PHANTOM: preglenoid plane length, mm, >= 0 */
+  double length_mm;             /* end of the given path, mm: beyond it CUBIC and PIECEWISE
+                                   continue along their tangent, and a generated fossa is
+                                   swept to it + 6 mm; 0 = default: x_ATS + x_ATC + x_PP
+                                   (the domain of 001 Eq. 4.1), or 15 for LINE and CUBIC
+                                   (001 Sec. 4.2.2: 15 mm of condyle travel at most);
+                                   PIECEWISE: 0 or >= x_ats_mm */
+  jaw_path_posterior posterior; /* X < 0 (LINE, CUBIC, PIECEWISE; PHANTOM is symmetric) */
 } jaw_condylar_path_def;
 
 /* Presets of condylar_slopes.csv: kind "slope_group" with name RG, CG or TG
@@ -77,10 +88,14 @@ double jaw_condylar_path_z(const jaw_condylar_path_def *p, double x_mm, double *
 /* Forward extent (length_mm, or its default), mm. */
 double jaw_condylar_path_length(const jaw_condylar_path_def *p);
 /* Signed distance (mm) from the point (x_mm, z_mm) of the path frame to the
- * path curve: > 0 below the path (the free side, where the condyle centre may
- * be), < 0 above it. foot (may be NULL) gets the nearest path point (X, Z);
+ * path: > 0 below the path (the free side, where the condyle centre may be),
+ * < 0 above it. foot (may be NULL) gets the nearest path point (X, Z);
  * normal (may be NULL) the unit direction (X, Z) from the path into the free
- * side at that point (down and backwards on a descending path). */
+ * side (down and backwards on a descending path). Where a mirrored posterior
+ * wall meets a descending path at X = 0 (a ridge of the fossa roof) the free
+ * side is the intersection of the two sides' half-planes: the distance is the
+ * smaller of the two, each measured to its side's tangent at the ridge when
+ * its nearest point is the ridge. */
 double jaw_condylar_path_distance(const jaw_condylar_path_def *p, double x_mm, double z_mm,
                                   double foot[2], double normal[2]);
 

@@ -104,7 +104,7 @@ static int parse_numbers(const char *s, double *v, int max) {
     if (end == s || n >= max || !isfinite(x)) return -1;
     v[n++] = x;
     s = end;
-    if (*s == ',')
+    if (*s == ',' && s[1])
       ++s;
     else if (*s)
       return -1;
@@ -122,6 +122,7 @@ int jaw_condylar_path_parse(const char *spec, jaw_condylar_path_def *out) {
   memcpy(kind, spec, kl);
   kind[kl] = 0;
   const char *rest = colon + 1;
+  if (!rest[0]) return -1;
   if (jaw_condylar_path_preset(kind, rest, out) == 0) return 0;
   double v[4];
   int n = parse_numbers(rest, v, 4);
@@ -227,11 +228,22 @@ static double piece_z(const jaw_condylar_path_def *p, int piece, double x, doubl
   return zl + *dz * (x - L);
 }
 
+/* Mirrored behind the rest position? */
+static int mirrored(const jaw_condylar_path_def *p) {
+  return p->kind != JAW_PATH_PHANTOM && p->posterior == JAW_PATH_POSTERIOR_MIRROR;
+}
+
+/* Smooth piece of the forward path at x (PIECEWISE: 1 from the corner on). */
+static int piece_at(const jaw_condylar_path_def *p, double x) {
+  return p->kind == JAW_PATH_PIECEWISE && x >= p->x_ats_mm;
+}
+
 double jaw_condylar_path_z(const jaw_condylar_path_def *p, double x_mm, double *dz, double *ddz) {
   double d, dd;
-  int piece = p->kind == JAW_PATH_PIECEWISE && x_mm >= p->x_ats_mm;
-  double z = piece_z(p, piece, x_mm, &d, &dd);
-  if (dz) *dz = d;
+  int back = mirrored(p) && x_mm < 0;
+  double x = back ? -x_mm : x_mm;
+  double z = piece_z(p, piece_at(p, x), x, &d, &dd);
+  if (dz) *dz = back ? -d : d;
   if (ddz) *ddz = dd;
   return z;
 }
@@ -268,18 +280,21 @@ static double piece_nearest(const jaw_condylar_path_def *p, int piece, double lo
   return (x - X) * (x - X) + (z - Z) * (z - Z);
 }
 
-double jaw_condylar_path_distance(const jaw_condylar_path_def *p, double x_mm, double z_mm,
-                                  double foot[2], double normal[2]) {
-  /* nearest point over the smooth pieces */
+/* One constraint from the pieces of the forward path over [lo, inf): the
+ * nearest point; the gap is the signed distance to it, or (plane_at_lo and
+ * the nearest point is lo) the distance to the tangent at lo. */
+static void group_constraint(const jaw_condylar_path_def *p, double lo, int plane_at_lo, double X,
+                             double Z, double *gap, double foot[2], double normal[2]) {
   int npieces = p->kind == JAW_PATH_PIECEWISE ? 2 : 1, best_piece = 0;
-  double best = INFINITY, xf = x_mm;
+  double best = INFINITY, xf = X;
   for (int k = 0; k < npieces; ++k) {
-    double lo = -INFINITY, hi = INFINITY, xk;
+    double a = lo, b = INFINITY, xk;
     if (p->kind == JAW_PATH_PIECEWISE) {
-      if (k == 0) hi = p->x_ats_mm;
-      if (k == 1) lo = p->x_ats_mm;
+      if (k == 0) b = p->x_ats_mm;
+      if (k == 1) a = p->x_ats_mm > lo ? p->x_ats_mm : lo;
     }
-    double d2 = piece_nearest(p, k, lo, hi, x_mm, z_mm, &xk);
+    if (b < a) continue;
+    double d2 = piece_nearest(p, k, a, b, X, Z, &xk);
     if (d2 < best) {
       best = d2;
       xf = xk;
@@ -287,19 +302,60 @@ double jaw_condylar_path_distance(const jaw_condylar_path_def *p, double x_mm, d
     }
   }
   double dz, ddz, zf = piece_z(p, best_piece, xf, &dz, &ddz);
-  double d = sqrt(best);
-  /* the free side is below the path at the point's own X */
-  double sign = z_mm <= jaw_condylar_path_z(p, x_mm, NULL, NULL) ? 1.0 : -1.0;
-  double nx, nz;
-  if (d > 1e-9) {
-    nx = sign * (x_mm - xf) / d;
-    nz = sign * (z_mm - zf) / d;
-  } else {
-    double len = sqrt(1 + dz * dz);
-    nx = dz / len;
-    nz = -1 / len;
+  double len = sqrt(1 + dz * dz), nx = dz / len, nz = -1 / len; /* curve normal, free side */
+  double ex = X - xf, ez = Z - zf, d = sqrt(best);
+  foot[0] = xf, foot[1] = zf;
+  if (plane_at_lo && xf == lo) {
+    *gap = ex * nx + ez * nz;
+    normal[0] = nx, normal[1] = nz;
+    return;
   }
-  if (foot) foot[0] = xf, foot[1] = zf;
-  if (normal) normal[0] = nx, normal[1] = nz;
-  return sign * d;
+  double sign = ex * nx + ez * nz >= 0 ? 1.0 : -1.0;
+  *gap = sign * d;
+  if (d > 1e-9) nx = sign * ex / d, nz = sign * ez / d;
+  normal[0] = nx, normal[1] = nz;
+}
+
+int jaw_path_constraints(const jaw_condylar_path_def *p, double x_mm, double z_mm, double gap[2],
+                         double foot[2][2], double normal[2][2]) {
+  if (!mirrored(p)) {
+    group_constraint(p, -INFINITY, 0, x_mm, z_mm, &gap[0], foot[0], normal[0]);
+    return 1;
+  }
+  /* forward path over X >= 0 and its mirror image over X <= 0 */
+  double dz0, ddz0;
+  piece_z(p, 0, 0.0, &dz0, &ddz0);
+  int ridge = dz0 < 0; /* a descending path: the two sides meet in a ridge, both hold */
+  group_constraint(p, 0.0, ridge, x_mm, z_mm, &gap[0], foot[0], normal[0]);
+  group_constraint(p, 0.0, ridge, -x_mm, z_mm, &gap[1], foot[1], normal[1]);
+  foot[1][0] = -foot[1][0];
+  normal[1][0] = -normal[1][0];
+  if (ridge) return 2;
+  /* a valley or a smooth joint: only the nearer side counts */
+  double d0 = hypot(x_mm - foot[0][0], z_mm - foot[0][1]);
+  double d1 = hypot(x_mm - foot[1][0], z_mm - foot[1][1]);
+  if (d1 < d0) {
+    gap[0] = gap[1];
+    memcpy(foot[0], foot[1], sizeof(foot[0]));
+    memcpy(normal[0], normal[1], sizeof(normal[0]));
+  }
+  return 1;
+}
+
+double jaw_condylar_path_distance(const jaw_condylar_path_def *p, double x_mm, double z_mm,
+                                  double foot[2], double normal[2]) {
+  double g[2], f[2][2], n[2][2];
+  int nc = jaw_path_constraints(p, x_mm, z_mm, g, f, n);
+  int k = nc == 2 && g[1] < g[0];
+  if (nc == 2 && g[0] < 0 && g[1] < 0) {
+    /* outside both sides of the ridge: the distance to the nearer side's curve */
+    double d0 = hypot(x_mm - f[0][0], z_mm - f[0][1]), d1 = hypot(x_mm - f[1][0], z_mm - f[1][1]);
+    k = d1 < d0;
+    double d = k ? d1 : d0;
+    if (d > 1e-9) n[k][0] = (f[k][0] - x_mm) / d, n[k][1] = (f[k][1] - z_mm) / d;
+    g[k] = -d;
+  }
+  if (foot) foot[0] = f[k][0], foot[1] = f[k][1];
+  if (normal) normal[0] = n[k][0], normal[1] = n[k][1];
+  return g[k];
 }

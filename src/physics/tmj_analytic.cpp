@@ -2,14 +2,18 @@
 // unilateral contact constraints solved with the mesh contacts.
 #include "physics/tmj_analytic.h"
 
+extern "C" {
+#include "core/condylar_path.h"
+}
+
 #include <cmath>
 #include <cstring>
 
 namespace {
 
-// Contact slots of a joint's manifold.
+// Contact slots of a joint's manifold: the path (two at a ridge), the wall.
 constexpr int kPath = 0;
-constexpr int kWall = 1;
+constexpr int kWall = 2;
 
 // One frictionless speculative contact: the body's point `local` (principal
 // frame) at world `onA`, the fixed side at `onB`, normal out of the fixed side.
@@ -57,17 +61,20 @@ void JawTmjAnalytic::generate() {
     const btVector3 local(d.local_mm[0], d.local_mm[1], d.local_mm[2]);
     const btVector3 rest(d.rest_mm[0], d.rest_mm[1], d.rest_mm[2]);
     const btVector3 c = T * local;
-    // the path surface: nearest point of the path curve in the joint's sagittal plane
-    double foot[2], n2[2];
-    double gap = jaw_condylar_path_distance(&d.path, c.x() - rest.x(), c.z() - rest.z(), foot, n2);
-    const btVector3 normal(n2[0], 0, n2[1]);
-    res.gap_mm = gap;
-    res.penetration_mm = gap < 0 ? -gap : 0;
-    for (int k = 0; k < 3; ++k)
-      res.normal[k] = normal[k];
-    if (gap < d.margin_mm) {
-      btVector3 onB(rest.x() + foot[0], c.y(), rest.z() + foot[1]);
-      add_contact(m, local, c, onB, normal, gap, prev_impulse_[j][kPath], kPath);
+    // the path surface: tangent planes at the nearest path points in the joint's sagittal plane
+    const double X = c.x() - rest.x(), Z = c.z() - rest.z();
+    double gaps[2], foot[2][2], n2[2][2];
+    int nc = jaw_path_constraints(&d.path, X, Z, gaps, foot, n2);
+    res.gap_mm = jaw_condylar_path_distance(&d.path, X, Z, nullptr, nullptr);
+    res.penetration_mm = res.gap_mm < 0 ? -res.gap_mm : 0;
+    for (int i = 0; i < nc; ++i) {
+      const btVector3 normal(n2[i][0], 0, n2[i][1]);
+      if (i == 0 || gaps[i] < gaps[0])
+        for (int k = 0; k < 3; ++k)
+          res.normal[k] = normal[k];
+      if (gaps[i] >= d.margin_mm) continue;
+      btVector3 onB(rest.x() + foot[i][0], c.y(), rest.z() + foot[i][1]);
+      add_contact(m, local, c, onB, normal, gaps[i], prev_impulse_[j][kPath + i], kPath + i);
     }
     // the medial wall: a plane through the rest centre moved medially by the clearance
     if (d.medial_wall) {
@@ -94,7 +101,8 @@ void JawTmjAnalytic::readback(double dt, const btVector3 &com) {
     jaw_world_tmj_result &res = results_[j];
     btVector3 F(0, 0, 0), M(0, 0, 0);
     int active = 0;
-    prev_impulse_[j][kPath] = prev_impulse_[j][kWall] = 0;
+    for (double &p : prev_impulse_[j])
+      p = 0;
     const btPersistentManifold *m = manifold_[j];
     for (int k = 0; k < m->getNumContacts(); ++k) {
       const btManifoldPoint &cp = m->getContactPoint(k);

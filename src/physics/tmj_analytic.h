@@ -10,8 +10,9 @@ extern "C" {
 }
 
 // The two joints' constraints: each substep, one contact against the tangent
-// of the path at the point nearest the condyle centre (and one against the
-// medial wall), in one persistent manifold per joint that goes to Bullet's
+// of the path at the point nearest the condyle centre (two where a mirrored
+// posterior wall meets the slope in a ridge, and one against the medial
+// wall), in one persistent manifold per joint that goes to Bullet's
 // sequential-impulse solver with the mesh contacts. Contacts only push, so
 // the condyle can lift off the path.
 class JawTmjAnalytic {
@@ -38,7 +39,7 @@ private:
   jaw_world_tmj_def defs_[2];
   btRigidBody *body_;
   btPersistentManifold *manifold_[2];
-  double prev_impulse_[2][2]; // warm start: [joint][path, wall]
+  double prev_impulse_[2][3]; // warm start: [joint][path, path at a ridge, wall]
   jaw_world_tmj_result results_[2];
 };
 
