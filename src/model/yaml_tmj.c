@@ -10,13 +10,16 @@ static const char *const tmj_keys[] = {
     "left", "right", NULL};
 static const char *const path_keys[] = {"kind",    "name",      "angle_deg", "a",        "b",
                                         "c",       "d",         "alpha_deg", "x_ats_mm", "x_atc_mm",
-                                        "x_pp_mm", "length_mm", NULL};
+                                        "x_pp_mm", "length_mm", "posterior", NULL};
 /* Path kinds as written; the keys each accepts besides kind, name and length_mm. */
 static const char *const path_kinds[] = {"line",      "cubic",   "slope_group",
                                          "piecewise", "phantom", NULL};
-static const char *const line_keys[] = {"angle_deg", NULL};
-static const char *const cubic_keys[] = {"a", "b", "c", "d", NULL};
-static const char *const slope_keys[] = {"alpha_deg", "x_ats_mm", "x_atc_mm", "x_pp_mm", NULL};
+static const char *const line_keys[] = {"angle_deg", "posterior", NULL};
+static const char *const cubic_keys[] = {"a", "b", "c", "d", "posterior", NULL};
+static const char *const slope_keys[] = {"alpha_deg", "x_ats_mm",  "x_atc_mm",
+                                         "x_pp_mm",   "posterior", NULL};
+static const char *const phantom_keys[] = {"alpha_deg", "x_ats_mm", "x_atc_mm", "x_pp_mm", NULL};
+static const char *const posterior_names[] = {"mirror", "extend", NULL};
 static const char *const mode_names[] = {"mesh", "analytic", NULL};
 static const char *const fossa_names[] = {"file", "generate", NULL};
 static const char *const bool_names[] = {"false", "true", NULL};
@@ -46,7 +49,7 @@ static void load_path(jaw_yctx *c, yaml_node_t *node, jaw_condylar_path_def *out
   yaml_node_t *vk = jaw_ymap_need(c, &m, "kind", "path");
   int kind;
   if (!vk || !jaw_y_enum(c, vk, "kind", path_kinds, &kind)) return;
-  const char *const *extra[] = {line_keys, cubic_keys, slope_keys, slope_keys, slope_keys};
+  const char *const *extra[] = {line_keys, cubic_keys, slope_keys, slope_keys, phantom_keys};
   for (int i = 0; i < m.n; ++i) {
     const char *k = jaw_y_text(m.key[i]);
     if (strcmp(k, "kind") && strcmp(k, "name") && strcmp(k, "length_mm") &&
@@ -88,6 +91,10 @@ static void load_path(jaw_yctx *c, yaml_node_t *node, jaw_condylar_path_def *out
   tmj_num(c, &m, "x_atc_mm", 0, &p.x_atc_mm);
   tmj_num(c, &m, "x_pp_mm", 0, &p.x_pp_mm);
   tmj_num(c, &m, "length_mm", 1, &p.length_mm);
+  yaml_node_t *vp = jaw_ymap_get(&m, "posterior");
+  int post;
+  if (vp && jaw_y_enum(c, vp, "posterior", posterior_names, &post))
+    p.posterior = (jaw_path_posterior)post;
   jaw_error e;
   jaw_error_clear(&e);
   if (jaw_condylar_path_check(&p, &e) != JAW_OK) {
