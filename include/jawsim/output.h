@@ -106,6 +106,16 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *swe
 jaw_status jaw_pressure_map_write(const jaw_model *model, const jaw_sim *sim, int pair,
                                   const char *path, double *max_MPa, jaw_error *err);
 
+/* ---- Added (issue 4): comparison of runs (src/output/plot.c) ----
+ * Read DIR/trace.csv of n (1..JAW_PLOT_MAX_COMPARE) results directories and
+ * write `svg_path`: the sagittal (x-z) paths of the incisal point and of the
+ * left condyle of every run, one colour per run, labelled labels[i] (NULL:
+ * the directory), equal axis scales, mm; `title` on top (NULL: a default).
+ * Written atomically. */
+#define JAW_PLOT_MAX_COMPARE 4
+jaw_status jaw_plot_compare(const char *svg_path, int n, const char *const *dirs,
+                            const char *const *labels, const char *title, jaw_error *err);
+
 #ifdef __cplusplus
 }
 #endif

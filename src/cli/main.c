@@ -14,8 +14,14 @@ static void usage(FILE *f) {
       "  jawsim run MODEL.yaml -o DIR     run a model; writes DIR/trace.csv, muscles.csv,\n"
       "                                   contacts.csv, ligaments.csv, summary.json\n"
       "  jawsim validate MODEL.yaml       check a model file and its meshes; lists every problem\n"
-      "  jawsim phantom -o DIR [--triangles N] [--slope RG|CG|TG]\n"
-      "                                   write the default anatomy meshes (PLY)\n"
+      "  jawsim phantom -o DIR [--triangles N] [--slope RG|CG|TG] [--path SPEC]\n"
+      "                                   write the default anatomy meshes (PLY); --path: fossae\n"
+      "                                   following a condylar path: RG|CG|TG (001 Eq. 4.1),\n"
+      "                                   line:DEG, cubic:A,B,C,D, cubic:wen|artisynth,\n"
+      "                                   piecewise:ALPHA,X_ATS,X_PP[,X_ATC], phantom:RG|CG|TG\n"
+      "  jawsim plot DIR                  SVG plots of a run's results\n"
+      "  jawsim plot --compare OUT.svg [--title TEXT] LABEL=DIR ...\n"
+      "                                   sagittal incisal and condyle paths of up to 4 runs\n"
       "  jawsim --version | --help\n",
       JAWSIM_VERSION);
 }
@@ -159,9 +165,44 @@ static int cmd_validate(int argc, char **argv) {
   return rc;
 }
 
+/* jawsim plot --compare OUT.svg [--title TEXT] LABEL=DIR ... */
+static int cmd_plot_compare(int argc, char **argv) {
+  const char *out = argv[0], *title = NULL, *dirs[JAW_PLOT_MAX_COMPARE];
+  char labels[JAW_PLOT_MAX_COMPARE][64];
+  const char *lab[JAW_PLOT_MAX_COMPARE];
+  int n = 0;
+  for (int i = 1; i < argc; ++i) {
+    if (!strcmp(argv[i], "--title") && i + 1 < argc) {
+      title = argv[++i];
+      continue;
+    }
+    const char *eq = strchr(argv[i], '=');
+    if (n >= JAW_PLOT_MAX_COMPARE || !eq || eq == argv[i] || (size_t)(eq - argv[i]) >= 64) {
+      fprintf(stderr, "jawsim plot --compare: want 1..%d LABEL=DIR arguments, got '%s'\n",
+              JAW_PLOT_MAX_COMPARE, argv[i]);
+      return 2;
+    }
+    snprintf(labels[n], sizeof(labels[n]), "%.*s", (int)(eq - argv[i]), argv[i]);
+    lab[n] = labels[n];
+    dirs[n++] = eq + 1;
+  }
+  jaw_error err;
+  jaw_error_clear(&err);
+  if (n == 0 || jaw_plot_compare(out, n, dirs, lab, title, &err) != JAW_OK) {
+    if (n == 0)
+      fprintf(stderr, "usage: jawsim plot --compare OUT.svg [--title TEXT] LABEL=DIR ...\n");
+    else
+      print_error(&err);
+    return n == 0 ? 2 : 1;
+  }
+  printf("plot: %s\n", out);
+  return 0;
+}
+
 static int cmd_plot(int argc, char **argv) {
+  if (argc >= 2 && !strcmp(argv[0], "--compare")) return cmd_plot_compare(argc - 1, argv + 1);
   if (argc != 1) {
-    fprintf(stderr, "usage: jawsim plot DIR\n");
+    fprintf(stderr, "usage: jawsim plot DIR | jawsim plot --compare OUT.svg LABEL=DIR ...\n");
     return 2;
   }
   jaw_error err;
@@ -260,9 +301,30 @@ static int cmd_sweep(int argc, char **argv) {
   return rc;
 }
 
+/* Replace both fossae of a phantom by fossae following `path` (10 % of the budget each). */
+static jaw_status phantom_path_fossae(jaw_phantom *p, const jaw_condylar_path_def *path,
+                                      int triangles, jaw_error *err) {
+  const double left[3] = {0, 45.425, 0}, right[3] = {0, -45.425, 0};
+  jaw_mesh *l = NULL, *r = NULL;
+  int budget = (int)((long long)triangles * 10 / 100);
+  jaw_status st = jaw_phantom_fossa_generate(path, left, budget, &l, err);
+  if (st == JAW_OK) st = jaw_phantom_fossa_generate(path, right, budget, &r, err);
+  if (st != JAW_OK) {
+    jaw_mesh_destroy(l);
+    return st;
+  }
+  jaw_mesh_destroy(p->fossa_left);
+  jaw_mesh_destroy(p->fossa_right);
+  p->fossa_left = l;
+  p->fossa_right = r;
+  return JAW_OK;
+}
+
 static int cmd_phantom(int argc, char **argv) {
   jaw_phantom_def pd = jaw_phantom_def_default();
   const char *out = NULL;
+  jaw_condylar_path_def path;
+  int has_path = 0;
   for (int i = 0; i < argc; ++i) {
     if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
       out = argv[++i];
@@ -281,20 +343,32 @@ static int cmd_phantom(int argc, char **argv) {
         fprintf(stderr, "jawsim phantom: --slope wants RG, CG or TG, got '%s'\n", argv[i]);
         return 2;
       }
+    } else if (!strcmp(argv[i], "--path") && i + 1 < argc) {
+      if (jaw_condylar_path_parse(argv[++i], &path) != 0) {
+        fprintf(stderr,
+                "jawsim phantom: --path wants RG|CG|TG, line:DEG, cubic:A,B,C,D, cubic:wen, "
+                "piecewise:ALPHA,X_ATS,X_PP[,X_ATC] or phantom:CG, got '%s'\n",
+                argv[i]);
+        return 2;
+      }
+      has_path = 1;
     } else {
       fprintf(stderr, "jawsim phantom: unknown argument '%s'\n", argv[i]);
       return 2;
     }
   }
   if (!out) {
-    fprintf(stderr, "usage: jawsim phantom -o DIR [--triangles N] [--slope RG|CG|TG]\n");
+    fprintf(stderr,
+            "usage: jawsim phantom -o DIR [--triangles N] [--slope RG|CG|TG] [--path SPEC]\n");
     return 2;
   }
   jaw_error err;
   jaw_error_clear(&err);
   jaw_phantom p;
   memset(&p, 0, sizeof(p));
-  if (jaw_phantom_generate(&pd, &p, &err) != JAW_OK || jaw_phantom_write(&p, out, &err) != JAW_OK) {
+  if (jaw_phantom_generate(&pd, &p, &err) != JAW_OK ||
+      (has_path && phantom_path_fossae(&p, &path, pd.triangles, &err) != JAW_OK) ||
+      jaw_phantom_write(&p, out, &err) != JAW_OK) {
     print_error(&err);
     jaw_phantom_free(&p);
     return 1;

@@ -1,5 +1,6 @@
 /* jaw_plot_results: read trace.csv and contacts.csv of a results directory
- * and write self-contained SVG plots (incisal_path.svg, forces.svg). */
+ * and write self-contained SVG plots (incisal_path.svg, forces.svg);
+ * jaw_plot_compare: the sagittal paths of several runs in one SVG. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -877,5 +878,99 @@ jaw_status jaw_plot_results(const char *dir, jaw_error *err) {
       unlink(tmp[i]);
   csv_free(&tr);
   csv_free(&ct);
+  return st;
+}
+
+/* ---------------------------------------------------------------- comparison */
+
+#if JAW_PLOT_MAX_COMPARE > PLOT_MAX_SERIES
+#error "a comparison panel holds one series per run"
+#endif
+
+/* Series colours of compared runs. */
+static const char *const k_compare_colors[JAW_PLOT_MAX_COMPARE] = {C_LEFT, C_INCISAL, C_RIGHT,
+                                                                   C_OPEN};
+
+/* Panels of a comparison: incisal and left-condyle sagittal paths of every run. */
+static jaw_status plot_compare(FILE *f, int n, const csv_table *tr, const char *const *labels,
+                               const char *title) {
+  double *col[JAW_PLOT_MAX_COMPARE][4];
+  int ok = 1;
+  static const int cols[4] = {TR_IX, TR_IZ, TR_LX, TR_LZ};
+  for (int r = 0; r < n; ++r)
+    for (int k = 0; k < 4; ++k)
+      ok &= (col[r][k] = table_column(&tr[r], cols[k])) != NULL;
+  jaw_status st = JAW_ERR_NOMEM;
+  if (ok) {
+    const double W = 1100, H = 560;
+    plot_panel p[2];
+    memset(p, 0, sizeof(p));
+    for (int i = 0; i < 2; ++i) {
+      p[i].left = 80 + i * (457 + 80);
+      p[i].top = 76;
+      p[i].width = 457;
+      p[i].height = H - 76 - 64;
+      p[i].mark_start = 1;
+      p[i].nseries = n;
+      p[i].xlabel = "x, anterior (mm)";
+      p[i].ylabel = "z, superior (mm)";
+      for (int r = 0; r < n; ++r)
+        p[i].s[r] = (plot_series){labels[r],
+                                  k_compare_colors[r],
+                                  r % 2 ? "8 5" : NULL,
+                                  col[r][2 * i],
+                                  col[r][2 * i + 1],
+                                  tr[r].rows,
+                                  0};
+    }
+    p[0].title = "Incisal point, sagittal (x\xe2\x80\x93z)";
+    p[1].title = "Left condyle, sagittal (x\xe2\x80\x93z)";
+    panels_fit_equal(p, 2);
+    st = svg_write(f, W, H, title ? title : "Sagittal paths of the compared runs", p, 2);
+  }
+  for (int r = 0; r < n; ++r)
+    for (int k = 0; k < 4; ++k)
+      free(col[r][k]);
+  return st;
+}
+
+jaw_status jaw_plot_compare(const char *svg_path, int n, const char *const *dirs,
+                            const char *const *labels, const char *title, jaw_error *err) {
+  if (!svg_path || !dirs || n < 1 || n > JAW_PLOT_MAX_COMPARE)
+    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
+                         "plot compare: 1..%d results directories and an output file",
+                         JAW_PLOT_MAX_COMPARE);
+  char tmp[PLOT_PATH_LEN];
+  int len = snprintf(tmp, sizeof(tmp), "%s.tmp.%ld", svg_path, (long)getpid());
+  if (len < 0 || len >= (int)sizeof(tmp))
+    return jaw_error_set(err, JAW_ERR_INVALID, svg_path, -1, -1, "plot: output path too long");
+  csv_table tr[JAW_PLOT_MAX_COMPARE];
+  const char *lab[JAW_PLOT_MAX_COMPARE];
+  jaw_status st = JAW_OK;
+  int nread = 0;
+  for (int r = 0; r < n && st == JAW_OK; ++r) {
+    char in[PLOT_PATH_LEN];
+    snprintf(in, sizeof(in), "%s/trace.csv", dirs[r]);
+    st = csv_read(in, k_trace_cols, TR_N, &tr[r], err);
+    if (st == JAW_OK) nread++;
+    lab[r] = labels && labels[r] ? labels[r] : dirs[r];
+  }
+  if (st == JAW_OK) {
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+      st = jaw_error_set(err, JAW_ERR_IO, tmp, -1, -1, "cannot write: %s", strerror(errno));
+    } else {
+      st = plot_compare(f, n, tr, lab, title);
+      if (st != JAW_OK) jaw_error_set(err, st, svg_path, -1, -1, "plot: out of memory");
+      int bad = ferror(f) != 0;
+      bad |= fclose(f) != 0;
+      if (st == JAW_OK && bad) st = jaw_error_set(err, JAW_ERR_IO, tmp, -1, -1, "write failed");
+      if (st == JAW_OK && rename(tmp, svg_path) != 0)
+        st = jaw_error_set(err, JAW_ERR_IO, svg_path, -1, -1, "cannot rename: %s", strerror(errno));
+      if (st != JAW_OK) unlink(tmp);
+    }
+  }
+  for (int r = 0; r < nread; ++r)
+    csv_free(&tr[r]);
   return st;
 }
