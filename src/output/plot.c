@@ -720,6 +720,17 @@ static double *table_norm(const csv_table *t, int c, double *peak) {
   return v;
 }
 
+/* Two side-by-side panels (457 px wide, 80 px margins) of an SVG H px high, cleared. */
+static void panels_side_by_side(plot_panel p[2], double H) {
+  memset(p, 0, 2 * sizeof(*p));
+  for (int i = 0; i < 2; ++i) {
+    p[i].left = 80 + i * (457 + 80);
+    p[i].top = 76;
+    p[i].width = 457;
+    p[i].height = H - 76 - 64;
+  }
+}
+
 /* Panels of incisal_path.svg: sagittal (x-z) and frontal (y-z). */
 static jaw_status plot_paths(FILE *f, const csv_table *tr) {
   enum { NCOL = 9 };
@@ -731,17 +742,13 @@ static jaw_status plot_paths(FILE *f, const csv_table *tr) {
   if (ok) {
     const double W = 1100, H = 560;
     plot_panel p[2];
-    memset(p, 0, sizeof(p));
+    panels_side_by_side(p, H);
     static const char *names[3] = {"incisal point", "left condyle", "right condyle"};
     static const char *colors[3] = {C_INCISAL, C_LEFT, C_RIGHT};
     static const char *dashes[3] = {NULL, NULL, "8 5"};
     /* a wide left and a narrow right condyle stay visible where they overlap */
     static const double widths[3] = {0, 4.2, 1.6};
     for (int i = 0; i < 2; ++i) {
-      p[i].left = 80 + i * (457 + 80);
-      p[i].top = 76;
-      p[i].width = 457;
-      p[i].height = H - 76 - 64;
       p[i].mark_start = 1;
       p[i].nseries = 3;
       p[i].ylabel = "z, superior (mm)";
@@ -799,14 +806,9 @@ static jaw_status plot_forces(FILE *f, const csv_table *tr, const csv_table *ct)
     snprintf(lab[3], sizeof(lab[3]), "incisal opening (max %s mm)", num);
     const double W = 1100, H = 500;
     plot_panel p[2];
-    memset(p, 0, sizeof(p));
-    for (int i = 0; i < 2; ++i) {
-      p[i].left = 80 + i * (457 + 80);
-      p[i].top = 76;
-      p[i].width = 457;
-      p[i].height = H - 76 - 64;
+    panels_side_by_side(p, H);
+    for (int i = 0; i < 2; ++i)
       p[i].xlabel = "time (s)";
-    }
     p[0].title = "Contact force magnitudes";
     p[0].ylabel = "force (N)";
     p[0].nseries = 3;
@@ -904,12 +906,8 @@ static jaw_status plot_compare(FILE *f, int n, const csv_table *tr, const char *
   if (ok) {
     const double W = 1100, H = 560;
     plot_panel p[2];
-    memset(p, 0, sizeof(p));
+    panels_side_by_side(p, H);
     for (int i = 0; i < 2; ++i) {
-      p[i].left = 80 + i * (457 + 80);
-      p[i].top = 76;
-      p[i].width = 457;
-      p[i].height = H - 76 - 64;
       p[i].mark_start = 1;
       p[i].nseries = n;
       p[i].xlabel = "x, anterior (mm)";
