@@ -9,8 +9,7 @@
 #define assert_near(a, b, tol)                                                                     \
   do {                                                                                             \
     double a_ = (a), b_ = (b), t_ = (tol);                                                         \
-    if (!(fabs(a_ - b_) <= t_))                                                                    \
-      fail_msg("%s = %.17g, expected %.17g +- %g", #a, a_, b_, t_);                                \
+    if (!(fabs(a_ - b_) <= t_)) fail_msg("%s = %.17g, expected %.17g +- %g", #a, a_, b_, t_);      \
   } while (0)
 
 #endif

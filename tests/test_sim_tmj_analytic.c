@@ -140,8 +140,8 @@ static void check_task(const char *name, const char *base, const char *path_yaml
                 "condyle forward %.1f mm, final incisal offset %.3f mm\n",
                 name, r.max_err_contact, r.contact_steps, 2 * r.steps, r.min_normal_N, r.max_gap,
                 r.peak_force_N, r.max_opening, r.max_forward, r.final_offset);
-  assert_true(r.max_opening > 20); /* the task really opens */
-  assert_true(r.max_forward > 5);  /* and the condyles travel along the path */
+  assert_true(r.max_opening > 20);    /* the task really opens */
+  assert_true(r.max_forward > 5);     /* and the condyles travel along the path */
   assert_true(r.contact_steps > 100); /* joint-steps under load */
   assert_true(r.max_err_contact <= PATH_TOL_MM);
   assert_true(r.min_normal_N >= 0); /* never pulls */

@@ -55,7 +55,7 @@ static void check_path(const char *kind, const char *name, double corner, double
   jaw_mesh_analyze(m, &rep);
   assert_true(rep.closed && rep.oriented && !rep.inverted); /* a closed solid */
   jaw_sdf *sdf = NULL;
-  assert_int_equal(jaw_sdf_build(m, 0.2, 0.6, &sdf, &err), JAW_OK);
+  assert_int_equal(jaw_sdf_build(m, 0.25, 0.6, &sdf, &err), JAW_OK);
   double L = jaw_condylar_path_length(&p), lo = INFINITY, hi = -INFINITY, worst_corner = 0;
   for (double s = 0; s <= L + 1e-9; s += 0.25) {
     double c[3] = {s, CONDYLE_Y, jaw_condylar_path_z(&p, s, NULL, NULL)};
