@@ -7,11 +7,15 @@
 # Writes out/slopes/<mode>_<group>/ (model.yaml and the run's results),
 # out/slopes/slopes.csv (maximum opening per slope and mode) and the traces
 # compared in out/slopes/analytic_paths.svg and out/slopes/mesh_paths.svg.
+# SOLVER=bullet runs them with Bullet's contact solver instead of the default
+# implicit one (into out/slopes_bullet/).
 # Run from the repository root after building.
 set -eu
 cd "$(dirname "$0")/.."
 JAWSIM="${JAWSIM:-./build/jawsim}"
+SOLVER="${SOLVER:-implicit}"
 OUT=out/slopes
+[ "$SOLVER" = implicit ] || OUT="out/slopes_$SOLVER"
 ROOT=$(pwd)
 mkdir -p "$OUT"
 # one number of a run's summary.json
@@ -28,8 +32,8 @@ for mode in analytic mesh; do
     else
       tmj="{mode: mesh, fossa: generate, path: $path}"
     fi
-    printf 'include: %s/examples/opening.yaml\nname: opening_%s_%s\ntmj: %s\n' \
-      "$ROOT" "$mode" "$g" "$tmj" >"$d/model.yaml"
+    printf 'include: %s/examples/opening.yaml\nname: opening_%s_%s\ntmj: %s\ncontact: {solver: %s}\n' \
+      "$ROOT" "$mode" "$g" "$tmj" "$SOLVER" >"$d/model.yaml"
     "$JAWSIM" run "$d/model.yaml" -o "$d" >"$d/run.log"
     case $g in RG) a=47.25 ;; CG) a=30.42 ;; TG) a=18.28 ;; esac
     echo "$mode,$g,$a,$(num "$d" max_opening_mm),$(num "$d" max_condyle_forward_mm),$(num "$d" peak_tmj_force_left_N)" >>"$CSV"

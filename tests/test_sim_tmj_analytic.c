@@ -1,10 +1,13 @@
-/* The analytic TMJ on the default anatomy with real Bullet: on the open/close
- * task and the opening task each condyle centre stays on its path (003's
- * line, the phantom's profile, the ArtiSynth and Wen cubics, 001's CG slope
- * with its corner) within 0.05 mm while the joint carries force,
- * the joint only pushes, it lifts off when the mandible is pulled away, and
- * the medial wall stops medial condyle motion. Model files are written to a
- * temporary directory and include the project's examples. */
+/* The analytic TMJ on the default anatomy with the default (implicit) contact
+ * solver, where each joint constraint is a one-sided spring row of the
+ * implicit solve: on the open/close task and the opening task each condyle
+ * centre stays on its path (003's line, the phantom's profile, the ArtiSynth
+ * and Wen cubics, 001's CG slope with its corner) within 0.05 mm while the
+ * joint carries force, the joint only pushes, it lifts off when the mandible
+ * is pulled away, and the medial wall stops medial condyle motion. In a held
+ * clench the forces balance, a rigid joint sinks as its stiffness says (far
+ * below 0.05 mm) and an exponential one follows seed 004's law. The same
+ * tasks with Bullet's solver: test_sim_tmj_bullet.c. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -16,222 +19,118 @@
 
 #include <cmocka.h>
 
-#include "assert_near.h"
-#include "jawsim/jawsim.h"
-#include "model/contact_data.h"
-#include "sim_util.h"
-
-/* Contact tolerance of the issue: the centre stays on the path within this, mm. */
-#define PATH_TOL_MM 0.05
-/* A joint carries force above this normal force, N (below: solver round-off
- * on a speculative contact inside the margin). */
-#define LOADED_N 1e-3
-
-static char g_dir[256];
-
-static int setup(void **state) {
-  (void)state;
-  snprintf(g_dir, sizeof(g_dir), "/tmp/jaw_tmj_analytic_XXXXXX");
-  return mkdtemp(g_dir) ? 0 : -1;
-}
-
-static int teardown(void **state) {
-  (void)state;
-  rm_rf(g_dir);
-  return 0;
-}
-
-/* Write DIR/<name>.yaml including examples/<base> plus `extra` lines; load it. */
-static jaw_model *load_variant(const char *name, const char *base, const char *extra) {
-  char path[512];
-  snprintf(path, sizeof(path), "%s/%s.yaml", g_dir, name);
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  fprintf(f, "include: %s/examples/%s\nname: %s\n%s\n", JAW_SOURCE_DIR, base, name, extra);
-  assert_int_equal(fclose(f), 0);
-  jaw_model *m = NULL;
-  jaw_error err;
-  if (jaw_model_load(path, &m, &err) != JAW_OK) fail_msg("%s: %s", path, err.message);
-  return m;
-}
-
-/* Signed path distance (mm, > 0 below) of a condyle of the state; n gets the
- * path normal in the model frame. */
-static double path_gap(const jaw_model *m, int side, const jaw_sim_state *s, double n[3]) {
-  int li = side == 0 ? m->landmark_condyle_left : m->landmark_condyle_right;
-  const double *rest = m->def.landmarks[li].point_mm;
-  const double *c = side == 0 ? s->condyle_left_mm : s->condyle_right_mm;
-  double n2[2];
-  double d =
-      jaw_condylar_path_distance(&m->def.tmj[side].path, c[0] - rest[0], c[2] - rest[2], NULL, n2);
-  n[0] = n2[0], n[1] = 0, n[2] = n2[1];
-  return d;
-}
-
-/* What one run measured. */
-typedef struct run_stats {
-  double max_err_contact; /* max |path distance| while the joint carries force, mm */
-  double min_normal_N;    /* smallest force component along the path normal, N */
-  double max_gap;         /* largest distance below the path (lift-off), mm */
-  double max_opening;     /* max incisal drop, mm */
-  double max_forward;     /* max condyle forward translation, mm */
-  double peak_force_N;
-  double final_offset; /* incisal point's distance from its rest position at the end, mm */
-  long contact_steps, steps;
-} run_stats;
-
-static void run_model(const jaw_model *m, run_stats *r) {
-  memset(r, 0, sizeof(*r));
-  r->min_normal_N = INFINITY;
-  jaw_sim *s = NULL;
-  jaw_error err;
-  assert_int_equal(jaw_sim_create(m, NULL, &s, &err), JAW_OK);
-  jaw_sim_state st;
-  jaw_sim_get_state(s, &st);
-  double z0 = st.incisal_mm[2], x0[3] = {st.incisal_mm[0], st.incisal_mm[1], st.incisal_mm[2]};
-  long n = (long)llround(m->def.sim.duration_s / m->def.sim.step_s);
-  for (long k = 0; k < n; ++k) {
-    if (jaw_sim_step(s, &err) != JAW_OK) fail_msg("step %ld: %s", k, err.message);
-    jaw_sim_get_state(s, &st);
-    for (int side = 0; side < 2; ++side) {
-      double nrm[3];
-      double d = path_gap(m, side, &st, nrm);
-      const jaw_contact_probe *cp =
-          &st.contact[side == 0 ? JAW_CONTACT_TMJ_LEFT : JAW_CONTACT_TMJ_RIGHT];
-      const double *F = cp->force_N;
-      double fn = F[0] * nrm[0] + F[1] * nrm[1] + F[2] * nrm[2];
-      double fmag = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
-      if (fn > LOADED_N) {
-        r->contact_steps++;
-        if (fabs(d) > r->max_err_contact) r->max_err_contact = fabs(d);
-      }
-      if (fn < r->min_normal_N) r->min_normal_N = fn;
-      if (d > r->max_gap) r->max_gap = d;
-      if (fmag > r->peak_force_N) r->peak_force_N = fmag;
-      const double *c = side == 0 ? st.condyle_left_mm : st.condyle_right_mm;
-      if (c[0] > r->max_forward) r->max_forward = c[0];
-    }
-    if (z0 - st.incisal_mm[2] > r->max_opening) r->max_opening = z0 - st.incisal_mm[2];
-    r->steps++;
-  }
-  double dx = st.incisal_mm[0] - x0[0], dy = st.incisal_mm[1] - x0[1],
-         dz = st.incisal_mm[2] - x0[2];
-  r->final_offset = sqrt(dx * dx + dy * dy + dz * dz);
-  jaw_sim_destroy(s);
-}
-
-/* A task with one path: on the path while loaded, never pulling; `closes`:
- * the task ends back in occlusion. */
-static void check_task(const char *name, const char *base, const char *path_yaml, int closes) {
-  char extra[512];
-  snprintf(extra, sizeof(extra), "tmj: {mode: analytic, path: %s, medial_wall: true}", path_yaml);
-  jaw_model *m = load_variant(name, base, extra);
-  assert_int_equal(m->def.tmj[0].mode, JAW_TMJ_ANALYTIC);
-  assert_int_equal(m->def.tmj[1].mode, JAW_TMJ_ANALYTIC);
-  /* the joints' mesh pairs are off */
-  for (int i = 0; i < m->contact_data->num_pairs; ++i)
-    if (m->def.contacts[i].kind == JAW_CONTACT_TMJ_LEFT ||
-        m->def.contacts[i].kind == JAW_CONTACT_TMJ_RIGHT)
-      assert_int_equal(m->contact_data->pairs[i].num_patches, 0);
-  run_stats r;
-  run_model(m, &r);
-  print_message("%s: path error in contact %.4f mm over %ld joint-steps of %ld, min normal force "
-                "%.3g N, lift-off up to %.3f mm, peak joint force %.1f N, opening %.1f mm, "
-                "condyle forward %.1f mm, final incisal offset %.3f mm\n",
-                name, r.max_err_contact, r.contact_steps, 2 * r.steps, r.min_normal_N, r.max_gap,
-                r.peak_force_N, r.max_opening, r.max_forward, r.final_offset);
-  assert_true(r.max_opening > 20);    /* the task really opens */
-  assert_true(r.max_forward > 5);     /* and the condyles travel along the path */
-  assert_true(r.contact_steps > 100); /* joint-steps under load */
-  assert_true(r.max_err_contact <= PATH_TOL_MM);
-  assert_true(r.min_normal_N >= 0); /* never pulls */
-  if (closes) assert_true(r.final_offset < 1.0);
-  jaw_model_destroy(m);
-}
+#include "tmj_sim_util.h"
 
 /* open_close.yaml: open, then the closers bring the teeth back together. */
 static void test_open_close_line(void **state) {
   (void)state;
-  check_task("oc_line", "open_close.yaml", "{kind: line, angle_deg: 30}", 1);
+  check_task("oc_line", "open_close.yaml", "{kind: line, angle_deg: 30}", 1, SOLVER_IMPLICIT);
 }
 
 static void test_open_close_phantom(void **state) {
   (void)state;
-  check_task("oc_phantom", "open_close.yaml", "{kind: phantom, name: CG}", 1);
+  check_task("oc_phantom", "open_close.yaml", "{kind: phantom, name: CG}", 1, SOLVER_IMPLICIT);
 }
 
 static void test_open_close_artisynth(void **state) {
   (void)state;
-  check_task("oc_artisynth", "open_close.yaml", "{kind: cubic, name: artisynth}", 1);
+  check_task("oc_artisynth", "open_close.yaml", "{kind: cubic, name: artisynth}", 1,
+             SOLVER_IMPLICIT);
 }
 
 /* opening.yaml: maximal opening, over the corner of Eq. 4.1 and the Wen crest. */
 static void test_opening_cg(void **state) {
   (void)state;
-  check_task("open_cg", "opening.yaml", "{kind: slope_group, name: CG}", 0);
+  check_task("open_cg", "opening.yaml", "{kind: slope_group, name: CG}", 0, SOLVER_IMPLICIT);
 }
 
 static void test_opening_wen(void **state) {
   (void)state;
-  check_task("open_wen", "opening.yaml", "{kind: cubic, name: wen}", 0);
+  check_task("open_wen", "opening.yaml", "{kind: cubic, name: wen}", 0, SOLVER_IMPLICIT);
 }
 
-/* No muscle activity and 3 g pulling the mandible down: the condyles drop
- * below the path and the joints carry no force (a bilateral constraint would
- * hold them on it). */
 static void test_lift_off(void **state) {
   (void)state;
-  jaw_model *m = load_variant("lift", "jaw_default.yaml",
-                              "simulation: {duration_s: 0.06, gravity_mm_s2: [0, 0, -29430]}\n"
-                              "tmj: {mode: analytic, path: {kind: line, angle_deg: 30}}");
-  run_stats r;
-  run_model(m, &r);
-  print_message("lift-off: gap %.3f mm, joint force peak %.3g N\n", r.max_gap, r.peak_force_N);
-  assert_true(r.max_gap > 1.0);
-  assert_true(r.peak_force_N == 0.0);
-  jaw_model_destroy(m);
-}
-
-/* 1 g to the right (and 3 g down so the teeth part): with medial walls the
- * left condyle cannot move medially (right, -y); without them it drifts. */
-static void check_wall(int wall, double *left_dy, double *wall_force_y) {
-  char extra[512];
-  snprintf(extra, sizeof(extra),
-           "simulation: {duration_s: 0.04, gravity_mm_s2: [0, -9810, -29430]}\n"
-           "tmj: {mode: analytic, path: {kind: line, angle_deg: 30}, medial_wall: %s}",
-           wall ? "true" : "false");
-  jaw_model *m = load_variant(wall ? "wall" : "nowall", "jaw_default.yaml", extra);
-  jaw_sim *s = NULL;
-  jaw_error err;
-  assert_int_equal(jaw_sim_create(m, NULL, &s, &err), JAW_OK);
-  jaw_sim_state st;
-  *left_dy = 0;
-  *wall_force_y = 0;
-  while (jaw_sim_time(s) < m->def.sim.duration_s - 1e-9) {
-    assert_int_equal(jaw_sim_step(s, &err), JAW_OK);
-    jaw_sim_get_state(s, &st);
-    double dy = st.condyle_left_mm[1] - m->def.landmarks[m->landmark_condyle_left].point_mm[1];
-    if (dy < *left_dy) *left_dy = dy;
-    if (st.contact[JAW_CONTACT_TMJ_LEFT].force_N[1] > *wall_force_y)
-      *wall_force_y = st.contact[JAW_CONTACT_TMJ_LEFT].force_N[1];
-    assert_true(st.contact[JAW_CONTACT_TMJ_RIGHT].force_N[1] <= 1e-12); /* only pushes right */
-  }
-  jaw_sim_destroy(s);
-  jaw_model_destroy(m);
+  check_lift_off(SOLVER_IMPLICIT);
 }
 
 static void test_medial_wall(void **state) {
   (void)state;
-  double dy_wall, f_wall, dy_free, f_free;
-  check_wall(1, &dy_wall, &f_wall);
-  check_wall(0, &dy_free, &f_free);
-  print_message("medial wall: left condyle medial motion %.4f mm with the wall (wall force %.2f "
-                "N), %.3f mm without\n",
-                -dy_wall, f_wall, -dy_free);
-  assert_true(dy_wall >= -PATH_TOL_MM);
-  assert_true(f_wall > 0.1);
-  assert_true(dy_free < -0.5);
-  assert_near(f_free, 0, 0);
+  check_medial_wall(SOLVER_IMPLICIT);
+}
+
+/* Force of a joint of law `t` at penetration d (mm), N. */
+static double joint_law_N(const jaw_tmj_def *t, double stiffness_N_mm3, double d) {
+  if (d <= 0) return 0;
+  if (t->law == JAW_TMJ_LAW_EXPONENTIAL)
+    return t->force_N * expm1(t->shape * d / t->at_depth_mm) / expm1(t->shape);
+  return stiffness_N_mm3 * t->area_mm2 * d;
+}
+
+/* examples/clench.yaml with analytic joints of `law`: over the last 0.1 s (full activation,
+ * held) the forces balance within 2 % and each joint's normal force is its law at the
+ * condyle centre's penetration of the path within 3 %; returns the largest penetration and
+ * the joints' mean force, N. */
+static void check_clench(const char *law, double *max_pen, double *mean_force) {
+  char extra[256], name[64];
+  snprintf(extra, sizeof(extra),
+           "tmj: {mode: analytic, path: {kind: phantom, name: CG}, medial_wall: true, law: %s}",
+           law);
+  snprintf(name, sizeof(name), "clench_%s", law);
+  jaw_model *m = load_variant(name, "clench.yaml", extra);
+  assert_int_equal(m->def.contact.solver, JAW_SOLVER_IMPLICIT);
+  jaw_sim *s = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_sim_create(m, NULL, &s, &err), JAW_OK);
+  jaw_sim_state st;
+  double worst_balance = 0, worst_law = 0, sum_f = 0;
+  int n = 0;
+  *max_pen = 0;
+  while (jaw_sim_time(s) < m->def.sim.duration_s - 1e-9) {
+    assert_int_equal(jaw_sim_step(s, &err), JAW_OK);
+    if (jaw_sim_time(s) < m->def.sim.duration_s - 0.1) continue;
+    jaw_sim_get_state(s, &st);
+    const double *r = st.force_residual_N;
+    double rel = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) / st.largest_force_N;
+    if (rel > worst_balance) worst_balance = rel;
+    for (int side = 0; side < 2; ++side) {
+      double nrm[3], pen = -path_gap(m, side, &st, nrm);
+      const double *F =
+          st.contact[side == 0 ? JAW_CONTACT_TMJ_LEFT : JAW_CONTACT_TMJ_RIGHT].force_N;
+      double fn = F[0] * nrm[0] + F[1] * nrm[1] + F[2] * nrm[2];
+      double dev =
+          fabs(fn - joint_law_N(&m->def.tmj[side], m->def.contact.rigid_stiffness_N_mm3, pen)) / fn;
+      if (dev > worst_law) worst_law = dev;
+      if (pen > *max_pen) *max_pen = pen;
+      sum_f += fn;
+      n++;
+    }
+  }
+  *mean_force = sum_f / n;
+  print_message("clench, %s joints: joint force %.1f N, penetration up to %.4f mm, force "
+                "balance within %.3f %%, force vs law within %.3f %%\n",
+                law, *mean_force, *max_pen, 100 * worst_balance, 100 * worst_law);
+  assert_true(*mean_force > 100); /* a real clench loads the joints */
+  assert_true(worst_balance <= 0.02);
+  assert_true(worst_law <= 0.03);
+  jaw_sim_destroy(s);
+  jaw_model_destroy(m);
+}
+
+/* rigid (default): contact.rigid_stiffness_N_mm3 x area_mm2 holds the clench within 0.02 mm. */
+static void test_clench_rigid(void **state) {
+  (void)state;
+  double pen, f;
+  check_clench("rigid", &pen, &f);
+  assert_true(pen > 0 && pen <= 0.02);
+}
+
+/* exponential: 004's condyle law (1000 N at 0.25 mm), so a few hundred N sink 0.1-0.2 mm. */
+static void test_clench_exponential(void **state) {
+  (void)state;
+  double pen, f;
+  check_clench("exponential", &pen, &f);
+  assert_true(pen > 0.1 && pen < 0.25);
 }
 
 int main(void) {
@@ -239,7 +138,8 @@ int main(void) {
       cmocka_unit_test(test_open_close_line),      cmocka_unit_test(test_open_close_phantom),
       cmocka_unit_test(test_open_close_artisynth), cmocka_unit_test(test_opening_cg),
       cmocka_unit_test(test_opening_wen),          cmocka_unit_test(test_lift_off),
-      cmocka_unit_test(test_medial_wall),
+      cmocka_unit_test(test_medial_wall),          cmocka_unit_test(test_clench_rigid),
+      cmocka_unit_test(test_clench_exponential),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -160,6 +160,49 @@ static void test_errors(void **state) {
   free(d);
 }
 
+/* The implicit solver's law: rigid with a nominal area by default, seed 004's exponential
+ * condyle law on request; keys of the other law are errors, ranges are checked at compile. */
+static void test_law(void **state) {
+  (void)state;
+  jaw_model_def *d = jaw_model_def_create();
+  jaw_warnings w;
+  jaw_error e;
+  assert_int_equal(parse("", d, &w, &e), JAW_OK);
+  for (int s = 0; s < 2; ++s) {
+    assert_int_equal(d->tmj[s].law, JAW_TMJ_LAW_RIGID);
+    assert_true(d->tmj[s].area_mm2 == 20 && d->tmj[s].force_N == 1000);
+    assert_true(d->tmj[s].at_depth_mm == 0.25 && d->tmj[s].shape == 3);
+  }
+  const char *text = "tmj:\n"
+                     "  mode: analytic\n"
+                     "  law: exponential\n"
+                     "  force_N: 900\n"
+                     "  right: {at_depth_mm: 0.3, shape: 4}\n"
+                     "  left: {law: rigid, area_mm2: 12}\n";
+  if (parse(text, d, &w, &e) != JAW_OK) fail_msg("%s", e.message);
+  assert_int_equal(d->tmj[0].law, JAW_TMJ_LAW_RIGID);
+  assert_true(d->tmj[0].area_mm2 == 12);
+  assert_int_equal(d->tmj[1].law, JAW_TMJ_LAW_EXPONENTIAL);
+  assert_true(d->tmj[1].force_N == 900 && d->tmj[1].at_depth_mm == 0.3 && d->tmj[1].shape == 4);
+  assert_true(d->tmj[1].area_mm2 == 20);
+  assert_int_equal(parse("tmj: {law: soft}\n", d, &w, &e), JAW_ERR_INVALID);
+  assert_true(has_problem(&w, "exponential"));
+  assert_int_equal(parse("tmj: {law: rigid, force_N: 900}\n", d, &w, &e), JAW_ERR_INVALID);
+  assert_true(has_problem(&w, "force_N does not apply to law rigid"));
+  assert_int_equal(parse("tmj: {law: exponential, area_mm2: 9}\n", d, &w, &e), JAW_ERR_INVALID);
+  assert_true(has_problem(&w, "area_mm2 does not apply to law exponential"));
+  assert_int_equal(parse("tmj: {shape: -1}\n", d, &w, &e), JAW_ERR_INVALID);
+  /* zero area and too steep a shape parse, and fail to compile with their key */
+  static const char *const bad[][2] = {{"tmj: {right: {area_mm2: 0}}\n", "tmj.right.area_mm2"},
+                                       {"tmj: {law: exponential, shape: 60}\n", "tmj.left.shape"}};
+  for (int i = 0; i < 2; ++i) {
+    jaw_model *m = NULL;
+    assert_int_equal(jaw_model_load(write_model("law.yaml", bad[i][0]), &m, &e), JAW_ERR_INVALID);
+    assert_string_equal(e.key, bad[i][1]);
+  }
+  free(d);
+}
+
 /* fossa: generate replaces the joint's fixed mesh by the generated fossa at
  * the condyle landmark; analytic joints leave their mesh pair empty; an
  * analytic joint needs its condyle landmark. */
@@ -206,10 +249,9 @@ static void test_compile(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_defaults),
-      cmocka_unit_test(test_both_and_sides),
-      cmocka_unit_test(test_errors),
-      cmocka_unit_test(test_compile),
+      cmocka_unit_test(test_defaults), cmocka_unit_test(test_both_and_sides),
+      cmocka_unit_test(test_errors),   cmocka_unit_test(test_compile),
+      cmocka_unit_test(test_law),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -111,6 +111,18 @@ typedef enum jaw_tmj_fossa {
   JAW_TMJ_FOSSA_GENERATE  /* that mesh replaced at compile time by a fossa following `path` */
 } jaw_tmj_fossa;
 
+/* Force law of an analytic joint's constraints under the implicit contact
+ * solver (contact.solver: implicit). Bullet's solver (contact.solver:
+ * bullet) ignores it: there every constraint is rigid. */
+typedef enum jaw_tmj_law {
+  /* a one-sided spring of stiffness contact.rigid_stiffness_N_mm3 x area_mm2
+   * (default 2000 N/mm^3 x 20 mm^2 = 40 N/um: 400 N sinks 0.01 mm), so it acts rigid */
+  JAW_TMJ_LAW_RIGID = 0,
+  /* seed 004's condyle law for the whole joint: F(d) = force_N (e^(shape d /
+   * at_depth_mm) - 1) / (e^shape - 1) at penetration d (1000 N at 0.25 mm) */
+  JAW_TMJ_LAW_EXPONENTIAL
+} jaw_tmj_law;
+
 /* One joint. ANALYTIC: the joint's mesh contact pair (kind tmj_left /
  * tmj_right) is switched off and the condyle landmark (condyle_left /
  * condyle_right) is held by one unilateral, frictionless contact constraint
@@ -127,6 +139,12 @@ typedef struct jaw_tmj_def {
   int medial_wall;            /* ANALYTIC: 1 = medial wall on (default 0) */
   double medial_clearance_mm; /* ANALYTIC: wall this far medial of the rest centre, mm (0) */
   double margin_mm;           /* ANALYTIC: constraint created below this gap, mm (0.25) */
+  /* ANALYTIC under the implicit solver: the constraints' force law (see jaw_tmj_law). */
+  jaw_tmj_law law;    /* default RIGID */
+  double area_mm2;    /* RIGID: nominal contact area, mm^2, > 0 (default 20) */
+  double force_N;     /* EXPONENTIAL: joint force at at_depth_mm, N, > 0 (default 1000) */
+  double at_depth_mm; /* EXPONENTIAL: mm, > 0 (default 0.25) */
+  double shape;       /* EXPONENTIAL: dimensionless, in (0, 50] (default 3) */
 } jaw_tmj_def;
 
 jaw_tmj_def jaw_tmj_def_default(void);

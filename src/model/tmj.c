@@ -24,6 +24,11 @@ jaw_tmj_def jaw_tmj_def_default(void) {
   t.medial_wall = 0;
   t.medial_clearance_mm = 0.0;
   t.margin_mm = 0.25;
+  t.law = JAW_TMJ_LAW_RIGID;
+  t.area_mm2 = 20.0;    /* nominal: 2000 N/mm^3 x 20 mm^2 = 40 N/um */
+  t.force_N = 1000.0;   /* 004: the condyle carries 1000 N ... */
+  t.at_depth_mm = 0.25; /* ... at 0.25 mm */
+  t.shape = 3.0;        /* as the contact pairs' exponential law */
   return t;
 }
 
@@ -61,6 +66,16 @@ static jaw_status check_joint(const jaw_model *m, int side, jaw_error *err) {
       !isfinite(t->medial_clearance_mm))
     return tmj_fail(m, err, JAW_ERR_INVALID, side, "margin_mm",
                     "margin_mm and medial_clearance_mm must be >= 0 mm");
+  if (t->law != JAW_TMJ_LAW_RIGID && t->law != JAW_TMJ_LAW_EXPONENTIAL)
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, "law", "law must be rigid or exponential");
+  if (!(t->area_mm2 > 0) || !isfinite(t->area_mm2))
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, "area_mm2", "area_mm2 must be > 0 mm^2");
+  if (!(t->force_N > 0) || !isfinite(t->force_N) || !(t->at_depth_mm > 0) ||
+      !isfinite(t->at_depth_mm))
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, "force_N",
+                    "force_N and at_depth_mm must be > 0 (N, mm)");
+  if (!(t->shape > 0 && t->shape <= 50))
+    return tmj_fail(m, err, JAW_ERR_INVALID, side, "shape", "shape must be in (0, 50]");
   if (t->fossa == JAW_TMJ_FOSSA_GENERATE && (t->fossa_triangles < TMJ_FOSSA_MIN_TRIANGLES ||
                                              t->fossa_triangles > TMJ_FOSSA_MAX_TRIANGLES)) {
     snprintf(msg, sizeof(msg), "fossa_triangles must be in %d..%d, got %d", TMJ_FOSSA_MIN_TRIANGLES,

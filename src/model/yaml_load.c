@@ -18,11 +18,10 @@
 #define PATH_MAX 4096
 #endif
 
-static const char *const top_keys[] = {"name",       "include",   "templates",   "bodies",
-                                       "landmarks",  "muscles",   "groups",      "contact",
-                                       "simulation", "program",   "attachments", "strength",
-                                       "frames",     "ligaments", "boluses",     "tmj",
-                                       NULL};
+static const char *const top_keys[] = {
+    "name",   "include",   "templates",  "bodies",  "landmarks",   "muscles",
+    "groups", "contact",   "simulation", "program", "attachments", "strength",
+    "frames", "ligaments", "boluses",    "tmj",     NULL};
 
 /* Slot of jaw_yctx.limit_reported used for the strength limit (the schema uses 0..5). */
 #define JAW_Y_LIMIT_STRENGTH 7

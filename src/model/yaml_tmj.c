@@ -6,8 +6,9 @@
 #include "model/yaml_tmj.h"
 
 static const char *const tmj_keys[] = {
-    "mode", "path",  "fossa", "fossa_triangles", "medial_wall", "medial_clearance_mm", "margin_mm",
-    "left", "right", NULL};
+    "mode",      "path",  "fossa",    "fossa_triangles", "medial_wall", "medial_clearance_mm",
+    "margin_mm", "law",   "area_mm2", "force_N",         "at_depth_mm", "shape",
+    "left",      "right", NULL};
 static const char *const path_keys[] = {"kind",    "name",      "angle_deg", "a",        "b",
                                         "c",       "d",         "alpha_deg", "x_ats_mm", "x_atc_mm",
                                         "x_pp_mm", "length_mm", "posterior", NULL};
@@ -23,6 +24,7 @@ static const char *const posterior_names[] = {"mirror", "extend", NULL};
 static const char *const mode_names[] = {"mesh", "analytic", NULL};
 static const char *const fossa_names[] = {"file", "generate", NULL};
 static const char *const bool_names[] = {"false", "true", NULL};
+static const char *const law_names[] = {"rigid", "exponential", NULL};
 
 static int in_list(const char *const *list, const char *s) {
   for (; *list; ++list)
@@ -106,6 +108,28 @@ static void load_path(jaw_yctx *c, yaml_node_t *node, jaw_condylar_path_def *out
 
 /* Fields of a joint def, as bits of what a mapping set. */
 enum { F_MODE = 1, F_FOSSA = 2, F_WALL = 4, F_TRIS = 8, F_CLEAR = 16, F_MARGIN = 32, F_PATH = 64 };
+/* ... and of the implicit solver's law (law, area_mm2, force_N, at_depth_mm, shape). */
+enum { F_LAW = 128, F_AREA = 256, F_FORCE = 512, F_DEPTH = 1024, F_SHAPE = 2048 };
+
+/* The law's keys of one joint; a key of the other law beside `law:` is an error. */
+static int load_law(jaw_yctx *c, const jaw_ymap *m, jaw_tmj_def *t) {
+  yaml_node_t *v;
+  int k, set = 0;
+  if ((v = jaw_ymap_get(m, "law")) && jaw_y_enum(c, v, "law", law_names, &k))
+    t->law = (jaw_tmj_law)k, set |= F_LAW;
+  if (tmj_num(c, m, "area_mm2", 1, &t->area_mm2)) set |= F_AREA;
+  if (tmj_num(c, m, "force_N", 1, &t->force_N)) set |= F_FORCE;
+  if (tmj_num(c, m, "at_depth_mm", 1, &t->at_depth_mm)) set |= F_DEPTH;
+  if (tmj_num(c, m, "shape", 1, &t->shape)) set |= F_SHAPE;
+  static const char *const other[2][3] = {{"force_N", "at_depth_mm", "shape"},
+                                          {"area_mm2", NULL, NULL}};
+  if (set & F_LAW)
+    for (int i = 0; i < 3; ++i)
+      if (other[t->law][i] && (v = jaw_ymap_get(m, other[t->law][i])))
+        jaw_y_error(c, v, other[t->law][i], "%s does not apply to law %s", other[t->law][i],
+                    law_names[t->law]);
+  return set;
+}
 
 /* The keys of one joint present in m, applied to t; returns the fields set. */
 static int load_joint(jaw_yctx *c, const jaw_ymap *m, jaw_tmj_def *t) {
@@ -128,7 +152,7 @@ static int load_joint(jaw_yctx *c, const jaw_ymap *m, jaw_tmj_def *t) {
     jaw_y_pop(c, p1);
     set |= F_PATH;
   }
-  return set;
+  return set | load_law(c, m, t);
 }
 
 void jaw_yload_tmj(jaw_yctx *c, yaml_node_t *node) {
@@ -148,6 +172,11 @@ void jaw_yload_tmj(jaw_yctx *c, yaml_node_t *node) {
   if (set & F_CLEAR) R->medial_clearance_mm = L->medial_clearance_mm;
   if (set & F_MARGIN) R->margin_mm = L->margin_mm;
   if (set & F_PATH) R->path = L->path;
+  if (set & F_LAW) R->law = L->law;
+  if (set & F_AREA) R->area_mm2 = L->area_mm2;
+  if (set & F_FORCE) R->force_N = L->force_N;
+  if (set & F_DEPTH) R->at_depth_mm = L->at_depth_mm;
+  if (set & F_SHAPE) R->shape = L->shape;
   static const char *const sides[2] = {"left", "right"};
   for (int s = 0; s < 2; ++s) {
     yaml_node_t *v = jaw_ymap_get(&m, sides[s]);

@@ -103,6 +103,13 @@ static void sim_tmj_world_def(const jaw_sim *s, jaw_world_def *wd) {
     w->medial_wall = t->medial_wall;
     w->medial_clearance_mm = t->medial_clearance_mm;
     w->margin_mm = t->margin_mm;
+    /* implicit solver: rigid = contact.rigid_stiffness_N_mm3 x a nominal area; or 004's law */
+    if (t->law == JAW_TMJ_LAW_EXPONENTIAL) {
+      w->e_amp_mN = 1e3 * t->force_N / expm1(t->shape); /* N -> kg mm/s^2 */
+      w->e_len_mm = t->at_depth_mm / t->shape;
+    } else {
+      w->k_mN_mm = 1e3 * model->def.contact.rigid_stiffness_N_mm3 * t->area_mm2;
+    }
     jaw_v3 rest = jaw_v3_load(model->def.landmarks[lm[j]].point_mm);
     jaw_v3_store(rest, w->rest_mm);
     jaw_v3_store(to_local(s, rest), w->local_mm);

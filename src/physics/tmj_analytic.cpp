@@ -1,5 +1,6 @@
 // Analytic TMJ: the condyle centre kept on or below a condylar path by
-// unilateral contact constraints solved with the mesh contacts.
+// unilateral contact constraints solved with the mesh contacts (by Bullet's
+// solver, or as one-sided springs of the implicit solve).
 #include "physics/tmj_analytic.h"
 
 extern "C" {
@@ -29,6 +30,22 @@ void add_contact(btPersistentManifold *m, const btVector3 &local, const btVector
   m->addManifoldPoint(cp, false);
 }
 
+// One row of the implicit solve: a one-sided spring at the lever r (from the centre of
+// mass) along normal, gap > 0 free, with the joint's law (linear and/or exponential).
+void add_row(jaw_csolve_contact &cc, const btVector3 &r, const btVector3 &normal, double gap,
+             const jaw_world_tmj_def &d) {
+  for (int k = 0; k < 3; ++k) {
+    cc.r[k] = r[k];
+    cc.n[k] = normal[k];
+  }
+  cc.depth = -gap;
+  cc.k = d.k_mN_mm;
+  cc.e_amp = d.e_amp_mN;
+  cc.e_len = d.e_len_mm;
+  cc.c = 0;
+  cc.force = 0;
+}
+
 } // namespace
 
 bool JawTmjAnalytic::any(const jaw_world_tmj_def defs[2]) {
@@ -50,7 +67,7 @@ JawTmjAnalytic::~JawTmjAnalytic() {
     delete m;
 }
 
-void JawTmjAnalytic::generate() {
+void JawTmjAnalytic::generate(jaw_csolve_contact *rows, int *row_pair, int *row_slot, int *n) {
   const btTransform &T = body_->getWorldTransform();
   for (int j = 0; j < 2; ++j) {
     btPersistentManifold *m = manifold_[j];
@@ -61,6 +78,17 @@ void JawTmjAnalytic::generate() {
     const btVector3 local(d.local_mm[0], d.local_mm[1], d.local_mm[2]);
     const btVector3 rest(d.rest_mm[0], d.rest_mm[1], d.rest_mm[2]);
     const btVector3 c = T * local;
+    // one constraint: a manifold point, or a spring row of the implicit solve
+    auto add = [&](const btVector3 &onB, const btVector3 &normal, double gap, int slot) {
+      if (!rows) {
+        add_contact(m, local, c, onB, normal, gap, prev_impulse_[j][slot], slot);
+        return;
+      }
+      add_row(rows[*n], c - T.getOrigin(), normal, gap, d);
+      row_pair[*n] = rowPair(j);
+      row_slot[*n] = slot;
+      ++*n;
+    };
     // the path surface: tangent planes at the nearest path points in the joint's sagittal plane
     const double X = c.x() - rest.x(), Z = c.z() - rest.z();
     double gaps[2], foot[2][2], n2[2][2];
@@ -73,8 +101,8 @@ void JawTmjAnalytic::generate() {
         for (int k = 0; k < 3; ++k)
           res.normal[k] = normal[k];
       if (gaps[i] >= d.margin_mm) continue;
-      btVector3 onB(rest.x() + foot[i][0], c.y(), rest.z() + foot[i][1]);
-      add_contact(m, local, c, onB, normal, gaps[i], prev_impulse_[j][kPath + i], kPath + i);
+      add(btVector3(rest.x() + foot[i][0], c.y(), rest.z() + foot[i][1]), normal, gaps[i],
+          kPath + i);
     }
     // the medial wall: a plane through the rest centre moved medially by the clearance
     if (d.medial_wall) {
@@ -83,7 +111,7 @@ void JawTmjAnalytic::generate() {
       if (gw < 0 && -gw > res.penetration_mm) res.penetration_mm = -gw;
       if (gw < d.margin_mm) {
         btVector3 nw(0, lateral, 0);
-        add_contact(m, local, c, c - nw * gw, nw, gw, prev_impulse_[j][kWall], kWall);
+        add(c - nw * gw, nw, gw, kWall);
       }
     }
   }
@@ -118,5 +146,28 @@ void JawTmjAnalytic::readback(double dt, const btVector3 &com) {
       res.torque_mN_mm[k] = M[k] / dt;
     }
     res.active = active;
+  }
+}
+
+void JawTmjAnalytic::readback(const jaw_csolve_contact *rows, const int *row_pair, int n) {
+  btVector3 F[2] = {btVector3(0, 0, 0), btVector3(0, 0, 0)};
+  btVector3 M[2] = {btVector3(0, 0, 0), btVector3(0, 0, 0)};
+  int active[2] = {0, 0};
+  for (int i = 0; i < n; ++i) {
+    if (row_pair[i] >= 0 || !(rows[i].force > 0)) continue;
+    int j = rowJoint(row_pair[i]);
+    const jaw_csolve_contact &cc = rows[i];
+    btVector3 f = btVector3(cc.n[0], cc.n[1], cc.n[2]) * cc.force;
+    F[j] += f;
+    M[j] += btVector3(cc.r[0], cc.r[1], cc.r[2]).cross(f);
+    active[j]++;
+  }
+  for (int j = 0; j < 2; ++j) {
+    jaw_world_tmj_result &res = results_[j];
+    for (int k = 0; k < 3; ++k) {
+      res.force_mN[k] = F[j][k];
+      res.torque_mN_mm[k] = M[j][k];
+    }
+    res.active = active[j];
   }
 }

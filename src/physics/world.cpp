@@ -88,7 +88,7 @@ struct jaw_world {
   long unconverged = 0;                   // implicit solves that hit the iteration limit
   btTransform prev_T;                     // body pose at the last contact generation
   bool have_prev = false;                 // prev_T is set
-  JawTmjAnalytic *tmj = nullptr; // analytic TMJs, or null (issue 4)
+  JawTmjAnalytic *tmj = nullptr;          // analytic TMJs, or null (issue 4)
 };
 
 namespace {
@@ -119,7 +119,10 @@ public:
     double t0 = now_s();
     btDiscreteDynamicsWorld::performDiscreteCollisionDetection();
     generateContacts();
-    if (owner_->tmj) owner_->tmj->generate();
+    jaw_world *w = owner_;
+    if (w->tmj) // analytic joints: manifolds for Bullet's solver, or rows of the implicit solve
+      w->tmj->generate(w->implicit ? w->all.data() : nullptr, w->all_pair.data(),
+                       w->all_patch.data(), &w->n_all);
     owner_->detect_s = now_s() - t0;
   }
 
@@ -454,6 +457,7 @@ extern "C" jaw_status jaw_world_create(const jaw_world_def *def, jaw_world **out
       total_patches += (size_t)ps.data->num_patches;
       ps.stiffness = 1e3 * ps.data->stiffness_N_mm3; // N/mm^3 -> kg/(s^2 mm^2)
     }
+    total_patches += JawTmjAnalytic::kRows; // room for the analytic joints' rows
     w->all.resize(total_patches);
     w->all_pair.resize(total_patches);
     w->all_patch.resize(total_patches);
@@ -509,7 +513,7 @@ extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err)
       const btVector3 o = w->body->getCenterOfMassPosition();
       for (int i = 0; i < w->n_all; ++i) {
         const jaw_csolve_contact &cc = w->all[(size_t)i];
-        if (!(cc.force > 0)) continue;
+        if (!(cc.force > 0) || w->all_pair[(size_t)i] < 0) continue; // < 0: analytic TMJ rows
         btVector3 n(cc.n[0], cc.n[1], cc.n[2]);
         // the lever was taken at the start of the substep; the point moves with the body
         add(w->all_pair[(size_t)i], w->all_patch[(size_t)i], n * cc.force,
@@ -545,7 +549,10 @@ extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err)
       }
       res.active = active[pi];
     }
-    if (w->tmj) w->tmj->readback(dt, com);
+    if (w->tmj && w->implicit)
+      w->tmj->readback(w->all.data(), w->all_pair.data(), w->n_all);
+    else if (w->tmj)
+      w->tmj->readback(dt, com);
     return JAW_OK;
   } catch (const std::exception &e) {
     return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "physics: %s", e.what());

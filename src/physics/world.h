@@ -25,6 +25,11 @@ typedef struct jaw_world_tmj_def {
   int medial_wall;
   double medial_clearance_mm;
   double margin_mm; /* constraints are created below this gap */
+  /* Implicit solver: each constraint is a one-sided spring, force k d + e_amp (e^(d / e_len)
+   * - 1) at penetration d (csolve.h); Bullet's solver treats it as rigid. */
+  double k_mN_mm;  /* linear stiffness, kg/s^2 (= mN/mm) */
+  double e_amp_mN; /* exponential force scale, kg mm/s^2 (0: none) */
+  double e_len_mm; /* exponential length, mm (> 0 when e_amp_mN > 0) */
 } jaw_world_tmj_def;
 
 typedef struct jaw_world_def {

@@ -1,0 +1,219 @@
+/* Helpers of the analytic-TMJ simulation tests (test_sim_tmj_analytic.c with
+ * the implicit contact solver, test_sim_tmj_bullet.c with Bullet's): model
+ * variants of the project's examples written to a temporary directory, runs
+ * that measure the condyle's path error while its joint carries force, the
+ * joint's normal force, lift-off and the medial wall. Include after <cmocka.h>. */
+#ifndef JAW_TESTS_TMJ_SIM_UTIL_H
+#define JAW_TESTS_TMJ_SIM_UTIL_H
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "assert_near.h"
+#include "jawsim/jawsim.h"
+#include "model/contact_data.h"
+#include "sim_util.h"
+
+/* Contact tolerance of the issue: the centre stays on the path within this, mm. */
+#define PATH_TOL_MM 0.05
+/* A joint carries force above this normal force, N (below: solver round-off
+ * on a speculative contact inside the margin). */
+#define LOADED_N 1e-3
+
+/* The contact solver line of a variant. */
+#define SOLVER_IMPLICIT "contact: {solver: implicit}"
+#define SOLVER_BULLET "contact: {solver: bullet}"
+
+static char g_dir[256];
+
+static int setup(void **state) {
+  (void)state;
+  snprintf(g_dir, sizeof(g_dir), "/tmp/jaw_tmj_analytic_XXXXXX");
+  return mkdtemp(g_dir) ? 0 : -1;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  rm_rf(g_dir);
+  return 0;
+}
+
+/* Write DIR/<name>.yaml including examples/<base> plus `extra` lines; load it. */
+static jaw_model *load_variant(const char *name, const char *base, const char *extra) {
+  char path[512];
+  snprintf(path, sizeof(path), "%s/%s.yaml", g_dir, name);
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fprintf(f, "include: %s/examples/%s\nname: %s\n%s\n", JAW_SOURCE_DIR, base, name, extra);
+  assert_int_equal(fclose(f), 0);
+  jaw_model *m = NULL;
+  jaw_error err;
+  if (jaw_model_load(path, &m, &err) != JAW_OK) fail_msg("%s: %s", path, err.message);
+  return m;
+}
+
+/* Signed path distance (mm, > 0 below) of a condyle of the state; n gets the
+ * path normal in the model frame. */
+static double path_gap(const jaw_model *m, int side, const jaw_sim_state *s, double n[3]) {
+  int li = side == 0 ? m->landmark_condyle_left : m->landmark_condyle_right;
+  const double *rest = m->def.landmarks[li].point_mm;
+  const double *c = side == 0 ? s->condyle_left_mm : s->condyle_right_mm;
+  double n2[2];
+  double d =
+      jaw_condylar_path_distance(&m->def.tmj[side].path, c[0] - rest[0], c[2] - rest[2], NULL, n2);
+  n[0] = n2[0], n[1] = 0, n[2] = n2[1];
+  return d;
+}
+
+/* What one run measured. */
+typedef struct run_stats {
+  double max_err_contact; /* max |path distance| while the joint carries force, mm */
+  double min_normal_N;    /* smallest force component along the path normal, N */
+  double max_gap;         /* largest distance below the path (lift-off), mm */
+  double max_opening;     /* max incisal drop, mm */
+  double max_forward;     /* max condyle forward translation, mm */
+  double peak_force_N;
+  double final_offset; /* incisal point's distance from its rest position at the end, mm */
+  long contact_steps, steps;
+} run_stats;
+
+static void run_model(const jaw_model *m, run_stats *r) {
+  memset(r, 0, sizeof(*r));
+  r->min_normal_N = INFINITY;
+  jaw_sim *s = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_sim_create(m, NULL, &s, &err), JAW_OK);
+  jaw_sim_state st;
+  jaw_sim_get_state(s, &st);
+  double z0 = st.incisal_mm[2], x0[3] = {st.incisal_mm[0], st.incisal_mm[1], st.incisal_mm[2]};
+  long n = (long)llround(m->def.sim.duration_s / m->def.sim.step_s);
+  for (long k = 0; k < n; ++k) {
+    if (jaw_sim_step(s, &err) != JAW_OK) fail_msg("step %ld: %s", k, err.message);
+    jaw_sim_get_state(s, &st);
+    for (int side = 0; side < 2; ++side) {
+      double nrm[3];
+      double d = path_gap(m, side, &st, nrm);
+      const jaw_contact_probe *cp =
+          &st.contact[side == 0 ? JAW_CONTACT_TMJ_LEFT : JAW_CONTACT_TMJ_RIGHT];
+      const double *F = cp->force_N;
+      double fn = F[0] * nrm[0] + F[1] * nrm[1] + F[2] * nrm[2];
+      double fmag = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+      if (fn > LOADED_N) {
+        r->contact_steps++;
+        if (fabs(d) > r->max_err_contact) r->max_err_contact = fabs(d);
+      }
+      if (fn < r->min_normal_N) r->min_normal_N = fn;
+      if (d > r->max_gap) r->max_gap = d;
+      if (fmag > r->peak_force_N) r->peak_force_N = fmag;
+      const double *c = side == 0 ? st.condyle_left_mm : st.condyle_right_mm;
+      if (c[0] > r->max_forward) r->max_forward = c[0];
+    }
+    if (z0 - st.incisal_mm[2] > r->max_opening) r->max_opening = z0 - st.incisal_mm[2];
+    r->steps++;
+  }
+  double dx = st.incisal_mm[0] - x0[0], dy = st.incisal_mm[1] - x0[1],
+         dz = st.incisal_mm[2] - x0[2];
+  r->final_offset = sqrt(dx * dx + dy * dy + dz * dz);
+  jaw_sim_destroy(s);
+}
+
+/* The solver a variant's `solver` line selects. */
+static jaw_contact_solver solver_of(const char *solver) {
+  return strstr(solver, "bullet") ? JAW_SOLVER_BULLET : JAW_SOLVER_IMPLICIT;
+}
+
+/* A task with one path and solver: on the path while loaded, never pulling;
+ * `closes`: the task ends back in occlusion. */
+static void check_task(const char *name, const char *base, const char *path_yaml, int closes,
+                       const char *solver) {
+  char extra[512];
+  snprintf(extra, sizeof(extra), "tmj: {mode: analytic, path: %s, medial_wall: true}\n%s",
+           path_yaml, solver);
+  jaw_model *m = load_variant(name, base, extra);
+  assert_int_equal(m->def.contact.solver, solver_of(solver));
+  assert_int_equal(m->def.tmj[0].mode, JAW_TMJ_ANALYTIC);
+  assert_int_equal(m->def.tmj[1].mode, JAW_TMJ_ANALYTIC);
+  /* the joints' mesh pairs are off */
+  for (int i = 0; i < m->contact_data->num_pairs; ++i)
+    if (m->def.contacts[i].kind == JAW_CONTACT_TMJ_LEFT ||
+        m->def.contacts[i].kind == JAW_CONTACT_TMJ_RIGHT)
+      assert_int_equal(m->contact_data->pairs[i].num_patches, 0);
+  run_stats r;
+  run_model(m, &r);
+  print_message("%s: path error in contact %.4f mm over %ld joint-steps of %ld, min normal force "
+                "%.3g N, lift-off up to %.3f mm, peak joint force %.1f N, opening %.1f mm, "
+                "condyle forward %.1f mm, final incisal offset %.3f mm\n",
+                name, r.max_err_contact, r.contact_steps, 2 * r.steps, r.min_normal_N, r.max_gap,
+                r.peak_force_N, r.max_opening, r.max_forward, r.final_offset);
+  assert_true(r.max_opening > 20);    /* the task really opens */
+  assert_true(r.max_forward > 5);     /* and the condyles travel along the path */
+  assert_true(r.contact_steps > 100); /* joint-steps under load */
+  assert_true(r.max_err_contact <= PATH_TOL_MM);
+  assert_true(r.min_normal_N >= 0); /* never pulls */
+  if (closes) assert_true(r.final_offset < 1.0);
+  jaw_model_destroy(m);
+}
+
+/* No muscle activity and 3 g pulling the mandible down: the condyles drop
+ * below the path and the joints carry no force (a bilateral constraint would
+ * hold them on it). */
+static void check_lift_off(const char *solver) {
+  char extra[512];
+  snprintf(extra, sizeof(extra),
+           "simulation: {duration_s: 0.06, gravity_mm_s2: [0, 0, -29430]}\n"
+           "tmj: {mode: analytic, path: {kind: line, angle_deg: 30}}\n%s",
+           solver);
+  jaw_model *m = load_variant("lift", "jaw_default.yaml", extra);
+  assert_int_equal(m->def.contact.solver, solver_of(solver));
+  run_stats r;
+  run_model(m, &r);
+  print_message("lift-off: gap %.3f mm, joint force peak %.3g N\n", r.max_gap, r.peak_force_N);
+  assert_true(r.max_gap > 1.0);
+  assert_true(r.peak_force_N == 0.0);
+  jaw_model_destroy(m);
+}
+
+/* 1 g to the right (and 3 g down so the teeth part): the left condyle's
+ * largest medial (-y) motion and the largest wall force on it, N. */
+static void run_wall(int wall, const char *solver, double *left_dy, double *wall_force_y) {
+  char extra[512];
+  snprintf(extra, sizeof(extra),
+           "simulation: {duration_s: 0.04, gravity_mm_s2: [0, -9810, -29430]}\n"
+           "tmj: {mode: analytic, path: {kind: line, angle_deg: 30}, medial_wall: %s}\n%s",
+           wall ? "true" : "false", solver);
+  jaw_model *m = load_variant(wall ? "wall" : "nowall", "jaw_default.yaml", extra);
+  jaw_sim *s = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_sim_create(m, NULL, &s, &err), JAW_OK);
+  jaw_sim_state st;
+  *left_dy = 0;
+  *wall_force_y = 0;
+  while (jaw_sim_time(s) < m->def.sim.duration_s - 1e-9) {
+    assert_int_equal(jaw_sim_step(s, &err), JAW_OK);
+    jaw_sim_get_state(s, &st);
+    double dy = st.condyle_left_mm[1] - m->def.landmarks[m->landmark_condyle_left].point_mm[1];
+    if (dy < *left_dy) *left_dy = dy;
+    if (st.contact[JAW_CONTACT_TMJ_LEFT].force_N[1] > *wall_force_y)
+      *wall_force_y = st.contact[JAW_CONTACT_TMJ_LEFT].force_N[1];
+    assert_true(st.contact[JAW_CONTACT_TMJ_RIGHT].force_N[1] <= 1e-12); /* only pushes right */
+  }
+  jaw_sim_destroy(s);
+  jaw_model_destroy(m);
+}
+
+/* With medial walls the left condyle cannot move medially; without them it drifts. */
+static void check_medial_wall(const char *solver) {
+  double dy_wall, f_wall, dy_free, f_free;
+  run_wall(1, solver, &dy_wall, &f_wall);
+  run_wall(0, solver, &dy_free, &f_free);
+  print_message("medial wall: left condyle medial motion %.4f mm with the wall (wall force %.2f "
+                "N), %.3f mm without\n",
+                -dy_wall, f_wall, -dy_free);
+  assert_true(dy_wall >= -PATH_TOL_MM);
+  assert_true(f_wall > 0.1);
+  assert_true(dy_free < -0.5);
+  assert_near(f_free, 0, 0);
+}
+
+#endif
