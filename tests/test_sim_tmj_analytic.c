@@ -21,44 +21,6 @@
 
 #include "tmj_sim_util.h"
 
-/* open_close.yaml: open, then the closers bring the teeth back together. */
-static void test_open_close_line(void **state) {
-  (void)state;
-  check_task("oc_line", "open_close.yaml", "{kind: line, angle_deg: 30}", 1, SOLVER_IMPLICIT);
-}
-
-static void test_open_close_phantom(void **state) {
-  (void)state;
-  check_task("oc_phantom", "open_close.yaml", "{kind: phantom, name: CG}", 1, SOLVER_IMPLICIT);
-}
-
-static void test_open_close_artisynth(void **state) {
-  (void)state;
-  check_task("oc_artisynth", "open_close.yaml", "{kind: cubic, name: artisynth}", 1,
-             SOLVER_IMPLICIT);
-}
-
-/* opening.yaml: maximal opening, over the corner of Eq. 4.1 and the Wen crest. */
-static void test_opening_cg(void **state) {
-  (void)state;
-  check_task("open_cg", "opening.yaml", "{kind: slope_group, name: CG}", 0, SOLVER_IMPLICIT);
-}
-
-static void test_opening_wen(void **state) {
-  (void)state;
-  check_task("open_wen", "opening.yaml", "{kind: cubic, name: wen}", 0, SOLVER_IMPLICIT);
-}
-
-static void test_lift_off(void **state) {
-  (void)state;
-  check_lift_off(SOLVER_IMPLICIT);
-}
-
-static void test_medial_wall(void **state) {
-  (void)state;
-  check_medial_wall(SOLVER_IMPLICIT);
-}
-
 /* Force of a joint of law `t` at penetration d (mm), N. */
 static double joint_law_N(const jaw_tmj_def *t, double stiffness_N_mm3, double d) {
   if (d <= 0) return 0;
@@ -133,13 +95,50 @@ static void test_clench_exponential(void **state) {
   assert_true(pen > 0.1 && pen < 0.25);
 }
 
+/* Pressure maps and contact points (contact.pressure_maps_s) of a run with analytic joints:
+ * the occlusion's map is written, the joints' switched-off pairs have none, and
+ * contact_points.csv lists only mesh contacts. */
+static void test_pressure_maps(void **state) {
+  (void)state;
+  jaw_model *m = load_variant("maps", "clench.yaml",
+                              "simulation: {duration_s: 0.3}\n"
+                              "contact: {pressure_maps_s: [0.3]}\n"
+                              "tmj: {mode: analytic, path: {kind: phantom, name: CG}}");
+  char out[512], p[700];
+  snprintf(out, sizeof(out), "%s/maps_out", g_dir);
+  jaw_run_def rd = jaw_run_def_default();
+  rd.out_dir = out;
+  jaw_run_summary sum;
+  jaw_error err;
+  if (jaw_run(m, &rd, &sum, &err) != JAW_OK) fail_msg("%s", err.message);
+  snprintf(p, sizeof(p), "%s/pressure_occlusion_0.3000s.ply", out);
+  assert_true(file_exists(p));
+  snprintf(p, sizeof(p), "%s/pressure_tmj_left_0.3000s.ply", out);
+  assert_false(file_exists(p));
+  snprintf(p, sizeof(p), "%s/contact_points.csv", out);
+  long len;
+  char *csv = read_all(p, &len);
+  assert_non_null(csv);
+  int rows = 0;
+  for (const char *c = strchr(csv, '\n'); c && c[1]; c = strchr(c + 1, '\n')) {
+    rows++;
+    assert_true(strncmp(strchr(c + 1, ',') + 1, "occlusion,", 10) == 0);
+  }
+  print_message("pressure maps: %d loaded occlusal points, no TMJ rows; peak TMJ force %.1f N\n",
+                rows, sum.peak_tmj_force_left_N);
+  assert_true(rows > 0);
+  assert_true(sum.peak_tmj_force_left_N > 100); /* the joints did carry the clench */
+  free(csv);
+  jaw_model_destroy(m);
+}
+
 int main(void) {
+  g_solver = SOLVER_IMPLICIT;
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_open_close_line),      cmocka_unit_test(test_open_close_phantom),
-      cmocka_unit_test(test_open_close_artisynth), cmocka_unit_test(test_opening_cg),
-      cmocka_unit_test(test_opening_wen),          cmocka_unit_test(test_lift_off),
-      cmocka_unit_test(test_medial_wall),          cmocka_unit_test(test_clench_rigid),
+      TMJ_COMMON_TESTS,
+      cmocka_unit_test(test_clench_rigid),
       cmocka_unit_test(test_clench_exponential),
+      cmocka_unit_test(test_pressure_maps),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -68,6 +68,10 @@ static void test_defaults(void **state) {
     assert_int_equal(d->tmj[s].fossa, JAW_TMJ_FOSSA_FILE);
     assert_int_equal(d->tmj[s].path.kind, JAW_PATH_PIECEWISE);
     assert_string_equal(d->tmj[s].path.name, "CG");
+    /* the implicit solver's law: rigid, 20 mm^2; 004's 1000 N at 0.25 mm when exponential */
+    assert_int_equal(d->tmj[s].law, JAW_TMJ_LAW_RIGID);
+    assert_true(d->tmj[s].area_mm2 == 20 && d->tmj[s].force_N == 1000);
+    assert_true(d->tmj[s].at_depth_mm == 0.25 && d->tmj[s].shape == 3);
     assert_int_equal(d->tmj[s].medial_wall, 0);
     assert_true(d->tmj[s].margin_mm == 0.25);
   }
@@ -130,6 +134,14 @@ static void test_both_and_sides(void **state) {
   free(d);
 }
 
+/* Parsing `text` fails with a problem mentioning `needle` (NULL: any). */
+static void expect_invalid(jaw_model_def *d, const char *text, const char *needle) {
+  jaw_warnings w;
+  jaw_error e;
+  assert_int_equal(parse(text, d, &w, &e), JAW_ERR_INVALID);
+  if (needle && !has_problem(&w, needle)) fail_msg("%s: no problem mentions '%s'", text, needle);
+}
+
 /* Errors name the line and the key. */
 static void test_errors(void **state) {
   (void)state;
@@ -139,40 +151,29 @@ static void test_errors(void **state) {
   assert_int_equal(parse("tmj: {mode: hinge}\n", d, &w, &e), JAW_ERR_INVALID);
   assert_int_equal(e.line, 2);
   assert_true(has_problem(&w, "mesh"));
-  assert_int_equal(parse("tmj: {path: {kind: spline}}\n", d, &w, &e), JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "slope_group"));
-  assert_int_equal(parse("tmj: {path: {kind: slope_group}}\n", d, &w, &e), JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "name"));
-  assert_int_equal(parse("tmj: {path: {kind: slope_group, name: XG}}\n", d, &w, &e),
-                   JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "RG, CG, TG"));
-  assert_int_equal(parse("tmj: {path: {kind: line, a: 1}}\n", d, &w, &e), JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "does not apply"));
-  assert_int_equal(parse("tmj: {path: {kind: line, angle_deg: 91}}\n", d, &w, &e), JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "angle_deg"));
-  assert_int_equal(parse("tmj: {path: {kind: piecewise, alpha_deg: 30}}\n", d, &w, &e),
-                   JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "x_ats_mm"));
-  assert_int_equal(parse("tmj: {hinge: true}\n", d, &w, &e), JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "medial_wall"));
-  assert_int_equal(parse("tmj: {left: {right: {}}}\n", d, &w, &e), JAW_ERR_INVALID);
-  assert_int_equal(parse("tmj: {margin_mm: -1}\n", d, &w, &e), JAW_ERR_INVALID);
+  static const char *const cases[][2] = {
+      {"tmj: {path: {kind: spline}}\n", "slope_group"},
+      {"tmj: {path: {kind: slope_group}}\n", "name"},
+      {"tmj: {path: {kind: slope_group, name: XG}}\n", "RG, CG, TG"},
+      {"tmj: {path: {kind: line, a: 1}}\n", "does not apply"},
+      {"tmj: {path: {kind: line, angle_deg: 91}}\n", "angle_deg"},
+      {"tmj: {path: {kind: piecewise, alpha_deg: 30}}\n", "x_ats_mm"},
+      {"tmj: {hinge: true}\n", "medial_wall"},
+      {"tmj: {left: {right: {}}}\n", NULL},
+      {"tmj: {margin_mm: -1}\n", NULL},
+  };
+  for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); ++i)
+    expect_invalid(d, cases[i][0], cases[i][1]);
   free(d);
 }
 
-/* The implicit solver's law: rigid with a nominal area by default, seed 004's exponential
- * condyle law on request; keys of the other law are errors, ranges are checked at compile. */
+/* The implicit solver's law (defaults: test_defaults): per joint, keys of the other law
+ * are errors, ranges are checked at compile. */
 static void test_law(void **state) {
   (void)state;
   jaw_model_def *d = jaw_model_def_create();
   jaw_warnings w;
   jaw_error e;
-  assert_int_equal(parse("", d, &w, &e), JAW_OK);
-  for (int s = 0; s < 2; ++s) {
-    assert_int_equal(d->tmj[s].law, JAW_TMJ_LAW_RIGID);
-    assert_true(d->tmj[s].area_mm2 == 20 && d->tmj[s].force_N == 1000);
-    assert_true(d->tmj[s].at_depth_mm == 0.25 && d->tmj[s].shape == 3);
-  }
   const char *text = "tmj:\n"
                      "  mode: analytic\n"
                      "  law: exponential\n"
@@ -185,13 +186,11 @@ static void test_law(void **state) {
   assert_int_equal(d->tmj[1].law, JAW_TMJ_LAW_EXPONENTIAL);
   assert_true(d->tmj[1].force_N == 900 && d->tmj[1].at_depth_mm == 0.3 && d->tmj[1].shape == 4);
   assert_true(d->tmj[1].area_mm2 == 20);
-  assert_int_equal(parse("tmj: {law: soft}\n", d, &w, &e), JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "exponential"));
-  assert_int_equal(parse("tmj: {law: rigid, force_N: 900}\n", d, &w, &e), JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "force_N does not apply to law rigid"));
-  assert_int_equal(parse("tmj: {law: exponential, area_mm2: 9}\n", d, &w, &e), JAW_ERR_INVALID);
-  assert_true(has_problem(&w, "area_mm2 does not apply to law exponential"));
-  assert_int_equal(parse("tmj: {shape: -1}\n", d, &w, &e), JAW_ERR_INVALID);
+  expect_invalid(d, "tmj: {law: soft}\n", "exponential");
+  expect_invalid(d, "tmj: {law: rigid, force_N: 900}\n", "force_N does not apply to law rigid");
+  expect_invalid(d, "tmj: {law: exponential, area_mm2: 9}\n",
+                 "area_mm2 does not apply to law exponential");
+  expect_invalid(d, "tmj: {shape: -1}\n", NULL);
   /* zero area and too steep a shape parse, and fail to compile with their key */
   static const char *const bad[][2] = {{"tmj: {right: {area_mm2: 0}}\n", "tmj.right.area_mm2"},
                                        {"tmj: {law: exponential, shape: 60}\n", "tmj.left.shape"}};

@@ -216,4 +216,45 @@ static void check_medial_wall(const char *solver) {
   assert_near(f_free, 0, 0);
 }
 
+/* The contact solver line of this test file's variants (SOLVER_IMPLICIT or SOLVER_BULLET),
+ * set at the start of main. */
+static const char *g_solver = SOLVER_IMPLICIT;
+
+/* The tasks both solvers run: open_close.yaml (open, then the closers bring the teeth back
+ * together) on three paths, and opening.yaml (maximal opening) over the corner of Eq. 4.1
+ * and the Wen crest. */
+typedef struct tmj_task {
+  const char *name, *base, *path_yaml;
+  int closes;
+} tmj_task;
+static const tmj_task tmj_tasks[5] = {
+    {"open_close_line", "open_close.yaml", "{kind: line, angle_deg: 30}", 1},
+    {"open_close_phantom", "open_close.yaml", "{kind: phantom, name: CG}", 1},
+    {"open_close_artisynth", "open_close.yaml", "{kind: cubic, name: artisynth}", 1},
+    {"opening_cg", "opening.yaml", "{kind: slope_group, name: CG}", 0},
+    {"opening_wen", "opening.yaml", "{kind: cubic, name: wen}", 0},
+};
+
+/* Test functions of a task (state: the tmj_task), of lift-off and of the wall. */
+static void test_task(void **state) {
+  const tmj_task *t = *state;
+  check_task(t->name, t->base, t->path_yaml, t->closes, g_solver);
+}
+static void test_lift_off(void **state) {
+  (void)state;
+  check_lift_off(g_solver);
+}
+static void test_medial_wall(void **state) {
+  (void)state;
+  check_medial_wall(g_solver);
+}
+
+/* Their cmocka entries. */
+// clang-format off
+#define TMJ_TASK_TEST(i) {tmj_tasks[i].name, test_task, NULL, NULL, (void *)&tmj_tasks[i]}
+#define TMJ_COMMON_TESTS                                                                   \
+  TMJ_TASK_TEST(0), TMJ_TASK_TEST(1), TMJ_TASK_TEST(2), TMJ_TASK_TEST(3), TMJ_TASK_TEST(4), \
+  cmocka_unit_test(test_lift_off), cmocka_unit_test(test_medial_wall)
+// clang-format on
+
 #endif

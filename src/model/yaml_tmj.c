@@ -1,6 +1,7 @@
 /* YAML: the top-level `tmj:` section (condylar guidance, jawsim/tmj.h). Keys
  * at its top apply to both joints, then `left:` and `right:` override. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "model/yaml_tmj.h"
@@ -155,6 +156,27 @@ static int load_joint(jaw_yctx *c, const jaw_ymap *m, jaw_tmj_def *t) {
   return set | load_law(c, m, t);
 }
 
+/* Where each field bit lives in a joint def (copied from the left joint to the right). */
+#define JOINT_FIELD(f, member)                                                                     \
+  { f, offsetof(jaw_tmj_def, member), sizeof(((jaw_tmj_def *)0)->member) }
+static const struct {
+  int flag;
+  size_t offset, size;
+} joint_fields[] = {
+    JOINT_FIELD(F_MODE, mode),
+    JOINT_FIELD(F_FOSSA, fossa),
+    JOINT_FIELD(F_WALL, medial_wall),
+    JOINT_FIELD(F_TRIS, fossa_triangles),
+    JOINT_FIELD(F_CLEAR, medial_clearance_mm),
+    JOINT_FIELD(F_MARGIN, margin_mm),
+    JOINT_FIELD(F_PATH, path),
+    JOINT_FIELD(F_LAW, law),
+    JOINT_FIELD(F_AREA, area_mm2),
+    JOINT_FIELD(F_FORCE, force_N),
+    JOINT_FIELD(F_DEPTH, at_depth_mm),
+    JOINT_FIELD(F_SHAPE, shape),
+};
+
 void jaw_yload_tmj(jaw_yctx *c, yaml_node_t *node) {
   jaw_ymap m;
   size_t p0 = jaw_y_push(c, "tmj");
@@ -165,18 +187,10 @@ void jaw_yload_tmj(jaw_yctx *c, yaml_node_t *node) {
   /* keys of both joints first (read once, copied to the right joint), then each side's own */
   jaw_tmj_def *L = &c->def->tmj[0], *R = &c->def->tmj[1];
   int set = load_joint(c, &m, L);
-  if (set & F_MODE) R->mode = L->mode;
-  if (set & F_FOSSA) R->fossa = L->fossa;
-  if (set & F_WALL) R->medial_wall = L->medial_wall;
-  if (set & F_TRIS) R->fossa_triangles = L->fossa_triangles;
-  if (set & F_CLEAR) R->medial_clearance_mm = L->medial_clearance_mm;
-  if (set & F_MARGIN) R->margin_mm = L->margin_mm;
-  if (set & F_PATH) R->path = L->path;
-  if (set & F_LAW) R->law = L->law;
-  if (set & F_AREA) R->area_mm2 = L->area_mm2;
-  if (set & F_FORCE) R->force_N = L->force_N;
-  if (set & F_DEPTH) R->at_depth_mm = L->at_depth_mm;
-  if (set & F_SHAPE) R->shape = L->shape;
+  for (size_t i = 0; i < sizeof(joint_fields) / sizeof(joint_fields[0]); ++i)
+    if (set & joint_fields[i].flag)
+      memcpy((char *)R + joint_fields[i].offset, (const char *)L + joint_fields[i].offset,
+             joint_fields[i].size);
   static const char *const sides[2] = {"left", "right"};
   for (int s = 0; s < 2; ++s) {
     yaml_node_t *v = jaw_ymap_get(&m, sides[s]);

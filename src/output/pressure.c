@@ -68,6 +68,10 @@ jaw_status jaw_pressure_map_write(const jaw_model *model, const jaw_sim *sim, in
     return jaw_error_set(err, JAW_ERR_INVALID, path, -1, -1, "pressure map: no contact pair %d",
                          pair);
   const jaw_contact_pair_data *pd = &model->contact_data->pairs[pair];
+  if (!pd->sdf) /* the pair of an analytic TMJ (jawsim/tmj.h) has no mesh contact */
+    return jaw_error_set(err, JAW_ERR_INVALID, path, -1, -1,
+                         "pressure map: contact pair '%s' is off (analytic TMJ)",
+                         model->def.contacts[pair].name);
   int mi = jaw_model_find_mesh(model, model->def.contacts[pair].moving_mesh);
   if (mi < 0)
     return jaw_error_set(err, JAW_ERR_INVALID, path, -1, -1, "pressure map: mesh '%s' not found",

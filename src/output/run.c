@@ -89,6 +89,7 @@ static jaw_status maps_write(map_files *mf, const jaw_model *model, const jaw_si
   while (mf->next < cs->num_pressure_times && t + eps >= cs->pressure_times_s[mf->next])
     mf->next++;
   for (int p = 0; p < model->def.num_contacts && mf->n < mf->cap; ++p) {
+    if (!model->contact_data->pairs[p].sdf) continue; /* off: an analytic TMJ's pair */
     snprintf(mf->final[mf->n], sizeof(mf->final[0]), "%s/pressure_%s_%.4fs.ply", dir,
              model->def.contacts[p].name, t);
     snprintf(mf->tmp[mf->n], sizeof(mf->tmp[0]), "%s/.pressure_%s_%.4fs.ply.tmp.%ld", dir,

@@ -641,6 +641,18 @@ jaw_status jaw_sim_step(jaw_sim *s, jaw_error *err) {
 
 double jaw_sim_time(const jaw_sim *s) { return s->t; }
 
+/* Add a contact's force (kg mm/s^2), loaded points and penetration (mm) to the output of
+ * its kind and to the state's deepest penetration. */
+static void probe_add(jaw_sim_state *out, jaw_contact_kind kind, const double force_mN[3],
+                      int active, double penetration_mm) {
+  jaw_contact_probe *cp = &out->contact[kind];
+  for (int k = 0; k < 3; ++k)
+    cp->force_N[k] += force_mN[k] * JAW_N_PER_MN;
+  cp->count += active;
+  if (penetration_mm > cp->max_penetration_mm) cp->max_penetration_mm = penetration_mm;
+  if (penetration_mm > out->max_penetration_mm) out->max_penetration_mm = penetration_mm;
+}
+
 void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
   memset(out, 0, sizeof(*out));
   body_pose bp;
@@ -663,29 +675,15 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
   for (int k = 0; k < 3; ++k)
     jaw_v3_store(jaw_v3_add(bp.p, jaw_mat3_apply(bp.R, s->lm_local[k])), lm[k]);
   const jaw_world_pair_result *pr = jaw_world_pair_results(s->world);
-  for (int i = 0; i < s->contacts->num_pairs; ++i) {
-    jaw_contact_probe *cp = &out->contact[s->contacts->pairs[i].kind];
-    for (int k = 0; k < 3; ++k)
-      cp->force_N[k] += pr[i].force_mN[k] * JAW_N_PER_MN;
-    cp->count += pr[i].active;
-    if (pr[i].max_penetration_mm > cp->max_penetration_mm)
-      cp->max_penetration_mm = pr[i].max_penetration_mm;
-    if (pr[i].max_penetration_mm > out->max_penetration_mm)
-      out->max_penetration_mm = pr[i].max_penetration_mm;
-  }
+  for (int i = 0; i < s->contacts->num_pairs; ++i)
+    probe_add(out, s->contacts->pairs[i].kind, pr[i].force_mN, pr[i].active,
+              pr[i].max_penetration_mm);
   /* analytic TMJs report into the same TMJ contact outputs */
   const jaw_world_tmj_result *tr = jaw_world_tmj_results(s->world);
-  for (int j = 0; j < 2; ++j) {
-    if (s->model->def.tmj[j].mode != JAW_TMJ_ANALYTIC) continue;
-    jaw_contact_probe *cp = &out->contact[j == 0 ? JAW_CONTACT_TMJ_LEFT : JAW_CONTACT_TMJ_RIGHT];
-    for (int k = 0; k < 3; ++k)
-      cp->force_N[k] += tr[j].force_mN[k] * JAW_N_PER_MN;
-    cp->count += tr[j].active;
-    if (tr[j].penetration_mm > cp->max_penetration_mm)
-      cp->max_penetration_mm = tr[j].penetration_mm;
-    if (tr[j].penetration_mm > out->max_penetration_mm)
-      out->max_penetration_mm = tr[j].penetration_mm;
-  }
+  for (int j = 0; j < 2; ++j)
+    if (s->model->def.tmj[j].mode == JAW_TMJ_ANALYTIC)
+      probe_add(out, j == 0 ? JAW_CONTACT_TMJ_LEFT : JAW_CONTACT_TMJ_RIGHT, tr[j].force_mN,
+                tr[j].active, tr[j].penetration_mm);
   jaw_v3_store(jaw_v3_scale(s->skull_reaction_mN, JAW_N_PER_MN), out->skull_reaction_N);
   /* force balance: applied + gravity + contacts */
   double applied[3], largest = JAW_N_PER_MN * s->mass_kg * jaw_v3_norm(jaw_v3_load(s->gravity));

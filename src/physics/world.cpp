@@ -616,6 +616,7 @@ extern "C" int jaw_world_contacts(const jaw_world *w, jaw_world_contact *out, in
   if (w->implicit) {
     for (int i = 0; i < w->n_all; ++i) {
       const jaw_csolve_contact &cc = w->all[(size_t)i];
+      if (w->all_pair[(size_t)i] < 0) continue; // an analytic TMJ's row: no mesh pair
       put(w->all_pair[(size_t)i], w->all_patch[(size_t)i],
           w->prev_T.getOrigin() + btVector3(cc.r[0], cc.r[1], cc.r[2]),
           btVector3(cc.n[0], cc.n[1], cc.n[2]), cc.depth, cc.force);

@@ -93,7 +93,8 @@ typedef struct jaw_world_contact {
   double force;     /* normal force, kg mm/s^2 (>= 0) */
 } jaw_world_contact;
 /* Copy up to `cap` contact points of the last substep (those with a positive force when
- * `loaded_only`); returns how many there were in all. */
+ * `loaded_only`); returns how many there were in all. Mesh pairs only: an analytic TMJ's
+ * constraints are not listed (their force is in jaw_world_tmj_results). */
 int jaw_world_contacts(const jaw_world *w, jaw_world_contact *out, int cap, int loaded_only);
 /* Sum of the forces applied with jaw_world_apply_force in the last pre-tick (kg mm/s^2, world). */
 void jaw_world_applied_force(const jaw_world *w, double force[3]);
