@@ -393,6 +393,26 @@ typedef struct jaw_bolus_def {
   double residual_mm;    /* mm, in [0, diameter_mm) (default 0: nothing left) */
 } jaw_bolus_def;
 
+/* ---- Added (issue 4): external loads ----
+ * A force on the mandible (the dynamic body) from outside the model's muscles:
+ * a bite-force device, a clamp, a test load. It acts at `point_mm`, a point
+ * fixed in the mandible (model frame at rest, mm; it moves with the body),
+ * with the world-frame vector force_N (N; its direction does not turn with
+ * the body) times a scale over time; the equal and opposite force goes to the
+ * skull and is recorded in jaw_sim_state.skull_reaction_N, as for muscles. */
+#define JAW_MAX_LOADS 16
+#define JAW_MAX_LOAD_KEYS 32
+typedef struct jaw_load_def {
+  char name[JAW_NAME_LEN];
+  double point_mm[3]; /* application point on the mandible, model frame at rest, mm */
+  double force_N[3];  /* force on the mandible at scale 1, world frame, N */
+  /* Scale of force_N over time: (time s, scale) keyframes, times >= 0 and
+   * strictly increasing, any finite scale; piecewise linear, held at the
+   * first/last scale outside. num_keys = 0: constant scale 1. */
+  int num_keys;
+  double keys[JAW_MAX_LOAD_KEYS][2];
+} jaw_load_def;
+
 /* The whole description. Fill with jaw_model_def_default(), then set fields. */
 typedef struct jaw_model_def {
   char name[JAW_NAME_LEN];
@@ -449,6 +469,9 @@ typedef struct jaw_model_def {
    * left joint, tmj[1] the right. Default: mesh contact with the fossa
    * meshes as loaded (jaw_tmj_def_default). */
   jaw_tmj_def tmj[2];
+  /* ---- Added (issue 4): external loads on the mandible (see jaw_load_def) */
+  int num_loads; /* 0..JAW_MAX_LOADS */
+  jaw_load_def loads[JAW_MAX_LOADS];
 } jaw_model_def;
 
 /* Defaults for every def struct. */

@@ -149,6 +149,19 @@ typedef struct jaw_contact_point {
  * (may be NULL with cap 0); returns how many there were. */
 int jaw_sim_get_contact_points(const jaw_sim *sim, jaw_contact_point *out, int cap);
 
+/* ---- Added (issue 4): external force on the mandible ----
+ * Applies force_N (N, world frame; the direction does not turn with the body)
+ * at point_mm (a point fixed in the mandible, model frame at rest, mm) from
+ * the next substep on, in addition to the model's `loads:`; the equal and
+ * opposite force acts on the skull (skull_reaction_N). One such force per
+ * simulation: a new call replaces it, force (0, 0, 0) removes it. Returns
+ * JAW_ERR_INVALID and changes nothing if an argument is NULL or not finite. */
+jaw_status jaw_sim_set_external_force(jaw_sim *sim, const double point_mm[3],
+                                      const double force_N[3]);
+/* Sum of the external forces on the mandible at the last substep (model
+ * loads at their scale then, plus the force set above), world frame, N. */
+void jaw_sim_get_external_force(const jaw_sim *sim, double force_N[3]);
+
 #ifdef __cplusplus
 }
 #endif

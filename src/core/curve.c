@@ -207,12 +207,10 @@ static double jaw_catmull_rom_slope(int n, const double (*p)[2], int k) {
 }
 
 /* Cubic Hermite on the interval holding t, with Catmull-Rom tangents. */
-double jaw_catmull_rom_value(int num_points, const double (*points)[2], double t) {
-  if (!points || num_points <= 0) return 0.0;
-  int n = num_points;
-  if (n == 1 || !(t > points[0][0])) return points[0][1]; /* also NaN */
-  if (t >= points[n - 1][0]) return points[n - 1][1];
-  int lo = 0, hi = n - 1; /* points[lo].t <= t < points[hi].t */
+/* Index lo of the interval with points[lo].t <= t < points[lo + 1].t, for
+ * points[0].t < t < points[n - 1].t (bisection). */
+static int time_interval(int n, const double (*points)[2], double t) {
+  int lo = 0, hi = n - 1;
   while (hi - lo > 1) {
     int mid = lo + (hi - lo) / 2;
     if (points[mid][0] <= t)
@@ -220,10 +218,29 @@ double jaw_catmull_rom_value(int num_points, const double (*points)[2], double t
     else
       hi = mid;
   }
+  return lo;
+}
+
+double jaw_catmull_rom_value(int num_points, const double (*points)[2], double t) {
+  if (!points || num_points <= 0) return 0.0;
+  int n = num_points;
+  if (n == 1 || !(t > points[0][0])) return points[0][1]; /* also NaN */
+  if (t >= points[n - 1][0]) return points[n - 1][1];
+  int lo = time_interval(n, points, t), hi = lo + 1;
   double t0 = points[lo][0], t1 = points[hi][0], h = t1 - t0;
   double s = (t - t0) / h, s2 = s * s, s3 = s2 * s;
   double h00 = 2.0 * s3 - 3.0 * s2 + 1.0, h10 = s3 - 2.0 * s2 + s;
   double h01 = -2.0 * s3 + 3.0 * s2, h11 = s3 - s2;
   return h00 * points[lo][1] + h10 * h * jaw_catmull_rom_slope(n, points, lo) +
          h01 * points[hi][1] + h11 * h * jaw_catmull_rom_slope(n, points, hi);
+}
+
+double jaw_piecewise_linear_value(int num_points, const double (*points)[2], double t) {
+  if (!points || num_points <= 0) return 0.0;
+  int n = num_points;
+  if (n == 1 || !(t > points[0][0])) return points[0][1]; /* also NaN */
+  if (t >= points[n - 1][0]) return points[n - 1][1];
+  int lo = time_interval(n, points, t);
+  double t0 = points[lo][0], t1 = points[lo + 1][0];
+  return points[lo][1] + (t - t0) / (t1 - t0) * (points[lo + 1][1] - points[lo][1]);
 }

@@ -46,4 +46,9 @@ void jaw_curve_points_at_lengths(int kind, int num_points, const double (*points
  * t_{n-1}; one point: constant; no points: 0. */
 double jaw_catmull_rom_value(int num_points, const double (*points)[2], double t);
 
+/* Piecewise-linear interpolation of a scalar function of time through
+ * points (t_k, v_k), times strictly increasing; held at v_0 before t_0 and at
+ * v_{n-1} after t_{n-1}; one point: constant; no points: 0. */
+double jaw_piecewise_linear_value(int num_points, const double (*points)[2], double t);
+
 #endif

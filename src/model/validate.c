@@ -361,6 +361,33 @@ static jaw_status check_strength(const jaw_model_def *def, jaw_error *err) {
   return JAW_OK;
 }
 
+/* External loads: count, names, finite point and force, keyframes (issue 4). */
+static jaw_status check_loads(const jaw_model_def *def, jaw_error *err) {
+  CHECK_COUNT(def->num_loads, JAW_MAX_LOADS, "num_loads");
+  jaw_status st = check_names(def, err, "load", "loads.name", def->loads[0].name,
+                              sizeof(jaw_load_def), def->num_loads);
+  if (st) return st;
+  for (int i = 0; i < def->num_loads; ++i) {
+    const jaw_load_def *l = &def->loads[i];
+    for (int a = 0; a < 3; ++a)
+      if (!isfinite(l->point_mm[a]) || !isfinite(l->force_N[a]))
+        return bad(def, err, "loads.force_N", i, "load '%s': point_mm and force_N must be finite",
+                   l->name);
+    if (l->num_keys < 0 || l->num_keys > JAW_MAX_LOAD_KEYS)
+      return bad(def, err, "loads.keyframes", i,
+                 "load '%s': %d keyframes is outside 0..%d (limit JAW_MAX_LOAD_KEYS)", l->name,
+                 l->num_keys, JAW_MAX_LOAD_KEYS);
+    for (int k = 0; k < l->num_keys; ++k)
+      if (!in_range(l->keys[k][0], k ? l->keys[k - 1][0] : 0, k > 0, INFINITY, 1) ||
+          !isfinite(l->keys[k][1]))
+        return bad(def, err, "loads.keyframes", i,
+                   "load '%s': keyframe %d needs a time >= 0 after the previous one and a finite "
+                   "scale",
+                   l->name, k);
+  }
+  return JAW_OK;
+}
+
 /* Settings, contacts, channels. */
 static jaw_status check_settings(const jaw_model_def *def, jaw_error *err) {
   const jaw_sim_settings *s = &def->sim;
@@ -421,6 +448,7 @@ static jaw_status check_settings(const jaw_model_def *def, jaw_error *err) {
                "contact: rigid_stiffness_N_mm3 must be > 0");
   for (int i = 0; i < def->num_channels; ++i)
     if ((st = check_channel(def, err, i))) return st;
+  if ((st = check_loads(def, err))) return st;
   return check_strength(def, err);
 }
 

@@ -89,7 +89,7 @@ typedef struct jaw_yctx {
   int num_names, cap_names;
   jaw_yref *refs;
   int num_refs, cap_refs;
-  int limit_reported[8]; /* one "too many" report per array kind */
+  int limit_reported[9]; /* one "too many" report per array kind (8: loads) */
   int fatal;             /* a file could not be read or parsed: skip cross-checks */
 } jaw_yctx;
 

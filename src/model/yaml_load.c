@@ -21,9 +21,10 @@
 static const char *const top_keys[] = {
     "name",   "include",   "templates",  "bodies",  "landmarks",   "muscles",
     "groups", "contact",   "simulation", "program", "attachments", "strength",
-    "frames", "ligaments", "boluses",    "tmj",     NULL};
+    "frames", "ligaments", "boluses",    "tmj",     "loads",       NULL};
 
-/* Slot of jaw_yctx.limit_reported used for the strength limit (the schema uses 0..5). */
+/* Slot of jaw_yctx.limit_reported used for the strength limit (the schema uses 0..5 and 8,
+ * ligaments 6). */
 #define JAW_Y_LIMIT_STRENGTH 7
 
 static void load_file(jaw_yctx *c, const char *path, jaw_yloc from);
@@ -149,6 +150,8 @@ static void load_root(jaw_yctx *c, yaml_node_t *root) {
       jaw_yload_boluses(c, val);
     } else if (!strcmp(k, "tmj")) {
       jaw_yload_tmj(c, val);
+    } else if (!strcmp(k, "loads")) {
+      jaw_yload_loads(c, val);
     }
     /* "include" and "frames" were handled first; "templates" only holds anchors. */
   }

@@ -10,6 +10,7 @@
 
 /* Array kinds for one "too many" report each. */
 enum { LIM_BODIES = 0, LIM_LANDMARKS, LIM_MUSCLES, LIM_GROUPS, LIM_CONTACTS, LIM_CHANNELS };
+enum { LIM_LOADS = 8 }; /* issue 4 (slot 6: ligaments, 7: strength) */
 
 /* Allowed keys and enumerations. */
 static const char *const body_keys[] = {"name", "type", "meshes", "mass", "damping", NULL};
@@ -73,6 +74,7 @@ static const char *const pair_keys[] = {
 static const char *const law_names[] = {"rigid", "foundation", "exponential", NULL};
 static const char *const solver_names[] = {"implicit", "bullet", NULL};
 static const char *const region_keys[] = {"landmark", "radius_mm", NULL};
+static const char *const load_keys[] = {"name", "point_mm", "force_N", "keyframes", NULL};
 static const char *const sim_keys[] = {"step_s",        "substeps",       "duration_s",
                                        "gravity_mm_s2", "max_speed_mm_s", NULL};
 static const char *const channel_keys[] = {"target", "keyframes", "bspline",  "catmull_rom", "csv",
@@ -1295,6 +1297,74 @@ void jaw_yload_boluses(jaw_yctx *c, yaml_node_t *node) {
       else if (!too_many++)
         jaw_y_error(c, item, NULL, "too many boluses: at most %d (limit JAW_MAX_BOLUSES)",
                     JAW_MAX_BOLUSES);
+      jaw_y_pop(c, p1);
+    }
+  }
+  jaw_y_pop(c, p0);
+}
+
+/* ---- loads (issue 4) ---- */
+
+/* keyframes of a load: [[t, scale], ...], t >= 0 strictly increasing, scale finite. */
+static void load_load_keys(jaw_yctx *c, yaml_node_t *v, jaw_load_def *l) {
+  yaml_node_item_t *items;
+  int n;
+  if (!jaw_y_seq(c, v, "keyframes", &items, &n)) return;
+  if (n > JAW_MAX_LOAD_KEYS)
+    jaw_y_error(c, v, "keyframes", "too many keyframes: %d (limit JAW_MAX_LOAD_KEYS = %d)", n,
+                JAW_MAX_LOAD_KEYS);
+  l->num_keys = n < JAW_MAX_LOAD_KEYS ? n : JAW_MAX_LOAD_KEYS;
+  char d[64];
+  for (int k = 0; k < l->num_keys; ++k) {
+    yaml_node_t *it = jaw_y_node(c, items[k]);
+    if (!it || it->type != YAML_SEQUENCE_NODE ||
+        it->data.sequence.items.top - it->data.sequence.items.start != 2) {
+      jaw_y_error(c, it, "keyframes", "each keyframe must be [time_s, scale], got %s",
+                  jaw_y_describe(it, d, sizeof(d)));
+      continue;
+    }
+    yaml_node_t *vt = jaw_y_node(c, it->data.sequence.items.start[0]);
+    yaml_node_t *vs = jaw_y_node(c, it->data.sequence.items.start[1]);
+    double t;
+    if (jaw_y_double(c, vt, "keyframes", &t) &&
+        jaw_y_check(c, vt, "keyframes", t >= 0.0, "a time >= 0 s")) {
+      char req[96];
+      snprintf(req, sizeof(req), "a time after the previous keyframe (%g s)",
+               k ? l->keys[k - 1][0] : 0.0);
+      if (jaw_y_check(c, vt, "keyframes", k == 0 || t > l->keys[k - 1][0], req)) l->keys[k][0] = t;
+    }
+    jaw_y_double(c, vs, "keyframes", &l->keys[k][1]);
+  }
+}
+
+/* One load: {name, point_mm, force_N, keyframes}. */
+static void load_load(jaw_yctx *c, yaml_node_t *node, jaw_load_def *l) {
+  jaw_ymap m;
+  if (!jaw_ymap_open(c, node, "load", load_keys, &m)) return;
+  yaml_node_t *v = jaw_ymap_need(c, &m, "name", "load");
+  if (v && jaw_y_name(c, v, "name", l->name))
+    for (int i = 0; i < c->def->num_loads; ++i)
+      if (!strcmp(c->def->loads[i].name, l->name))
+        jaw_y_error(c, v, "name", "duplicate load name '%s'", l->name);
+  if ((v = jaw_ymap_need(c, &m, "point_mm", "load"))) jaw_y_vec3(c, v, "point_mm", l->point_mm);
+  if ((v = jaw_ymap_need(c, &m, "force_N", "load"))) jaw_y_vec3(c, v, "force_N", l->force_N);
+  if ((v = jaw_ymap_get(&m, "keyframes"))) load_load_keys(c, v, l);
+}
+
+/* loads: list of external forces on the mandible (appends). */
+void jaw_yload_loads(jaw_yctx *c, yaml_node_t *node) {
+  yaml_node_item_t *items;
+  int n;
+  size_t p0 = jaw_y_push(c, "loads");
+  if (jaw_y_seq(c, node, "loads", &items, &n)) {
+    for (int i = 0; i < n; ++i) {
+      size_t p1 = jaw_y_push(c, "[%d]", i);
+      yaml_node_t *item = jaw_y_node(c, items[i]);
+      jaw_load_def l;
+      memset(&l, 0, sizeof(l));
+      load_load(c, item, &l);
+      if (room(c, c->def->num_loads, JAW_MAX_LOADS, LIM_LOADS, "loads", "JAW_MAX_LOADS", item))
+        c->def->loads[c->def->num_loads++] = l;
       jaw_y_pop(c, p1);
     }
   }

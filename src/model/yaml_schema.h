@@ -27,5 +27,6 @@ void jaw_yload_via(jaw_yctx *c, yaml_node_t *node, const char *owner, jaw_via_po
 void jaw_yload_side(jaw_yctx *c, const jaw_ymap *m, const char *name, char side[8]);
 /* ligaments: list of ligaments (yaml_ligament.c). */
 void jaw_yload_ligaments(jaw_yctx *c, yaml_node_t *node);
+void jaw_yload_loads(jaw_yctx *c, yaml_node_t *node); /* issue 4 */
 
 #endif

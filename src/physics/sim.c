@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "control/program.h"
+#include "core/curve.h"
 #include "core/mat3.h"
 #include "core/vec.h"
 #include "jawsim/sim.h"
@@ -77,6 +78,11 @@ struct jaw_sim {
   jaw_ligament_probe lig_probe[JAW_MAX_LIGAMENTS];
   /* ---- Added (issue 4): food boluses (applied after the muscles and ligaments) ---- */
   jaw_sim_boluses boluses;
+  /* external loads (issue 4): points body-local (principal frame) */
+  jaw_v3 load_local[JAW_MAX_LOADS]; /* the model's loads */
+  jaw_v3 api_local, api_force_N;    /* jaw_sim_set_external_force */
+  int api_load;                     /* 1 while that force is set */
+  jaw_v3 ext_force_mN;              /* total external force at the last pre-tick */
 };
 
 jaw_sim_def jaw_sim_def_default(void) {
@@ -118,6 +124,7 @@ static void sim_tmj_world_def(const jaw_sim *s, jaw_world_def *wd) {
 static void sim_muscles(jaw_sim *s, int apply);
 static void sim_ligaments_init(jaw_sim *s);
 static void sim_ligaments(jaw_sim *s, int apply);
+static void sim_loads(jaw_sim *s, int apply);
 
 /* Scaled critical damping of every muscle (seed 004: "2 m p, where m is the
  * jaw's mass and p the circular frequency; scaling according to the size of
@@ -331,6 +338,8 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
       return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "simulation: out of memory");
     }
   }
+  for (int k = 0; k < model->def.num_loads && k < JAW_MAX_LOADS; ++k)
+    s->load_local[k] = to_local(s, jaw_v3_load(model->def.loads[k].point_mm));
   sim_muscles(s, 0);
   sim_ligaments_init(s);
   sim_ligaments(s, 0);
@@ -341,6 +350,7 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
     jaw_sim_destroy(s);
     return st;
   }
+  sim_loads(s, 0);
   *out = s;
   return JAW_OK;
 }
@@ -548,8 +558,33 @@ void jaw_sim_get_ligaments(const jaw_sim *s, jaw_ligament_probe *out) {
   memcpy(out, s->lig_probe, sizeof(jaw_ligament_probe) * (size_t)s->nl);
 }
 
-/* Bullet pre-tick: steps 1-5 of the substep (muscles, ligaments, then food
- * boluses, whose reactions join the muscles' and ligaments' on the skull). */
+/* External loads at the start of the substep (model `loads:` at their scale,
+ * then the API force): applied to the mandible when `apply`, the equal and
+ * opposite force added to the skull reaction. Run last in the pre-tick. */
+static void sim_loads(jaw_sim *s, int apply) {
+  const jaw_model_def *d = &s->model->def;
+  int n = d->num_loads < JAW_MAX_LOADS ? d->num_loads : JAW_MAX_LOADS;
+  body_pose bp;
+  get_pose(s, &bp);
+  jaw_v3 total = {0, 0, 0};
+  for (int k = 0; k < n + s->api_load; ++k) {
+    jaw_v3 f = k < n ? jaw_v3_load(d->loads[k].force_N) : s->api_force_N;
+    if (k < n && d->loads[k].num_keys > 0)
+      f = jaw_v3_scale(f, jaw_piecewise_linear_value(d->loads[k].num_keys,
+                                                     (const double(*)[2])d->loads[k].keys, s->t));
+    f = jaw_v3_scale(f, 1.0 / JAW_N_PER_MN);
+    double fv[3], rv[3];
+    jaw_v3_store(f, fv);
+    jaw_v3_store(jaw_mat3_apply(bp.R, k < n ? s->load_local[k] : s->api_local), rv);
+    if (apply) jaw_world_apply_force(s->world, fv, rv);
+    total = jaw_v3_add(total, f);
+  }
+  s->ext_force_mN = total;
+  s->skull_reaction_mN = jaw_v3_sub(s->skull_reaction_mN, total);
+}
+
+/* Bullet pre-tick: steps 1-5 of the substep (muscles, ligaments, food
+ * boluses, then external loads; their reactions all join on the skull). */
 static void sim_pretick(void *user, double dt) {
   (void)dt;
   jaw_sim *s = user;
@@ -561,6 +596,7 @@ static void sim_pretick(void *user, double dt) {
     jaw_sim_boluses_eval(&s->boluses, bp.R, bp.p, bp.v, bp.w, s->world);
     s->skull_reaction_mN = jaw_v3_add(s->skull_reaction_mN, s->boluses.reaction_mN);
   }
+  sim_loads(s, 1);
 }
 
 static int finite3(jaw_v3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
@@ -762,4 +798,19 @@ int jaw_sim_contact_timings(const jaw_sim *s, const double **seconds) {
 int jaw_sim_muscle_timings(const jaw_sim *s, const double **seconds) {
   *seconds = s->muscle_timings;
   return (int)s->timings_n;
+}
+
+jaw_status jaw_sim_set_external_force(jaw_sim *s, const double point_mm[3],
+                                      const double force_N[3]) {
+  if (!s || !point_mm || !force_N) return JAW_ERR_INVALID;
+  jaw_v3 p = jaw_v3_load(point_mm), f = jaw_v3_load(force_N);
+  if (!finite3(p) || !finite3(f)) return JAW_ERR_INVALID;
+  s->api_local = to_local(s, p);
+  s->api_force_N = f;
+  s->api_load = f.x != 0 || f.y != 0 || f.z != 0;
+  return JAW_OK;
+}
+
+void jaw_sim_get_external_force(const jaw_sim *s, double force_N[3]) {
+  jaw_v3_store(jaw_v3_scale(s->ext_force_mN, JAW_N_PER_MN), force_N);
 }
