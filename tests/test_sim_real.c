@@ -103,6 +103,17 @@ static jaw_mesh *load_mesh(const char *file, jaw_mesh_report *r, jaw_warnings *w
   return m;
 }
 
+/* FCL hierarchy of one mesh of the corpus. */
+static jaw_collide_mesh *collide_mesh(const char *file) {
+  jaw_mesh_report rep;
+  jaw_mesh *m = load_mesh(file, &rep, NULL);
+  jaw_collide_mesh *c = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_collide_mesh_create(m, &c, &err), JAW_OK);
+  jaw_mesh_destroy(m);
+  return c;
+}
+
 /* Does any warning contain `what`? */
 static int warned(const jaw_warnings *w, const char *what) {
   for (int i = 0; i < w->count; ++i)
@@ -359,12 +370,8 @@ static void print_run(const char *what, const run_result *r) {
  * from the maxilla (bisection to 0.001 mm; 0 if already apart). A vertex
  * sampled grid cannot see a cusp tip between the jaw's vertices; this can. */
 static double vertical_overlap(const jaw_sim_state *x) {
-  jaw_mesh_report rep;
-  jaw_mesh *jm = load_mesh("jaw.obj", &rep, NULL), *mm = load_mesh("maxilla.obj", &rep, NULL);
-  jaw_collide_mesh *cj = NULL, *cm = NULL;
+  jaw_collide_mesh *cj = collide_mesh("jaw.obj"), *cm = collide_mesh("maxilla.obj");
   jaw_error err;
-  assert_int_equal(jaw_collide_mesh_create(jm, &cj, &err), JAW_OK);
-  assert_int_equal(jaw_collide_mesh_create(mm, &cm, &err), JAW_OK);
   jaw_pose pj = jaw_pose_identity(), id = jaw_pose_identity();
   quat_to_R(x->orientation, pj.R);
   double lo = 0, hi = 1.0; /* intersecting at lo (unless apart), apart at hi */
@@ -387,8 +394,6 @@ static double vertical_overlap(const jaw_sim_state *x) {
   }
   jaw_collide_mesh_destroy(cj);
   jaw_collide_mesh_destroy(cm);
-  jaw_mesh_destroy(jm);
-  jaw_mesh_destroy(mm);
   return hi;
 }
 
@@ -580,11 +585,9 @@ static void test_tmj(void **state) {
   (void)state;
   REQUIRE_MESHES();
   jaw_mesh_report rep;
-  jaw_mesh *jm = load_mesh("jaw.obj", &rep, NULL), *cm = load_mesh("cranium.obj", &rep, NULL);
-  jaw_collide_mesh *a = NULL, *b = NULL;
+  jaw_mesh *jm = load_mesh("jaw.obj", &rep, NULL);
+  jaw_collide_mesh *a = collide_mesh("jaw.obj"), *b = collide_mesh("cranium.obj");
   jaw_error err;
-  assert_int_equal(jaw_collide_mesh_create(jm, &a, &err), JAW_OK);
-  assert_int_equal(jaw_collide_mesh_create(cm, &b, &err), JAW_OK);
   jaw_pose id = jaw_pose_identity();
   jaw_collide_distance_result d;
   assert_int_equal(jaw_collide_distance(a, &id, b, &id, &d, &err), JAW_OK);
@@ -598,7 +601,6 @@ static void test_tmj(void **state) {
   jaw_collide_mesh_destroy(a);
   jaw_collide_mesh_destroy(b);
   jaw_mesh_destroy(jm);
-  jaw_mesh_destroy(cm);
   if (d.distance_mm > 5.0) {
     print_message("SKIPPED: no TMJ in these meshes: cranium.obj is %.1f mm from jaw.obj (no "
                   "glenoid fossa; its base is open) and jaw.obj's rami end in flat cuts (no "

@@ -909,28 +909,28 @@ void jaw_yload_simulation(jaw_yctx *c, yaml_node_t *node) {
 
 /* ---- program ---- */
 
-/* [[t, e], ...] under `key` (a keyframe list or Catmull-Rom points, each a
- * `noun`): strictly increasing t >= 0, e in [0, 1], at least `min` of them. */
-static void load_time_points(jaw_yctx *c, yaml_node_t *v, const char *key, const char *noun,
-                             int min, jaw_channel_def *ch) {
+/* [[t, v], ...] under `key` into pts (at most `max`, limit named `limit`),
+ * each a `noun` [time_s, <vname>]: strictly increasing t >= 0, v a number (in
+ * [0, 1] when `unit`), at least `min` of them. Returns the count stored. */
+static int load_time_pairs(jaw_yctx *c, yaml_node_t *v, const char *key, const char *noun,
+                           const char *vname, int unit, int min, int max, const char *limit,
+                           double (*pts)[2]) {
   yaml_node_item_t *items;
   int n;
-  if (!jaw_y_seq(c, v, key, &items, &n)) return;
+  if (!jaw_y_seq(c, v, key, &items, &n)) return 0;
   if (n < min && min == 1)
-    jaw_y_error(c, v, key, "'%s' needs at least one [time_s, excitation]", key);
+    jaw_y_error(c, v, key, "'%s' needs at least one [time_s, %s]", key, vname);
   else if (n < min)
-    jaw_y_error(c, v, key, "'%s' needs at least %d [time_s, excitation] points, got %d", key, min,
+    jaw_y_error(c, v, key, "'%s' needs at least %d [time_s, %s] points, got %d", key, min, vname,
                 n);
-  if (n > JAW_MAX_CHANNEL_POINTS)
-    jaw_y_error(c, v, key, "too many %ss: %d (limit %s = %d)", noun, n, "JAW_MAX_CHANNEL_POINTS",
-                JAW_MAX_CHANNEL_POINTS);
-  ch->num_points = n < JAW_MAX_CHANNEL_POINTS ? n : JAW_MAX_CHANNEL_POINTS;
+  if (n > max) jaw_y_error(c, v, key, "too many %ss: %d (limit %s = %d)", noun, n, limit, max);
+  int count = n < max ? n : max;
   char d[64];
-  for (int k = 0; k < ch->num_points; ++k) {
+  for (int k = 0; k < count; ++k) {
     yaml_node_t *it = jaw_y_node(c, items[k]);
     if (!it || it->type != YAML_SEQUENCE_NODE ||
         it->data.sequence.items.top - it->data.sequence.items.start != 2) {
-      jaw_y_error(c, it, key, "each %s must be [time_s, excitation], got %s", noun,
+      jaw_y_error(c, it, key, "each %s must be [time_s, %s], got %s", noun, vname,
                   jaw_y_describe(it, d, sizeof(d)));
       continue;
     }
@@ -938,18 +938,26 @@ static void load_time_points(jaw_yctx *c, yaml_node_t *v, const char *key, const
     yaml_node_t *ve = jaw_y_node(c, it->data.sequence.items.start[1]);
     double t, e;
     if (jaw_y_double(c, vt, key, &t) && jaw_y_check(c, vt, key, t >= 0.0, "a time >= 0 s")) {
-      if (k > 0 && !(t > ch->points[k - 1][0])) {
+      if (k > 0 && !(t > pts[k - 1][0])) {
         char req[96];
-        snprintf(req, sizeof(req), "a time after the previous %s (%g s)", noun,
-                 ch->points[k - 1][0]);
+        snprintf(req, sizeof(req), "a time after the previous %s (%g s)", noun, pts[k - 1][0]);
         jaw_y_check(c, vt, key, 0, req);
       }
-      ch->points[k][0] = t;
+      pts[k][0] = t;
     }
     if (jaw_y_double(c, ve, key, &e) &&
-        jaw_y_check(c, ve, key, e >= 0.0 && e <= 1.0, "an excitation in [0, 1]"))
-      ch->points[k][1] = e;
+        (!unit || jaw_y_check(c, ve, key, e >= 0.0 && e <= 1.0, "an excitation in [0, 1]")))
+      pts[k][1] = e;
   }
+  return count;
+}
+
+/* [[t, e], ...] under `key` (a keyframe list or Catmull-Rom points, each a
+ * `noun`): strictly increasing t >= 0, e in [0, 1], at least `min` of them. */
+static void load_time_points(jaw_yctx *c, yaml_node_t *v, const char *key, const char *noun,
+                             int min, jaw_channel_def *ch) {
+  ch->num_points = load_time_pairs(c, v, key, noun, "excitation", 1, min, JAW_MAX_CHANNEL_POINTS,
+                                   "JAW_MAX_CHANNEL_POINTS", ch->points);
 }
 
 /* keyframes: [[t, e], ...], piecewise linear. */
@@ -1307,34 +1315,8 @@ void jaw_yload_boluses(jaw_yctx *c, yaml_node_t *node) {
 
 /* keyframes of a load: [[t, scale], ...], t >= 0 strictly increasing, scale finite. */
 static void load_load_keys(jaw_yctx *c, yaml_node_t *v, jaw_load_def *l) {
-  yaml_node_item_t *items;
-  int n;
-  if (!jaw_y_seq(c, v, "keyframes", &items, &n)) return;
-  if (n > JAW_MAX_LOAD_KEYS)
-    jaw_y_error(c, v, "keyframes", "too many keyframes: %d (limit JAW_MAX_LOAD_KEYS = %d)", n,
-                JAW_MAX_LOAD_KEYS);
-  l->num_keys = n < JAW_MAX_LOAD_KEYS ? n : JAW_MAX_LOAD_KEYS;
-  char d[64];
-  for (int k = 0; k < l->num_keys; ++k) {
-    yaml_node_t *it = jaw_y_node(c, items[k]);
-    if (!it || it->type != YAML_SEQUENCE_NODE ||
-        it->data.sequence.items.top - it->data.sequence.items.start != 2) {
-      jaw_y_error(c, it, "keyframes", "each keyframe must be [time_s, scale], got %s",
-                  jaw_y_describe(it, d, sizeof(d)));
-      continue;
-    }
-    yaml_node_t *vt = jaw_y_node(c, it->data.sequence.items.start[0]);
-    yaml_node_t *vs = jaw_y_node(c, it->data.sequence.items.start[1]);
-    double t;
-    if (jaw_y_double(c, vt, "keyframes", &t) &&
-        jaw_y_check(c, vt, "keyframes", t >= 0.0, "a time >= 0 s")) {
-      char req[96];
-      snprintf(req, sizeof(req), "a time after the previous keyframe (%g s)",
-               k ? l->keys[k - 1][0] : 0.0);
-      if (jaw_y_check(c, vt, "keyframes", k == 0 || t > l->keys[k - 1][0], req)) l->keys[k][0] = t;
-    }
-    jaw_y_double(c, vs, "keyframes", &l->keys[k][1]);
-  }
+  l->num_keys = load_time_pairs(c, v, "keyframes", "keyframe", "scale", 0, 0, JAW_MAX_LOAD_KEYS,
+                                "JAW_MAX_LOAD_KEYS", l->keys);
 }
 
 /* One load: {name, point_mm, force_N, keyframes}. */

@@ -76,20 +76,27 @@ static void steps(jaw_sim *s, int n) {
   }
 }
 
+/* Parse DIR/name holding `text` into a fresh def (problems into w). */
+static jaw_status parse(const char *name, const char *text, jaw_model_def **d, jaw_warnings *w,
+                        jaw_error *err) {
+  *d = jaw_model_def_create();
+  assert_non_null(*d);
+  memset(w, 0, sizeof(*w));
+  return jaw_model_def_load(write_model(name, text), *d, w, err);
+}
+
 /* The section parses into the def: names, points, forces, keyframes. */
 static void test_parse(void **state) {
   (void)state;
-  jaw_model_def *d = jaw_model_def_create();
+  jaw_model_def *d;
   jaw_warnings w;
-  memset(&w, 0, sizeof(w));
   jaw_error err;
-  const char *p = write_model("parse.yaml", BODIES "loads:\n"
-                                                   "  - {name: bite, point_mm: [1, 2, 3], "
-                                                   "force_N: [0, 0, 500], keyframes: [[0, 0], "
-                                                   "[0.2, 1], [0.5, 1.5]]}\n"
-                                                   "  - {name: pull, point_mm: [0, -5, 0], "
-                                                   "force_N: [-2, 0, 0]}\n");
-  jaw_status st = jaw_model_def_load(p, d, &w, &err);
+  jaw_status st = parse("parse.yaml",
+                        BODIES "loads:\n"
+                               "  - {name: bite, point_mm: [1, 2, 3], force_N: [0, 0, 500], "
+                               "keyframes: [[0, 0], [0.2, 1], [0.5, 1.5]]}\n"
+                               "  - {name: pull, point_mm: [0, -5, 0], force_N: [-2, 0, 0]}\n",
+                        &d, &w, &err);
   if (st != JAW_OK) print_error("%s\n", err.message);
   assert_int_equal(st, JAW_OK);
   assert_int_equal(d->num_loads, 2);
@@ -105,21 +112,19 @@ static void test_parse(void **state) {
 /* Each mistake is reported at its line and column with the key path. */
 static void test_errors(void **state) {
   (void)state;
-  jaw_model_def *d = jaw_model_def_create();
+  jaw_model_def *d;
   jaw_warnings w;
-  memset(&w, 0, sizeof(w));
   jaw_error err;
-  const char *p = write_model("bad.yaml", BODIES "loads:\n"                             /* 4 */
-                                                 "  - {name: a, point_mm: [0, 0, 0]}\n" /* 5 */
-                                                 "  - {name: b, point_mm: [0, 0, 0], force_N: [0, "
-                                                 "0, 1], forse: 2}\n" /* 6 */
-                                                 "  - {name: c, point_mm: [0, 0, 0], force_N: [0, "
-                                                 "0, 1], keyframes: [[0.5, 1], [0.2, 2]]}\n" /* 7 */
-                                                 "  - {name: d, point_mm: [0, 0], force_N: [0, 0, "
-                                                 "1], keyframes: [[0, 1, 2]]}\n" /* 8 */
-                                                 "  - {name: a, point_mm: [0, 0, 0], force_N: [0, "
-                                                 "0, 1]}\n" /* 9 */);
-  jaw_status st = jaw_model_def_load(p, d, &w, &err);
+  jaw_status st = parse(
+      "bad.yaml",
+      BODIES "loads:\n"                                                           /* 4 */
+             "  - {name: a, point_mm: [0, 0, 0]}\n"                               /* 5 */
+             "  - {name: b, point_mm: [0, 0, 0], force_N: [0, 0, 1], forse: 2}\n" /* 6 */
+             "  - {name: c, point_mm: [0, 0, 0], force_N: [0, 0, 1], keyframes: [[0.5, 1], "
+             "[0.2, 2]]}\n"                                                                  /* 7 */
+             "  - {name: d, point_mm: [0, 0], force_N: [0, 0, 1], keyframes: [[0, 1, 2]]}\n" /* 8 */
+             "  - {name: a, point_mm: [0, 0, 0], force_N: [0, 0, 1]}\n",                     /* 9 */
+      &d, &w, &err);
   assert_int_equal(st, JAW_ERR_INVALID);
   for (int i = 0; i < w.count; ++i)
     print_message("  %s\n", w.msg[i]);
@@ -130,7 +135,8 @@ static void test_errors(void **state) {
   const char *expect[] = {
       "bad.yaml:5:5: missing required key 'force_N' in load",
       "bad.yaml:6:56: unknown key 'forse' in load; allowed: name, point_mm, force_N, keyframes",
-      "a time after the previous keyframe (0.5 s)",
+      "bad.yaml:7:",
+      "a time after the previous keyframe (0.5 s), got '0.2'",
       "bad.yaml:8:25: 'point_mm' must be a list of 3 numbers",
       "bad.yaml:8:65: each keyframe must be [time_s, scale]",
       "bad.yaml:9:12: duplicate load name 'a'",
@@ -148,11 +154,10 @@ static void test_errors(void **state) {
 /* A def built in code is checked by jaw_model_compile. */
 static void test_validate(void **state) {
   (void)state;
-  jaw_model_def *d = jaw_model_def_create();
+  jaw_model_def *d;
   jaw_warnings w;
-  memset(&w, 0, sizeof(w));
   jaw_error err;
-  assert_int_equal(jaw_model_def_load(write_model("ok.yaml", BODIES), d, &w, &err), JAW_OK);
+  assert_int_equal(parse("ok.yaml", BODIES, &d, &w, &err), JAW_OK);
   d->num_loads = 1;
   snprintf(d->loads[0].name, JAW_NAME_LEN, "bad");
   d->loads[0].force_N[1] = NAN;
