@@ -2,19 +2,18 @@
  * development data, referenced in place and never copied into the project):
  * (a) loading and the distance-grid sign of the open maxilla, (b) the lower
  * dentition pressed into the upper one by a 500 N load and by closer-like
- * loads of full closer strength, (c) TMJ-like conforming contact at the ends
- * of the rami. Model files (and the shells of case c) are written at run time
- * into a temporary directory. Every case skips, with a printed line, when the
- * meshes are absent; JAW_REAL_MESH_DIR overrides where they are looked for.
+ * loads of full closer strength, (c) the TMJ. Model files (and the condylar
+ * stops of case b) are written at run time into a temporary directory. Every
+ * case skips, with a printed line, when the meshes are absent;
+ * JAW_REAL_MESH_DIR overrides where they are looked for.
  *
- * What the meshes hold (measured here, printed by case a): jaw.obj is a
- * mandible with its lower dentition whose rami are cut flat at z = 50-52 mm
+ * What the meshes hold (measured here, printed by cases a and c): jaw.obj is
+ * a mandible with its lower dentition whose rami are cut flat at z = 50-52 mm
  * (no condyles, no coronoid processes); cranium.obj is a coarse calvarium
- * whose open base lies about 38 mm above the cut; maxilla.obj is open (the
- * bone sheets), while its 14 crowns are closed and outward. There is no
- * condyle and no glenoid fossa, so case (c) presses the top-posterior ends of
- * the rami (where the brief looked for condyles) into open shells built from
- * those ends (see make_shell). */
+ * whose open base lies about 40 mm above the cut; maxilla.obj is open (the
+ * bone sheets) while its 16 crowns are closed and outward. With no condyle
+ * and no glenoid fossa, case (c) skips with those numbers, and the full clench
+ * of case (b) bears the ramus ends on flat condylar stops. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

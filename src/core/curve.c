@@ -206,7 +206,6 @@ static double jaw_catmull_rom_slope(int n, const double (*p)[2], int k) {
   return (p[k + 1][1] - p[k - 1][1]) / (p[k + 1][0] - p[k - 1][0]);
 }
 
-/* Cubic Hermite on the interval holding t, with Catmull-Rom tangents. */
 /* Index lo of the interval with points[lo].t <= t < points[lo + 1].t, for
  * points[0].t < t < points[n - 1].t (bisection). */
 static int time_interval(int n, const double (*points)[2], double t) {
@@ -221,6 +220,7 @@ static int time_interval(int n, const double (*points)[2], double t) {
   return lo;
 }
 
+/* Cubic Hermite on the interval holding t, with Catmull-Rom tangents. */
 double jaw_catmull_rom_value(int num_points, const double (*points)[2], double t) {
   if (!points || num_points <= 0) return 0.0;
   int n = num_points;
@@ -235,6 +235,7 @@ double jaw_catmull_rom_value(int num_points, const double (*points)[2], double t
          h01 * points[hi][1] + h11 * h * jaw_catmull_rom_slope(n, points, hi);
 }
 
+/* Linear on the interval holding t. */
 double jaw_piecewise_linear_value(int num_points, const double (*points)[2], double t) {
   if (!points || num_points <= 0) return 0.0;
   int n = num_points;
