@@ -23,6 +23,7 @@
 
 #include <cmocka.h>
 
+#include "collide_util.h"
 #include "jawsim/jawsim.h"
 #include "mesh/sdf.h"
 #include "model/contact_data.h"
@@ -104,13 +105,9 @@ static jaw_mesh *load_mesh(const char *file, jaw_mesh_report *r, jaw_warnings *w
 
 /* FCL hierarchy of one mesh of the corpus. */
 static jaw_collide_mesh *collide_mesh(const char *file) {
-  jaw_mesh_report rep;
-  jaw_mesh *m = load_mesh(file, &rep, NULL);
-  jaw_collide_mesh *c = NULL;
-  jaw_error err;
-  assert_int_equal(jaw_collide_mesh_create(m, &c, &err), JAW_OK);
-  jaw_mesh_destroy(m);
-  return c;
+  char p[700];
+  snprintf(p, sizeof(p), "%s/%s", g.dir, file);
+  return test_collide_mesh(p);
 }
 
 /* Does any warning contain `what`? */
@@ -177,14 +174,6 @@ static int teardown(void **state) {
 static jaw_model *teeth(void) {
   if (!g.teeth) g.teeth = compile("teeth.yaml");
   return g.teeth;
-}
-
-/* Row-major rotation of a unit quaternion (w, x, y, z). */
-static void quat_to_R(const double q[4], double R[9]) {
-  double w = q[0], x = q[1], y = q[2], z = q[3];
-  R[0] = 1 - 2 * (y * y + z * z), R[1] = 2 * (x * y - w * z), R[2] = 2 * (x * z + w * y);
-  R[3] = 2 * (x * y + w * z), R[4] = 1 - 2 * (x * x + z * z), R[5] = 2 * (y * z - w * x);
-  R[6] = 2 * (x * z - w * y), R[7] = 2 * (y * z + w * x), R[8] = 1 - 2 * (x * x + y * y);
 }
 
 /* ---- (a) loading and the grid sign ------------------------------------ */
@@ -291,22 +280,39 @@ static void test_load(void **state) {
  * how far the incisal point moved over the last 0.1 s, and the worst
  * force-balance residual over the last 0.05 s relative to `ref_N`. */
 typedef struct run_result {
+  const char *solver; /* "implicit" or "bullet" */
+  double friction;    /* of the condylar stops */
   jaw_sim_state last;
   double pen[4];   /* deepest penetration per contact kind over the run, mm */
   double pen_t;    /* when the deepest of them happened, s */
   double drift_mm; /* incisal point travel over the last 0.1 s, mm */
   double residual; /* max |sum of forces| / ref over the last 0.05 s */
+  double balance;  /* max |force_residual_N| / largest_force_N over the last 0.05 s */
   double ext_N[3]; /* external force at the end, N */
   double wall_s;   /* wall time of the run, s */
 } run_result;
 
-static void run_to_rest(const jaw_model *m, double ref_N, run_result *r) {
+/* Run m under `solver`, the condylar stops (TMJ pairs) with Coulomb friction
+ * `stop_friction` under Bullet's solver. The solver is read when the
+ * simulation is created and the friction at every substep, so one compiled
+ * (frictionless, implicit) model serves both, as if compiled with
+ * `contact.solver: bullet` and `friction:` on the stops. */
+static void run_to_rest(jaw_model *m, jaw_contact_solver solver, double stop_friction, double ref_N,
+                        run_result *r) {
   memset(r, 0, sizeof(*r));
+  r->solver = solver == JAW_SOLVER_BULLET ? "bullet" : "implicit";
+  r->friction = solver == JAW_SOLVER_BULLET ? stop_friction : 0;
+  for (int k = 0; k < m->contact_data->num_pairs; ++k)
+    if (m->contact_data->pairs[k].kind != JAW_CONTACT_OCCLUSION)
+      m->contact_data->pairs[k].friction = r->friction;
   jaw_sim_def sd = jaw_sim_def_default();
   sd.use_program = 0;
   jaw_sim *s = NULL;
   jaw_error err;
+  jaw_contact_solver was = m->def.contact.solver;
+  m->def.contact.solver = solver;
   assert_int_equal(jaw_sim_create(m, &sd, &s, &err), JAW_OK);
+  m->def.contact.solver = was;
   int steps = (int)lround(m->def.sim.duration_s / m->def.sim.step_s);
   int w100 = (int)lround(0.1 / m->def.sim.step_s), w50 = w100 / 2;
   double ref_pt[3] = {0, 0, 0};
@@ -324,7 +330,7 @@ static void run_to_rest(const jaw_model *m, double ref_N, run_result *r) {
       }
     /* a point at the incisors, moved with the body */
     double R[9], p[3], q[3] = {0, -45, 38};
-    quat_to_R(x->orientation, R);
+    test_quat_to_R(x->orientation, R);
     for (int a = 0; a < 3; ++a)
       p[a] = R[3 * a] * q[0] + R[3 * a + 1] * q[1] + R[3 * a + 2] * q[2] + x->position_mm[a];
     if (i == steps - w100) memcpy(ref_pt, p, sizeof(p));
@@ -342,26 +348,41 @@ static void run_to_rest(const jaw_model *m, double ref_N, run_result *r) {
       }
       if (norm3(sum) / ref_N > r->residual) r->residual = norm3(sum) / ref_N;
       memcpy(r->ext_N, ext, sizeof(ext));
+      /* the simulation's own balance counts the loads as applied forces */
+      double diff[3];
+      for (int a = 0; a < 3; ++a)
+        diff[a] = x->force_residual_N[a] - sum[a];
+      assert_true(norm3(diff) < 1e-6 * ref_N);
+      double lf[JAW_MAX_LOADS][3];
+      int nl = jaw_sim_get_loads(s, lf);
+      for (int k = 0; k < nl; ++k) /* and each load's magnitude in its scale */
+        assert_true(x->largest_force_N >= norm3(lf[k]));
+      double bal = norm3(x->force_residual_N) / x->largest_force_N;
+      if (bal > r->balance) r->balance = bal;
     }
   }
   r->wall_s = now_s() - t0;
   jaw_sim_destroy(s);
+  for (int k = 0; k < m->contact_data->num_pairs; ++k)
+    m->contact_data->pairs[k].friction = 0;
 }
 
 static void print_run(const char *what, const run_result *r) {
   const jaw_sim_state *x = &r->last;
   print_message(
-      "%s: %.2f s wall for %.2f s; occlusion %.1f N (%d points), TMJ left %.1f N (%d), "
+      "%s (%s, stop friction %.1f): %.2f s wall for %.2f s; occlusion %.1f N (%d points), TMJ left "
+      "%.1f N (%d), "
       "right %.1f N (%d), load %.1f N; max penetration occlusion %.4f mm, TMJ %.4f / "
       "%.4f mm (deepest at t = %.4f s; at the end %.4f mm); incisal drift over the last 0.1 s %.5f "
       "mm, speed %.3f mm/s; balance "
-      "residual %.3f %%\n",
-      what, r->wall_s, x->time_s, norm3(x->contact[JAW_CONTACT_OCCLUSION].force_N),
-      x->contact[JAW_CONTACT_OCCLUSION].count, norm3(x->contact[JAW_CONTACT_TMJ_LEFT].force_N),
-      x->contact[JAW_CONTACT_TMJ_LEFT].count, norm3(x->contact[JAW_CONTACT_TMJ_RIGHT].force_N),
-      x->contact[JAW_CONTACT_TMJ_RIGHT].count, norm3(r->ext_N), r->pen[JAW_CONTACT_OCCLUSION],
-      r->pen[JAW_CONTACT_TMJ_LEFT], r->pen[JAW_CONTACT_TMJ_RIGHT], r->pen_t, x->max_penetration_mm,
-      r->drift_mm, norm3(x->velocity_mm_s), 100 * r->residual);
+      "residual %.3f %% (simulation's own: %.3f %% of the largest force)\n",
+      what, r->solver, r->friction, r->wall_s, x->time_s,
+      norm3(x->contact[JAW_CONTACT_OCCLUSION].force_N), x->contact[JAW_CONTACT_OCCLUSION].count,
+      norm3(x->contact[JAW_CONTACT_TMJ_LEFT].force_N), x->contact[JAW_CONTACT_TMJ_LEFT].count,
+      norm3(x->contact[JAW_CONTACT_TMJ_RIGHT].force_N), x->contact[JAW_CONTACT_TMJ_RIGHT].count,
+      norm3(r->ext_N), r->pen[JAW_CONTACT_OCCLUSION], r->pen[JAW_CONTACT_TMJ_LEFT],
+      r->pen[JAW_CONTACT_TMJ_RIGHT], r->pen_t, x->max_penetration_mm, r->drift_mm,
+      norm3(x->velocity_mm_s), 100 * r->residual, 100 * r->balance);
 }
 
 /* Independent bound on the penetration at the rest pose, by FCL on the
@@ -370,30 +391,16 @@ static void print_run(const char *what, const run_result *r) {
  * sampled grid cannot see a cusp tip between the jaw's vertices; this can. */
 static double vertical_overlap(const jaw_sim_state *x) {
   jaw_collide_mesh *cj = collide_mesh("jaw.obj"), *cm = collide_mesh("maxilla.obj");
-  jaw_error err;
-  jaw_pose pj = jaw_pose_identity(), id = jaw_pose_identity();
-  quat_to_R(x->orientation, pj.R);
-  double lo = 0, hi = 1.0; /* intersecting at lo (unless apart), apart at hi */
+  jaw_pose pj = test_state_pose(x), id = jaw_pose_identity();
+  const double down[3] = {0, 0, -1};
   jaw_collide_distance_result d;
-  for (int it = 0; it < 11; ++it) {
-    double shift = it == 0 ? 0 : (it == 1 ? hi : 0.5 * (lo + hi));
-    memcpy(pj.t_mm, x->position_mm, sizeof(pj.t_mm));
-    pj.t_mm[2] -= shift;
-    assert_int_equal(jaw_collide_distance(cj, &pj, cm, &id, &d, &err), JAW_OK);
-    if (it == 0)
-      print_message("FCL at rest: %s at (%.2f, %.2f, %.2f) mm\n",
-                    d.intersecting ? "crossing" : "apart", d.point_a_mm[0], d.point_a_mm[1],
-                    d.point_a_mm[2]);
-    if (it == 0 && !d.intersecting) {
-      hi = 0;
-      break;
-    }
-    if (it == 1) assert_false(d.intersecting); /* 1 mm lower is apart */
-    if (it >= 2) *(d.intersecting ? &lo : &hi) = shift;
-  }
+  double shift = test_separation_shift(cj, &pj, cm, &id, down, 1.0, &d);
+  print_message("FCL at rest: %s at (%.2f, %.2f, %.2f) mm\n", d.intersecting ? "crossing" : "apart",
+                d.point_a_mm[0], d.point_a_mm[1], d.point_a_mm[2]);
+  assert_true(isfinite(shift)); /* 1 mm lower is apart */
   jaw_collide_mesh_destroy(cj);
   jaw_collide_mesh_destroy(cm);
-  return hi;
+  return shift;
 }
 
 /* ---- (b) teeth --------------------------------------------------------- */
@@ -402,24 +409,33 @@ static double vertical_overlap(const jaw_sim_state *x) {
  * flight), held at 1.6 N (just above the weight) for 0.15 s so the dentition
  * closes its 2.75 mm gap at about 70 mm/s, then ramped to 500 N by 0.45 s:
  * the dentition seats, rests, penetrates at most 0.3 mm and the occlusal
- * force balances the load (and gravity) within 2 %. */
+ * force balances the load (and gravity) within 2 %, under the implicit
+ * solver (default) and under Bullet's. Measured: implicit 0.063 mm (FCL
+ * 0.170 mm), a residual of 1.45 %: the frictionless cusps keep a limit cycle
+ * of a few micrometres (the contact normals are taken at the start of each
+ * substep); Bullet 0.010 mm (FCL 0.121 mm), 0.19 %. */
 static void test_teeth_500(void **state) {
   (void)state;
   REQUIRE_MESHES();
-  run_result r;
-  run_to_rest(teeth(), 500.0, &r);
-  print_run("teeth, 500 N press", &r);
-  double overlap = vertical_overlap(&r.last);
-  print_message("FCL at rest: jaw and maxilla separate after a %.3f mm downward shift\n", overlap);
-  assert_true(r.pen[JAW_CONTACT_OCCLUSION] <= 0.3);
-  assert_true(overlap <= 0.3);
-  assert_true(r.last.contact[JAW_CONTACT_OCCLUSION].count >= 3);
-  assert_true(r.drift_mm < 0.01);
-  assert_true(fabs(r.ext_N[2] - 500.0) < 1e-9);
-  assert_true(r.residual < 0.02);
-  quat_to_R(r.last.orientation, g.R);
-  memcpy(g.t, r.last.position_mm, sizeof(g.t));
-  g.have_pose = 1;
+  for (int solver = JAW_SOLVER_IMPLICIT; solver <= JAW_SOLVER_BULLET; ++solver) {
+    run_result r;
+    run_to_rest(teeth(), (jaw_contact_solver)solver, 0, 500.0, &r);
+    print_run("teeth, 500 N press", &r);
+    double overlap = vertical_overlap(&r.last);
+    print_message("FCL at rest: jaw and maxilla separate after a %.3f mm downward shift\n",
+                  overlap);
+    assert_true(r.pen[JAW_CONTACT_OCCLUSION] <= 0.3);
+    assert_true(overlap <= 0.3);
+    assert_true(r.last.contact[JAW_CONTACT_OCCLUSION].count >= 3);
+    assert_true(r.drift_mm < 0.01);
+    assert_true(fabs(r.ext_N[2] - 500.0) < 1e-9);
+    assert_true(r.residual < 0.02);
+    if (solver == JAW_SOLVER_IMPLICIT) { /* the default solver's pose places the stops */
+      test_quat_to_R(r.last.orientation, g.R);
+      memcpy(g.t, r.last.position_mm, sizeof(g.t));
+      g.have_pose = 1;
+    }
+  }
 }
 
 /* The top-posterior end of one ramus of jaw.obj (side +1: x > 0, the
@@ -493,14 +509,19 @@ static const struct {
  * needs its TMJs, which these meshes lack): the ramus ends bear on condylar
  * stops set 0.2 mm above them at the rest pose of the 500 N case. Penetration
  * at most 0.3 mm everywhere, at rest, and occlusion + stops + loads + gravity
- * balance within 2 % of the resultant load. */
+ * balance within 2 % of the resultant load, under both solvers. The implicit
+ * solver (default) holds the jaw on frictionless stops exactly (measured:
+ * residual 0.000 %, no drift; occlusion 0.127 mm deep, FCL 0.266 mm). Bullet's
+ * sequential impulses chatter on frictionless stops (drift 0.16 mm over the
+ * last 0.1 s, 37 mm/s), so its run gives the stops friction 0.3 (then 0.001
+ * mm, FCL 0.154 mm, residual 0.15 %). */
 static void test_teeth_clench(void **state) {
   (void)state;
   REQUIRE_MESHES();
   if (!g.have_pose) { /* run on its own: find the seated pose first */
     run_result r0;
-    run_to_rest(teeth(), 500.0, &r0);
-    quat_to_R(r0.last.orientation, g.R);
+    run_to_rest(teeth(), JAW_SOLVER_IMPLICIT, 0, 500.0, &r0);
+    test_quat_to_R(r0.last.orientation, g.R);
     memcpy(g.t, r0.last.position_mm, sizeof(g.t));
     g.have_pose = 1;
   }
@@ -543,9 +564,9 @@ static void test_teeth_clench(void **state) {
       "  pairs:\n"
       "    - {name: occlusion, kind: occlusion, moving: jaw, fixed: maxilla,\n"
       "       region: {landmark: dentition, radius_mm: 40}, margin_mm: 0.25}\n"
-      "    - {name: stop_left, kind: tmj_left, moving: jaw, fixed: stop_left, friction: 0.3,\n"
+      "    - {name: stop_left, kind: tmj_left, moving: jaw, fixed: stop_left,\n"
       "       region: {landmark: end_left, radius_mm: 10}, margin_mm: 0.25}\n"
-      "    - {name: stop_right, kind: tmj_right, moving: jaw, fixed: stop_right, friction: 0.3,\n"
+      "    - {name: stop_right, kind: tmj_right, moving: jaw, fixed: stop_right,\n"
       "       region: {landmark: end_right, radius_mm: 10}, margin_mm: 0.25}\n"
       "loads:\n%s"
       "  - {name: seat, point_mm: [0, -9.9, 40], force_N: [0, 0, 1.6],\n"
@@ -556,18 +577,21 @@ static void test_teeth_clench(void **state) {
   print_message("closer-like loads: %.1f N of maximum force, resultant (%.1f, %.1f, %.1f) N\n",
                 sum_max, total[0], total[1], total[2]);
   jaw_model *m = compile("clench.yaml");
-  run_result r;
-  run_to_rest(m, norm3(total), &r);
-  print_run("teeth, full clench", &r);
-  double overlap = vertical_overlap(&r.last);
-  print_message("FCL at rest: jaw and maxilla separate after a %.3f mm downward shift\n", overlap);
-  for (int k = 0; k < 3; ++k)
-    assert_true(r.pen[k] <= 0.3);
-  assert_true(overlap <= 0.3);
-  assert_true(r.last.contact[JAW_CONTACT_OCCLUSION].count >= 3);
-  assert_true(norm3(r.last.contact[JAW_CONTACT_OCCLUSION].force_N) > 0.3 * norm3(total));
-  assert_true(r.drift_mm < 0.01);
-  assert_true(r.residual < 0.02);
+  for (int solver = JAW_SOLVER_IMPLICIT; solver <= JAW_SOLVER_BULLET; ++solver) {
+    run_result r;
+    run_to_rest(m, (jaw_contact_solver)solver, 0.3, norm3(total), &r);
+    print_run("teeth, full clench", &r);
+    double overlap = vertical_overlap(&r.last);
+    print_message("FCL at rest: jaw and maxilla separate after a %.3f mm downward shift\n",
+                  overlap);
+    for (int k = 0; k < 3; ++k)
+      assert_true(r.pen[k] <= 0.3);
+    assert_true(overlap <= 0.3);
+    assert_true(r.last.contact[JAW_CONTACT_OCCLUSION].count >= 3);
+    assert_true(norm3(r.last.contact[JAW_CONTACT_OCCLUSION].force_N) > 0.3 * norm3(total));
+    assert_true(r.drift_mm < 0.01);
+    assert_true(r.residual < 0.02);
+  }
   jaw_model_destroy(m);
 }
 

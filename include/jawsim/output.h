@@ -58,6 +58,10 @@ typedef struct jaw_run_summary {
   double max_bolus_compression_mm[JAW_MAX_BOLUSES]; /* largest compression, mm */
   int bolus_collapses[JAW_MAX_BOLUSES];             /* times a collapsing bolus collapsed */
   int bolus_hits[JAW_MAX_BOLUSES];                  /* times the bolus went from off to on */
+  /* ---- Added (issue 4): external loads (model->def.loads order) ---- */
+  int num_loads;
+  double peak_load_force_N[JAW_MAX_LOADS];  /* peak |force| on the mandible, N */
+  double final_load_force_N[JAW_MAX_LOADS]; /* |force| at the last substep, N */
 } jaw_run_summary;
 
 /* Run a model for its duration. Files are written to temporary names and

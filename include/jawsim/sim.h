@@ -155,12 +155,18 @@ int jaw_sim_get_contact_points(const jaw_sim *sim, jaw_contact_point *out, int c
  * the next substep on, in addition to the model's `loads:`; the equal and
  * opposite force acts on the skull (skull_reaction_N). One such force per
  * simulation: a new call replaces it, force (0, 0, 0) removes it. Returns
- * JAW_ERR_INVALID and changes nothing if an argument is NULL or not finite. */
+ * JAW_ERR_INVALID and changes nothing if an argument is NULL or not finite.
+ * External forces (model loads and this one) count in force_residual_N (as
+ * applied forces) and each one's magnitude in largest_force_N. */
 jaw_status jaw_sim_set_external_force(jaw_sim *sim, const double point_mm[3],
                                       const double force_N[3]);
 /* Sum of the external forces on the mandible at the last substep (model
  * loads at their scale then, plus the force set above), world frame, N. */
 void jaw_sim_get_external_force(const jaw_sim *sim, double force_N[3]);
+/* Force of each model load (model->def.loads order) on the mandible at the
+ * last substep, world frame, N, into force_N (may be NULL; room for
+ * model->def.num_loads). Returns the number of model loads. */
+int jaw_sim_get_loads(const jaw_sim *sim, double (*force_N)[3]);
 
 #ifdef __cplusplus
 }

@@ -185,6 +185,11 @@ static void write_headers(run_files *rf, const jaw_model *model) {
     const char *n = model->def.boluses[k].name;
     fprintf(rf->fp[2], ",%s_fx_N,%s_fy_N,%s_fz_N,%s_compression_mm,%s_state", n, n, n, n, n);
   }
+  /* external loads: force on the mandible */
+  for (int k = 0; k < model->def.num_loads; ++k) {
+    const char *n = model->def.loads[k].name;
+    fprintf(rf->fp[2], ",load_%s_fx_N,load_%s_fy_N,load_%s_fz_N", n, n, n);
+  }
   fputc('\n', rf->fp[2]);
   /* ligaments.csv: length, strain and tension of every ligament */
   fprintf(rf->fp[3], "time_s");
@@ -208,7 +213,7 @@ static void write_ligament_row(run_files *rf, double t, const jaw_ligament_probe
 }
 
 static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_probe *mp, int nm,
-                       const jaw_bolus_probe *bp, int nb) {
+                       const jaw_bolus_probe *bp, int nb, const double (*lf)[3], int nload) {
   FILE *f = rf->fp[0];
   fprintf(f, "%.6f", st->time_s);
   for (int k = 0; k < 3; ++k)
@@ -257,6 +262,9 @@ static void write_rows(run_files *rf, const jaw_sim_state *st, const jaw_muscle_
     put_num(f, bp[k].compression_mm);
     fprintf(f, ",%d", (int)bp[k].state);
   }
+  for (int k = 0; k < nload; ++k)
+    for (int i = 0; i < 3; ++i)
+      put_num(f, lf[k][i]);
   fputc('\n', f);
 }
 
@@ -301,6 +309,15 @@ static void write_summary(FILE *f, const jaw_model *model, const jaw_run_summary
                  s->num_boluses);
   json_per_bolus(&j, model, "bolus_hits", NULL, s->bolus_hits, s->num_boluses);
   json_per_bolus(&j, model, "bolus_collapses", NULL, s->bolus_collapses, s->num_boluses);
+  /* external loads: peak and final force magnitude per load */
+  jaw_json_object_open(&j, "loads");
+  for (int k = 0; k < s->num_loads; ++k) {
+    jaw_json_object_open(&j, model->def.loads[k].name);
+    jaw_json_number(&j, "peak_force_N", s->peak_load_force_N[k]);
+    jaw_json_number(&j, "final_force_N", s->final_load_force_N[k]);
+    jaw_json_object_close(&j);
+  }
+  jaw_json_object_close(&j);
   jaw_json_number(&j, "max_penetration_mm", s->max_penetration_mm);
   jaw_json_number(&j, "final_incisal_offset_mm", s->final_incisal_offset_mm);
   jaw_json_number(&j, "final_occlusal_force_N", s->final_occlusal_force_N);
@@ -378,6 +395,9 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   jaw_bolus_probe bp[JAW_MAX_BOLUSES];
   int nb = jaw_sim_get_boluses(sim, bp);
   sum.num_boluses = nb;
+  double lf[JAW_MAX_LOADS][3];
+  int nload = jaw_sim_get_loads(sim, lf);
+  sum.num_loads = nload;
   map_files mf;
   memset(&mf, 0, sizeof(mf));
   if (write && model->def.contact.num_pressure_times > 0) {
@@ -399,7 +419,7 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   jaw_sim_get_state(sim, &s0);
   jaw_sim_get_muscles(sim, mp);
   jaw_sim_get_ligaments(sim, lp);
-  if (write) write_rows(&rf, &s0, mp, nm, bp, nb);
+  if (write) write_rows(&rf, &s0, mp, nm, bp, nb, (const double(*)[3])lf, nload);
   if (write) write_ligament_row(&rf, s0.time_s, lp, nl);
   double duration = model->def.sim.duration_s;
   long nsteps = (long)floor(duration / model->def.sim.step_s + 0.5);
@@ -414,7 +434,8 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     jaw_sim_get_muscles(sim, mp);
     jaw_sim_get_ligaments(sim, lp);
     jaw_sim_get_boluses(sim, bp);
-    if (write) write_rows(&rf, &s, mp, nm, bp, nb);
+    jaw_sim_get_loads(sim, lf);
+    if (write) write_rows(&rf, &s, mp, nm, bp, nb, (const double(*)[3])lf, nload);
     if (write) write_ligament_row(&rf, s.time_s, lp, nl);
     for (int k = 0; k < nl; ++k)
       if (lp[k].tension_N > peak_lig[k]) peak_lig[k] = lp[k].tension_N;
@@ -425,6 +446,11 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
         sum.max_bolus_compression_mm[k] = bp[k].compression_mm;
       sum.bolus_hits[k] = bp[k].hits;
       sum.bolus_collapses[k] = bp[k].collapses;
+    }
+    for (int k = 0; k < nload; ++k) {
+      sum.final_load_force_N[k] = norm3(lf[k]);
+      if (sum.final_load_force_N[k] > sum.peak_load_force_N[k])
+        sum.peak_load_force_N[k] = sum.final_load_force_N[k];
     }
     /* summary extrema */
     double open = dist3(s.incisal_mm, s0.incisal_mm);

@@ -79,10 +79,11 @@ struct jaw_sim {
   /* ---- Added (issue 4): food boluses (applied after the muscles and ligaments) ---- */
   jaw_sim_boluses boluses;
   /* external loads (issue 4): points body-local (principal frame) */
-  jaw_v3 load_local[JAW_MAX_LOADS]; /* the model's loads */
-  jaw_v3 api_local, api_force_N;    /* jaw_sim_set_external_force */
-  int api_load;                     /* 1 while that force is set */
-  jaw_v3 ext_force_mN;              /* total external force at the last pre-tick */
+  jaw_v3 load_local[JAW_MAX_LOADS];  /* the model's loads */
+  jaw_v3 api_local, api_force_N;     /* jaw_sim_set_external_force */
+  int api_load;                      /* 1 while that force is set */
+  jaw_v3 ext_force_mN;               /* total external force at the last pre-tick */
+  jaw_v3 load_mN[JAW_MAX_LOADS + 1]; /* each load (then the API force) at the last pre-tick */
 };
 
 jaw_sim_def jaw_sim_def_default(void) {
@@ -567,6 +568,7 @@ static void sim_loads(jaw_sim *s, int apply) {
   body_pose bp;
   get_pose(s, &bp);
   jaw_v3 total = {0, 0, 0};
+  s->load_mN[n] = total; /* the API force's slot, while it is unset */
   for (int k = 0; k < n + s->api_load; ++k) {
     jaw_v3 f = k < n ? jaw_v3_load(d->loads[k].force_N) : s->api_force_N;
     if (k < n && d->loads[k].num_keys > 0)
@@ -577,6 +579,7 @@ static void sim_loads(jaw_sim *s, int apply) {
     jaw_v3_store(f, fv);
     jaw_v3_store(jaw_mat3_apply(bp.R, k < n ? s->load_local[k] : s->api_local), rv);
     if (apply) jaw_world_apply_force(s->world, fv, rv);
+    s->load_mN[k] = f;
     total = jaw_v3_add(total, f);
   }
   s->ext_force_mN = total;
@@ -738,6 +741,9 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
     if (s->lig_probe[i].tension_N > largest) largest = s->lig_probe[i].tension_N;
   for (int i = 0; i < s->boluses.n; ++i) /* so are food bolus forces (issue 4) */
     if (s->boluses.b[i].probe.force_mag_N > largest) largest = s->boluses.b[i].probe.force_mag_N;
+  for (int k = 0; k <= JAW_MAX_LOADS; ++k) /* and external loads (0 when absent) */
+    if (JAW_N_PER_MN * jaw_v3_norm(s->load_mN[k]) > largest)
+      largest = JAW_N_PER_MN * jaw_v3_norm(s->load_mN[k]);
   out->largest_force_N = largest;
   out->num_regions = s->contacts->num_regions;
   for (int k = 0; k < out->num_regions; ++k) {
@@ -813,4 +819,11 @@ jaw_status jaw_sim_set_external_force(jaw_sim *s, const double point_mm[3],
 
 void jaw_sim_get_external_force(const jaw_sim *s, double force_N[3]) {
   jaw_v3_store(jaw_v3_scale(s->ext_force_mN, JAW_N_PER_MN), force_N);
+}
+
+int jaw_sim_get_loads(const jaw_sim *s, double (*force_N)[3]) {
+  int n = s->model->def.num_loads < JAW_MAX_LOADS ? s->model->def.num_loads : JAW_MAX_LOADS;
+  for (int k = 0; force_N && k < n; ++k)
+    jaw_v3_store(jaw_v3_scale(s->load_mN[k], JAW_N_PER_MN), force_N[k]);
+  return n;
 }
