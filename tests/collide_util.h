@@ -1,13 +1,15 @@
 /* Helpers shared by tests that check posed meshes with FCL, independently of
- * the simulation's distance grids (include after <cmocka.h> and
- * "jawsim/jawsim.h"): a mesh's hierarchy, the mandible's pose in a state, and
- * how far a mesh must move to come apart from another. */
+ * the simulation's distance grids (include after <cmocka.h>): a mesh's
+ * hierarchy, the mandible's pose in a state, and how far a mesh must move to
+ * come apart from another. */
 #ifndef JAW_TESTS_COLLIDE_UTIL_H
 #define JAW_TESTS_COLLIDE_UTIL_H
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+
+#include "jawsim/jawsim.h"
 
 /* Row-major rotation of a unit quaternion (w, x, y, z). */
 static inline void test_quat_to_R(const double q[4], double R[9]) {
@@ -25,14 +27,21 @@ static inline jaw_pose test_state_pose(const jaw_sim_state *x) {
   return p;
 }
 
-/* FCL hierarchy of the mesh file at `path`, loaded through assimp. */
-static inline jaw_collide_mesh *test_collide_mesh(const char *path) {
+/* The mesh file at `path`, loaded through assimp (report and warnings may be NULL). */
+static inline jaw_mesh *test_load_mesh(const char *path, jaw_mesh_report *r, jaw_warnings *w) {
   jaw_mesh *m = NULL;
   jaw_error err;
   jaw_error_clear(&err);
-  jaw_status st = jaw_mesh_load(path, NULL, &m, NULL, NULL, &err);
+  jaw_status st = jaw_mesh_load(path, NULL, &m, r, w, &err);
   if (st != JAW_OK) print_error("%s: %s\n", path, err.message);
   assert_int_equal(st, JAW_OK);
+  return m;
+}
+
+/* FCL hierarchy of the mesh file at `path`, loaded through assimp. */
+static inline jaw_collide_mesh *test_collide_mesh(const char *path) {
+  jaw_mesh *m = test_load_mesh(path, NULL, NULL);
+  jaw_error err;
   jaw_collide_mesh *c = NULL;
   assert_int_equal(jaw_collide_mesh_create(m, &c, &err), JAW_OK);
   jaw_mesh_destroy(m);

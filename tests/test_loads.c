@@ -227,7 +227,8 @@ static void test_free_body(void **state) {
 }
 
 /* Pressed up against the fixed box by a 20 N load (with gravity): the body
- * comes to rest and the contact force balances load and weight within 1 %. */
+ * comes to rest and the contact force balances load and weight within 1 %;
+ * the simulation's own force balance counts the load (the largest force). */
 static void test_press(void **state) {
   (void)state;
   jaw_model *m =
@@ -252,6 +253,12 @@ static void test_press(void **state) {
   assert_true(fabs(st.position_mm[2] - 20.0) < 0.1); /* top face at the roof */
   assert_true(fabs(st.velocity_mm_s[2]) < 1.0);
   assert_true(fabs(st.skull_reaction_N[2] + 20.0) < 1e-9);
+  double r = sqrt(st.force_residual_N[0] * st.force_residual_N[0] +
+                  st.force_residual_N[1] * st.force_residual_N[1] +
+                  st.force_residual_N[2] * st.force_residual_N[2]);
+  print_message("force balance: residual %g N, largest force %g N\n", r, st.largest_force_N);
+  assert_true(fabs(st.largest_force_N - 20.0) < 1e-9);
+  assert_true(r < 0.01 * 20.0);
   jaw_sim_destroy(s);
   jaw_model_destroy(m);
 }
@@ -289,15 +296,92 @@ static void test_api(void **state) {
   jaw_sim_state st;
   jaw_sim_get_state(s, &st);
   assert_true(st.skull_reaction_N[0] == -1);
+  /* per-load readout; the API force counts in the largest force while set */
+  double lf[1][3];
+  assert_int_equal(jaw_sim_get_loads(s, NULL), 1);
+  assert_int_equal(jaw_sim_get_loads(s, lf), 1);
+  assert_true(lf[0][0] == 1 && lf[0][1] == 0 && lf[0][2] == 0);
+  assert_true(st.largest_force_N == 1);
+  f[1] = 4;
+  assert_int_equal(jaw_sim_set_external_force(s, p, f), JAW_OK);
+  steps(s, 1);
+  jaw_sim_get_state(s, &st);
+  assert_true(st.largest_force_N == 4);
+  assert_true(fabs(st.force_residual_N[0] - 1) < 1e-12 && fabs(st.force_residual_N[1] - 4) < 1e-12);
   jaw_sim_destroy(s);
+  jaw_model_destroy(m);
+}
+
+/* jaw_run writes each load's force to contacts.csv and its peak and final
+ * magnitude to summary.json. */
+static void test_run_output(void **state) {
+  (void)state;
+  jaw_model *m =
+      compile("out.yaml", BODIES "simulation: {gravity_mm_s2: [0, 0, 0], step_s: 0.001, "
+                                 "substeps: 2, duration_s: 0.02}\n"
+                                 "loads:\n"
+                                 "  - {name: push, point_mm: [0, 0, 0], force_N: [0, "
+                                 "0, 0.5], keyframes: [[0, 1], [0.01, 2], [0.02, 0.5]]}\n"
+                                 "  - {name: side, point_mm: [0, 0, 0], force_N: [-0.1, "
+                                 "0, 0]}\n");
+  char out[128];
+  snprintf(out, sizeof(out), "%s/run", g_dir);
+  jaw_run_def rd = jaw_run_def_default();
+  rd.out_dir = out;
+  jaw_run_summary sum;
+  jaw_error err;
+  assert_int_equal(jaw_run(m, &rd, &sum, &err), JAW_OK);
+  assert_int_equal(sum.num_loads, 2);
+  /* readouts are of each step's last substep: the peak is the one starting at 0.0095 s
+   * (scale 1.95), the final one starts at 0.0195 s (scale 0.575) */
+  print_message("peak %g N, final %g N; side %g N\n", sum.peak_load_force_N[0],
+                sum.final_load_force_N[0], sum.peak_load_force_N[1]);
+  assert_true(fabs(sum.peak_load_force_N[0] - 0.5 * 1.95) < 1e-9);
+  assert_true(fabs(sum.final_load_force_N[0] - 0.5 * 0.575) < 1e-9);
+  assert_true(fabs(sum.peak_load_force_N[1] - 0.1) < 1e-12);
+  char p[256];
+  snprintf(p, sizeof(p), "%s/contacts.csv", out);
+  char *csv = read_all(p, NULL);
+  assert_non_null(csv);
+  char *eol = strchr(csv, '\n');
+  assert_non_null(eol);
+  *eol = 0;
+  assert_non_null(strstr(csv, ",load_push_fx_N,load_push_fy_N,load_push_fz_N,load_side_fx_N,"
+                              "load_side_fy_N,load_side_fz_N"));
+  char *last = strrchr(eol + 1, '\n');
+  *last = 0;
+  last = strrchr(eol + 1, '\n') + 1;
+  /* the last row ends with the two loads' forces */
+  double v[6], want[6] = {0, 0, 0.5 * 0.575, -0.1, 0, 0};
+  const char *q = last + strlen(last);
+  for (int k = 5; k >= 0; --k) {
+    while (q > last && q[-1] != ',')
+      --q;
+    v[k] = strtod(q, NULL);
+    --q;
+  }
+  print_message("last row: push (%g, %g, %g) N, side (%g, %g, %g) N\n", v[0], v[1], v[2], v[3],
+                v[4], v[5]);
+  for (int k = 0; k < 6; ++k)
+    assert_true(fabs(v[k] - want[k]) < 1e-9);
+  free(csv);
+  snprintf(p, sizeof(p), "%s/summary.json", out);
+  char *js = read_all(p, NULL);
+  assert_non_null(js);
+  const char *loads = strstr(js, "\"loads\": {");
+  assert_non_null(loads);
+  assert_non_null(strstr(loads, "\"push\": {"));
+  assert_true(fabs(json_number(loads, "peak_force_N") - 0.975) < 1e-9);
+  free(js);
   jaw_model_destroy(m);
 }
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_parse),    cmocka_unit_test(test_errors),
-      cmocka_unit_test(test_validate), cmocka_unit_test(test_free_body),
-      cmocka_unit_test(test_press),    cmocka_unit_test(test_api),
+      cmocka_unit_test(test_parse),      cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_validate),   cmocka_unit_test(test_free_body),
+      cmocka_unit_test(test_press),      cmocka_unit_test(test_api),
+      cmocka_unit_test(test_run_output),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -2,7 +2,8 @@
  * development data, referenced in place and never copied into the project):
  * (a) loading and the distance-grid sign of the open maxilla, (b) the lower
  * dentition pressed into the upper one by a 500 N load and by closer-like
- * loads of full closer strength, (c) the TMJ. Model files (and the condylar
+ * loads of full closer strength, each under the implicit contact solver
+ * (default) and under Bullet's, (c) the TMJ. Model files (and the condylar
  * stops of case b) are written at run time into a temporary directory. Every
  * case skips, with a printed line, when the meshes are absent;
  * JAW_REAL_MESH_DIR overrides where they are looked for.
@@ -37,12 +38,13 @@
 #define MANDIBLE_KG 0.15
 
 static struct {
-  int have;          /* the meshes are there */
-  char dir[600];     /* where they are */
-  char tmp[64];      /* temporary directory of this run */
-  jaw_model *teeth;  /* maxilla + jaw + the 500 N press (cases a, b) */
-  int have_pose;     /* pose below is set (case b, 500 N) */
-  double R[9], t[3]; /* rest pose of the mandible under the 500 N press: x' = R x + t */
+  int have;                  /* the meshes are there */
+  char dir[600];             /* where they are */
+  char tmp[64];              /* temporary directory of this run */
+  jaw_model *teeth;          /* maxilla + jaw + the 500 N press (cases a, b) */
+  int have_pose;             /* pose below is set (case b, 500 N) */
+  double R[9], t[3];         /* rest pose of the mandible under the 500 N press: x' = R x + t */
+  jaw_collide_mesh *cj, *cm; /* FCL hierarchies of jaw.obj and maxilla.obj (built once) */
 } g;
 
 static double now_s(void) {
@@ -94,13 +96,7 @@ static jaw_model *compile(const char *name) {
 static jaw_mesh *load_mesh(const char *file, jaw_mesh_report *r, jaw_warnings *w) {
   char p[700];
   snprintf(p, sizeof(p), "%s/%s", g.dir, file);
-  jaw_mesh *m = NULL;
-  jaw_error err;
-  jaw_error_clear(&err);
-  jaw_status st = jaw_mesh_load(p, NULL, &m, r, w, &err);
-  if (st != JAW_OK) print_error("%s: %s\n", p, err.message);
-  assert_int_equal(st, JAW_OK);
-  return m;
+  return test_load_mesh(p, r, w);
 }
 
 /* FCL hierarchy of one mesh of the corpus. */
@@ -166,6 +162,8 @@ static int setup(void **state) {
 static int teardown(void **state) {
   (void)state;
   jaw_model_destroy(g.teeth);
+  jaw_collide_mesh_destroy(g.cj);
+  jaw_collide_mesh_destroy(g.cm);
   if (g.tmp[0]) rm_rf(g.tmp);
   return 0;
 }
@@ -390,16 +388,15 @@ static void print_run(const char *what, const run_result *r) {
  * from the maxilla (bisection to 0.001 mm; 0 if already apart). A vertex
  * sampled grid cannot see a cusp tip between the jaw's vertices; this can. */
 static double vertical_overlap(const jaw_sim_state *x) {
-  jaw_collide_mesh *cj = collide_mesh("jaw.obj"), *cm = collide_mesh("maxilla.obj");
+  if (!g.cj) g.cj = collide_mesh("jaw.obj");
+  if (!g.cm) g.cm = collide_mesh("maxilla.obj");
   jaw_pose pj = test_state_pose(x), id = jaw_pose_identity();
   const double down[3] = {0, 0, -1};
   jaw_collide_distance_result d;
-  double shift = test_separation_shift(cj, &pj, cm, &id, down, 1.0, &d);
+  double shift = test_separation_shift(g.cj, &pj, g.cm, &id, down, 1.0, &d);
   print_message("FCL at rest: %s at (%.2f, %.2f, %.2f) mm\n", d.intersecting ? "crossing" : "apart",
                 d.point_a_mm[0], d.point_a_mm[1], d.point_a_mm[2]);
   assert_true(isfinite(shift)); /* 1 mm lower is apart */
-  jaw_collide_mesh_destroy(cj);
-  jaw_collide_mesh_destroy(cm);
   return shift;
 }
 

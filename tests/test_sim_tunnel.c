@@ -28,7 +28,7 @@
 static const double k_dir[3] = {-0.5, 0.0, 0.86602540378443865};
 
 static char g_dir[64];
-static jaw_model_def *g_def; /* the default anatomy with the two loads */
+static jaw_model *g_model; /* the default anatomy with the two loads */
 
 static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
@@ -45,18 +45,15 @@ static const double *landmark(const jaw_model_def *def, const char *name) {
   return NULL;
 }
 
-/* DIR/tunnel.yaml: the default anatomy, no program, a load at each condyle. */
+/* The default anatomy, no program, a load at each condyle (a temporary model file). */
 static int setup(void **state) {
   (void)state;
-  snprintf(g_dir, sizeof(g_dir), "/tmp/jawsim-tunnel-XXXXXX");
-  if (!mkdtemp(g_dir)) return -1;
-  char path[512];
+  char path[600];
   snprintf(path, sizeof(path), "%s/examples/jaw_default.yaml", JAW_SOURCE_DIR);
   jaw_model_def *anatomy = test_load_def(path);
   const double *cl = landmark(anatomy, "condyle_left"), *cr = landmark(anatomy, "condyle_right");
   char text[2048];
   snprintf(text, sizeof(text),
-           "include: %s\n"
            "name: condyle_press\n"
            "simulation: {step_s: 0.001, substeps: 2, duration_s: 0.5, gravity_mm_s2: [0, 0, "
            "-9810]}\n"
@@ -65,21 +62,17 @@ static int setup(void **state) {
            "     force_N: [%.17g, %.17g, %.17g], keyframes: [[0, 0], [0.3, 1]]}\n"
            "  - {name: press_right, point_mm: [%.17g, %.17g, %.17g],\n"
            "     force_N: [%.17g, %.17g, %.17g], keyframes: [[0, 0], [0.3, 1]]}\n",
-           path, cl[0], cl[1], cl[2], PRESS_N * k_dir[0], PRESS_N * k_dir[1], PRESS_N * k_dir[2],
-           cr[0], cr[1], cr[2], PRESS_N * k_dir[0], PRESS_N * k_dir[1], PRESS_N * k_dir[2]);
+           cl[0], cl[1], cl[2], PRESS_N * k_dir[0], PRESS_N * k_dir[1], PRESS_N * k_dir[2], cr[0],
+           cr[1], cr[2], PRESS_N * k_dir[0], PRESS_N * k_dir[1], PRESS_N * k_dir[2]);
   free(anatomy);
-  snprintf(path, sizeof(path), "%s/tunnel.yaml", g_dir);
-  FILE *f = fopen(path, "w");
-  if (!f) return -1;
-  fputs(text, f);
-  if (fclose(f) != 0) return -1;
-  g_def = test_load_def(path);
+  if (write_example_model(g_dir, path, "jaw_default.yaml", text) != 0) return -1;
+  g_model = test_load_model(path);
   return 0;
 }
 
 static int teardown(void **state) {
   (void)state;
-  free(g_def);
+  jaw_model_destroy(g_model);
   rm_rf(g_dir);
   return 0;
 }
@@ -118,19 +111,20 @@ static void fcl_check(const jaw_sim_state *x, double shift_mm[2]) {
   jaw_collide_mesh_destroy(jaw);
 }
 
-/* Compile the def under `solver` and run it to the end. */
+/* Run the model under `solver` to the end. The solver is read when the
+ * simulation is created, so one compiled model (frictionless, as the default
+ * anatomy is) serves both, as if compiled with `contact: {solver: ...}`. */
 static void press(jaw_contact_solver solver, press_result *r) {
   memset(r, 0, sizeof(*r));
-  g_def->contact.solver = solver;
-  jaw_model *m = NULL;
-  jaw_error err;
-  jaw_status st = jaw_model_compile(g_def, &m, &err);
-  if (st != JAW_OK) print_error("%s\n", err.message);
-  assert_int_equal(st, JAW_OK);
+  jaw_model *m = g_model;
+  m->def.contact.solver = solver;
   jaw_sim_def sd = jaw_sim_def_default();
   sd.use_program = 0;
   jaw_sim *s = NULL;
-  assert_int_equal(jaw_sim_create(m, &sd, &s, &err), JAW_OK);
+  jaw_error err;
+  jaw_status st = jaw_sim_create(m, &sd, &s, &err);
+  m->def.contact.solver = JAW_SOLVER_IMPLICIT;
+  assert_int_equal(st, JAW_OK);
   jaw_sim_state x0, *x = &r->last;
   jaw_sim_get_state(s, &x0);
   int steps = (int)lround(m->def.sim.duration_s / m->def.sim.step_s);
@@ -168,7 +162,6 @@ static void press(jaw_contact_solver solver, press_result *r) {
                 x0.incisal_mm[2] - x->incisal_mm[2], 100 * r->balance, x->largest_force_N);
   fcl_check(x, r->fcl_mm);
   jaw_sim_destroy(s);
-  jaw_model_destroy(m);
 }
 
 /* The acceptance checks, the same for both solvers. */
