@@ -5,11 +5,10 @@
 #include <string.h>
 
 /* Force of contact i at body velocity V (6: v, w) and its Jacobian row. */
-static double contact_force_slope(const jaw_csolve_contact *c, const double J[6], const double V[6],
-                                  double h, double *dF_du) {
-  double u = 0;
-  for (int k = 0; k < 6; ++k)
-    u += J[k] * V[k];
+static double contact_force_slope(const jaw_csolve_contact *c, const double V[6], double h,
+                                  double *dF_du) {
+  const double *J = c->J;
+  double u = J[0] * V[0] + J[1] * V[1] + J[2] * V[2] + J[3] * V[3] + J[4] * V[4] + J[5] * V[5];
   double s = c->depth - h * u;
   *dF_du = 0;
   if (!(s > 0)) return 0;
@@ -25,13 +24,12 @@ static double contact_force_slope(const jaw_csolve_contact *c, const double J[6]
   return f;
 }
 
-static double contact_force(const jaw_csolve_contact *c, const double J[6], const double V[6],
-                            double h) {
+static double contact_force(const jaw_csolve_contact *c, const double V[6], double h) {
   double d;
-  return contact_force_slope(c, J, V, h, &d);
+  return contact_force_slope(c, V, h, &d);
 }
 
-static void jacobian(const jaw_csolve_contact *c, double J[6]) {
+static void jacobian(const jaw_csolve_contact *c, double *J) {
   J[0] = c->n[0];
   J[1] = c->n[1];
   J[2] = c->n[2];
@@ -91,9 +89,8 @@ static int gradient(const jaw_csolve_body *b, jaw_csolve_contact *c, int n, doub
   mass_apply(b, dV, g);
   int changed = 0;
   for (int i = 0; i < n; ++i) {
-    double J[6];
-    jacobian(&c[i], J);
-    double f = contact_force(&c[i], J, V, h);
+    const double *J = c[i].J;
+    double f = contact_force(&c[i], V, h);
     if ((f > 0) != (c[i].force > 0)) changed++;
     c[i].force = f;
     if (f > 0)
@@ -116,9 +113,9 @@ static double slope(const jaw_csolve_body *b, const jaw_csolve_contact *c, int n
   for (int k = 0; k < 6; ++k)
     s += p[k] * Mx[k];
   for (int i = 0; i < n; ++i) {
-    double J[6], jp = 0;
-    jacobian(&c[i], J);
-    double f = contact_force(&c[i], J, V, h);
+    const double *J = c[i].J;
+    double jp = 0;
+    double f = contact_force(&c[i], V, h);
     if (f > 0) {
       for (int k = 0; k < 6; ++k)
         jp += J[k] * p[k];
@@ -151,8 +148,10 @@ int jaw_csolve(const jaw_csolve_body *b, jaw_csolve_contact *c, int n, double h,
   for (int k = 0; k < 6; ++k)
     if (!isfinite(dV[k])) dV[k] = 0;
   int it = 0, converged = 0;
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
     c[i].force = 0;
+    jacobian(&c[i], c[i].J);
+  }
   gradient(b, c, n, h, V0, dV, g);
   for (; it < max_iter && !converged; ++it) {
     /* Hessian on the current active set */
@@ -167,9 +166,9 @@ int jaw_csolve(const jaw_csolve_body *b, jaw_csolve_contact *c, int n, double h,
       V[k] = V0[k] + dV[k];
     for (int i = 0; i < n; ++i) {
       if (!(c[i].force > 0)) continue;
-      double J[6], dF;
-      jacobian(&c[i], J);
-      contact_force_slope(&c[i], J, V, h, &dF);
+      const double *J = c[i].J;
+      double dF;
+      contact_force_slope(&c[i], V, h, &dF);
       double a = -h * dF;
       for (int r = 0; r < 6; ++r)
         for (int q = 0; q <= r; ++q)

@@ -30,6 +30,7 @@ typedef struct jaw_csolve_contact {
   double e_len; /* exponential part: length L (> 0 when e_amp > 0) */
   double c;     /* damping (force per speed), acts only while the force is positive */
   double force; /* out: normal force at the end of the substep (>= 0) */
+  double J[6];  /* scratch: the Jacobian row [n, r x n], filled by jaw_csolve */
 } jaw_csolve_contact;
 
 typedef struct jaw_csolve_body {
