@@ -1,0 +1,619 @@
+/* Contact cost, side by side on the same poses: the shipped contact method
+ * (signed-distance grids of the fixed meshes sampled at 1 mm patches of the
+ * mandible, contacts solved by Bullet's sequential-impulse solver) against
+ * Bullet GImpact and FCL mesh-mesh contact generation.
+ *
+ * For each total triangle count it generates the default phantom anatomy,
+ * runs examples/clench.yaml and examples/chew.yaml and records the mandible
+ * pose before every substep with the shipped contact phase measured in the
+ * simulation (detection + solve, as world.cpp times it). It then samples
+ * poses - clench: the holding phase (t >= half the run) with the teeth in
+ * contact; chew: the whole run with any contact (condyles sliding, teeth) -
+ * and at each pose times, interleaved, with the median of --reps runs:
+ *   shipped_detect / shipped_solve  the shipped method replayed at the pose
+ *                                   (a fresh world: detection, then a solve
+ *                                   without warm start);
+ *   gimpact_bvh      btGImpactMeshShape (moving) vs static btBvhTriangleMeshShape;
+ *   gimpact_gimpact  btGImpactMeshShape vs btGImpactMeshShape;
+ *   fcl              FCL BVHModel<OBBRSS> collide, enable_contact;
+ * for the model's contact pairs (tmj_left, tmj_right: mandible near the
+ * condyle vs fossa; occlusion: lower vs upper teeth), summed over the pairs.
+ * The mesh methods see the moving mesh cropped to the region the shipped
+ * method samples and contacts within the same margin (GImpact) or
+ * intersecting triangles (FCL, no margin).
+ *
+ * Usage: bench_contact [--quick] [--out DIR] [--sizes N1,N2,...] [--poses P]
+ *                      [--reps R] [--budget S] [--check]
+ *   --sizes   total triangle counts (default 20000,50000,100000,200000,500000,1000000)
+ *   --poses   poses per scenario (default 300)
+ *   --reps    runs per pose and method, the median is kept (default 3)
+ *   --budget  seconds per slow method, scenario and size; a method over it is
+ *             timed on fewer poses, spread over the run (default 20)
+ *   --check   exit 3 unless the shipped method and GImpact find contacts in
+ *             every timed clench pose (for the smoke test)
+ *   --quick   smoke run: 20000 triangles, 10 poses, 1 rep, short chew
+ * Output: tables on stdout; DIR/contact_poses.csv, contact_summary.csv and
+ * contact_scaling.csv (default DIR: out/bench). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "anatomy.h"
+#include "contact_methods.h"
+#include "jawsim/jawsim.h"
+#include "mesh_engines.h"
+#include "model/contact_data.h"
+#include "output/fs.h"
+#include "pose_record.h"
+#include "region_mesh.h"
+#include "shipped_replay.h"
+#include "stats.h"
+
+#define MAX_SIZES 16
+#define NUM_SCENARIOS 2
+/* FCL stops collecting contacts beyond this many per pair query. */
+#define FCL_MAX_CONTACTS 1000000
+/* A mesh-engine run longer than this (s) is not repeated at its pose. */
+#define SLOW_RUN_S 0.02
+/* Gate of issue 4: contact phase p95 at about 200k triangles, us. */
+#define GATE_P95_US 200.0
+
+typedef struct options {
+  int sizes[MAX_SIZES], num_sizes;
+  int poses, reps, check, quick;
+  double budget_s;
+  double chew_s; /* chew recording length (<= 0: whole run) */
+  const char *out_dir;
+} options;
+
+/* A simulated task whose poses are sampled. */
+typedef struct scenario {
+  const char *name;
+  const char *model; /* path under the source tree */
+  double from_frac;  /* sample from this fraction of the run on */
+  int kind_mask;     /* contacts that make a pose eligible (bit = jaw_contact_kind) */
+} scenario;
+
+static const scenario kScenarios[NUM_SCENARIOS] = {
+    {"clench", JAW_SOURCE_DIR "/examples/clench.yaml", 0.5, 1 << JAW_CONTACT_OCCLUSION},
+    {"chew", JAW_SOURCE_DIR "/examples/chew.yaml", 0.0,
+     (1 << JAW_CONTACT_TMJ_LEFT) | (1 << JAW_CONTACT_TMJ_RIGHT) | (1 << JAW_CONTACT_OCCLUSION)},
+};
+
+/* Mesh engines of one anatomy, with what building them cost. */
+typedef struct engines {
+  int num_pairs;
+  jaw_mesh *moving[JAW_MAX_CONTACTS];
+  const jaw_mesh *fixed[JAW_MAX_CONTACTS];
+  bench_gimpact *gimpact_bvh, *gimpact_gimpact;
+  bench_fcl *fcl;
+  double build_s[BENCH_METHODS], build_mb[BENCH_METHODS];
+} engines;
+
+/* Everything measured at one size, for the scaling table. */
+typedef struct size_result {
+  int requested;
+  long triangles;
+  double compile_s, grid_s, grid_mb, heap_mb; /* heap_mb: what the compiled model holds */
+  bench_stats phase_all;          /* shipped phase over every substep of both runs, us */
+  bench_summary m[BENCH_METHODS]; /* over the sampled poses of both scenarios */
+  int poses_total;
+  double build_s[BENCH_METHODS], build_mb[BENCH_METHODS];
+} size_result;
+
+static void usage(void) {
+  fprintf(stderr, "usage: bench_contact [--quick] [--out DIR] [--sizes N1,N2,...] [--poses P] "
+                  "[--reps R] [--budget S] [--check]\n");
+}
+
+/* Parse the command line; 0 on success. */
+static int parse_options(int argc, char **argv, options *o) {
+  memset(o, 0, sizeof(*o));
+  static const int def_sizes[] = {20000, 50000, 100000, 200000, 500000, 1000000};
+  o->num_sizes = 6;
+  memcpy(o->sizes, def_sizes, sizeof(def_sizes));
+  o->poses = 300;
+  o->reps = 3;
+  o->budget_s = 20;
+  o->out_dir = "out/bench";
+  int sizes_given = 0, poses_given = 0, reps_given = 0, budget_given = 0;
+  for (int i = 1; i < argc; ++i) {
+    const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(a, "--quick")) {
+      o->quick = 1;
+    } else if (!strcmp(a, "--check")) {
+      o->check = 1;
+    } else if (!strcmp(a, "--out") && v) {
+      o->out_dir = v;
+      ++i;
+    } else if (!strcmp(a, "--sizes") && v) {
+      o->num_sizes = 0;
+      for (const char *p = v; *p && o->num_sizes < MAX_SIZES;) {
+        char *end;
+        long n = strtol(p, &end, 10);
+        if (end == p || n < 1000 || n > 20000000) return -1;
+        o->sizes[o->num_sizes++] = (int)n;
+        p = *end == ',' ? end + 1 : end;
+        if (*end && *end != ',') return -1;
+      }
+      sizes_given = 1;
+      ++i;
+    } else if (!strcmp(a, "--poses") && v) {
+      o->poses = atoi(v);
+      poses_given = 1;
+      ++i;
+    } else if (!strcmp(a, "--reps") && v) {
+      o->reps = atoi(v);
+      reps_given = 1;
+      ++i;
+    } else if (!strcmp(a, "--budget") && v) {
+      o->budget_s = atof(v);
+      budget_given = 1;
+      ++i;
+    } else {
+      return -1;
+    }
+  }
+  if (o->quick) {
+    if (!sizes_given) {
+      o->num_sizes = 1;
+      o->sizes[0] = 20000;
+    }
+    if (!poses_given) o->poses = 10;
+    if (!reps_given) o->reps = 1;
+    if (!budget_given) o->budget_s = 5;
+    o->chew_s = 0.35; /* the first opening stroke: condyles sliding */
+  }
+  if (o->poses < 1 || o->reps < 1 || o->budget_s <= 0 || o->num_sizes < 1) return -1;
+  return 0;
+}
+
+/* A deterministic permutation of 0..n-1 (fixed-seed LCG shuffle), so that
+ * any prefix of it is spread over the whole run. */
+static void permutation(int n, int *perm) {
+  unsigned long long x = 0x9E3779B97F4A7C15ull;
+  for (int i = 0; i < n; ++i)
+    perm[i] = i;
+  for (int i = n - 1; i > 0; --i) {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    int j = (int)((x >> 33) % (unsigned long long)(i + 1));
+    int t = perm[i];
+    perm[i] = perm[j];
+    perm[j] = t;
+  }
+}
+
+static void engines_free(engines *e) {
+  bench_gimpact_destroy(e->gimpact_bvh);
+  bench_gimpact_destroy(e->gimpact_gimpact);
+  bench_fcl_destroy(e->fcl);
+  for (int i = 0; i < e->num_pairs; ++i)
+    jaw_mesh_destroy(e->moving[i]);
+  memset(e, 0, sizeof(*e));
+}
+
+/* Build the GImpact and FCL structures of the model's contact pairs, timing
+ * each build and its resident memory growth. */
+static jaw_status engines_build(const jaw_model *model, engines *e, jaw_error *err) {
+  memset(e, 0, sizeof(*e));
+  e->num_pairs = model->def.num_contacts;
+  for (int i = 0; i < e->num_pairs; ++i) {
+    jaw_status st = bench_pair_meshes(model, i, &e->moving[i], &e->fixed[i], err);
+    if (st != JAW_OK) return st;
+  }
+  double margin = model->def.contacts[0].margin_mm;
+  const jaw_mesh *const *mv = (const jaw_mesh *const *)e->moving;
+  for (int m = BENCH_GIMPACT_BVH; m <= BENCH_FCL; ++m) {
+    double r0 = bench_heap_mb(), t0 = bench_now_s();
+    jaw_status st =
+        m == BENCH_FCL
+            ? bench_fcl_create(e->num_pairs, mv, e->fixed, FCL_MAX_CONTACTS, &e->fcl, err)
+        : m == BENCH_GIMPACT_BVH
+            ? bench_gimpact_create(e->num_pairs, mv, e->fixed, 0, margin, &e->gimpact_bvh, err)
+            : bench_gimpact_create(e->num_pairs, mv, e->fixed, 1, margin, &e->gimpact_gimpact, err);
+    if (st != JAW_OK) return st;
+    e->build_s[m] = bench_now_s() - t0;
+    e->build_mb[m] = bench_heap_mb() - r0;
+  }
+  return JAW_OK;
+}
+
+/* One mesh-engine query over all pairs at a pose: wall time and contacts. */
+static jaw_status engine_query(const engines *e, int m, const bench_pose *p, double *seconds,
+                               bench_contacts *sum, jaw_error *err) {
+  memset(sum, 0, sizeof(*sum));
+  double t0 = bench_now_s();
+  for (int i = 0; i < e->num_pairs; ++i) {
+    bench_contacts c;
+    jaw_status st =
+        m == BENCH_FCL
+            ? bench_fcl_collide(e->fcl, i, p->R, p->t_mm, &c, err)
+            : bench_gimpact_collide(m == BENCH_GIMPACT_BVH ? e->gimpact_bvh : e->gimpact_gimpact, i,
+                                    p->R, p->t_mm, &c, err);
+    if (st != JAW_OK) return st;
+    sum->generated += c.generated;
+    sum->kept += c.kept;
+    if (c.max_depth_mm > sum->max_depth_mm) sum->max_depth_mm = c.max_depth_mm;
+  }
+  *seconds = bench_now_s() - t0;
+  return JAW_OK;
+}
+
+/* Time every method at the sampled poses (interleaved pose by pose, in a
+ * spread order, the median of reps runs each); slow methods stop once they
+ * have used the budget. samples: count x BENCH_METHODS. */
+static jaw_status time_poses(const options *o, const bench_recording *rec, const int *idx,
+                             int count, bench_shipped *shipped, const engines *e,
+                             bench_sample *samples, jaw_error *err) {
+  int *order = malloc(sizeof(int) * (size_t)count);
+  double *reps = malloc(sizeof(double) * 2 * (size_t)o->reps);
+  jaw_status st = JAW_OK;
+  if (!order || !reps) {
+    st = jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "bench: out of memory");
+    goto done;
+  }
+  permutation(count, order);
+  double used[BENCH_METHODS] = {0};
+  for (int k = 0; k < count * BENCH_METHODS; ++k)
+    samples[k].us = -1;
+  for (int oi = 0; oi < count; ++oi) {
+    int s = order[oi];
+    const bench_pose *p = &rec->poses[idx[s]];
+    bench_sample *row = &samples[(size_t)s * BENCH_METHODS];
+    /* shipped, in the simulation */
+    row[BENCH_SHIPPED_PHASE].us = p->insitu_s * 1e6;
+    row[BENCH_SHIPPED_PHASE].contacts = row[BENCH_SHIPPED_PHASE].kept =
+        p->active[0] + p->active[1] + p->active[2];
+    /* shipped, replayed: detection and solve */
+    bench_shipped_result r;
+    for (int k = 0; k < o->reps; ++k) {
+      st = bench_shipped_run(shipped, p->R, p->t_mm, &r, err);
+      if (st != JAW_OK) goto done;
+      reps[k] = r.detect_s;
+      reps[o->reps + k] = r.solve_s;
+    }
+    row[BENCH_SHIPPED_DETECT].us = bench_median_inplace(reps, o->reps) * 1e6;
+    row[BENCH_SHIPPED_SOLVE].us = bench_median_inplace(reps + o->reps, o->reps) * 1e6;
+    row[BENCH_SHIPPED_DETECT].contacts = row[BENCH_SHIPPED_DETECT].kept = r.total_points;
+    row[BENCH_SHIPPED_SOLVE].contacts = row[BENCH_SHIPPED_SOLVE].kept = r.total_points;
+    /* the mesh engines, while within budget */
+    for (int m = BENCH_GIMPACT_BVH; m <= BENCH_FCL; ++m) {
+      if (used[m] > o->budget_s) continue;
+      bench_contacts c = {0, 0, 0};
+      int nr = 0;
+      while (nr < o->reps) {
+        st = engine_query(e, m, p, &reps[nr], &c, err);
+        if (st != JAW_OK) goto done;
+        used[m] += reps[nr];
+        /* a run this long is its own median: spend the budget on more poses */
+        if (reps[nr++] > SLOW_RUN_S) break;
+      }
+      row[m].us = bench_median_inplace(reps, nr) * 1e6;
+      row[m].contacts = c.generated;
+      row[m].kept = c.kept;
+    }
+  }
+done:
+  free(order);
+  free(reps);
+  return st;
+}
+
+/* Memory of the distance grids of a contact data set, MB. */
+static double grid_mb(const jaw_contact_data *cd) {
+  double b = 0;
+  for (int i = 0; i < cd->num_pairs; ++i) {
+    const jaw_sdf *s = cd->pairs[i].sdf;
+    b += (double)s->nx * s->ny * s->nz * sizeof(float);
+  }
+  return b / (1024.0 * 1024.0);
+}
+
+/* Compile a scenario's model on the anatomy with one substep per step (the
+ * same substep length, so every step is one recorded substep). */
+static jaw_status compile_scenario(const scenario *sc, const bench_anatomy *an, jaw_model **model,
+                                   double *compile_s, jaw_error *err) {
+  jaw_model_def *def = bench_anatomy_model_def(sc->model, an, err);
+  if (!def) return err->status ? err->status : JAW_ERR_INTERNAL;
+  def->sim.step_s /= def->sim.substeps;
+  def->sim.substeps = 1;
+  double t0 = bench_now_s();
+  jaw_status st = jaw_model_compile(def, model, err);
+  *compile_s = bench_now_s() - t0;
+  free(def);
+  return st;
+}
+
+/* Per-pose rows of one scenario to the poses CSV. */
+static void write_pose_rows(FILE *f, const size_result *sr, const scenario *sc,
+                            const bench_recording *rec, const int *idx, int count,
+                            const bench_sample *samples) {
+  for (int s = 0; s < count; ++s) {
+    const bench_sample *row = &samples[(size_t)s * BENCH_METHODS];
+    fprintf(f, "%d,%ld,%s,%d,%.4f", sr->requested, sr->triangles, sc->name, idx[s],
+            rec->poses[idx[s]].t_s);
+    for (int m = 0; m < BENCH_METHODS; ++m)
+      if (row[m].us < 0)
+        fprintf(f, ",,,");
+      else
+        fprintf(f, ",%.2f,%d,%d", row[m].us, row[m].contacts, row[m].kept);
+    fprintf(f, "\n");
+  }
+}
+
+/* One summary row to the summary CSV. */
+static void write_summary_row(FILE *f, const size_result *sr, const char *scen, int m,
+                              int poses_total, const bench_summary *s) {
+  fprintf(f, "%d,%ld,%s,%s,%d,%d,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.2f,%.2f,%.3f\n",
+          sr->requested, sr->triangles, scen, bench_method_name(m), s->t.n, poses_total, s->t.mean,
+          s->t.p50, s->t.p95, s->ratio_detect[0], s->ratio_detect[1], s->ratio_detect[2],
+          s->ratio_phase[0], s->ratio_phase[1], s->ratio_phase[2], s->contacts_mean, s->kept_mean,
+          s->contacts_poses_frac);
+}
+
+/* Note shown next to a method that was timed on fewer poses than sampled. */
+static const char *budget_note(const bench_summary *s, int total, const options *o, char *buf,
+                               size_t n) {
+  buf[0] = 0;
+  if (s->t.n < total)
+    snprintf(buf, n, "(budget %.0f s reached: timed on %d of %d poses)", o->budget_s, s->t.n,
+             total);
+  return buf;
+}
+
+/* Everything at one size: anatomy, both scenarios, tables and CSV rows.
+ * *check_failed is set when --check finds a clench pose without contacts. */
+static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FILE *summary_csv,
+                           size_result *sr, int *check_failed, jaw_error *err) {
+  memset(sr, 0, sizeof(*sr));
+  sr->requested = requested;
+  bench_anatomy an;
+  jaw_status st = bench_anatomy_make(requested, &an, err);
+  if (st != JAW_OK) return st;
+  sr->triangles = an.triangles;
+  printf("\n== %d requested, %ld triangles (phantom generated in %.1f s) ==\n", requested,
+         an.triangles, an.generate_s);
+  fflush(stdout);
+  jaw_model *models[NUM_SCENARIOS] = {NULL, NULL};
+  bench_recording recs[NUM_SCENARIOS];
+  memset(recs, 0, sizeof(recs));
+  bench_shipped *shipped = NULL;
+  engines eng;
+  memset(&eng, 0, sizeof(eng));
+  bench_sample *all_samples = NULL;
+  int *all_idx = NULL;
+  double *phase_all = NULL;
+  int nall = 0, nphase = 0;
+  /* compile and record both scenarios */
+  for (int s = 0; s < NUM_SCENARIOS && st == JAW_OK; ++s) {
+    double r0 = bench_heap_mb(), cs;
+    st = compile_scenario(&kScenarios[s], &an, &models[s], &cs, err);
+    if (st != JAW_OK) break;
+    if (s == 0) {
+      sr->compile_s = cs;
+      sr->heap_mb = bench_heap_mb() - r0;
+      /* the grids alone: build them once more, timed */
+      jaw_contact_data *cd = NULL;
+      double t0 = bench_now_s();
+      st = jaw_contact_data_build(models[0], &cd, NULL, err);
+      sr->grid_s = bench_now_s() - t0;
+      if (st != JAW_OK) break;
+      sr->grid_mb = grid_mb(cd);
+      jaw_contact_data_destroy(cd);
+    }
+    double dur = s == 1 ? o->chew_s : 0;
+    st = bench_record(models[s], dur, &recs[s], err);
+    if (st != JAW_OK) {
+      fprintf(stderr, "bench_contact: %s stopped at t = %.3f s: %s\n", kScenarios[s].name,
+              recs[s].sim_s, err->message);
+      if (recs[s].n < 2) break;
+      st = JAW_OK; /* time the poses recorded so far */
+    }
+    printf("%s: %d substeps recorded in %.1f s wall (RTF %.2f), max penetration %.3f mm\n",
+           kScenarios[s].name, recs[s].n, recs[s].wall_s,
+           recs[s].wall_s > 0 ? recs[s].sim_s / recs[s].wall_s : 0, recs[s].max_penetration_mm);
+  }
+  if (st == JAW_OK) st = bench_shipped_create(models[0], &shipped, err);
+  if (st == JAW_OK) st = engines_build(models[0], &eng, err);
+  if (st == JAW_OK) {
+    int total = 0;
+    for (int s = 0; s < NUM_SCENARIOS; ++s)
+      total += recs[s].n;
+    all_samples = malloc(sizeof(bench_sample) * BENCH_METHODS * (size_t)(o->poses * NUM_SCENARIOS));
+    all_idx = malloc(sizeof(int) * (size_t)(o->poses * NUM_SCENARIOS));
+    phase_all = malloc(sizeof(double) * (size_t)(total ? total : 1));
+    if (!all_samples || !all_idx || !phase_all)
+      st = jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "bench: out of memory");
+  }
+  if (st == JAW_OK) {
+    printf("compile %.2f s (grids alone %.2f s, %.1f MB; model %.0f MB); mesh engines built: "
+           "gimpact_bvh %.2f s %.0f MB, gimpact_gimpact %.2f s %.0f MB, fcl %.2f s %.0f MB\n",
+           sr->compile_s, sr->grid_s, sr->grid_mb, sr->heap_mb, eng.build_s[BENCH_GIMPACT_BVH],
+           eng.build_mb[BENCH_GIMPACT_BVH], eng.build_s[BENCH_GIMPACT_GIMPACT],
+           eng.build_mb[BENCH_GIMPACT_GIMPACT], eng.build_s[BENCH_FCL], eng.build_mb[BENCH_FCL]);
+    memcpy(sr->build_s, eng.build_s, sizeof(sr->build_s));
+    memcpy(sr->build_mb, eng.build_mb, sizeof(sr->build_mb));
+  }
+  /* time the sampled poses of each scenario */
+  for (int s = 0; s < NUM_SCENARIOS && st == JAW_OK; ++s) {
+    const scenario *sc = &kScenarios[s];
+    const bench_recording *rec = &recs[s];
+    for (int i = 0; i < rec->n; ++i)
+      phase_all[nphase++] = rec->poses[i].insitu_s * 1e6;
+    int *idx = all_idx + nall;
+    bench_sample *samples = all_samples + (size_t)nall * BENCH_METHODS;
+    double t_from = sc->from_frac * rec->sim_s;
+    int count = bench_recording_sample(rec, t_from, sc->kind_mask, o->poses, idx);
+    if (count == 0) {
+      printf("%s: no pose with contact to time\n", sc->name);
+      if (o->check && s == 0) *check_failed = 1;
+      continue;
+    }
+    st = time_poses(o, rec, idx, count, shipped, &eng, samples, err);
+    if (st != JAW_OK) break;
+    nall += count;
+    printf("\n%s at %ld triangles: %d poses (t >= %.2f s, with contact)\n", sc->name, sr->triangles,
+           count, t_from);
+    bench_print_header(stdout);
+    for (int m = 0; m < BENCH_METHODS; ++m) {
+      bench_summary sum = bench_summarise(samples, count, m);
+      char note[96];
+      bench_print_row(stdout, m, count, &sum, budget_note(&sum, count, o, note, sizeof(note)));
+      write_summary_row(summary_csv, sr, sc->name, m, count, &sum);
+      /* --check: every timed clench pose has shipped and GImpact contacts */
+      if (o->check && s == 0 && (m == BENCH_SHIPPED_DETECT || m == BENCH_GIMPACT_BVH) &&
+          (sum.t.n == 0 || sum.contacts_poses_frac < 1.0))
+        *check_failed = 1;
+    }
+    write_pose_rows(poses_csv, sr, sc, rec, idx, count, samples);
+    fflush(stdout);
+  }
+  /* both scenarios together, for the scaling table */
+  if (st == JAW_OK) {
+    sr->phase_all = bench_stats_of(phase_all, nphase);
+    sr->poses_total = nall;
+    for (int m = 0; m < BENCH_METHODS; ++m) {
+      sr->m[m] = bench_summarise(all_samples, nall, m);
+      write_summary_row(summary_csv, sr, "both", m, nall, &sr->m[m]);
+    }
+  }
+  free(all_samples);
+  free(all_idx);
+  free(phase_all);
+  engines_free(&eng);
+  bench_shipped_destroy(shipped);
+  for (int s = 0; s < NUM_SCENARIOS; ++s) {
+    bench_recording_free(&recs[s]);
+    jaw_model_destroy(models[s]);
+  }
+  bench_anatomy_remove(&an);
+  return st;
+}
+
+/* Scaling table (stdout) and CSV. */
+static void print_scaling(FILE *out, FILE *csv, const size_result *r, int n, const options *o) {
+  fprintf(out, "\n== scaling: contact time per substep, both scenarios (us) ==\n");
+  fprintf(out, "%10s %10s %17s %17s %17s %17s %17s %17s %9s %9s %8s\n", "requested", "triangles",
+          "phase mean/p95", "sampled mean/p95", "detect mean/p95", "gimpact_bvh", "gimpact_gimp",
+          "fcl", "compile_s", "grid_s", "grid_MB");
+  for (int i = 0; i < n; ++i) {
+    const size_result *s = &r[i];
+    char cell[BENCH_METHODS][40];
+    for (int m = 0; m < BENCH_METHODS; ++m) {
+      if (s->m[m].t.n == 0)
+        snprintf(cell[m], sizeof(cell[m]), "skipped");
+      else if (s->m[m].t.n < s->poses_total)
+        snprintf(cell[m], sizeof(cell[m]), "%.0f/%.0f (%d)", s->m[m].t.mean, s->m[m].t.p95,
+                 s->m[m].t.n);
+      else
+        snprintf(cell[m], sizeof(cell[m]), "%.0f/%.0f", s->m[m].t.mean, s->m[m].t.p95);
+    }
+    char all[40];
+    snprintf(all, sizeof(all), "%.0f/%.0f", s->phase_all.mean, s->phase_all.p95);
+    fprintf(out, "%10d %10ld %17s %17s %17s %17s %17s %17s %9.2f %9.2f %8.1f\n", s->requested,
+            s->triangles, all, cell[BENCH_SHIPPED_PHASE], cell[BENCH_SHIPPED_DETECT],
+            cell[BENCH_GIMPACT_BVH], cell[BENCH_GIMPACT_GIMPACT], cell[BENCH_FCL], s->compile_s,
+            s->grid_s, s->grid_mb);
+    fprintf(csv, "%d,%ld,%.3f,%.3f,%.2f,%.1f,%.2f,%.2f", s->requested, s->triangles, s->compile_s,
+            s->grid_s, s->grid_mb, s->heap_mb, s->phase_all.mean, s->phase_all.p95);
+    for (int m = 0; m < BENCH_METHODS; ++m)
+      fprintf(csv, ",%d,%.2f,%.2f,%.3f", s->m[m].t.n, s->m[m].t.mean, s->m[m].t.p95,
+              s->m[m].ratio_detect[0]);
+    for (int m = BENCH_GIMPACT_BVH; m <= BENCH_FCL; ++m)
+      fprintf(csv, ",%.3f,%.1f", s->build_s[m], s->build_mb[m]);
+    fprintf(csv, "\n");
+  }
+  fprintf(out,
+          "(n) = timed on n of the sampled poses within the %.0f s budget per method, "
+          "scenario and size\n",
+          o->budget_s);
+  /* the issue-4 gate: p95 of the contact phase at about 200k triangles */
+  for (int i = 0; i < n; ++i)
+    if (r[i].triangles >= 150000 && r[i].triangles <= 250000)
+      fprintf(out,
+              "gate (contact phase p95 <= %.0f us at ~200k triangles): %ld triangles, "
+              "p95 %.0f us over every substep: %s\n",
+              GATE_P95_US, r[i].triangles, r[i].phase_all.p95,
+              r[i].phase_all.p95 <= GATE_P95_US ? "met" : "NOT met");
+}
+
+/* Open DIR/name.tmp for writing; the caller renames it when complete. */
+static FILE *open_tmp(const char *dir, const char *name, char *path, size_t n) {
+  snprintf(path, n, "%s/%s.tmp", dir, name);
+  return fopen(path, "w");
+}
+
+/* Rename DIR/name.tmp to DIR/name. */
+static int commit_tmp(const char *dir, const char *name) {
+  char a[1200], b[1200];
+  snprintf(a, sizeof(a), "%s/%s.tmp", dir, name);
+  snprintf(b, sizeof(b), "%s/%s", dir, name);
+  return rename(a, b);
+}
+
+int main(int argc, char **argv) {
+  options o;
+  if (parse_options(argc, argv, &o) != 0) {
+    usage();
+    return 2;
+  }
+  if (jaw_mkdir_p(o.out_dir) != 0) {
+    fprintf(stderr, "bench_contact: cannot create %s\n", o.out_dir);
+    return 1;
+  }
+  static const char *names[3] = {"contact_poses.csv", "contact_summary.csv", "contact_scaling.csv"};
+  FILE *csv[3];
+  char paths[3][1200];
+  for (int k = 0; k < 3; ++k)
+    if (!(csv[k] = open_tmp(o.out_dir, names[k], paths[k], sizeof(paths[k])))) {
+      fprintf(stderr, "bench_contact: cannot write %s\n", paths[k]);
+      return 1;
+    }
+  fprintf(csv[0], "requested,triangles,scenario,substep,t_s");
+  for (int m = 0; m < BENCH_METHODS; ++m)
+    fprintf(csv[0], ",%s_us,%s_contacts,%s_kept", bench_method_name(m), bench_method_name(m),
+            bench_method_name(m));
+  fprintf(csv[0], "\n");
+  fprintf(csv[1], "requested,triangles,scenario,method,poses_timed,poses,mean_us,p50_us,p95_us,"
+                  "ratio_detect_mean,ratio_detect_p50,ratio_detect_p95,ratio_phase_mean,"
+                  "ratio_phase_p50,ratio_phase_p95,contacts_mean,kept_mean,"
+                  "poses_with_contacts\n");
+  fprintf(csv[2], "requested,triangles,compile_s,grid_s,grid_MB,model_MB,"
+                  "phase_all_mean_us,phase_all_p95_us");
+  for (int m = 0; m < BENCH_METHODS; ++m)
+    fprintf(csv[2], ",%s_poses,%s_mean_us,%s_p95_us,%s_ratio_detect", bench_method_name(m),
+            bench_method_name(m), bench_method_name(m), bench_method_name(m));
+  for (int m = BENCH_GIMPACT_BVH; m <= BENCH_FCL; ++m)
+    fprintf(csv[2], ",%s_build_s,%s_build_MB", bench_method_name(m), bench_method_name(m));
+  fprintf(csv[2], "\n");
+
+  printf("bench_contact: %d poses per scenario, median of %d runs per pose, budget %.0f s per "
+         "slow method%s\n",
+         o.poses, o.reps, o.budget_s, o.quick ? " (quick)" : "");
+  printf("x_detect = time / shipped detection at the same poses; x_phase = time / shipped "
+         "contact phase (detection + solve, in the simulation)\n");
+  size_result results[MAX_SIZES];
+  int done = 0, check_failed = 0, rc = 0;
+  for (int i = 0; i < o.num_sizes; ++i) {
+    jaw_error err;
+    jaw_error_clear(&err);
+    if (run_size(&o, o.sizes[i], csv[0], csv[1], &results[done], &check_failed, &err) != JAW_OK) {
+      fprintf(stderr, "bench_contact: %d triangles: %s\n", o.sizes[i], err.message);
+      rc = 1;
+      break;
+    }
+    done++;
+    fflush(csv[0]);
+    fflush(csv[1]);
+  }
+  print_scaling(stdout, csv[2], results, done, &o);
+  printf("peak RSS %.0f MB\n", bench_peak_rss_mb());
+  for (int k = 0; k < 3; ++k)
+    if (fclose(csv[k]) != 0 || commit_tmp(o.out_dir, names[k]) != 0) rc = 1;
+  printf("CSV: %s/{contact_poses,contact_summary,contact_scaling}.csv\n", o.out_dir);
+  if (o.check && check_failed) {
+    fprintf(stderr, "bench_contact: --check: a clench pose without shipped or GImpact contacts\n");
+    return 3;
+  }
+  return rc;
+}

@@ -1,0 +1,30 @@
+/* Bench helper: the shipped contact method (distance grids + patches fed to
+ * Bullet's solver, src/physics/world.cpp) run once at a given pose, with
+ * detection and solve timed separately. */
+#ifndef JAW_BENCH_SHIPPED_REPLAY_H
+#define JAW_BENCH_SHIPPED_REPLAY_H
+
+#include "jawsim/jawsim.h"
+
+typedef struct bench_shipped bench_shipped;
+
+/* What one substep at a pose did. */
+typedef struct bench_shipped_result {
+  double detect_s, solve_s;     /* wall seconds of detection and solve */
+  int points[JAW_MAX_CONTACTS]; /* contacts created per pair (gap below its margin) */
+  int total_points;             /* over all pairs */
+  double max_penetration_mm;    /* deepest sample point over all pairs */
+} bench_shipped_result;
+
+/* Prepare worlds for the model's dynamic body and contact data. */
+jaw_status bench_shipped_create(const jaw_model *model, bench_shipped **out, jaw_error *err);
+void bench_shipped_destroy(bench_shipped *s);
+
+/* Build a fresh world with the mandible at the model-frame pose (R, t)
+ * (x_world = R x + t) at rest, run one substep of the model's substep length
+ * and report it. World creation is not timed; the world starts without warm
+ * start, so the solve time is indicative only. */
+jaw_status bench_shipped_run(bench_shipped *s, const double R[9], const double t_mm[3],
+                             bench_shipped_result *out, jaw_error *err);
+
+#endif
