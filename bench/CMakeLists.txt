@@ -23,7 +23,11 @@ set_source_files_properties(bench_gimpact.cpp bench_fcl.cpp PROPERTIES
   COMPILE_OPTIONS "-Wno-deprecated-copy;-Wno-unused-parameter")
 
 # Smoke test (times nothing): the quick run at 20k triangles exits 0 and the
-# shipped method and GImpact find contacts in every clench pose.
-add_test(NAME bench_contact_smoke
-  COMMAND bench_contact --quick --check --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+# shipped method and GImpact find contacts in every clench pose. Under the
+# sanitizers (two model compiles take ~20 s there) it runs the clench only.
+set(JAW_BENCH_SMOKE_ARGS --quick --check --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+if(JAW_SANITIZE)
+  list(APPEND JAW_BENCH_SMOKE_ARGS --scenarios clench)
+endif()
+add_test(NAME bench_contact_smoke COMMAND bench_contact ${JAW_BENCH_SMOKE_ARGS})
 set_tests_properties(bench_contact_smoke PROPERTIES TIMEOUT 300 LABELS bench)

@@ -23,12 +23,13 @@
  * intersecting triangles (FCL, no margin).
  *
  * Usage: bench_contact [--quick] [--out DIR] [--sizes N1,N2,...] [--poses P]
- *                      [--reps R] [--budget S] [--check]
+ *                      [--reps R] [--budget S] [--scenarios clench,chew] [--check]
  *   --sizes   total triangle counts (default 20000,50000,100000,200000,500000,1000000)
  *   --poses   poses per scenario (default 300)
  *   --reps    runs per pose and method, the median is kept (default 3)
  *   --budget  seconds per slow method, scenario and size; a method over it is
  *             timed on fewer poses, spread over the run (default 20)
+ *   --scenarios  which of clench and chew to run (default both)
  *   --check   exit 3 unless the shipped method and GImpact find contacts in
  *             every timed clench pose (for the smoke test)
  *   --quick   smoke run: 20000 triangles, 10 poses, 1 rep, short chew
@@ -62,7 +63,9 @@ typedef struct options {
   int sizes[MAX_SIZES], num_sizes;
   int poses, reps, check, quick;
   double budget_s;
-  double chew_s; /* chew recording length (<= 0: whole run) */
+  double chew_s;  /* chew recording length (<= 0: whole run) */
+  int use[2];     /* scenarios to run (clench, chew) */
+  int time_grids; /* build the grids once more to time them alone */
   const char *out_dir;
 } options;
 
@@ -103,7 +106,7 @@ typedef struct size_result {
 
 static void usage(void) {
   fprintf(stderr, "usage: bench_contact [--quick] [--out DIR] [--sizes N1,N2,...] [--poses P] "
-                  "[--reps R] [--budget S] [--check]\n");
+                  "[--reps R] [--budget S] [--scenarios clench,chew] [--check]\n");
 }
 
 /* Parse the command line; 0 on success. */
@@ -116,6 +119,7 @@ static int parse_options(int argc, char **argv, options *o) {
   o->reps = 3;
   o->budget_s = 20;
   o->out_dir = "out/bench";
+  o->use[0] = o->use[1] = 1;
   int sizes_given = 0, poses_given = 0, reps_given = 0, budget_given = 0;
   for (int i = 1; i < argc; ++i) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -137,6 +141,10 @@ static int parse_options(int argc, char **argv, options *o) {
         if (*end && *end != ',') return -1;
       }
       sizes_given = 1;
+      ++i;
+    } else if (!strcmp(a, "--scenarios") && v) {
+      o->use[0] = strstr(v, "clench") != NULL;
+      o->use[1] = strstr(v, "chew") != NULL;
       ++i;
     } else if (!strcmp(a, "--poses") && v) {
       o->poses = atoi(v);
@@ -164,7 +172,10 @@ static int parse_options(int argc, char **argv, options *o) {
     if (!budget_given) o->budget_s = 5;
     o->chew_s = 0.35; /* the first opening stroke: condyles sliding */
   }
+  o->time_grids = !o->quick;
   if (o->poses < 1 || o->reps < 1 || o->budget_s <= 0 || o->num_sizes < 1) return -1;
+  if (!o->use[0] && !o->use[1]) return -1;
+  if (o->check && !o->use[0]) return -1;
   return 0;
 }
 
@@ -383,23 +394,27 @@ static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FIL
   bench_sample *all_samples = NULL;
   int *all_idx = NULL;
   double *phase_all = NULL;
-  int nall = 0, nphase = 0;
+  int nall = 0, nphase = 0, first = o->use[0] ? 0 : 1;
   /* compile and record both scenarios */
   for (int s = 0; s < NUM_SCENARIOS && st == JAW_OK; ++s) {
+    if (!o->use[s]) continue;
     double r0 = bench_heap_mb(), cs;
     st = compile_scenario(&kScenarios[s], &an, &models[s], &cs, err);
     if (st != JAW_OK) break;
-    if (s == 0) {
+    if (s == first) {
       sr->compile_s = cs;
       sr->heap_mb = bench_heap_mb() - r0;
+      sr->grid_mb = grid_mb(models[s]->contact_data);
+      sr->grid_s = -1;
+    }
+    if (s == first && o->time_grids) {
       /* the grids alone: build them once more, timed */
       jaw_contact_data *cd = NULL;
       double t0 = bench_now_s();
-      st = jaw_contact_data_build(models[0], &cd, NULL, err);
+      st = jaw_contact_data_build(models[s], &cd, NULL, err);
       sr->grid_s = bench_now_s() - t0;
-      if (st != JAW_OK) break;
-      sr->grid_mb = grid_mb(cd);
       jaw_contact_data_destroy(cd);
+      if (st != JAW_OK) break;
     }
     double dur = s == 1 ? o->chew_s : 0;
     st = bench_record(models[s], dur, &recs[s], err);
@@ -413,8 +428,8 @@ static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FIL
            kScenarios[s].name, recs[s].n, recs[s].wall_s,
            recs[s].wall_s > 0 ? recs[s].sim_s / recs[s].wall_s : 0, recs[s].max_penetration_mm);
   }
-  if (st == JAW_OK) st = bench_shipped_create(models[0], &shipped, err);
-  if (st == JAW_OK) st = engines_build(models[0], &eng, err);
+  if (st == JAW_OK) st = bench_shipped_create(models[first], &shipped, err);
+  if (st == JAW_OK) st = engines_build(models[first], &eng, err);
   if (st == JAW_OK) {
     int total = 0;
     for (int s = 0; s < NUM_SCENARIOS; ++s)
@@ -426,9 +441,11 @@ static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FIL
       st = jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "bench: out of memory");
   }
   if (st == JAW_OK) {
-    printf("compile %.2f s (grids alone %.2f s, %.1f MB; model %.0f MB); mesh engines built: "
+    char gs[32] = "not timed";
+    if (sr->grid_s >= 0) snprintf(gs, sizeof(gs), "%.2f s", sr->grid_s);
+    printf("compile %.2f s (grids alone %s, %.1f MB; model %.0f MB); mesh engines built: "
            "gimpact_bvh %.2f s %.0f MB, gimpact_gimpact %.2f s %.0f MB, fcl %.2f s %.0f MB\n",
-           sr->compile_s, sr->grid_s, sr->grid_mb, sr->heap_mb, eng.build_s[BENCH_GIMPACT_BVH],
+           sr->compile_s, gs, sr->grid_mb, sr->heap_mb, eng.build_s[BENCH_GIMPACT_BVH],
            eng.build_mb[BENCH_GIMPACT_BVH], eng.build_s[BENCH_GIMPACT_GIMPACT],
            eng.build_mb[BENCH_GIMPACT_GIMPACT], eng.build_s[BENCH_FCL], eng.build_mb[BENCH_FCL]);
     memcpy(sr->build_s, eng.build_s, sizeof(sr->build_s));
@@ -436,6 +453,7 @@ static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FIL
   }
   /* time the sampled poses of each scenario */
   for (int s = 0; s < NUM_SCENARIOS && st == JAW_OK; ++s) {
+    if (!o->use[s]) continue;
     const scenario *sc = &kScenarios[s];
     const bench_recording *rec = &recs[s];
     for (int i = 0; i < rec->n; ++i)
@@ -490,30 +508,55 @@ static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FIL
   return st;
 }
 
-/* Scaling table (stdout) and CSV. */
+/* A "mean/p95" cell of a method at one size, with its ratio to shipped
+ * detection and the number of poses when the budget cut them. */
+static void scaling_cell(const size_result *s, int m, char *buf, size_t n) {
+  const bench_summary *x = &s->m[m];
+  int k = 0;
+  if (x->t.n == 0) {
+    snprintf(buf, n, "skipped");
+    return;
+  }
+  k = snprintf(buf, n, "%.0f/%.0f", x->t.mean, x->t.p95);
+  if (m >= BENCH_GIMPACT_BVH && k >= 0 && (size_t)k < n)
+    k += snprintf(buf + k, n - (size_t)k, " x%.0f", x->ratio_detect[0]);
+  if (x->t.n < s->poses_total && k >= 0 && (size_t)k < n)
+    snprintf(buf + k, n - (size_t)k, " (%d)", x->t.n);
+}
+
+/* Scaling tables (stdout) and CSV. */
 static void print_scaling(FILE *out, FILE *csv, const size_result *r, int n, const options *o) {
-  fprintf(out, "\n== scaling: contact time per substep, both scenarios (us) ==\n");
-  fprintf(out, "%10s %10s %17s %17s %17s %17s %17s %17s %9s %9s %8s\n", "requested", "triangles",
-          "phase mean/p95", "sampled mean/p95", "detect mean/p95", "gimpact_bvh", "gimpact_gimp",
-          "fcl", "compile_s", "grid_s", "grid_MB");
+  fprintf(out, "\n== scaling: contact time per substep over both scenarios, mean/p95 us "
+               "(x = mean over shipped detection on the same poses) ==\n");
+  fprintf(out, "%9s %9s %14s %14s %14s %14s %24s %24s %24s\n", "requested", "triangles",
+          "phase(all)", "phase(poses)", "detect", "solve", "gimpact_bvh", "gimpact_gimpact", "fcl");
   for (int i = 0; i < n; ++i) {
     const size_result *s = &r[i];
-    char cell[BENCH_METHODS][40];
-    for (int m = 0; m < BENCH_METHODS; ++m) {
-      if (s->m[m].t.n == 0)
-        snprintf(cell[m], sizeof(cell[m]), "skipped");
-      else if (s->m[m].t.n < s->poses_total)
-        snprintf(cell[m], sizeof(cell[m]), "%.0f/%.0f (%d)", s->m[m].t.mean, s->m[m].t.p95,
-                 s->m[m].t.n);
-      else
-        snprintf(cell[m], sizeof(cell[m]), "%.0f/%.0f", s->m[m].t.mean, s->m[m].t.p95);
-    }
-    char all[40];
+    char cell[BENCH_METHODS][48], all[32];
+    for (int m = 0; m < BENCH_METHODS; ++m)
+      scaling_cell(s, m, cell[m], sizeof(cell[m]));
     snprintf(all, sizeof(all), "%.0f/%.0f", s->phase_all.mean, s->phase_all.p95);
-    fprintf(out, "%10d %10ld %17s %17s %17s %17s %17s %17s %9.2f %9.2f %8.1f\n", s->requested,
-            s->triangles, all, cell[BENCH_SHIPPED_PHASE], cell[BENCH_SHIPPED_DETECT],
-            cell[BENCH_GIMPACT_BVH], cell[BENCH_GIMPACT_GIMPACT], cell[BENCH_FCL], s->compile_s,
-            s->grid_s, s->grid_mb);
+    fprintf(out, "%9d %9ld %14s %14s %14s %14s %24s %24s %24s\n", s->requested, s->triangles, all,
+            cell[BENCH_SHIPPED_PHASE], cell[BENCH_SHIPPED_DETECT], cell[BENCH_SHIPPED_SOLVE],
+            cell[BENCH_GIMPACT_BVH], cell[BENCH_GIMPACT_GIMPACT], cell[BENCH_FCL]);
+  }
+  fprintf(out,
+          "phase(all) = shipped detection + solve in the simulation over every substep of both "
+          "runs;\n(n) = timed on n of the sampled poses within the %.0f s budget per method, "
+          "scenario and size\n",
+          o->budget_s);
+  fprintf(out, "\n== scaling: build cost (time s / heap MB) ==\n");
+  fprintf(out, "%9s %9s %10s %9s %9s %9s %16s %16s %16s\n", "requested", "triangles", "compile_s",
+          "grid_s", "grid_MB", "model_MB", "gimpact_bvh", "gimpact_gimpact", "fcl");
+  for (int i = 0; i < n; ++i) {
+    const size_result *s = &r[i];
+    char gs[16] = "-", b[3][32];
+    if (s->grid_s >= 0) snprintf(gs, sizeof(gs), "%.2f", s->grid_s);
+    for (int m = BENCH_GIMPACT_BVH; m <= BENCH_FCL; ++m)
+      snprintf(b[m - BENCH_GIMPACT_BVH], sizeof(b[0]), "%.2f / %.0f", s->build_s[m],
+               s->build_mb[m]);
+    fprintf(out, "%9d %9ld %10.2f %9s %9.1f %9.0f %16s %16s %16s\n", s->requested, s->triangles,
+            s->compile_s, gs, s->grid_mb, s->heap_mb, b[0], b[1], b[2]);
     fprintf(csv, "%d,%ld,%.3f,%.3f,%.2f,%.1f,%.2f,%.2f", s->requested, s->triangles, s->compile_s,
             s->grid_s, s->grid_mb, s->heap_mb, s->phase_all.mean, s->phase_all.p95);
     for (int m = 0; m < BENCH_METHODS; ++m)
@@ -523,10 +566,8 @@ static void print_scaling(FILE *out, FILE *csv, const size_result *r, int n, con
       fprintf(csv, ",%.3f,%.1f", s->build_s[m], s->build_mb[m]);
     fprintf(csv, "\n");
   }
-  fprintf(out,
-          "(n) = timed on n of the sampled poses within the %.0f s budget per method, "
-          "scenario and size\n",
-          o->budget_s);
+  fprintf(out, "model_MB = heap held by the compiled model (meshes, grids, patches); "
+               "grid_s = the grids alone, built once more (- = not timed)\n");
   /* the issue-4 gate: p95 of the contact phase at about 200k triangles */
   for (int i = 0; i < n; ++i)
     if (r[i].triangles >= 150000 && r[i].triangles <= 250000)
