@@ -23,13 +23,16 @@
  * intersecting triangles (FCL, no margin).
  *
  * Usage: bench_contact [--quick] [--out DIR] [--sizes N1,N2,...] [--poses P]
- *                      [--reps R] [--budget S] [--scenarios clench,chew] [--check]
+ *                      [--reps R] [--budget S] [--scenarios clench,chew]
+ *                      [--format stl|ply] [--check]
  *   --sizes   total triangle counts (default 20000,50000,100000,200000,500000,1000000)
  *   --poses   poses per scenario (default 300)
  *   --reps    runs per pose and method, the median is kept (default 3)
  *   --budget  seconds per slow method, scenario and size; a method over it is
  *             timed on fewer poses, spread over the run (default 20)
  *   --scenarios  which of clench and chew to run (default both)
+ *   --format  anatomy files written and loaded: stl (default; assimp aborts on
+ *             some of the phantom's binary PLY files, e.g. 500k) or ply
  *   --check   exit 3 unless the shipped method and GImpact find contacts in
  *             every timed clench pose (for the smoke test)
  *   --quick   smoke run: 20000 triangles, 10 poses, 1 rep, short chew
@@ -67,6 +70,7 @@ typedef struct options {
   int use[2];     /* scenarios to run (clench, chew) */
   int time_grids; /* build the grids once more to time them alone */
   const char *out_dir;
+  const char *format; /* anatomy files: "stl" (default) or "ply" */
 } options;
 
 /* A simulated task whose poses are sampled. */
@@ -105,8 +109,9 @@ typedef struct size_result {
 } size_result;
 
 static void usage(void) {
-  fprintf(stderr, "usage: bench_contact [--quick] [--out DIR] [--sizes N1,N2,...] [--poses P] "
-                  "[--reps R] [--budget S] [--scenarios clench,chew] [--check]\n");
+  fprintf(stderr,
+          "usage: bench_contact [--quick] [--out DIR] [--sizes N1,N2,...] [--poses P] "
+          "[--reps R] [--budget S] [--scenarios clench,chew] [--format stl|ply] [--check]\n");
 }
 
 /* Parse the command line; 0 on success. */
@@ -120,6 +125,7 @@ static int parse_options(int argc, char **argv, options *o) {
   o->budget_s = 20;
   o->out_dir = "out/bench";
   o->use[0] = o->use[1] = 1;
+  o->format = "stl";
   int sizes_given = 0, poses_given = 0, reps_given = 0, budget_given = 0;
   for (int i = 1; i < argc; ++i) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -141,6 +147,9 @@ static int parse_options(int argc, char **argv, options *o) {
         if (*end && *end != ',') return -1;
       }
       sizes_given = 1;
+      ++i;
+    } else if (!strcmp(a, "--format") && v && (!strcmp(v, "stl") || !strcmp(v, "ply"))) {
+      o->format = v;
       ++i;
     } else if (!strcmp(a, "--scenarios") && v) {
       o->use[0] = strstr(v, "clench") != NULL;
@@ -379,11 +388,11 @@ static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FIL
   memset(sr, 0, sizeof(*sr));
   sr->requested = requested;
   bench_anatomy an;
-  jaw_status st = bench_anatomy_make(requested, &an, err);
+  jaw_status st = bench_anatomy_make(requested, o->format, &an, err);
   if (st != JAW_OK) return st;
   sr->triangles = an.triangles;
-  printf("\n== %d requested, %ld triangles (phantom generated in %.1f s) ==\n", requested,
-         an.triangles, an.generate_s);
+  printf("\n== %d requested, %ld triangles (phantom generated and written as %s in %.1f s) ==\n",
+         requested, an.triangles, an.ext, an.generate_s);
   fflush(stdout);
   jaw_model *models[NUM_SCENARIOS] = {NULL, NULL};
   bench_recording recs[NUM_SCENARIOS];

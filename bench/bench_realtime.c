@@ -40,7 +40,7 @@ int main(int argc, char **argv) {
     jaw_error err;
     jaw_error_clear(&err);
     bench_anatomy an;
-    if (bench_anatomy_make(counts[c], &an, &err) != JAW_OK) {
+    if (bench_anatomy_make(counts[c], "ply", &an, &err) != JAW_OK) {
       fprintf(stderr, "phantom: %s\n", err.message);
       return 1;
     }
