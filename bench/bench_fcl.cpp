@@ -1,9 +1,7 @@
 // Bench-only FCL adapter behind mesh_engines.h: all intersecting triangle
 // pairs of two OBBRSS hierarchies with contact points (fcl::collide with
 // enable_contact), timed by the caller on the same poses as the shipped method.
-#include <exception>
 #include <memory>
-#include <new>
 #include <stdexcept>
 #include <vector>
 
@@ -11,6 +9,7 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 
+#include "cxx_status.h"
 #include "mesh_engines.h"
 
 namespace {
@@ -31,19 +30,6 @@ std::unique_ptr<Model> build_model(const jaw_mesh *m) {
       model->addSubModel(v, t) != fcl::BVH_OK || model->endModel() != fcl::BVH_OK)
     throw std::runtime_error("FCL refused the model");
   return model;
-}
-
-// Turn the exception in flight into a status (call only inside a catch block).
-jaw_status status_from_exception(jaw_error *err) {
-  try {
-    throw;
-  } catch (const std::bad_alloc &) {
-    return jaw_error_set(err, JAW_ERR_NOMEM, nullptr, -1, -1, "fcl: out of memory");
-  } catch (const std::exception &e) {
-    return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "fcl: %s", e.what());
-  } catch (...) {
-    return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "fcl: unknown exception");
-  }
 }
 
 } // namespace
@@ -67,7 +53,7 @@ extern "C" jaw_status bench_fcl_create(int num_pairs, const jaw_mesh *const *mov
     *out = f.release();
     return JAW_OK;
   } catch (...) {
-    return status_from_exception(err);
+    return bench_status_from_exception(err, "fcl");
   }
 }
 
@@ -95,7 +81,7 @@ extern "C" jaw_status bench_fcl_collide(bench_fcl *f, int pair, const double R[9
     }
     return JAW_OK;
   } catch (...) {
-    return status_from_exception(err);
+    return bench_status_from_exception(err, "fcl");
   }
 }
 

@@ -5,11 +5,10 @@
 #include <BulletCollision/Gimpact/btGImpactShape.h>
 #include <btBulletCollisionCommon.h>
 
-#include <exception>
 #include <memory>
-#include <new>
 #include <vector>
 
+#include "cxx_status.h"
 #include "mesh_engines.h"
 
 static_assert(sizeof(btScalar) == sizeof(double),
@@ -73,19 +72,6 @@ private:
   double margin_;
 };
 
-// Turn the exception in flight into a status (call only inside a catch block).
-jaw_status status_from_exception(jaw_error *err) {
-  try {
-    throw;
-  } catch (const std::bad_alloc &) {
-    return jaw_error_set(err, JAW_ERR_NOMEM, nullptr, -1, -1, "gimpact: out of memory");
-  } catch (const std::exception &e) {
-    return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "gimpact: %s", e.what());
-  } catch (...) {
-    return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "gimpact: unknown exception");
-  }
-}
-
 } // namespace
 
 struct bench_gimpact {
@@ -140,7 +126,7 @@ extern "C" jaw_status bench_gimpact_create(int num_pairs, const jaw_mesh *const 
     *out = g.release();
     return JAW_OK;
   } catch (...) {
-    return status_from_exception(err);
+    return bench_status_from_exception(err, "gimpact");
   }
 }
 
@@ -173,7 +159,7 @@ extern "C" jaw_status bench_gimpact_collide(bench_gimpact *g, int pair, const do
     out->max_depth_mm = res.max_depth;
     return JAW_OK;
   } catch (...) {
-    return status_from_exception(err);
+    return bench_status_from_exception(err, "gimpact");
   }
 }
 
