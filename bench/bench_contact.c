@@ -264,7 +264,8 @@ static jaw_status engine_query(const engines *e, int m, const bench_pose *p, dou
  * have used the budget. samples: count x BENCH_METHODS. */
 static jaw_status time_poses(const options *o, const bench_recording *rec, const int *idx,
                              int count, bench_shipped *shipped, const engines *e,
-                             bench_sample *samples, jaw_error *err) {
+                             bench_sample *samples, double *cpu_share, jaw_error *err) {
+  double w0 = bench_now_s(), c0 = bench_cpu_s();
   int *order = malloc(sizeof(int) * (size_t)count);
   double *reps = malloc(sizeof(double) * 2 * (size_t)o->reps);
   jaw_status st = JAW_OK;
@@ -314,6 +315,7 @@ static jaw_status time_poses(const options *o, const bench_recording *rec, const
     }
   }
 done:
+  *cpu_share = (bench_cpu_s() - c0) / (bench_now_s() - w0);
   free(order);
   free(reps);
   return st;
@@ -433,9 +435,11 @@ static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FIL
       if (recs[s].n < 2) break;
       st = JAW_OK; /* time the poses recorded so far */
     }
-    printf("%s: %d substeps recorded in %.1f s wall (RTF %.2f), max penetration %.3f mm\n",
+    printf("%s: %d substeps recorded in %.1f s wall (RTF %.2f, %.0f %% of a core), max "
+           "penetration %.3f mm\n",
            kScenarios[s].name, recs[s].n, recs[s].wall_s,
-           recs[s].wall_s > 0 ? recs[s].sim_s / recs[s].wall_s : 0, recs[s].max_penetration_mm);
+           recs[s].wall_s > 0 ? recs[s].sim_s / recs[s].wall_s : 0, 100 * recs[s].cpu_share,
+           recs[s].max_penetration_mm);
   }
   if (st == JAW_OK) st = bench_shipped_create(models[first], &shipped, err);
   if (st == JAW_OK) st = engines_build(models[first], &eng, err);
@@ -476,11 +480,13 @@ static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FIL
       if (o->check && s == 0) *check_failed = 1;
       continue;
     }
-    st = time_poses(o, rec, idx, count, shipped, &eng, samples, err);
+    double share = 0;
+    st = time_poses(o, rec, idx, count, shipped, &eng, samples, &share, err);
     if (st != JAW_OK) break;
     nall += count;
-    printf("\n%s at %ld triangles: %d poses (t >= %.2f s, with contact)\n", sc->name, sr->triangles,
-           count, t_from);
+    printf("\n%s at %ld triangles: %d poses (t >= %.2f s, with contact); this process got %.0f %% "
+           "of a core while timing\n",
+           sc->name, sr->triangles, count, t_from, 100 * share);
     bench_print_header(stdout);
     for (int m = 0; m < BENCH_METHODS; ++m) {
       bench_summary sum = bench_summarise(samples, count, m);

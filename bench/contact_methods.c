@@ -54,26 +54,28 @@ done:
 }
 
 void bench_print_header(FILE *f) {
-  fprintf(f, "  %-16s %9s %10s %10s %10s %19s %19s %10s %8s\n", "method", "poses", "mean_us",
-          "p50_us", "p95_us", "x_detect mean/p95", "x_phase mean/p95", "contacts", "kept");
+  fprintf(f, "  %-16s %9s %10s %10s %10s %24s %24s %10s %8s\n", "method", "poses", "mean_us",
+          "p50_us", "p95_us", "x_detect mean/p50/p95", "x_phase mean/p50/p95", "contacts", "kept");
 }
 
 void bench_print_row(FILE *f, int m, int poses_total, const bench_summary *s, const char *note) {
-  char poses[32], rd[32], rp[32];
+  char poses[32], rd[48], rp[48];
   snprintf(poses, sizeof(poses), "%d/%d", s->t.n, poses_total);
   if (m == BENCH_SHIPPED_DETECT || s->t.n == 0)
     snprintf(rd, sizeof(rd), "-");
   else
-    snprintf(rd, sizeof(rd), "%.1f / %.1f", s->ratio_detect[0], s->ratio_detect[2]);
+    snprintf(rd, sizeof(rd), "%.1f / %.1f / %.1f", s->ratio_detect[0], s->ratio_detect[1],
+             s->ratio_detect[2]);
   if (m == BENCH_SHIPPED_PHASE || s->t.n == 0)
     snprintf(rp, sizeof(rp), "-");
   else
-    snprintf(rp, sizeof(rp), "%.2f / %.2f", s->ratio_phase[0], s->ratio_phase[2]);
+    snprintf(rp, sizeof(rp), "%.2f / %.2f / %.2f", s->ratio_phase[0], s->ratio_phase[1],
+             s->ratio_phase[2]);
   if (s->t.n == 0) {
     fprintf(f, "  %-16s %9s %s\n", bench_method_name(m), poses, note && note[0] ? note : "skipped");
     return;
   }
-  fprintf(f, "  %-16s %9s %10.1f %10.1f %10.1f %19s %19s %10.1f %8.1f %s\n", bench_method_name(m),
+  fprintf(f, "  %-16s %9s %10.1f %10.1f %10.1f %24s %24s %10.1f %8.1f %s\n", bench_method_name(m),
           poses, s->t.mean, s->t.p50, s->t.p95, rd, rp, s->contacts_mean, s->kept_mean,
           note ? note : "");
 }

@@ -35,7 +35,7 @@ jaw_status bench_record(const jaw_model *model, double duration_s, bench_recordi
   if (st != JAW_OK) return st;
   jaw_sim_state s;
   jaw_sim_get_state(sim, &s);
-  double w0 = bench_now_s();
+  double w0 = bench_now_s(), c0 = bench_cpu_s();
   for (long i = 0; i < nsteps && out->n < cap; ++i) {
     /* the pose before a step is where its first substep detects contacts */
     bench_pose *p = &out->poses[out->n];
@@ -56,6 +56,7 @@ jaw_status bench_record(const jaw_model *model, double duration_s, bench_recordi
     out->n++;
   }
   out->wall_s = bench_now_s() - w0;
+  out->cpu_share = out->wall_s > 0 ? (bench_cpu_s() - c0) / out->wall_s : 0;
   out->sim_s = jaw_sim_time(sim);
   /* in-situ timing of substep i belongs to the pose before it */
   const double *tm;

@@ -20,6 +20,7 @@ typedef struct bench_recording {
   int n;                     /* substeps (= poses) */
   bench_pose *poses;         /* n poses, in time order */
   double wall_s;             /* wall time of the run */
+  double cpu_share;          /* CPU time / wall time of the run (< 1: machine contended) */
   double sim_s;              /* simulated time */
   double max_penetration_mm; /* deepest penetration seen */
   int failed;                /* 1 if the run stopped early (err was filled) */

@@ -11,6 +11,14 @@ static inline double bench_now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of this process, seconds (with bench_now_s: the share of a core
+ * it got, < 1 when the machine is contended). */
+static inline double bench_cpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* Summary of n samples (same unit as the samples). */
 typedef struct bench_stats {
   int n;
