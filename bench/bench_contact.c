@@ -221,7 +221,9 @@ static jaw_status engines_build(const jaw_model *model, engines *e, jaw_error *e
     jaw_status st = bench_pair_meshes(model, i, &e->moving[i], &e->fixed[i], err);
     if (st != JAW_OK) return st;
   }
-  double margin = model->def.contacts[0].margin_mm;
+  double margin[JAW_MAX_CONTACTS];
+  for (int i = 0; i < e->num_pairs; ++i)
+    margin[i] = model->def.contacts[i].margin_mm;
   const jaw_mesh *const *mv = (const jaw_mesh *const *)e->moving;
   for (int m = BENCH_GIMPACT_BVH; m <= BENCH_FCL; ++m) {
     double r0 = bench_heap_mb(), t0 = bench_now_s();
@@ -484,9 +486,12 @@ static jaw_status run_size(const options *o, int requested, FILE *poses_csv, FIL
     st = time_poses(o, rec, idx, count, shipped, &eng, samples, &share, err);
     if (st != JAW_OK) break;
     nall += count;
-    printf("\n%s at %ld triangles: %d poses (t >= %.2f s, with contact); this process got %.0f %% "
-           "of a core while timing\n",
-           sc->name, sr->triangles, count, t_from, 100 * share);
+    int occl = 0;
+    for (int i = 0; i < count; ++i)
+      occl += rec->poses[idx[i]].active[JAW_CONTACT_OCCLUSION] > 0;
+    printf("\n%s at %ld triangles: %d poses (t >= %.2f s, with contact; %d with the teeth in "
+           "contact); this process got %.0f %% of a core while timing\n",
+           sc->name, sr->triangles, count, t_from, occl, 100 * share);
     bench_print_header(stdout);
     for (int m = 0; m < BENCH_METHODS; ++m) {
       bench_summary sum = bench_summarise(samples, count, m);

@@ -46,6 +46,7 @@ struct Pair {
   std::unique_ptr<btCollisionShape> fixed_shape;
   btCollisionObject moving_object, fixed_object;
   btCollisionAlgorithm *algorithm = nullptr;
+  double margin = 0; // contact margin of the pair, mm (each shape has half)
 };
 
 // Counts what the algorithm generates on its way into the manifold.
@@ -79,7 +80,6 @@ struct bench_gimpact {
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::vector<std::unique_ptr<Pair>> pairs;
   btDispatcherInfo info;
-  double margin = 0;
 
   ~bench_gimpact() {
     for (auto &p : pairs)
@@ -92,32 +92,33 @@ struct bench_gimpact {
 
 extern "C" jaw_status bench_gimpact_create(int num_pairs, const jaw_mesh *const *moving,
                                            const jaw_mesh *const *fixed, int fixed_gimpact,
-                                           double margin_mm, bench_gimpact **out, jaw_error *err) {
+                                           const double *margin_mm, bench_gimpact **out,
+                                           jaw_error *err) {
   *out = nullptr;
   try {
     std::unique_ptr<bench_gimpact> g(new bench_gimpact());
     g->config.reset(new btDefaultCollisionConfiguration());
     g->dispatcher.reset(new btCollisionDispatcher(g->config.get()));
     btGImpactCollisionAlgorithm::registerAlgorithm(g->dispatcher.get());
-    g->margin = margin_mm;
     for (int i = 0; i < num_pairs; ++i) {
       std::unique_ptr<Pair> p(new Pair());
       p->moving_mesh.reset(new BulletMesh(moving[i]));
       p->fixed_mesh.reset(new BulletMesh(fixed[i]));
       // the moving mesh: GImpact with its own box tree in the body frame
       p->moving_shape.reset(new btGImpactMeshShape(p->moving_mesh->array.get()));
-      p->moving_shape->setMargin(margin_mm / 2);
+      p->moving_shape->setMargin(margin_mm[i] / 2);
       p->moving_shape->updateBound();
       // the fixed mesh: a static BVH triangle mesh, or GImpact as well
       if (fixed_gimpact) {
         btGImpactMeshShape *s = new btGImpactMeshShape(p->fixed_mesh->array.get());
-        s->setMargin(margin_mm / 2);
+        s->setMargin(margin_mm[i] / 2);
         s->updateBound();
         p->fixed_shape.reset(s);
       } else {
         p->fixed_shape.reset(new btBvhTriangleMeshShape(p->fixed_mesh->array.get(), true, true));
-        p->fixed_shape->setMargin(margin_mm / 2);
+        p->fixed_shape->setMargin(margin_mm[i] / 2);
       }
+      p->margin = margin_mm[i];
       p->moving_object.setCollisionShape(p->moving_shape.get());
       p->fixed_object.setCollisionShape(p->fixed_shape.get());
       p->fixed_object.setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
@@ -151,7 +152,7 @@ extern "C" jaw_status bench_gimpact_collide(bench_gimpact *g, int pair, const do
       p.algorithm = g->dispatcher->findAlgorithm(&w0, &w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
     if (!p.algorithm)
       return jaw_error_set(err, JAW_ERR_INTERNAL, nullptr, -1, -1, "gimpact: no algorithm");
-    CountingResult res(&w0, &w1, g->margin);
+    CountingResult res(&w0, &w1, p.margin);
     p.algorithm->processCollision(&w0, &w1, g->info, &res);
     const btPersistentManifold *m = res.getPersistentManifold();
     out->generated = res.generated;

@@ -24,11 +24,12 @@ typedef struct bench_contacts {
 /* Bullet GImpact: the moving mesh as btGImpactMeshShape; the fixed mesh as a
  * static btBvhTriangleMeshShape (fixed_gimpact = 0) or btGImpactMeshShape
  * (1); btGImpactCollisionAlgorithm registered on the dispatcher. Each shape
- * has margin margin_mm / 2, so triangles closer than margin_mm touch. */
+ * of pair i has margin margin_mm[i] / 2, so triangles closer than
+ * margin_mm[i] touch. */
 typedef struct bench_gimpact bench_gimpact;
 jaw_status bench_gimpact_create(int num_pairs, const jaw_mesh *const *moving,
-                                const jaw_mesh *const *fixed, int fixed_gimpact, double margin_mm,
-                                bench_gimpact **out, jaw_error *err);
+                                const jaw_mesh *const *fixed, int fixed_gimpact,
+                                const double *margin_mm, bench_gimpact **out, jaw_error *err);
 /* Contact generation (the collision algorithm's processCollision) of pair
  * `pair` with the moving mesh at x_world = R x + t. */
 jaw_status bench_gimpact_collide(bench_gimpact *g, int pair, const double R[9],
