@@ -6,8 +6,10 @@
  *   per substep (detection + solve), model compile time (meshes + grids).
  *   It also reports the muscle layer's time per substep with every muscle
  *   split into --fibres F fibres (default 8: 18 muscles x 8 fibres).
- * Usage: bench_realtime [MODEL.yaml] [--fibres F] [N1 N2 ...]   (default 20000 200000)
- * Output: a table on stdout and CSV lines prefixed "csv," for scripts. */
+ * Usage: bench_realtime [MODEL.yaml] [--fibres F] [--solver implicit|bullet] [N1 N2 ...]
+ *        (default 20000 200000; the solver defaults to the model's contact.solver)
+ * Output: a table on stdout, CSV lines prefixed "csv," for scripts and, at
+ * sizes of 150k..250k triangles, a GATE line (issue 4: real-time factor >= 1). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,10 +20,12 @@
 
 int main(int argc, char **argv) {
   const char *model_path = JAW_SOURCE_DIR "/examples/open_close.yaml";
-  int counts[16], nc = 0, fibres = 8;
+  int counts[16], nc = 0, fibres = 8, solver = -1;
   for (int i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "--fibres") && i + 1 < argc)
       fibres = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--solver") && i + 1 < argc)
+      solver = !strcmp(argv[++i], "bullet") ? JAW_SOLVER_BULLET : JAW_SOLVER_IMPLICIT;
     else if (strstr(argv[i], ".yaml"))
       model_path = argv[i];
     else if (nc < 16)
@@ -52,6 +56,8 @@ int main(int argc, char **argv) {
     }
     for (int k = 0; k < def->num_muscles; ++k)
       def->muscles[k].num_fibres = fibres;
+    if (solver >= 0) def->contact.solver = (jaw_contact_solver)solver;
+    const char *solver_name = def->contact.solver == JAW_SOLVER_BULLET ? "bullet" : "implicit";
     jaw_model *model = NULL;
     double g0 = bench_now_s();
     if (jaw_model_compile(def, &model, &err) != JAW_OK) {
@@ -69,7 +75,7 @@ int main(int argc, char **argv) {
     }
     long nsteps = (long)(model->def.sim.duration_s / model->def.sim.step_s + 0.5);
     double max_pen = 0;
-    double w0 = bench_now_s();
+    double w0 = bench_now_s(), c0 = bench_cpu_s();
     for (long i = 0; i < nsteps; ++i) {
       if (jaw_sim_step(sim, &err) != JAW_OK) {
         fprintf(stderr, "step: %s\n", err.message);
@@ -79,7 +85,7 @@ int main(int argc, char **argv) {
       jaw_sim_get_state(sim, &st);
       if (st.max_penetration_mm > max_pen) max_pen = st.max_penetration_mm;
     }
-    double wall = bench_now_s() - w0;
+    double wall = bench_now_s() - w0, share = wall > 0 ? (bench_cpu_s() - c0) / wall : 0;
     const double *tm;
     int n = jaw_sim_contact_timings(sim, &tm);
     bench_stats cs = bench_stats_of(tm, n);
@@ -96,6 +102,11 @@ int main(int argc, char **argv) {
            max_pen);
     printf("csv,%d,%ld,%.4f,%.2f,%.2f,%.3f,%.2f,%.3f,%.4f\n", counts[c], tris, simt / wall,
            mean * 1e6, p95 * 1e6, mmean * 1e6, n ? wall / n * 1e6 : 0, compile_s, max_pen);
+    if (tris >= 150000 && tris <= 250000)
+      printf("GATE %s [%s] %ld triangles: real-time factor %.2f vs >= 1x: %s (contact phase p95 "
+             "%.1f us; %.0f %% of a core)\n",
+             strrchr(model_path, '/') ? strrchr(model_path, '/') + 1 : model_path, solver_name,
+             tris, simt / wall, simt / wall >= 1.0 ? "PASS" : "FAIL", p95 * 1e6, 100 * share);
     fflush(stdout);
     jaw_sim_destroy(sim);
     jaw_model_destroy(model);

@@ -1,4 +1,4 @@
-/* Bench helper: record substep poses and in-situ contact timings of a run. */
+/* Bench helper: record step poses and in-simulation contact timings of a run. */
 #include "pose_record.h"
 
 #include <math.h>
@@ -20,13 +20,10 @@ jaw_status bench_record(const jaw_model *model, double duration_s, bench_recordi
                         jaw_error *err) {
   memset(out, 0, sizeof(*out));
   const jaw_sim_settings *ss = &model->def.sim;
-  if (ss->substeps != 1)
-    return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
-                         "bench: record needs a model compiled with one substep per step");
   if (duration_s <= 0 || duration_s > ss->duration_s) duration_s = ss->duration_s;
   long nsteps = (long)(duration_s / ss->step_s + 0.5);
-  long cap = nsteps + 1;
-  out->poses = calloc((size_t)cap, sizeof(bench_pose));
+  out->substeps = ss->substeps > 0 ? ss->substeps : 1;
+  out->poses = calloc((size_t)nsteps + 1, sizeof(bench_pose));
   if (!out->poses) return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "bench: out of memory");
   jaw_sim_def sd = jaw_sim_def_default();
   sd.record_contact_timing = 1;
@@ -36,7 +33,7 @@ jaw_status bench_record(const jaw_model *model, double duration_s, bench_recordi
   jaw_sim_state s;
   jaw_sim_get_state(sim, &s);
   double w0 = bench_now_s(), c0 = bench_cpu_s();
-  for (long i = 0; i < nsteps && out->n < cap; ++i) {
+  for (long i = 0; i < nsteps; ++i) {
     /* the pose before a step is where its first substep detects contacts */
     bench_pose *p = &out->poses[out->n];
     pose_from_state(&s, p);
@@ -58,18 +55,35 @@ jaw_status bench_record(const jaw_model *model, double duration_s, bench_recordi
   out->wall_s = bench_now_s() - w0;
   out->cpu_share = out->wall_s > 0 ? (bench_cpu_s() - c0) / out->wall_s : 0;
   out->sim_s = jaw_sim_time(sim);
-  /* in-situ timing of substep i belongs to the pose before it */
+  /* the in-simulation timing of every substep; a step's first belongs to the pose before it */
   const double *tm;
   int nt = jaw_sim_contact_timings(sim, &tm);
-  for (int i = 0; i < out->n && i < nt; ++i)
-    out->poses[i].insitu_s = tm[i];
+  if (nt > out->n * out->substeps) nt = out->n * out->substeps;
+  out->phase_s = malloc(sizeof(double) * (size_t)(nt > 0 ? nt : 1));
+  if (!out->phase_s) {
+    jaw_sim_destroy(sim);
+    return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "bench: out of memory");
+  }
+  memcpy(out->phase_s, tm, sizeof(double) * (size_t)nt);
+  out->n_phase = nt;
+  for (int i = 0; i < out->n && i * out->substeps < nt; ++i)
+    out->poses[i].insitu_s = tm[i * out->substeps];
   jaw_sim_destroy(sim);
   return out->failed ? JAW_ERR_NUMERIC : JAW_OK;
 }
 
 void bench_recording_free(bench_recording *r) {
   free(r->poses);
+  free(r->phase_s);
   memset(r, 0, sizeof(*r));
+}
+
+int bench_pose_in_contact(const bench_pose *p, int kind_mask) {
+  if (kind_mask == 0) return 1;
+  int act = 0;
+  for (int k = 0; k < 3; ++k)
+    if (kind_mask & (1 << k)) act += p->active[k];
+  return act >= 1;
 }
 
 int bench_recording_sample(const bench_recording *r, double t_from, int kind_mask, int count,
@@ -79,10 +93,7 @@ int bench_recording_sample(const bench_recording *r, double t_from, int kind_mas
     int seen = 0, taken = 0;
     for (int i = 0; i < r->n; ++i) {
       const bench_pose *p = &r->poses[i];
-      int act = 0;
-      for (int k = 0; k < 3; ++k)
-        if (kind_mask & (1 << k)) act += p->active[k];
-      if (p->t_s + 1e-12 < t_from || act < 1) continue;
+      if (p->t_s + 1e-12 < t_from || !bench_pose_in_contact(p, kind_mask)) continue;
       /* second pass: take the seen-th eligible pose when it starts a new stride */
       if (pass == 1 && taken < count && (long)seen * count / eligible >= taken) idx[taken++] = i;
       seen++;
@@ -94,4 +105,14 @@ int bench_recording_sample(const bench_recording *r, double t_from, int kind_mas
     if (eligible == 0) return 0;
   }
   return 0;
+}
+
+int bench_recording_phase_us(const bench_recording *r, double t_from, int kind_mask, double *us) {
+  int k = 0;
+  for (int j = 0; j < r->n_phase; ++j) {
+    const bench_pose *p = &r->poses[j / r->substeps];
+    if (p->t_s + 1e-12 < t_from || !bench_pose_in_contact(p, kind_mask)) continue;
+    us[k++] = r->phase_s[j] * 1e6;
+  }
+  return k;
 }

@@ -28,6 +28,10 @@ jaw_status bench_shipped_create(const jaw_model *model, bench_shipped **out, jaw
   *out = NULL;
   if (model->dynamic_body < 0 || !model->contact_data)
     return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1, "bench: model has no contacts");
+  for (int j = 0; j < 2; ++j)
+    if (model->def.tmj[j].mode == JAW_TMJ_ANALYTIC)
+      return jaw_error_set(err, JAW_ERR_INVALID, NULL, -1, -1,
+                           "bench: the replay supports mesh TMJs only (tmj %d is analytic)", j);
   bench_shipped *s = calloc(1, sizeof(*s));
   if (!s) return jaw_error_set(err, JAW_ERR_NOMEM, NULL, -1, -1, "bench: out of memory");
   const jaw_model_body *b = &model->bodies[model->dynamic_body];
@@ -50,6 +54,7 @@ jaw_status bench_shipped_create(const jaw_model *model, bench_shipped **out, jaw
   wd->angular_damping = b->def.angular_damping;
   wd->solver_iterations = model->def.contact.solver_iterations;
   wd->erp = model->def.contact.erp;
+  wd->implicit_solver = model->def.contact.solver == JAW_SOLVER_IMPLICIT;
   wd->contacts = model->contact_data;
   s->num_pairs = model->contact_data->num_pairs;
   for (int i = 0; i < s->num_pairs; ++i) {
@@ -95,6 +100,8 @@ jaw_status bench_shipped_run(bench_shipped *s, const double R[9], const double t
       if (pr[i].max_penetration_mm > out->max_penetration_mm)
         out->max_penetration_mm = pr[i].max_penetration_mm;
     }
+    long unconverged;
+    jaw_world_solver_stats(w, &out->iterations, &out->loaded, &unconverged);
   }
   jaw_world_destroy(w);
   return st;
