@@ -217,6 +217,8 @@ private:
     w->have_prev = true;
     w->n_all = 0;
     const double inv_lip = 1.0 / std::sqrt(3.0) * (1.0 - 1e-9); // rounding headroom
+    const btVector3 v_lin = w->body->getLinearVelocity(), w_ang = w->body->getAngularVelocity();
+    const double w_len = w_ang.length();
     for (size_t pi = 0; pi < w->pairs.size(); ++pi) {
       PairState &ps = w->pairs[pi];
       if (ps.data->num_patches == 0) { // an empty pair (an analytic TMJ's): nothing to detect
@@ -255,16 +257,33 @@ private:
         const double *cl = &ps.centres[3 * (size_t)b];
         btVector3 cw = R * btVector3(cl[0], cl[1], cl[2]) + o;
         double cpw[3] = {cw.x(), cw.y(), cw.z()};
-        double dc;
-        if (!jaw_sdf_sample(sdf, cpw, &dc, nullptr)) dc = outside_value(sdf, cpw);
+        double dc, gc[3];
+        bool inside = jaw_sdf_sample(sdf, cpw, &dc, gc);
+        if (!inside) dc = outside_value(sdf, cpw);
         double reach_b = pd->patch_radius_mm[b] + sdf->cell; // patch points within this of dc
-        if (dc > margin + reach_b) {
+        // This patch's own margin: its approach speed along the surface normal at its centre
+        // (plus the patch's spin and a quarter of its speed for normals that turn within it),
+        // so separating or sliding patches get only the floor; never above the pair's margin
+        double margin_b = margin;
+        if (inside) {
+          btVector3 vb = v_lin + w_ang.cross(cw - o);
+          double gn = std::sqrt(gc[0] * gc[0] + gc[1] * gc[1] + gc[2] * gc[2]);
+          double approach =
+              gn > 1e-9 ? -(vb.x() * gc[0] + vb.y() * gc[1] + vb.z() * gc[2]) / gn : 0;
+          double a_b =
+              std::max(0.0, approach) + w_len * pd->patch_radius_mm[b] + 0.25 * vb.length();
+          double r_b = a_b * w->dt;
+          margin_b =
+              std::min(margin, std::max(std::min(ps.data->margin_mm, kMarginFloorMm + 2.0 * r_b),
+                                        2.0 * r_b));
+        }
+        if (dc > margin_b + reach_b) {
           ps.recheck[(size_t)b] = ps.travel + (dc - reach_b) * inv_lip;
           continue;
         }
         // the deepest point of the patch carries its contact
         int best = -1;
-        double best_d = margin, dmin = sdf->band;
+        double best_d = margin_b, dmin = sdf->band;
         btVector3 best_p, best_local;
         for (int i = pd->patch_start[b]; i < pd->patch_start[b + 1]; ++i) {
           const double *l = &ps.local[3 * (size_t)i];
