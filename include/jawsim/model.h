@@ -190,6 +190,10 @@ typedef struct jaw_contact_settings {
   /* ---- Added (issue 4) ---- */
   jaw_contact_solver solver;    /* IMPLICIT (default) or BULLET (rigid, sequential impulses) */
   double rigid_stiffness_N_mm3; /* foundation stiffness of RIGID pairs, N/mm^3 (default 2000) */
+  /* Contact sample points of the moving meshes are thinned to one per cube of this edge, mm
+   * (the vertex nearest its centre, carrying its cube's area; default 0.35; 0 = every
+   * vertex), so detection cost stops growing with mesh resolution beyond it. */
+  double sample_spacing_mm;
   /* jaw_run writes a pressure map of every pair (PLY) and the loaded contact points
    * (contact_points.csv) at the first output step at or after each of these times, s */
   int num_pressure_times;

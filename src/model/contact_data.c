@@ -135,6 +135,58 @@ static jaw_status assign_regions(const jaw_model *model, jaw_contact_data *c,
   return JAW_OK;
 }
 
+/* Keep at most one sample point per cubic cell of `spacing` mm (the vertex nearest the cell
+ * centre, carrying the area of all the cell's vertices), so the detection cost of a patch is
+ * bounded however fine the mesh is. A kept point is within sqrt(3) spacing of the vertices it
+ * stands for: a surface of curvature radius R is then under-sampled by at most about
+ * 3 spacing^2 / (8 R) (0.01 mm on a 4.5 mm condyle at 0.35 mm). 0 = keep every vertex. */
+static int thin_points(jaw_contact_pair_data *p, double *area, double spacing) {
+  int n = p->num_points;
+  if (!(spacing > 0) || n < 2) return 0;
+  binned_point *bp = malloc(sizeof(*bp) * (size_t)n);
+  double *pts = malloc(sizeof(double) * 3 * (size_t)n), *ar = malloc(sizeof(double) * (size_t)n);
+  if (!bp || !pts || !ar) {
+    free(bp);
+    free(pts);
+    free(ar);
+    return -1;
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k)
+      bp[i].key[k] = (long long)floor(p->points_mm[3 * i + k] / spacing);
+    bp[i].index = i;
+  }
+  qsort(bp, (size_t)n, sizeof(*bp), cmp_binned);
+  int m = 0;
+  for (int i = 0; i < n;) {
+    int j = i, best = bp[i].index;
+    double best_d2 = INFINITY, sum = 0;
+    for (; j < n && !memcmp(bp[j].key, bp[i].key, sizeof(bp[i].key)); ++j) {
+      const double *q = &p->points_mm[3 * bp[j].index];
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        double c = (bp[i].key[k] + 0.5) * spacing - q[k];
+        d2 += c * c;
+      }
+      if (d2 < best_d2) { /* ties keep the lower index (bp is sorted by index within a cell) */
+        best_d2 = d2;
+        best = bp[j].index;
+      }
+      sum += area[bp[j].index];
+    }
+    memcpy(&pts[3 * m], &p->points_mm[3 * best], sizeof(double) * 3);
+    ar[m++] = sum;
+    i = j;
+  }
+  memcpy(p->points_mm, pts, sizeof(double) * 3 * (size_t)m);
+  memcpy(area, ar, sizeof(double) * (size_t)m);
+  p->num_points = m;
+  free(bp);
+  free(pts);
+  free(ar);
+  return 0;
+}
+
 jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out,
                                   jaw_warnings *warnings, jaw_error *err) {
   *out = NULL;
@@ -217,7 +269,8 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
       varea[nsel++] = varea[v]; /* compacted in step with the points (nsel <= v) */
       p->num_points++;
     }
-    int bst = p->num_points > 0 ? build_patches(p, varea) : 0;
+    int bst = thin_points(p, varea, cs->sample_spacing_mm);
+    if (bst == 0 && p->num_points > 0) bst = build_patches(p, varea);
     free(varea);
     if (bst != 0) {
       jaw_contact_data_destroy(c);

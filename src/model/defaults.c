@@ -84,6 +84,7 @@ jaw_contact_settings jaw_contact_settings_default(void) {
   c.erp = 0.2;
   c.solver = JAW_SOLVER_IMPLICIT;
   c.rigid_stiffness_N_mm3 = 2000.0;
+  c.sample_spacing_mm = 0.35;
   return c;
 }
 

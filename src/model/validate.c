@@ -443,6 +443,9 @@ static jaw_status check_settings(const jaw_model_def *def, jaw_error *err) {
   }
   if (def->contact.solver != JAW_SOLVER_IMPLICIT && def->contact.solver != JAW_SOLVER_BULLET)
     return bad(def, err, "contact.solver", -1, "contact: invalid solver");
+  if (!in_range(def->contact.sample_spacing_mm, 0, 0, INFINITY, 1))
+    return bad(def, err, "contact.sample_spacing_mm", -1,
+               "contact: sample_spacing_mm must be >= 0 (0: every vertex)");
   if (!in_range(def->contact.rigid_stiffness_N_mm3, 0, 1, INFINITY, 1))
     return bad(def, err, "contact.rigid_stiffness_N_mm3", -1,
                "contact: rigid_stiffness_N_mm3 must be > 0");

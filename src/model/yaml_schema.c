@@ -64,6 +64,7 @@ static const char *const contact_keys[] = {"grid_cell_mm",
                                            "solver",
                                            "rigid_stiffness_N_mm3",
                                            "pressure_maps_s",
+                                           "sample_spacing_mm",
                                            NULL};
 static const char *const contact_region_keys[] = {"name", "pair", "landmark", NULL};
 static const char *const probe_keys[] = {"name", "pair", "landmark", "radius_mm", NULL};
@@ -799,6 +800,7 @@ void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node) {
   yaml_node_t *vs = jaw_ymap_get(&m, "solver");
   if (vs && jaw_y_enum(c, vs, "solver", solver_names, &kk)) s->solver = (jaw_contact_solver)kk;
   get_num(c, &m, "rigid_stiffness_N_mm3", "contact", 0, R_POS, &s->rigid_stiffness_N_mm3);
+  get_num(c, &m, "sample_spacing_mm", "contact", 0, R_NONNEG, &s->sample_spacing_mm);
   /* pressure_maps_s: [t, ...], increasing, >= 0 */
   yaml_node_t *vp = jaw_ymap_get(&m, "pressure_maps_s");
   yaml_node_item_t *pit;
