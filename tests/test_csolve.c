@@ -44,7 +44,7 @@ static void test_single_spring(void **state) {
   b.v[2] = -20.0; /* mm/s, into the spring (n = +z) */
   double h = 5e-4, k = 2e5, c = 30.0, d = 0.01;
   jaw_csolve_contact s = spring(0, 0, 0, 0, 0, 1, d, k, c);
-  double dv[3], dw[3];
+  double dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
   jaw_csolve_stats st;
   assert_int_equal(jaw_csolve(&b, &s, 1, h, 50, dv, dw, &st), 0);
   double a = k * h + c, F = (k * d - a * b.v[2]) / (1.0 + h * a / b.mass);
@@ -53,6 +53,11 @@ static void test_single_spring(void **state) {
   assert_float_equal(dv[0], 0.0, 1e-15);
   assert_float_equal(dw[0], 0.0, 1e-15);
   assert_true(st.iterations <= 2);
+  /* any start converges to the same answer (the problem is convex) */
+  double wild[3] = {3e4, -2e4, 5e3}, wildw[3] = {-40, 25, 10}, F0 = s.force;
+  assert_int_equal(jaw_csolve(&b, &s, 1, h, 50, wild, wildw, &st), 0);
+  assert_float_equal(s.force, F0, 1e-9 * F0);
+  assert_float_equal(wild[2], h * F0 / b.mass, 1e-9 * fabs(wild[2]));
 }
 
 /* A gap larger than the approach of the substep: no force; closed within it: a force. */
@@ -60,7 +65,7 @@ static void test_speculative_gap(void **state) {
   (void)state;
   jaw_csolve_body b = body(0.1, 50.0);
   b.v[2] = -100.0; /* covers 0.05 mm in 0.5 ms */
-  double h = 5e-4, k = 2e5, dv[3], dw[3];
+  double h = 5e-4, k = 2e5, dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
   jaw_csolve_contact s = spring(0, 0, 0, 0, 0, 1, -0.06, k, 0);
   assert_int_equal(jaw_csolve(&b, &s, 1, h, 50, dv, dw, NULL), 0);
   assert_float_equal(s.force, 0.0, 0.0);
@@ -78,7 +83,7 @@ static void test_square_support(void **state) {
   (void)state;
   jaw_csolve_body b = body(0.2, 100.0);
   b.v[2] = -10.0;
-  double h = 5e-4, k = 1e5, dv[3], dw[3];
+  double h = 5e-4, k = 1e5, dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
   jaw_csolve_contact s[4];
   const double cx[4] = {5, -5, -5, 5}, cy[4] = {5, 5, -5, -5};
   for (int i = 0; i < 4; ++i)
@@ -105,7 +110,7 @@ static void test_exact_balance(void **state) {
   b.v[0] = 3.0;
   b.v[2] = -40.0;
   b.w[1] = 0.7;
-  double h = 5e-4, dv[3], dw[3];
+  double h = 5e-4, dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
   enum { N = 200 };
   jaw_csolve_contact s[N];
   uint32_t x = 12345u;
@@ -160,7 +165,7 @@ static void test_rigid_limit(void **state) {
   (void)state;
   jaw_csolve_body b = body(0.1, 50.0);
   b.v[2] = -50.0;
-  double h = 5e-4, dv[3], dw[3];
+  double h = 5e-4, dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
   jaw_csolve_contact s = spring(0, 0, 0, 0, 0, 1, 0.0, 1e12, 0);
   assert_int_equal(jaw_csolve(&b, &s, 1, h, 50, dv, dw, NULL), 0);
   assert_float_equal(b.v[2] + dv[2], 0.0, 1e-4); /* u = -F / (k h) = -2e-5 mm/s */
@@ -172,7 +177,7 @@ static void test_rigid_limit(void **state) {
 static void test_exponential(void **state) {
   (void)state;
   jaw_csolve_body b = body(0.1, 50.0);
-  double h = 5e-4, A = 3e4, L = 0.25 / 3.0, d = 0.2, dv[3], dw[3];
+  double h = 5e-4, A = 3e4, L = 0.25 / 3.0, d = 0.2, dv[3] = {0, 0, 0}, dw[3] = {0, 0, 0};
   jaw_csolve_contact s = spring(0, 0, 0, 0, 0, 1, d, 0, 0);
   s.e_amp = A;
   s.e_len = L;

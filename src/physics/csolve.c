@@ -145,8 +145,8 @@ int jaw_csolve(const jaw_csolve_body *b, jaw_csolve_contact *c, int n, double h,
                double dv[3], double dw[3], jaw_csolve_stats *stats) {
   double V0[6] = {b->v[0], b->v[1], b->v[2], b->w[0], b->w[1], b->w[2]};
   double dV[6] = {dv[0], dv[1], dv[2], dw[0], dw[1], dw[2]}, g[6];
-  for (int k = 0; k < 6; ++k)
-    if (!isfinite(dV[k])) dV[k] = 0;
+  for (int k = 0; k < 6; ++k) /* a guess that is not a plausible velocity change: start at rest */
+    if (!(fabs(dV[k]) < 1e9)) dV[k] = 0;
   int it = 0, converged = 0;
   for (int i = 0; i < n; ++i) {
     c[i].force = 0;
