@@ -35,6 +35,17 @@ static int cmp_binned(const void *a, const void *b) {
   return x->index < y->index ? -1 : x->index > y->index;
 }
 
+/* Key each point by its cube of edge `edge` (mm) and sort: cubes in order, points of a cube
+ * by index (deterministic). */
+static void bin_points(const double *points, int n, double edge, binned_point *bp) {
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k)
+      bp[i].key[k] = (long long)floor(points[3 * i + k] / edge);
+    bp[i].index = i;
+  }
+  qsort(bp, (size_t)n, sizeof(*bp), cmp_binned);
+}
+
 /* Sort the pair's points into cubic patches; fill the patch arrays. */
 static int build_patches(jaw_contact_pair_data *p, const double *point_area) {
   int n = p->num_points;
@@ -50,12 +61,7 @@ static int build_patches(jaw_contact_pair_data *p, const double *point_area) {
     free(sorted);
     return -1;
   }
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k)
-      bp[i].key[k] = (long long)floor(p->points_mm[3 * i + k] / JAW_CONTACT_PATCH_MM);
-    bp[i].index = i;
-  }
-  qsort(bp, (size_t)n, sizeof(*bp), cmp_binned);
+  bin_points(p->points_mm, n, JAW_CONTACT_PATCH_MM, bp);
   int np = 0;
   for (int i = 0; i < n; ++i) {
     memcpy(&sorted[3 * i], &p->points_mm[3 * bp[i].index], sizeof(double) * 3);
@@ -151,12 +157,7 @@ static int thin_points(jaw_contact_pair_data *p, double *area, double spacing) {
     free(ar);
     return -1;
   }
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k)
-      bp[i].key[k] = (long long)floor(p->points_mm[3 * i + k] / spacing);
-    bp[i].index = i;
-  }
-  qsort(bp, (size_t)n, sizeof(*bp), cmp_binned);
+  bin_points(p->points_mm, n, spacing, bp);
   int m = 0;
   for (int i = 0; i < n;) {
     int j = i, best = bp[i].index;

@@ -109,6 +109,13 @@ double outside_value(const jaw_sdf *s, const double p[3]) {
   return s->band + std::sqrt(3.0) * std::sqrt(e2) * (1.0 - 1e-9);
 }
 
+// Speculative margin for points that can close `reach` mm in a substep: twice that plus the
+// floor, capped by the pair's margin_mm at slow speeds, but never below twice the reach (fast
+// closing cannot skip a substep's worth of approach).
+double speculative_margin(double margin_mm, double reach) {
+  return std::max(std::min(margin_mm, kMarginFloorMm + 2.0 * reach), 2.0 * reach);
+}
+
 class JawWorld : public btDiscreteDynamicsWorld {
 public:
   JawWorld(jaw_world *owner, btDispatcher *d, btBroadphaseInterface *b, btConstraintSolver *s,
@@ -227,16 +234,10 @@ private:
         continue;
       }
       ps.travel += (move_o + move_r * ps.rmax) * (1.0 + 1e-9) + 1e-12;
-      // Speculative margin of this substep: as wide as the points can close in two substeps
-      // at the current (unconstrained) velocity plus a floor, so resting contacts stay in and
-      // far ones cost nothing; margin_mm caps it at slow speeds only
-      double reach = (w->body->getLinearVelocity().length() +
-                      w->body->getAngularVelocity().length() * ps.rmax) *
-                     w->dt;
-      // (at least twice that motion even above margin_mm, so fast closing cannot skip a
-      // substep's worth of approach; the grid's band bounds it)
+      // Pair margin of this substep, from the fastest point at the current (unconstrained)
+      // velocity, bounded by the grid's band; each patch narrows it to its own approach below
       const double margin = std::min(
-          std::max(std::min(ps.data->margin_mm, kMarginFloorMm + 2.0 * reach), 2.0 * reach),
+          speculative_margin(ps.data->margin_mm, (v_lin.length() + w_len * ps.rmax) * w->dt),
           ps.data->sdf->band - 2.0 * ps.data->sdf->cell);
       // a patch is skipped while travel + margin / sqrt(3) stays below its recheck key
       const double gate = ps.travel + margin * inv_lip;
@@ -272,10 +273,7 @@ private:
               gn > 1e-9 ? -(vb.x() * gc[0] + vb.y() * gc[1] + vb.z() * gc[2]) / gn : 0;
           double a_b =
               std::max(0.0, approach) + w_len * pd->patch_radius_mm[b] + 0.25 * vb.length();
-          double r_b = a_b * w->dt;
-          margin_b =
-              std::min(margin, std::max(std::min(ps.data->margin_mm, kMarginFloorMm + 2.0 * r_b),
-                                        2.0 * r_b));
+          margin_b = std::min(margin, speculative_margin(ps.data->margin_mm, a_b * w->dt));
         }
         if (dc > margin_b + reach_b) {
           ps.recheck[(size_t)b] = ps.travel + (dc - reach_b) * inv_lip;
@@ -290,12 +288,8 @@ private:
           btVector3 local(l[0], l[1], l[2]);
           btVector3 p = R * local + o;
           double pw[3] = {p.x(), p.y(), p.z()};
-          double d;
-          if (!jaw_sdf_sample(sdf, pw, &d, nullptr)) {
-            d = outside_value(sdf, pw);
-            if (d < dmin) dmin = d;
-            continue;
-          }
+          double d; // outside the grid: >= band > any margin, so it bounds dmin only
+          if (!jaw_sdf_sample(sdf, pw, &d, nullptr)) d = outside_value(sdf, pw);
           if (d < dmin) dmin = d;
           if (d < best_d) {
             best_d = d;
@@ -529,12 +523,11 @@ extern "C" jaw_status jaw_world_substep(jaw_world *w, double dt, jaw_error *err)
           w->region_force[region][k] += f[k];
     };
     if (w->implicit) {
-      const btVector3 o = w->body->getCenterOfMassPosition();
+      const btVector3 o = w->prev_T.getOrigin(); // the levers were taken at detection
       for (int i = 0; i < w->n_all; ++i) {
         const jaw_csolve_contact &cc = w->all[(size_t)i];
         if (!(cc.force > 0) || w->all_pair[(size_t)i] < 0) continue; // < 0: analytic TMJ rows
         btVector3 n(cc.n[0], cc.n[1], cc.n[2]);
-        // the lever was taken at the start of the substep; the point moves with the body
         add(w->all_pair[(size_t)i], w->all_patch[(size_t)i], n * cc.force,
             o + btVector3(cc.r[0], cc.r[1], cc.r[2]));
         active[w->all_pair[(size_t)i]]++;
