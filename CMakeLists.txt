@@ -77,6 +77,11 @@ file(GLOB JAW_COLLIDE_CXX CONFIGURE_DEPENDS src/collide/*.cpp)
 # static and the shared library are both linked from these objects.
 # -fno-semantic-interposition lets public functions be inlined inside the
 # library as in a non-PIC build.
+# The batched fibre loop is written for the vectoriser, at every build type: its sqrt never
+# needs errno, and its selects may evaluate both sides (no trap is ever enabled). Lanes do the
+# scalar operations, so the results are the same bits vectorised or not.
+set_source_files_properties(src/forces/fibre_batch.c PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math;-ftree-vectorize;-fvect-cost-model=dynamic")
 add_library(jaw_geometry_objects OBJECT ${JAW_GEOMETRY_SOURCES} ${JAW_MESH_CXX})
 target_link_libraries(jaw_geometry_objects PRIVATE PkgConfig::ASSIMP PkgConfig::YAML)
 add_library(jaw_objects OBJECT ${JAW_C_SOURCES} ${JAW_PHYSICS_CXX})

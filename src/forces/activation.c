@@ -6,6 +6,7 @@
  * instantaneous (a = e). Defaults 10 ms / 40 ms (see jaw_hill_params_default). */
 #include <math.h>
 
+#include "forces/activation.h"
 #include "jawsim/muscle.h"
 
 /* Clamp to [0, 1]; NaN -> 0. */
@@ -19,4 +20,9 @@ double jaw_activation_step(double a, double e, double dt_s, double tau_act_s, do
   if (!(tau > 0.0) || !isfinite(tau)) return e;
   if (!(dt_s > 0.0)) return a;
   return e + (a - e) * exp(-dt_s / tau);
+}
+
+double jaw_activation_decay(double dt_s, double tau_s) {
+  if (!(tau_s > 0.0) || !isfinite(tau_s)) return 0.0;
+  return exp(-dt_s / tau_s);
 }

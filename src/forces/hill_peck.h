@@ -1,9 +1,11 @@
 /* Private: the PECK Hill model (ArtiSynth-type; stateless) as inline functions, so the
  * simulation's per-fibre loop evaluates it without calls; hill.c uses the same definitions.
  *   active  = max_force_N a fl(x), x = (L - tendon_ratio Lopt) / ((1 - tendon_ratio) Lopt)
- *   fl      = 0.5 (1 + cos(2 pi x)) for 0.5 < x < 1.5, else 0
+ *   fl      = 0.5 (1 + cos(2 pi x)) for 0.5 < x < 1.5, else 0 (jaw_peck_window)
  *   passive = max_force_N passive_fraction clamp((L - Lopt) / (Lmax - Lopt), 0, 1)
  *   damping = damping_N_s_mm v
+ * The two quotients are products with the reciprocal of the divisor, which depends on the
+ * fibre alone, so a loop over fibres can store it (fibre_batch.h) and give the same bits.
  * Lengths mm, speeds mm/s, forces N. */
 #ifndef JAW_FORCES_HILL_PECK_H
 #define JAW_FORCES_HILL_PECK_H
@@ -22,13 +24,28 @@ static inline int jaw_hill_usable(double activation, double length_mm, double sp
   return isfinite(activation) && isfinite(length_mm) && length_mm > 0.0 && isfinite(speed_mm_s);
 }
 
+/* The Peck window 0.5 (1 + cos(2 pi x)) = cos^2(pi (x - 1)) for 0.5 < x < 1.5, else 0. The
+ * cosine is its Taylor series to the 22nd power on |theta| < pi/2 (truncation below 1e-19,
+ * within a few 1e-16 of libm's cos), summed by Estrin's scheme (pairs of terms, then pairs of
+ * pairs) so that a loop over fibres stays free of calls and of one long chain of roundings. */
+static inline double jaw_peck_window(double x) {
+  double y = x - 1.0; /* exact for 0.5 <= x <= 2 */
+  double t = JAW_PECK_PI * y, u = t * t, u2 = u * u, u4 = u2 * u2, u8 = u4 * u4;
+  /* coefficients (-1)^k / (2k)! of u^k */
+  double q0 = 1.0 + (-1.0 / 2.0) * u, q1 = 1.0 / 24.0 + (-1.0 / 720.0) * u;
+  double q2 = 1.0 / 40320.0 + (-1.0 / 3628800.0) * u;
+  double q3 = 1.0 / 479001600.0 + (-1.0 / 87178291200.0) * u;
+  double q4 = 1.0 / 20922789888000.0 + (-1.0 / 6402373705728000.0) * u;
+  double q5 = 1.0 / 2432902008176640000.0 + (-1.0 / 1124000727777607680000.0) * u;
+  double c = (q0 + q1 * u2) + (q2 + q3 * u2) * u4 + (q4 + q5 * u2) * u8;
+  return (y > JAW_PECK_MIN_STRETCH - 1.0) & (y < JAW_PECK_MAX_STRETCH - 1.0) ? c * c : 0.0;
+}
+
 /* Active force-length factor fl in [0, 1]. */
 static inline double jaw_peck_active_fl(const jaw_hill_params *p, double length_mm) {
   double lf0 = (1.0 - p->tendon_ratio) * p->opt_length_mm;
   if (!(lf0 > 0.0)) return 0.0;
-  double x = (length_mm - p->tendon_ratio * p->opt_length_mm) / lf0;
-  if (!(x > JAW_PECK_MIN_STRETCH && x < JAW_PECK_MAX_STRETCH)) return 0.0;
-  return 0.5 * (1.0 + cos(2.0 * JAW_PECK_PI * x));
+  return jaw_peck_window((length_mm - p->tendon_ratio * p->opt_length_mm) * (1.0 / lf0));
 }
 
 /* Passive force, N: a linear ramp from opt_length to max_length, constant beyond. */
@@ -41,7 +58,7 @@ static inline double jaw_peck_passive_force(const jaw_hill_params *p, double len
   else if (length_mm >= p->max_length_mm)
     fp = 1.0;
   else
-    fp = (length_mm - p->opt_length_mm) / span;
+    fp = (length_mm - p->opt_length_mm) * (1.0 / span);
   return p->max_force_N * p->passive_fraction * fp;
 }
 

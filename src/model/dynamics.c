@@ -82,6 +82,49 @@ static jaw_status muscles(const jaw_model *model, jaw_model_dynamics *d, jaw_err
   return JAW_STATUS_OK;
 }
 
+/* The muscles whose fibres all run straight from a static body to the dynamic one with the
+ * PECK model, gathered into the batch, each in runs of at most JAW_FIBRE_BATCH_RUN fibres. */
+static int batch_muscles(const jaw_model *model, jaw_model_dynamics *d) {
+  size_t cap = (size_t)(model->num_fibres ? model->num_fibres : 1); /* runs <= fibres */
+  int runs = 0, *run_n = malloc(sizeof(int) * cap), *run_muscle = malloc(sizeof(int) * cap);
+  if (!run_n || !run_muscle) {
+    free(run_n);
+    free(run_muscle);
+    return -1;
+  }
+  for (int m = 0; m < model->def.num_muscles; ++m) {
+    int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
+    int ok = d->via_n[m] == 0 && f1 > f0;
+    for (int f = f0; f < f1 && ok; ++f)
+      ok = d->fibres[f].hill.kind == JAW_HILL_KIND_PECK && !d->fibres[f].origin.dynamic &&
+           d->fibres[f].insertion.dynamic;
+    int need = (f1 - f0 + JAW_FIBRE_BATCH_RUN - 1) / JAW_FIBRE_BATCH_RUN;
+    d->batch_start[m] = ok ? runs : -1;
+    for (int k = 0; d->batch_start[m] >= 0 && k < need; ++k, ++runs) {
+      int rest = f1 - f0 - k * JAW_FIBRE_BATCH_RUN;
+      run_n[runs] = rest < JAW_FIBRE_BATCH_RUN ? rest : JAW_FIBRE_BATCH_RUN;
+      run_muscle[runs] = m;
+    }
+    d->batch_end[m] = ok ? runs : -1;
+  }
+  int failed = jaw_fibre_batch_alloc(&d->batch, runs, run_n, run_muscle) != 0;
+  free(run_n);
+  free(run_muscle);
+  if (failed) return -1;
+  for (int m = 0; m < model->def.num_muscles; ++m)
+    for (int f = model->fibre_start[m]; d->batch_start[m] >= 0 && f < model->fibre_start[m + 1];
+         ++f) {
+      const jaw_model_fibre *mf = &d->fibres[f];
+      int j = f - model->fibre_start[m];
+      double s[3], q[3];
+      jaw_v3_store(mf->origin.p, s);
+      jaw_v3_store(mf->insertion.p, q);
+      jaw_fibre_batch_set(&d->batch, d->batch_start[m] + j / JAW_FIBRE_BATCH_RUN,
+                          j % JAW_FIBRE_BATCH_RUN, s, q, &mf->hill, mf->share);
+    }
+  return 0;
+}
+
 /* Ligament paths and their force parameters. */
 static void ligaments(const jaw_model *model, jaw_model_dynamics *d) {
   for (int i = 0; i < model->def.num_ligaments; ++i) {
@@ -110,6 +153,8 @@ jaw_status jaw_model_dynamics_build(const jaw_model *m, jaw_model_dynamics **out
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "model: out of memory");
   }
   jaw_status st = muscles(m, d, err);
+  if (st == JAW_STATUS_OK && batch_muscles(m, d) != 0)
+    st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "model: out of memory");
   if (st == JAW_STATUS_OK) st = jaw_program_create(m, &d->program, err);
   if (st != JAW_STATUS_OK) {
     jaw_model_dynamics_destroy(d);
@@ -130,6 +175,7 @@ jaw_status jaw_model_dynamics_build(const jaw_model *m, jaw_model_dynamics **out
 void jaw_model_dynamics_destroy(jaw_model_dynamics *d) {
   if (!d) return;
   jaw_program_destroy(d->program);
+  jaw_fibre_batch_free(&d->batch);
   free(d->fibres);
   free(d);
 }

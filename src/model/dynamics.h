@@ -9,6 +9,7 @@
 
 #include "core/mat3.h"
 #include "core/vec.h"
+#include "forces/fibre_batch.h"
 #include "forces/ligament.h"
 #include "jawsim/model.h"
 #include "model/program.h"
@@ -28,6 +29,12 @@ typedef struct jaw_model_fibre {
 
 typedef struct jaw_model_dynamics {
   jaw_model_fibre *fibres; /* num_fibres, muscle by muscle (jaw_model.fibre_start) */
+  /* the straight PECK muscles from a static body to the dynamic one, in runs of fibres in
+   * muscle order; muscle m's runs are batch_start[m] .. batch_end[m] - 1, both -1 when the
+   * muscle is not in the batch (via points, another Hill model, or its origin on the dynamic
+   * body) */
+  jaw_fibre_batch batch;
+  int batch_start[JAW_MAX_MUSCLES], batch_end[JAW_MAX_MUSCLES];
   int via_n[JAW_MAX_MUSCLES];
   jaw_path_point via[JAW_MAX_MUSCLES][JAW_MAX_VIA];
   int lig_np[JAW_MAX_LIGAMENTS]; /* origin, via points, insertion */

@@ -75,6 +75,9 @@ void jaw_sim_destroy(jaw_sim *s) {
   free(s->override_exc);
   free(s->override_mode);
   free(s->activation);
+  free(s->decay_act);
+  free(s->decay_deact);
+  free(s->probe_sums);
   free(s->muscle_probe);
   free(s->timings);
   free(s->initial);
@@ -391,9 +394,13 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   s->override_exc = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
   s->override_mode = calloc((size_t)(s->nm ? s->nm : 1), sizeof(jaw_excitation_mode));
   s->activation = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
+  s->decay_act = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
+  s->decay_deact = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
+  s->probe_sums = calloc((size_t)(s->nm ? s->nm : 1), sizeof(*s->probe_sums));
   s->muscle_probe = calloc((size_t)(s->nm ? s->nm : 1), sizeof(jaw_muscle_probe));
   if (!s->contact || !s->rows || !s->warm || !s->fibre_state || !s->excitation ||
-      !s->override_exc || !s->override_mode || !s->activation || !s->muscle_probe) {
+      !s->override_exc || !s->override_mode || !s->activation || !s->decay_act || !s->decay_deact ||
+      !s->probe_sums || !s->muscle_probe) {
     jaw_sim_destroy(s);
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                          "simulation: out of memory");

@@ -6,6 +6,8 @@
 
 #include "core/curve.h"
 #include "core/mat3.h"
+#include "forces/activation.h"
+#include "forces/fibre_batch.h"
 #include "forces/hill_peck.h"
 #include "model/dynamics.h"
 #include "physics/sim_internal.h"
@@ -50,7 +52,7 @@ static void path_pull(jaw_sim *s, int np, const int *dyn, const jaw_v3 *R, const
   const jaw_v3 zero = {0, 0, 0};
   for (int k = 0; k < np; ++k) {
     jaw_v3 dir = jaw_v3_sub(k + 1 < np ? U[k] : zero, k > 0 ? U[k - 1] : zero);
-    jaw_v3 fk = jaw_v3_scale(dir, F / JAW_N_PER_MN);
+    jaw_v3 fk = jaw_v3_scale(dir, F * JAW_MN_PER_N);
     if (!dyn[k])
       *reaction = jaw_v3_add(*reaction, fk);
     else if (apply)
@@ -81,7 +83,7 @@ static inline void straight_fibre(jaw_sim *s, const body_pose *bp, const jaw_mod
   *F = mf->share * (apply ? jaw_hill_step_inline(&mf->hill, fs, a, *L, *v, s->h)
                           : jaw_hill_state_force(&mf->hill, fs, a, *L, *v));
   const jaw_v3 zero = {0, 0, 0};
-  double k = *F / JAW_N_PER_MN;
+  double k = *F * JAW_MN_PER_N;
   jaw_v3 fo = jaw_v3_scale(jaw_v3_sub(U, zero), k), fi = jaw_v3_scale(jaw_v3_sub(zero, U), k);
   if (!mf->origin.dynamic)
     *reaction = jaw_v3_add(*reaction, fo);
@@ -93,14 +95,98 @@ static inline void straight_fibre(jaw_sim *s, const body_pose *bp, const jaw_mod
     jaw_wrench_add(&s->wrench, fi, Ri);
 }
 
+/* Muscles m0 .. m1 - 1, all in the batch, their fibres evaluated together (fibre_batch.h):
+ * each run's pulls join the wrench and the reaction as one sum, and the probes' sums start
+ * from zero. PECK fibres have no state to advance. */
+static void batched_muscles(jaw_sim *s, int m0, int m1, int apply, const body_pose *bp,
+                            jaw_v3 *reaction, double (*probe)[3]) {
+  const jaw_model_dynamics *dy = s->model->dynamics;
+  jaw_fibre_batch_pose x;
+  memcpy(x.R, bp->R, sizeof(x.R));
+  jaw_v3_store(bp->p, x.p);
+  jaw_v3_store(bp->v, x.v);
+  jaw_v3_store(bp->w, x.w);
+  jaw_fibre_batch_sums sums;
+  jaw_v3_store(s->wrench.force, sums.force);
+  jaw_v3_store(s->wrench.torque, sums.torque);
+  jaw_v3_store(s->wrench.applied, sums.applied);
+  jaw_v3_store(*reaction, sums.reaction);
+  for (int m = m0; m < m1; ++m)
+    probe[m][0] = probe[m][1] = probe[m][2] = 0.0;
+  jaw_fibre_batch_eval(&dy->batch, dy->batch_start[m0], dy->batch_end[m1 - 1], s->activation, &x,
+                       apply, &sums, probe);
+  s->wrench.force = jaw_v3_load(sums.force);
+  s->wrench.torque = jaw_v3_load(sums.torque);
+  s->wrench.applied = jaw_v3_load(sums.applied);
+  *reaction = jaw_v3_load(sums.reaction);
+}
+
+/* Muscle m's probe from its fibres' summed lengths (mm), speeds (mm/s) and forces (N). */
+static void muscle_probe(jaw_sim *s, int m, double len, double spd, double force) {
+  int n = s->model->fibre_start[m + 1] - s->model->fibre_start[m];
+  n = n > 0 ? n : 1;
+  jaw_muscle_probe *mp = &s->muscle_probe[m];
+  mp->excitation = s->excitation[m];
+  mp->activation = s->activation[m];
+  mp->length_mm = len / n;
+  mp->speed_mm_s = spd / n;
+  mp->force_N = force;
+}
+
+/* Muscle m fibre by fibre (via points, or a model other than PECK): states advance when
+ * `apply`; the pulls join the wrench and the reaction; the probe is refreshed. */
+static void general_muscle(jaw_sim *s, int m, int apply, const body_pose *bp, jaw_v3 *reaction) {
+  const jaw_model_dynamics *dy = s->model->dynamics;
+  int f0 = s->model->fibre_start[m], f1 = s->model->fibre_start[m + 1];
+  double len = 0, spd = 0, force = 0;
+  for (int f = f0; f < f1; ++f) {
+    const jaw_model_fibre *mf = &dy->fibres[f];
+    jaw_hill_state *fs = &s->fibre_state[f];
+    if (dy->via_n[m] == 0) { /* a straight line, without the path arrays */
+      double F, L, v;
+      straight_fibre(s, bp, mf, fs, s->activation[m], apply, reaction, &L, &v, &F);
+      len += L;
+      spd += v;
+      force += F;
+      continue;
+    }
+    /* path points (origin, via points, insertion) and velocities from the current pose */
+    jaw_v3 P[JAW_MAX_VIA + 2], V[JAW_MAX_VIA + 2], R[JAW_MAX_VIA + 2], U[JAW_MAX_VIA + 1];
+    int D[JAW_MAX_VIA + 2], np = 0;
+    path_point(bp, mf->origin, &P[np], &V[np], &R[np]);
+    R[np] = jaw_v3_sub(P[np], bp->p); /* the origin's lever from its world position */
+    D[np++] = mf->origin.dynamic;
+    for (int k = 0; k < dy->via_n[m]; ++k, ++np) {
+      path_point(bp, dy->via[m][k], &P[np], &V[np], &R[np]);
+      D[np] = dy->via[m][k].dynamic;
+    }
+    path_point(bp, mf->insertion, &P[np], &V[np], &R[np]);
+    D[np++] = mf->insertion.dynamic;
+    /* length = sum of segment lengths, speed = sum of segment rates */
+    double v, L = path_segments(np, P, V, U, &v);
+    if (!(L > 1e-9)) continue;
+    /* Hill force of the fibre over the substep (state advances when applied) */
+    double a = s->activation[m];
+    double F = mf->share * (apply ? jaw_hill_step_inline(&mf->hill, fs, a, L, v, s->h)
+                                  : jaw_hill_state_force(&mf->hill, fs, a, L, v));
+    len += L;
+    spd += v;
+    force += F;
+    /* the tension pulls every path point toward its neighbours: on the
+     * dynamic body it is applied, on static bodies recorded as reaction */
+    path_pull(s, np, D, R, U, F, apply, reaction);
+  }
+  muscle_probe(s, m, len, spd, force);
+}
+
 /* Muscle states and forces at the current time and pose. When `apply` (the
  * substep's pre-tick) activations and fibre states advance over the substep
  * and the forces act on the bodies; otherwise only the probes are refreshed
  * from the current states. */
 void jaw_sim_muscles(jaw_sim *s, int apply) {
   const jaw_model *model = s->model;
-  /* 1. excitations at the start of the substep */
   const jaw_model_dynamics *dy = model->dynamics;
+  /* 1. excitations at the start of the substep */
   if (s->program)
     jaw_program_eval(s->program, s->t, s->excitation);
   else
@@ -114,60 +200,25 @@ void jaw_sim_muscles(jaw_sim *s, int apply) {
       s->excitation[m] = e < 0 ? 0 : (e > 1 ? 1 : e);
     }
     /* 2. activation dynamics over the substep (src/forces/activation.c) */
-    const jaw_hill_params *h = &model->def.muscles[m].hill;
     if (apply)
-      s->activation[m] = jaw_activation_step(s->activation[m], s->excitation[m], s->h,
-                                             h->activation_time_s, h->deactivation_time_s);
+      s->activation[m] = jaw_activation_advance(s->activation[m], s->excitation[m], s->decay_act[m],
+                                                s->decay_deact[m]);
   }
   const body_pose *bp = &s->fpose;
   jaw_v3 reaction = {0, 0, 0};
-  for (int m = 0; m < s->nm; ++m) {
-    int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
-    double len = 0, spd = 0, force = 0;
-    for (int f = f0; f < f1; ++f) {
-      const jaw_model_fibre *mf = &dy->fibres[f];
-      jaw_hill_state *fs = &s->fibre_state[f];
-      if (dy->via_n[m] == 0) { /* most fibres: a straight line, without the path arrays */
-        double F, L, v;
-        straight_fibre(s, bp, mf, fs, s->activation[m], apply, &reaction, &L, &v, &F);
-        len += L;
-        spd += v;
-        force += F;
-        continue;
-      }
-      /* 3. path points (origin, via points, insertion) and velocities from the current pose */
-      jaw_v3 P[JAW_MAX_VIA + 2], V[JAW_MAX_VIA + 2], R[JAW_MAX_VIA + 2], U[JAW_MAX_VIA + 1];
-      int D[JAW_MAX_VIA + 2], np = 0;
-      path_point(bp, mf->origin, &P[np], &V[np], &R[np]);
-      R[np] = jaw_v3_sub(P[np], bp->p); /* the origin's lever from its world position */
-      D[np++] = mf->origin.dynamic;
-      for (int k = 0; k < dy->via_n[m]; ++k, ++np) {
-        path_point(bp, dy->via[m][k], &P[np], &V[np], &R[np]);
-        D[np] = dy->via[m][k].dynamic;
-      }
-      path_point(bp, mf->insertion, &P[np], &V[np], &R[np]);
-      D[np++] = mf->insertion.dynamic;
-      /* length = sum of segment lengths, speed = sum of segment rates */
-      double v, L = path_segments(np, P, V, U, &v);
-      if (!(L > 1e-9)) continue;
-      /* 4. Hill force of the fibre over the substep (state advances when applied) */
-      double a = s->activation[m];
-      double F = mf->share * (apply ? jaw_hill_step_inline(&mf->hill, fs, a, L, v, s->h)
-                                    : jaw_hill_state_force(&mf->hill, fs, a, L, v));
-      len += L;
-      spd += v;
-      force += F;
-      /* 5. the tension pulls every path point toward its neighbours: on the
-       * dynamic body it is applied, on static bodies recorded as reaction */
-      path_pull(s, np, D, R, U, F, apply, &reaction);
+  for (int m = 0; m < s->nm;) {
+    if (dy->batch_start[m] < 0) {
+      general_muscle(s, m, apply, bp, &reaction);
+      ++m;
+      continue;
     }
-    int n = f1 - f0 > 0 ? f1 - f0 : 1;
-    jaw_muscle_probe *mp = &s->muscle_probe[m];
-    mp->excitation = s->excitation[m];
-    mp->activation = s->activation[m];
-    mp->length_mm = len / n;
-    mp->speed_mm_s = spd / n;
-    mp->force_N = force;
+    /* this and the following batched muscles, together */
+    int m1 = m + 1;
+    while (m1 < s->nm && dy->batch_start[m1] >= 0)
+      ++m1;
+    batched_muscles(s, m, m1, apply, bp, &reaction, s->probe_sums);
+    for (; m < m1; ++m)
+      muscle_probe(s, m, s->probe_sums[m][0], s->probe_sums[m][1], s->probe_sums[m][2]);
   }
   s->skull_reaction_mN = reaction;
 }
@@ -194,12 +245,39 @@ void jaw_sim_ligaments(jaw_sim *s, int apply) {
   const jaw_model_dynamics *dy = s->model->dynamics;
   const body_pose *bp = &s->fpose;
   for (int i = 0; i < s->nl; ++i) {
-    jaw_v3 R[JAW_MAX_VIA + 2], U[JAW_MAX_VIA + 1];
-    int D[JAW_MAX_VIA + 2];
-    double v, L = path_measure(bp, dy->lig_np[i], dy->lig[i], D, R, U, &v);
     const jaw_ligament_params *lp = &dy->lig_params[i];
-    double F = jaw_ligament_tension_N(lp, L, v);
-    if (F > 0) path_pull(s, dy->lig_np[i], D, R, U, F, apply, &s->skull_reaction_mN);
+    double v, L, F;
+    if (dy->lig_np[i] == 2) { /* straight: the two-point case of the path arithmetic below */
+      const jaw_path_point *q = dy->lig[i];
+      jaw_v3 P0, V0, R0, P1, V1, R1;
+      path_point(bp, q[0], &P0, &V0, &R0);
+      path_point(bp, q[1], &P1, &V1, &R1);
+      jaw_v3 d = jaw_v3_sub(P1, P0);
+      double l = jaw_v3_norm(d);
+      jaw_v3 U = l > 1e-12 ? jaw_v3_scale(d, 1.0 / l) : (jaw_v3){0, 0, 0};
+      L = 0.0 + l;
+      v = 0.0 + jaw_v3_dot(jaw_v3_sub(V1, V0), U);
+      F = jaw_ligament_tension_N(lp, L, v);
+      if (F > 0) {
+        const jaw_v3 zero = {0, 0, 0};
+        double k = F * JAW_MN_PER_N;
+        jaw_v3 f0 = jaw_v3_scale(jaw_v3_sub(U, zero), k), f1 = jaw_v3_scale(jaw_v3_sub(zero, U), k);
+        if (!q[0].dynamic)
+          s->skull_reaction_mN = jaw_v3_add(s->skull_reaction_mN, f0);
+        else if (apply)
+          jaw_wrench_add(&s->wrench, f0, R0);
+        if (!q[1].dynamic)
+          s->skull_reaction_mN = jaw_v3_add(s->skull_reaction_mN, f1);
+        else if (apply)
+          jaw_wrench_add(&s->wrench, f1, R1);
+      }
+    } else {
+      jaw_v3 R[JAW_MAX_VIA + 2], U[JAW_MAX_VIA + 1];
+      int D[JAW_MAX_VIA + 2];
+      L = path_measure(bp, dy->lig_np[i], dy->lig[i], D, R, U, &v);
+      F = jaw_ligament_tension_N(lp, L, v);
+      if (F > 0) path_pull(s, dy->lig_np[i], D, R, U, F, apply, &s->skull_reaction_mN);
+    }
     jaw_ligament_probe *pr = &s->lig_probe[i];
     pr->length_mm = L;
     pr->speed_mm_s = v;
@@ -249,5 +327,8 @@ void jaw_sim_muscles_init(jaw_sim *s) {
   for (int m = 0; m < s->nm; ++m) {
     s->override_mode[m] = JAW_EXCITATION_MODE_RELEASE;
     s->override_exc[m] = 0;
+    const jaw_hill_params *h = &model->def.muscles[m].hill;
+    s->decay_act[m] = jaw_activation_decay(s->h, h->activation_time_s);
+    s->decay_deact[m] = jaw_activation_decay(s->h, h->deactivation_time_s);
   }
 }

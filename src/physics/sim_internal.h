@@ -39,6 +39,10 @@ struct jaw_sim {
   int nm, nf, nl;
   jaw_hill_state *fibre_state; /* per fibre */
   double *excitation, *activation;
+  /* per muscle: activation's decay over one substep toward a higher and a lower excitation
+   * (jaw_activation_decay of s->h and the muscle's time constants) */
+  double *decay_act, *decay_deact;
+  double (*probe_sums)[3]; /* per muscle: the batched fibres' summed length, speed, force */
   /* jaw_sim_set_excitation: per muscle how its override combines with the program, and the
    * override's value (REPLACE: already clamped to [0, 1]) */
   jaw_excitation_mode *override_mode;

@@ -175,7 +175,8 @@ extern "C" void jaw_world_begin(jaw_world *w, const double force[3], const doubl
   b->clearForces();
   b->applyCentralForce(vec(force));
   b->applyTorque(vec(torque));
-  b->applyDamping(dt);
+  /* with no damping Bullet scales both velocities by pow(1, dt) = 1: skip the two pows */
+  if (b->getLinearDamping() != 0 || b->getAngularDamping() != 0) b->applyDamping(dt);
 }
 
 extern "C" void jaw_world_free_velocity(const jaw_world *w, double h, double v_out[3],
