@@ -59,7 +59,8 @@ target_link_libraries(jaw_fcl INTERFACE ${FCL_LINK_LIBRARIES})
 
 # The library is every layer folder of src/ except the command (src/cli);
 # scripts/check_layers.py holds the folders and their order, so a folder
-# added there needs no change here, and an empty one (src/control) is fine.
+# added there needs no change here (unless it sits below physics: the geometry
+# objects below name those), and an empty one (src/control) is fine.
 file(GLOB JAW_C_SOURCES CONFIGURE_DEPENDS src/*/*.c)
 list(FILTER JAW_C_SOURCES EXCLUDE REGEX "/src/cli/[^/]*$")
 # The layers below the physics engine (core, forces, mesh, model, collide: everything the

@@ -18,17 +18,11 @@
 #include <string.h>
 
 #include "anatomy.h"
+#include "core/mat3.h"
 #include "jawsim/jawsim.h"
 #include "stats.h"
 
 #define MAX_POSES 400
-
-static void quat_R(const double q[4], double R[9]) {
-  double w = q[0], x = q[1], y = q[2], z = q[3];
-  R[0] = 1 - 2 * (y * y + z * z), R[1] = 2 * (x * y - w * z), R[2] = 2 * (x * z + w * y);
-  R[3] = 2 * (x * y + w * z), R[4] = 1 - 2 * (x * x + z * z), R[5] = 2 * (y * z - w * x);
-  R[6] = 2 * (x * z - w * y), R[7] = 2 * (y * z + w * x), R[8] = 1 - 2 * (x * x + y * y);
-}
 
 /* Poses of the mandible at `count` evenly spaced output steps of a run of the model. */
 static int record_poses(const jaw_model *m, int count, jaw_pose *poses, jaw_error *err) {
@@ -41,7 +35,8 @@ static int record_poses(const jaw_model *m, int count, jaw_pose *poses, jaw_erro
     if (i == (long)((double)(k + 1) * steps / count)) {
       jaw_sim_state s;
       jaw_sim_get_state(sim, &s);
-      quat_R(s.orientation, poses[k].R);
+      const double *o = s.orientation; /* w, x, y, z */
+      jaw_quat_to_mat3((jaw_quat){o[0], o[1], o[2], o[3]}, poses[k].R);
       memcpy(poses[k].t_mm, s.position_mm, sizeof(poses[k].t_mm));
       k++;
     }
@@ -118,7 +113,10 @@ int main(int argc, char **argv) {
     }
     double query_build_s = bench_now_s() - t0;
     qd.exact_gap = 0;
-    jaw_query_create(m, &qd, &qg, &err);
+    if (jaw_query_create(m, &qd, &qg, &err) != JAW_STATUS_OK) {
+      fprintf(stderr, "query: %s\n", err.message);
+      return 1;
+    }
     int np = m->def.num_contacts;
     jaw_collide_mesh *mov[JAW_MAX_CONTACTS], *fix[JAW_MAX_CONTACTS];
     t0 = bench_now_s();
@@ -139,10 +137,13 @@ int main(int argc, char **argv) {
     for (int k = 0; k < n; ++k) {
       jaw_collide_distance_result d[JAW_MAX_CONTACTS];
       jaw_query_pair qr[JAW_MAX_CONTACTS];
-      jaw_query_pose(q, &poses[k], &err); /* warm-up */
+      if (jaw_query_pose(q, &poses[k], &err) != JAW_STATUS_OK || /* warm-up */
+          jaw_query_pose(qg, &poses[k], &err) != JAW_STATUS_OK) {
+        fprintf(stderr, "query at pose %d: %s\n", k, err.message);
+        return 1;
+      }
       TIME_MIN(reps, tq[k], jaw_query_pose(q, &poses[k], &err));
       jaw_query_get_pairs(q, qr, JAW_MAX_CONTACTS);
-      jaw_query_pose(qg, &poses[k], &err);
       TIME_MIN(reps, tg[k], jaw_query_pose(qg, &poses[k], &err));
       for (int i = 0; i < np; ++i)
         jaw_collide_distance(mov[i], &poses[k], fix[i], &id, &d[i], &err);

@@ -4,8 +4,9 @@
  * meshes there, runs the whole simulation and prints:
  *   triangles, real-time factor, contact mean and 95th-percentile wall time
  *   per substep (detection + solve), model compile time (meshes + grids).
- *   It also reports the muscle layer's time per substep with every muscle
- *   split into --fibres F fibres (default 8: 18 muscles x 8 fibres).
+ *   It also reports the applied-force stage's time per substep (program, activations,
+ *   muscles, ligaments, boluses, loads) with every muscle split into --fibres F fibres
+ *   (default 8: 18 muscles x 8 fibres).
  * Usage: bench_realtime [MODEL.yaml] [--fibres F] [--solver implicit|bullet] [N1 N2 ...]
  *        (default 20000 200000; the solver defaults to the model's contact.solver)
  * Output: a table on stdout, CSV lines prefixed "csv," for scripts and, at
@@ -43,7 +44,7 @@ int main(int argc, char **argv) {
   printf("bench_realtime: %s\ncpu: %s\n", model_path, cpu);
   printf("fibres per muscle: %d\n", fibres);
   printf("%10s %10s %10s %12s %12s %12s %12s %10s %10s\n", "requested", "triangles", "rtf",
-         "contact_mean_us", "contact_p95_us", "muscle_mean_us", "substep_us", "compile_s",
+         "contact_mean_us", "contact_p95_us", "forces_mean_us", "substep_us", "compile_s",
          "max_pen_mm");
   for (int c = 0; c < nc; ++c) {
     jaw_error err;

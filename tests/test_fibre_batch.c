@@ -1,8 +1,8 @@
 /* Tests of the batched PECK fibres (forces/fibre_batch.h): the Peck window against libm's
  * cosine, the batch against a fibre-by-fibre evaluation written out here (the same bits),
  * and against the textbook formulas (libm cos, plain quotients) to 1e-12; degenerate and
- * unused fibres; the probes-only mode; and the fixed-step activation update against
- * jaw_activation_step. */
+ * unused fibres; the probes-only mode; a simulation with the batch against the same one
+ * fibre by fibre; and the fixed-step activation update against jaw_activation_step. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -17,6 +17,8 @@
 #include "forces/activation.h"
 #include "forces/fibre_batch.h"
 #include "forces/hill_peck.h"
+#include "jawsim/jawsim.h"
+#include "model/dynamics.h"
 
 #define PI 3.14159265358979323846
 
@@ -202,9 +204,13 @@ static void test_degenerate_and_probes_only(void **state) {
   jaw_fibre_batch_set(&b, 0, 0, f[0][1].s, f[0][1].q, &f[0][1].p, 0.0);
   f[0][0] = f[0][1];
   jaw_fibre_batch_eval(&b, 0, 1, act, &x, 1, &c, pc);
-  for (int k = 0; k < 3; ++k)
-    assert_true(isfinite(a.force[k]) && isfinite(a.torque[k]));
-  assert_true(pa[0][0] < pc[0][0]); /* its length counted as 0 */
+  for (int k = 0; k < 3; ++k) { /* no pull: the same sums as a fibre of share 0 */
+    assert_true(a.force[k] == c.force[k] && a.torque[k] == c.torque[k]);
+    assert_true(a.reaction[k] == c.reaction[k] && a.applied[k] == c.applied[k]);
+  }
+  assert_true(pa[0][2] == pc[0][2]);
+  /* its length and speed count as 0: the share-0 copy adds its own */
+  assert_true(pa[0][0] < pc[0][0]);
   /* probes only */
   jaw_fibre_batch_sums z;
   memset(&z, 0, sizeof(z));
@@ -222,6 +228,8 @@ static void test_degenerate_and_probes_only(void **state) {
   double pi[2][3] = {{0}};
   jaw_fibre_batch_eval(&b, 0, RUNS, act, &x, 1, &inf, pi);
   assert_true(pi[0][2] == 0 && pi[1][2] == 0);
+  for (int k = 0; k < 3; ++k)
+    assert_true(inf.force[k] == 0 && inf.torque[k] == 0 && inf.reaction[k] == 0);
   jaw_fibre_batch_free(&b);
 }
 
@@ -234,6 +242,59 @@ static void test_bad_runs(void **state) {
   assert_int_equal(jaw_fibre_batch_alloc(&b, 2, n, m), -1);
   assert_int_equal(jaw_fibre_batch_alloc(&b, 0, n, m), 0);
   jaw_fibre_batch_free(&b);
+}
+
+/* open_close.yaml with its straight PECK muscles batched and the same model evaluated fibre
+ * by fibre (the simulation's general path): the same motion and muscle forces up to the
+ * order of the sums. */
+static void test_sim_batch_equals_general_path(void **state) {
+  (void)state;
+  jaw_error err;
+  jaw_model *mb = NULL, *mg = NULL;
+  const char *path = JAW_SOURCE_DIR "/examples/open_close.yaml";
+  assert_int_equal(jaw_model_load(path, &mb, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_model_load(path, &mg, &err), JAW_STATUS_OK);
+  assert_true(mb->dynamics->batch.num_runs > 0);
+  jaw_model_dynamics *dg = (jaw_model_dynamics *)mg->dynamics; /* the test's own copy */
+  for (int m = 0; m < mg->def.num_muscles; ++m) {
+    assert_true(dg->batch_start[m] >= 0); /* every muscle of the example is batched */
+    dg->batch_start[m] = dg->batch_end[m] = -1;
+  }
+  jaw_sim *sb = NULL, *sg = NULL;
+  assert_int_equal(jaw_sim_create(mb, NULL, &sb, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_sim_create(mg, NULL, &sg, &err), JAW_STATUS_OK);
+  int nm = mb->def.num_muscles, steps = (int)(0.4 / mb->def.sim.step_s + 0.5);
+  jaw_muscle_probe pb[JAW_MAX_MUSCLES], pg[JAW_MAX_MUSCLES];
+  double worst_mm = 0, worst_N = 0, peak_N = 0;
+  for (int i = 0; i < steps; ++i) {
+    assert_int_equal(jaw_sim_step(sb, &err), JAW_STATUS_OK);
+    assert_int_equal(jaw_sim_step(sg, &err), JAW_STATUS_OK);
+    jaw_sim_state xb, xg;
+    jaw_sim_get_state(sb, &xb);
+    jaw_sim_get_state(sg, &xg);
+    for (int k = 0; k < 3; ++k) {
+      double d = fabs(xb.incisal_mm[k] - xg.incisal_mm[k]);
+      if (d > worst_mm) worst_mm = d;
+    }
+    assert_int_equal(jaw_sim_get_muscles(sb, pb, JAW_MAX_MUSCLES), nm);
+    assert_int_equal(jaw_sim_get_muscles(sg, pg, JAW_MAX_MUSCLES), nm);
+    for (int m = 0; m < nm; ++m) {
+      double d = fabs(pb[m].force_N - pg[m].force_N);
+      if (d > worst_N) worst_N = d;
+      if (fabs(pb[m].force_N) > peak_N) peak_N = fabs(pb[m].force_N);
+      assert_true(fabs(pb[m].length_mm - pg[m].length_mm) < 1e-9);
+    }
+  }
+  print_message("batch vs fibre by fibre over %d steps: incisal %.3g mm, muscle force %.3g N "
+                "(peak %.3g N)\n",
+                steps, worst_mm, worst_N, peak_N);
+  assert_true(peak_N > 1.0); /* the openers pulled */
+  assert_true(worst_mm < 1e-9);
+  assert_true(worst_N < 1e-9 * peak_N);
+  jaw_sim_destroy(sb);
+  jaw_sim_destroy(sg);
+  jaw_model_destroy(mb);
+  jaw_model_destroy(mg);
 }
 
 /* The fixed-step update gives jaw_activation_step's bits. */
@@ -258,6 +319,7 @@ int main(void) {
       cmocka_unit_test(test_batch_equals_fibre_by_fibre),
       cmocka_unit_test(test_degenerate_and_probes_only),
       cmocka_unit_test(test_bad_runs),
+      cmocka_unit_test(test_sim_batch_equals_general_path),
       cmocka_unit_test(test_activation_advance),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -347,11 +347,10 @@ static int cmd_phantom(int argc, char **argv) {
         return 2;
       }
     } else if (!strcmp(argv[i], "--path") && i + 1 < argc) {
-      if (jaw_condylar_path_parse(argv[++i], &path, NULL) != JAW_STATUS_OK) {
-        fprintf(stderr,
-                "jawsim phantom: --path wants RG|CG|TG, line:DEG, cubic:A,B,C,D, cubic:wen, "
-                "piecewise:ALPHA,X_ATS,X_PP[,X_ATC] or phantom:CG, got '%s'\n",
-                argv[i]);
+      jaw_error perr;
+      jaw_error_clear(&perr);
+      if (jaw_condylar_path_parse(argv[++i], &path, &perr) != JAW_STATUS_OK) {
+        fprintf(stderr, "jawsim phantom: --path: %s\n", perr.message);
         return 2;
       }
       has_path = 1;

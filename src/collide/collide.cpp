@@ -127,7 +127,6 @@ bool crossing_point(const jaw_collide_mesh *a, const fcl::Transform3d &tfa, int 
 
 } // namespace
 
-// Identity pose.
 // Copy and check the mesh, then let FCL build the OBBRSS tree.
 extern "C" jaw_status jaw_collide_mesh_create(const jaw_mesh *m, jaw_collide_mesh **out,
                                               jaw_error *err) {

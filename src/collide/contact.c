@@ -235,7 +235,7 @@ void jaw_tmj_constraints_detect(const jaw_tmj_constraint_def defs[2], const jaw_
     const double X = c.x - rest.x, Z = c.z - rest.z;
     double gaps[2], foot[2][2], n2[2][2];
     int nc = jaw_path_constraints(&d->path, X, Z, gaps, foot, n2);
-    st->gap_mm = jaw_condylar_path_distance(&d->path, X, Z, NULL, NULL);
+    st->gap_mm = jaw_path_distance_of(nc, gaps, foot, n2, X, Z, NULL, NULL);
     st->penetration_mm = st->gap_mm < 0 ? -st->gap_mm : 0;
     for (int i = 0; i < nc; ++i) {
       const jaw_v3 normal = {n2[i][0], 0, n2[i][1]};

@@ -382,6 +382,17 @@ double jaw_condylar_path_distance(const jaw_condylar_path_def *p, double x_mm, d
                                   double foot[2], double normal[2]) {
   double g[2], f[2][2], n[2][2];
   int nc = jaw_path_constraints(p, x_mm, z_mm, g, f, n);
+  return jaw_path_distance_of(nc, g, f, n, x_mm, z_mm, foot, normal);
+}
+
+double jaw_path_distance_of(int nc, const double gap[2], const double foot_in[2][2],
+                            const double normal_in[2][2], double x_mm, double z_mm, double foot[2],
+                            double normal[2]) {
+  const int two = nc == 2; /* the second constraint's values are set only then */
+  double g[2] = {gap[0], two ? gap[1] : 0};
+  double n[2][2] = {{normal_in[0][0], normal_in[0][1]},
+                    {two ? normal_in[1][0] : 0, two ? normal_in[1][1] : 0}};
+  const double(*f)[2] = foot_in;
   int k = nc == 2 && g[1] < g[0];
   if (nc == 2 && g[0] < 0 && g[1] < 0) {
     /* outside both sides of the ridge: the distance to the nearer side's curve */

@@ -21,4 +21,11 @@ double jaw_path_phantom_profile(double T, double x_ats, double x_atc, double s_m
 int jaw_path_constraints(const jaw_condylar_path_def *p, double x_mm, double z_mm, double gap[2],
                          double foot[2][2], double normal[2][2]);
 
+/* jaw_condylar_path_distance from the constraints jaw_path_constraints found at (X, Z) (nc
+ * of them): the signed distance, mm, and where foot and normal are not NULL the nearest
+ * path point and the normal there. */
+double jaw_path_distance_of(int nc, const double gap[2], const double foot_in[2][2],
+                            const double normal_in[2][2], double x_mm, double z_mm, double foot[2],
+                            double normal[2]);
+
 #endif

@@ -9,20 +9,19 @@
 #include "forces/activation.h"
 #include "jawsim/muscle.h"
 
-/* Clamp to [0, 1]; NaN -> 0. */
-static double unit_clamp(double x) { return x > 0.0 ? (x < 1.0 ? x : 1.0) : 0.0; }
-
-/* Exact exponential update toward the excitation. */
-double jaw_activation_step(double a, double e, double dt_s, double tau_act_s, double tau_deact_s) {
-  a = unit_clamp(a);
-  e = unit_clamp(e);
-  double tau = e > a ? tau_act_s : tau_deact_s;
-  if (!(tau > 0.0) || !isfinite(tau)) return e;
-  if (!(dt_s > 0.0)) return a;
-  return e + (a - e) * exp(-dt_s / tau);
-}
-
 double jaw_activation_decay(double dt_s, double tau_s) {
   if (!(tau_s > 0.0) || !isfinite(tau_s)) return 0.0;
   return exp(-dt_s / tau_s);
+}
+
+/* Exact exponential update toward the excitation; no step (dt <= 0) keeps the activation,
+ * clamped, unless the time constant is instantaneous. */
+double jaw_activation_step(double a, double e, double dt_s, double tau_act_s, double tau_deact_s) {
+  if (!(dt_s > 0.0)) {
+    double ac = jaw_activation_clamp(a), ec = jaw_activation_clamp(e);
+    double tau = ec > ac ? tau_act_s : tau_deact_s;
+    return !(tau > 0.0) || !isfinite(tau) ? ec : ac;
+  }
+  return jaw_activation_advance(a, e, jaw_activation_decay(dt_s, tau_act_s),
+                                jaw_activation_decay(dt_s, tau_deact_s));
 }

@@ -4,6 +4,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Mean rest length (mm) of muscle m's fibres. */
+static double mean_rest_length(const jaw_model *model, int m) {
+  int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
+  double rest = 0;
+  for (int f = f0; f < f1; ++f)
+    rest += model->fibres[f].rest_length_mm;
+  return rest / (f1 > f0 ? f1 - f0 : 1);
+}
+
 /* Scaled critical damping of every muscle (pig mastication model: "2 m p, where m is
  * the jaw's mass and p the circular frequency; scaling according to the size of the
  * muscles"): p = sqrt(K / m) with K the sum of the muscles' reference stiffnesses
@@ -14,12 +23,7 @@ static void critical_damping(const jaw_model *model, double mass_kg, double *out
   int nm = model->def.num_muscles;
   for (int m = 0; m < nm; ++m) {
     const jaw_hill_params *h = &model->def.muscles[m].hill;
-    int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
-    double rest = 0;
-    for (int f = f0; f < f1; ++f)
-      rest += model->fibres[f].rest_length_mm;
-    rest /= (f1 > f0 ? f1 - f0 : 1);
-    K += jaw_hill_reference_stiffness_N_mm(h, rest);
+    K += jaw_hill_reference_stiffness_N_mm(h, mean_rest_length(model, m));
     if (h->max_force_N > 0) fsum += h->max_force_N;
   }
   double c = jaw_hill_critical_damping_N_s_mm(mass_kg, K);
@@ -56,10 +60,7 @@ static jaw_status muscles(const jaw_model *model, jaw_model_dynamics *d, jaw_err
                              md->via[k].body);
       d->via[m][k] = path_point(model, vb, md->via[k].point_mm);
     }
-    double mean_rest = 0;
-    for (int f = f0; f < f1; ++f)
-      mean_rest += model->fibres[f].rest_length_mm;
-    mean_rest /= (f1 > f0 ? f1 - f0 : 1);
+    double mean_rest = mean_rest_length(model, m);
     for (int f = f0; f < f1; ++f) {
       const jaw_fibre *mf = &model->fibres[f];
       jaw_model_fibre *df = &d->fibres[f];

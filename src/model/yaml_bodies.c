@@ -229,8 +229,7 @@ void jaw_yload_landmarks(jaw_yctx *c, yaml_node_t *node) {
     return;
   }
   for (int i = 0; i < m.n; ++i) {
-    jaw_landmark_def l;
-    memset(&l, 0, sizeof(l));
+    jaw_landmark_def l = jaw_landmark_def_default();
     size_t p1 = jaw_y_push(c, "%s", jaw_y_text(m.key[i]));
     if (jaw_y_name(c, m.key[i], "landmark name", l.name))
       jaw_y_define(c, JAW_YCAT_LANDMARK, l.name, jaw_y_loc(c, m.key[i]), 0);

@@ -102,8 +102,7 @@ void jaw_yload_loads(jaw_yctx *c, yaml_node_t *node) {
     for (int i = 0; i < n; ++i) {
       size_t p1 = jaw_y_push(c, "[%d]", i);
       yaml_node_t *item = jaw_y_node(c, items[i]);
-      jaw_load_def l;
-      memset(&l, 0, sizeof(l));
+      jaw_load_def l = jaw_load_def_default();
       load_load(c, item, &l);
       if (jaw_yload_room(c, c->def->num_loads, JAW_MAX_LOADS, JAW_YLIM_LOADS, "loads",
                          "JAW_MAX_LOADS", item))

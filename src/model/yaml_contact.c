@@ -159,16 +159,13 @@ void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node) {
       size_t p1 = jaw_y_push(c, "probes[%d]", i);
       yaml_node_t *item = jaw_y_node(c, items[i]);
       jaw_ymap pm;
-      jaw_force_probe_def pd;
-      memset(&pd, 0, sizeof(pd));
+      jaw_force_probe_def pd = jaw_force_probe_def_default();
       if (jaw_ymap_open(c, item, "probe", probe_keys, &pm)) {
         load_pair_landmark(c, &pm, "probe", pd.name, pd.pair, pd.landmark);
         jaw_yload_rule(c, &pm, "probe", 1, &jaw_rules_probe, "radius_mm", &pd);
-        if (c->def->num_probes < JAW_MAX_PROBES)
+        if (jaw_yload_room(c, c->def->num_probes, JAW_MAX_PROBES, JAW_YLIM_PROBES, "probes",
+                           "JAW_MAX_PROBES", item))
           c->def->probes[c->def->num_probes++] = pd;
-        else
-          jaw_y_error(c, item, "probes", "too many probes (limit JAW_MAX_PROBES = %d)",
-                      JAW_MAX_PROBES);
       }
       jaw_y_pop(c, p1);
     }
@@ -182,8 +179,7 @@ void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node) {
       size_t p1 = jaw_y_push(c, "regions[%d]", i);
       yaml_node_t *item = jaw_y_node(c, items[i]);
       jaw_ymap rm;
-      jaw_region_def rd;
-      memset(&rd, 0, sizeof(rd));
+      jaw_region_def rd = jaw_region_def_default();
       if (jaw_ymap_open(c, item, "contact region", contact_region_keys, &rm)) {
         if (!jaw_ymap_get(&rm, "landmark"))
           jaw_y_error(c, item, "landmark", "a region needs a 'landmark' (its seed)");
@@ -191,11 +187,9 @@ void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node) {
         for (int k = 0; k < c->def->num_regions; ++k)
           if (!strcmp(c->def->regions[k].name, rd.name))
             jaw_y_error(c, item, "name", "region '%s' is defined twice", rd.name);
-        if (c->def->num_regions < JAW_MAX_REGIONS)
+        if (jaw_yload_room(c, c->def->num_regions, JAW_MAX_REGIONS, JAW_YLIM_REGIONS, "regions",
+                           "JAW_MAX_REGIONS", item))
           c->def->regions[c->def->num_regions++] = rd;
-        else
-          jaw_y_error(c, item, "regions", "too many regions (limit JAW_MAX_REGIONS = %d)",
-                      JAW_MAX_REGIONS);
       }
       jaw_y_pop(c, p1);
     }

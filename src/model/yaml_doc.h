@@ -68,6 +68,23 @@ typedef struct jaw_yproblem {
 } jaw_yproblem;
 
 /* Loader state. Large: allocate on the heap. */
+/* Slots of jaw_yctx.limit_reported: one "too many" report per array kind
+ * (jaw_yload_room). */
+enum {
+  JAW_YLIM_BODIES = 0,
+  JAW_YLIM_LANDMARKS,
+  JAW_YLIM_MUSCLES,
+  JAW_YLIM_GROUPS,
+  JAW_YLIM_CONTACTS,
+  JAW_YLIM_CHANNELS,
+  JAW_YLIM_LIGAMENTS,
+  JAW_YLIM_STRENGTH,
+  JAW_YLIM_LOADS,
+  JAW_YLIM_PROBES,
+  JAW_YLIM_REGIONS,
+  JAW_YLIM_COUNT
+};
+
 typedef struct jaw_yctx {
   jaw_model_def *def;
   jaw_warnings *problems;
@@ -89,8 +106,8 @@ typedef struct jaw_yctx {
   int num_names, cap_names;
   jaw_yref *refs;
   int num_refs, cap_refs;
-  int limit_reported[9]; /* one "too many" report per array kind (8: loads) */
-  int fatal;             /* a file could not be read or parsed: skip cross-checks */
+  int limit_reported[JAW_YLIM_COUNT]; /* one "too many" report per array kind */
+  int fatal;                          /* a file could not be read or parsed: skip cross-checks */
 } jaw_yctx;
 
 /* A mapping flattened with merge keys resolved (explicit keys win). */

@@ -94,13 +94,9 @@ void jaw_yload_ligaments(jaw_yctx *c, yaml_node_t *node) {
       yaml_node_t *item = jaw_y_node(c, items[i]);
       jaw_ligament_def l = jaw_ligament_def_default();
       load_ligament(c, item, &l);
-      if (c->def->num_ligaments < JAW_MAX_LIGAMENTS) {
+      if (jaw_yload_room(c, c->def->num_ligaments, JAW_MAX_LIGAMENTS, JAW_YLIM_LIGAMENTS,
+                         "ligaments", "JAW_MAX_LIGAMENTS", item))
         c->def->ligaments[c->def->num_ligaments++] = l;
-      } else if (!c->limit_reported[JAW_YLIM_LIGAMENTS]) {
-        jaw_y_error(c, item, NULL, "too many ligaments: at most %d (limit %s)", JAW_MAX_LIGAMENTS,
-                    "JAW_MAX_LIGAMENTS");
-        c->limit_reported[JAW_YLIM_LIGAMENTS] = 1;
-      }
       jaw_y_pop(c, p1);
     }
   }

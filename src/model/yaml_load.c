@@ -72,8 +72,7 @@ static void load_strength(jaw_yctx *c, yaml_node_t *node) {
   size_t p0 = jaw_y_push(c, "strength");
   if (!jaw_y_is_null(node) && jaw_ymap_open(c, node, "strength", NULL, m)) {
     for (int i = 0; i < m->n; ++i) {
-      jaw_strength_def s;
-      memset(&s, 0, sizeof(s));
+      jaw_strength_def s = jaw_strength_def_default();
       double f;
       if (!jaw_y_name(c, m->key[i], "strength target", s.target)) continue;
       jaw_y_refer(c, JAW_YREF_MUSCLE_OR_GROUP, s.target, jaw_y_loc(c, m->key[i]), s.target,
@@ -82,13 +81,9 @@ static void load_strength(jaw_yctx *c, yaml_node_t *node) {
           !jaw_y_check(c, m->val[i], s.target, f >= 0.0, "a factor >= 0 (0: paralysed)"))
         continue;
       s.factor = f;
-      if (c->def->num_strength < JAW_MAX_STRENGTH) {
+      if (jaw_yload_room(c, c->def->num_strength, JAW_MAX_STRENGTH, JAW_YLIM_STRENGTH,
+                         "strength entries", "JAW_MAX_STRENGTH", m->key[i]))
         c->def->strength[c->def->num_strength++] = s;
-      } else if (!c->limit_reported[JAW_YLIM_STRENGTH]) {
-        jaw_y_error(c, m->key[i], s.target, "too many strength entries: at most %d (limit %s)",
-                    JAW_MAX_STRENGTH, "JAW_MAX_STRENGTH");
-        c->limit_reported[JAW_YLIM_STRENGTH] = 1;
-      }
     }
   }
   jaw_y_pop(c, p0);

@@ -164,9 +164,8 @@ static void load_bspline(jaw_yctx *c, yaml_node_t *v, jaw_channel_def *ch) {
       ch->end_s = ch->segments[ns - 1].end_s;
     }
   } else {
-    jaw_bspline_segment_def sg;
-    memset(&sg, 0, sizeof(sg));
-    sg.degree = ch->degree;
+    jaw_bspline_segment_def sg = jaw_bspline_segment_def_default();
+    sg.degree = ch->degree; /* the channel's */
     load_bspline_segment(c, v, ch, &used, -1.0, &sg);
     ch->degree = sg.degree;
     ch->start_s = sg.start_s;

@@ -20,19 +20,6 @@ void jaw_yload_ligaments(jaw_yctx *c, yaml_node_t *node);
 
 /* ---- shared by the section loaders ---- */
 
-/* Slots of jaw_yctx.limit_reported: one "too many" report per array kind. */
-enum {
-  JAW_YLIM_BODIES = 0,
-  JAW_YLIM_LANDMARKS,
-  JAW_YLIM_MUSCLES,
-  JAW_YLIM_GROUPS,
-  JAW_YLIM_CONTACTS,
-  JAW_YLIM_CHANNELS,
-  JAW_YLIM_LIGAMENTS,
-  JAW_YLIM_STRENGTH,
-  JAW_YLIM_LOADS
-};
-
 /* Read rule `key` of rs (a number or an integer, in its range and right against
  * its bound) from m into base; `required`: report a missing key (in `what`).
  * 1 if stored. */

@@ -71,10 +71,11 @@ static void load_path(jaw_yctx *c, yaml_node_t *node, jaw_condylar_path_def *out
     jaw_ymap_need(c, &m, "name", "path");
     return;
   }
+  jaw_error perr;
+  jaw_error_clear(&perr);
   if (kind != 3 && (vn || kind == 0) &&
-      jaw_condylar_path_preset(path_kinds[kind], name, &p, NULL) != JAW_STATUS_OK) {
-    jaw_y_error(c, vn ? vn : vk, "name", "unknown %s preset '%s' (known: %s)", path_kinds[kind],
-                name, kind == 1 ? "wen, artisynth" : (kind == 0 ? "oop_line" : "RG, CG, TG"));
+      jaw_condylar_path_preset(path_kinds[kind], name, &p, &perr) != JAW_STATUS_OK) {
+    jaw_y_error(c, vn ? vn : vk, "name", "%s", perr.message);
     return;
   }
   if (kind == 1) p.kind = JAW_CONDYLAR_PATH_KIND_CUBIC;

@@ -77,7 +77,6 @@ void jaw_sim_destroy(jaw_sim *s) {
   free(s->activation);
   free(s->decay_act);
   free(s->decay_deact);
-  free(s->probe_sums);
   free(s->muscle_probe);
   free(s->timings);
   free(s->initial);
@@ -86,13 +85,7 @@ void jaw_sim_destroy(jaw_sim *s) {
 
 /* Read the pose once (stage 1): the principal frame's rotation, position and velocity, which
  * every later stage of the substep uses. */
-static void stage_pose(jaw_sim *s) {
-  jaw_world_get_pose(s->world, &s->pose);
-  memcpy(s->fpose.R, s->pose.R, sizeof(s->fpose.R));
-  s->fpose.p = jaw_v3_load(s->pose.o);
-  s->fpose.v = jaw_v3_load(s->pose.v);
-  s->fpose.w = jaw_v3_load(s->pose.w);
-}
+static void stage_pose(jaw_sim *s) { jaw_world_get_pose(s->world, &s->pose); }
 
 /* Applied forces of the substep (stage 2; apply = 0: readouts only). The wrench starts from
  * gravity as the integrator's mass sees it; the reactions of every applied force join on the
@@ -104,7 +97,7 @@ static void stage_forces(jaw_sim *s, int apply) {
   jaw_sim_muscles(s, apply);
   jaw_sim_ligaments(s, apply);
   if (s->boluses.n > 0) {
-    const body_pose *bp = &s->fpose;
+    const body_pose pose = jaw_sim_force_pose(s), *bp = &pose;
     jaw_sim_boluses_eval(&s->boluses, bp->R, bp->p, bp->v, bp->w, apply ? w : NULL);
     s->skull_reaction_mN = jaw_v3_add(s->skull_reaction_mN, s->boluses.reaction_mN);
   }
@@ -396,11 +389,10 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   s->activation = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
   s->decay_act = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
   s->decay_deact = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
-  s->probe_sums = calloc((size_t)(s->nm ? s->nm : 1), sizeof(*s->probe_sums));
   s->muscle_probe = calloc((size_t)(s->nm ? s->nm : 1), sizeof(jaw_muscle_probe));
   if (!s->contact || !s->rows || !s->warm || !s->fibre_state || !s->excitation ||
       !s->override_exc || !s->override_mode || !s->activation || !s->decay_act || !s->decay_deact ||
-      !s->probe_sums || !s->muscle_probe) {
+      !s->muscle_probe) {
     jaw_sim_destroy(s);
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                          "simulation: out of memory");
@@ -518,7 +510,7 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
   jaw_v3_store(s->applied_mN, applied);
   for (int k = 0; k < 3; ++k)
     out->force_residual_N[k] = JAW_N_PER_MN * (applied[k] + s->mass_kg * s->gravity[k]);
-  for (int c = 0; c < 4; ++c) {
+  for (int c = 0; c < JAW_CONTACT_KIND_COUNT; ++c) {
     for (int k = 0; k < 3; ++k)
       out->force_residual_N[k] += out->contact[c].force_N[k];
     double fc = jaw_v3_norm(jaw_v3_load(out->contact[c].force_N));

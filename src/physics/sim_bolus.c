@@ -110,8 +110,9 @@ void jaw_sim_boluses_eval(jaw_sim_boluses *sb, const double R[9], jaw_v3 p, jaw_
     jaw_bolus_output o = jaw_bolus_step(&b->law, b->stiffness_N_mm, wrench ? &b->mem : &mem, in);
     jaw_v3 dir = b->follow_mandible ? jaw_mat3_apply(R, b->dir_local) : b->dir_rest;
     jaw_v3 f = jaw_v3_scale(dir, o.force_N);
-    if (wrench && o.force_N != 0.0) jaw_wrench_add(wrench, jaw_v3_scale(f, 1.0 / JAW_N_PER_MN), r);
-    reaction = jaw_v3_sub(reaction, jaw_v3_scale(f, 1.0 / JAW_N_PER_MN));
+    jaw_v3 f_mN = jaw_v3_scale(f, JAW_MN_PER_N);
+    if (wrench && o.force_N != 0.0) jaw_wrench_add(wrench, f_mN, r);
+    reaction = jaw_v3_sub(reaction, f_mN);
     jaw_bolus_probe *pr = &b->probe;
     jaw_v3_store(f, pr->force_N);
     pr->force_mag_N = o.force_N;

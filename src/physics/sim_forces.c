@@ -60,39 +60,48 @@ static void path_pull(jaw_sim *s, int np, const int *dyn, const jaw_v3 *R, const
   }
 }
 
-/* One fibre straight from origin to insertion, the two-point case of the path arithmetic
- * below (the same operations in the same order): length L, lengthening speed v and tension F
- * (0 for a degenerate fibre); pulls its ends toward each other. */
-static inline void straight_fibre(jaw_sim *s, const body_pose *bp, const jaw_model_fibre *mf,
-                                  jaw_hill_state *fs, double a, int apply, jaw_v3 *reaction,
-                                  double *L, double *v, double *F) {
-  jaw_v3 Po, Vo, Ro, Pi, Vi, Ri;
-  path_point(bp, mf->origin, &Po, &Vo, &Ro);
-  Ro = jaw_v3_sub(Po, bp->p); /* the origin's lever from its world position */
-  path_point(bp, mf->insertion, &Pi, &Vi, &Ri);
-  jaw_v3 d = jaw_v3_sub(Pi, Po);
+/* The two-point case of the path arithmetic (path_segments, path_pull: the same operations
+ * in the same order), without the path arrays. straight_measure: the length (mm) of the
+ * segment from a to b, its lengthening speed *v (mm/s), unit direction *U and the points'
+ * levers R; straight_pull: a tension F (N) pulls a and b toward each other. */
+static inline double straight_measure(const body_pose *bp, jaw_path_point a, jaw_path_point b,
+                                      jaw_v3 R[2], jaw_v3 *U, double *v) {
+  jaw_v3 Pa, Va, Pb, Vb;
+  path_point(bp, a, &Pa, &Va, &R[0]);
+  path_point(bp, b, &Pb, &Vb, &R[1]);
+  jaw_v3 d = jaw_v3_sub(Pb, Pa);
   double l = jaw_v3_norm(d);
-  jaw_v3 U = l > 1e-12 ? jaw_v3_scale(d, 1.0 / l) : (jaw_v3){0, 0, 0};
-  *L = 0.0 + l;
-  *v = 0.0 + jaw_v3_dot(jaw_v3_sub(Vi, Vo), U);
-  *F = 0;
-  if (!(*L > 1e-9)) {
-    *L = *v = 0;
-    return;
-  }
-  *F = mf->share * (apply ? jaw_hill_step_inline(&mf->hill, fs, a, *L, *v, s->h)
-                          : jaw_hill_state_force(&mf->hill, fs, a, *L, *v));
+  *U = l > 1e-12 ? jaw_v3_scale(d, 1.0 / l) : (jaw_v3){0, 0, 0};
+  *v = 0.0 + jaw_v3_dot(jaw_v3_sub(Vb, Va), *U);
+  return 0.0 + l;
+}
+
+static inline void straight_pull(jaw_sim *s, jaw_path_point a, jaw_path_point b, const jaw_v3 R[2],
+                                 jaw_v3 U, double F, int apply, jaw_v3 *reaction) {
   const jaw_v3 zero = {0, 0, 0};
-  double k = *F * JAW_MN_PER_N;
-  jaw_v3 fo = jaw_v3_scale(jaw_v3_sub(U, zero), k), fi = jaw_v3_scale(jaw_v3_sub(zero, U), k);
-  if (!mf->origin.dynamic)
-    *reaction = jaw_v3_add(*reaction, fo);
+  double k = F * JAW_MN_PER_N;
+  jaw_v3 fa = jaw_v3_scale(jaw_v3_sub(U, zero), k), fb = jaw_v3_scale(jaw_v3_sub(zero, U), k);
+  if (!a.dynamic)
+    *reaction = jaw_v3_add(*reaction, fa);
   else if (apply)
-    jaw_wrench_add(&s->wrench, fo, Ro);
-  if (!mf->insertion.dynamic)
-    *reaction = jaw_v3_add(*reaction, fi);
+    jaw_wrench_add(&s->wrench, fa, R[0]);
+  if (!b.dynamic)
+    *reaction = jaw_v3_add(*reaction, fb);
   else if (apply)
-    jaw_wrench_add(&s->wrench, fi, Ri);
+    jaw_wrench_add(&s->wrench, fb, R[1]);
+}
+
+/* Length (mm) and lengthening speed (mm/s) of a path of np points fixed in
+ * bodies (q: body-local if dynamic, else world); fills the points' offsets
+ * from the centre of mass R and the unit segment directions U. */
+static double path_measure(const body_pose *bp, int np, const jaw_path_point *q, int *dyn,
+                           jaw_v3 *R, jaw_v3 *U, double *speed) {
+  jaw_v3 P[JAW_MAX_VIA + 2], V[JAW_MAX_VIA + 2];
+  for (int k = 0; k < np; ++k) {
+    path_point(bp, q[k], &P[k], &V[k], &R[k]);
+    dyn[k] = q[k].dynamic;
+  }
+  return path_segments(np, P, V, U, speed);
 }
 
 /* Muscles m0 .. m1 - 1, all in the batch, their fibres evaluated together (fibre_batch.h):
@@ -137,44 +146,38 @@ static void muscle_probe(jaw_sim *s, int m, double len, double spd, double force
  * `apply`; the pulls join the wrench and the reaction; the probe is refreshed. */
 static void general_muscle(jaw_sim *s, int m, int apply, const body_pose *bp, jaw_v3 *reaction) {
   const jaw_model_dynamics *dy = s->model->dynamics;
-  int f0 = s->model->fibre_start[m], f1 = s->model->fibre_start[m + 1];
+  int f0 = s->model->fibre_start[m], f1 = s->model->fibre_start[m + 1], nv = dy->via_n[m];
   double len = 0, spd = 0, force = 0;
   for (int f = f0; f < f1; ++f) {
     const jaw_model_fibre *mf = &dy->fibres[f];
-    jaw_hill_state *fs = &s->fibre_state[f];
-    if (dy->via_n[m] == 0) { /* a straight line, without the path arrays */
-      double F, L, v;
-      straight_fibre(s, bp, mf, fs, s->activation[m], apply, reaction, &L, &v, &F);
-      len += L;
-      spd += v;
-      force += F;
-      continue;
+    /* the path from the current pose: origin, via points, insertion */
+    jaw_path_point q[JAW_MAX_VIA + 2];
+    jaw_v3 R[JAW_MAX_VIA + 2], U[JAW_MAX_VIA + 1];
+    int D[JAW_MAX_VIA + 2], np = nv + 2;
+    double v, L;
+    if (nv == 0) {
+      L = straight_measure(bp, mf->origin, mf->insertion, R, &U[0], &v);
+    } else {
+      q[0] = mf->origin;
+      memcpy(q + 1, dy->via[m], sizeof(q[0]) * (size_t)nv);
+      q[np - 1] = mf->insertion;
+      L = path_measure(bp, np, q, D, R, U, &v);
     }
-    /* path points (origin, via points, insertion) and velocities from the current pose */
-    jaw_v3 P[JAW_MAX_VIA + 2], V[JAW_MAX_VIA + 2], R[JAW_MAX_VIA + 2], U[JAW_MAX_VIA + 1];
-    int D[JAW_MAX_VIA + 2], np = 0;
-    path_point(bp, mf->origin, &P[np], &V[np], &R[np]);
-    R[np] = jaw_v3_sub(P[np], bp->p); /* the origin's lever from its world position */
-    D[np++] = mf->origin.dynamic;
-    for (int k = 0; k < dy->via_n[m]; ++k, ++np) {
-      path_point(bp, dy->via[m][k], &P[np], &V[np], &R[np]);
-      D[np] = dy->via[m][k].dynamic;
-    }
-    path_point(bp, mf->insertion, &P[np], &V[np], &R[np]);
-    D[np++] = mf->insertion.dynamic;
-    /* length = sum of segment lengths, speed = sum of segment rates */
-    double v, L = path_segments(np, P, V, U, &v);
     if (!(L > 1e-9)) continue;
     /* Hill force of the fibre over the substep (state advances when applied) */
     double a = s->activation[m];
+    jaw_hill_state *fs = &s->fibre_state[f];
     double F = mf->share * (apply ? jaw_hill_step_inline(&mf->hill, fs, a, L, v, s->h)
                                   : jaw_hill_state_force(&mf->hill, fs, a, L, v));
     len += L;
     spd += v;
     force += F;
-    /* the tension pulls every path point toward its neighbours: on the
-     * dynamic body it is applied, on static bodies recorded as reaction */
-    path_pull(s, np, D, R, U, F, apply, reaction);
+    /* the tension pulls every path point toward its neighbours: on the dynamic body it is
+     * applied, on static bodies recorded as reaction */
+    if (nv == 0)
+      straight_pull(s, mf->origin, mf->insertion, R, U[0], F, apply, reaction);
+    else
+      path_pull(s, np, D, R, U, F, apply, reaction);
   }
   muscle_probe(s, m, len, spd, force);
 }
@@ -204,7 +207,7 @@ void jaw_sim_muscles(jaw_sim *s, int apply) {
       s->activation[m] = jaw_activation_advance(s->activation[m], s->excitation[m], s->decay_act[m],
                                                 s->decay_deact[m]);
   }
-  const body_pose *bp = &s->fpose;
+  const body_pose pose = jaw_sim_force_pose(s), *bp = &pose;
   jaw_v3 reaction = {0, 0, 0};
   for (int m = 0; m < s->nm;) {
     if (dy->batch_start[m] < 0) {
@@ -216,65 +219,35 @@ void jaw_sim_muscles(jaw_sim *s, int apply) {
     int m1 = m + 1;
     while (m1 < s->nm && dy->batch_start[m1] >= 0)
       ++m1;
-    batched_muscles(s, m, m1, apply, bp, &reaction, s->probe_sums);
+    double sums[JAW_MAX_MUSCLES][3];
+    batched_muscles(s, m, m1, apply, bp, &reaction, sums);
     for (; m < m1; ++m)
-      muscle_probe(s, m, s->probe_sums[m][0], s->probe_sums[m][1], s->probe_sums[m][2]);
+      muscle_probe(s, m, sums[m][0], sums[m][1], sums[m][2]);
   }
   s->skull_reaction_mN = reaction;
 }
 
 /* ---- ligaments ---- */
 
-/* Length (mm) and lengthening speed (mm/s) of a path of np points fixed in
- * bodies (q: body-local if dynamic, else world); fills the points' offsets
- * from the centre of mass R and the unit segment directions U. */
-static double path_measure(const body_pose *bp, int np, const jaw_path_point *q, int *dyn,
-                           jaw_v3 *R, jaw_v3 *U, double *speed) {
-  jaw_v3 P[JAW_MAX_VIA + 2], V[JAW_MAX_VIA + 2];
-  for (int k = 0; k < np; ++k) {
-    path_point(bp, q[k], &P[k], &V[k], &R[k]);
-    dyn[k] = q[k].dynamic;
-  }
-  return path_segments(np, P, V, U, speed);
-}
-
 /* Ligament tensions at the current pose (steps 4-5 for the ligaments): the
  * forces act on the mandible when `apply` (the pre-tick), the reactions are
  * added to the skull reaction, and the probes are refreshed. */
 void jaw_sim_ligaments(jaw_sim *s, int apply) {
   const jaw_model_dynamics *dy = s->model->dynamics;
-  const body_pose *bp = &s->fpose;
+  const body_pose pose = jaw_sim_force_pose(s), *bp = &pose;
   for (int i = 0; i < s->nl; ++i) {
     const jaw_ligament_params *lp = &dy->lig_params[i];
     double v, L, F;
-    if (dy->lig_np[i] == 2) { /* straight: the two-point case of the path arithmetic below */
-      const jaw_path_point *q = dy->lig[i];
-      jaw_v3 P0, V0, R0, P1, V1, R1;
-      path_point(bp, q[0], &P0, &V0, &R0);
-      path_point(bp, q[1], &P1, &V1, &R1);
-      jaw_v3 d = jaw_v3_sub(P1, P0);
-      double l = jaw_v3_norm(d);
-      jaw_v3 U = l > 1e-12 ? jaw_v3_scale(d, 1.0 / l) : (jaw_v3){0, 0, 0};
-      L = 0.0 + l;
-      v = 0.0 + jaw_v3_dot(jaw_v3_sub(V1, V0), U);
+    const jaw_path_point *q = dy->lig[i];
+    if (dy->lig_np[i] == 2) {
+      jaw_v3 R[2], U;
+      L = straight_measure(bp, q[0], q[1], R, &U, &v);
       F = jaw_ligament_tension_N(lp, L, v);
-      if (F > 0) {
-        const jaw_v3 zero = {0, 0, 0};
-        double k = F * JAW_MN_PER_N;
-        jaw_v3 f0 = jaw_v3_scale(jaw_v3_sub(U, zero), k), f1 = jaw_v3_scale(jaw_v3_sub(zero, U), k);
-        if (!q[0].dynamic)
-          s->skull_reaction_mN = jaw_v3_add(s->skull_reaction_mN, f0);
-        else if (apply)
-          jaw_wrench_add(&s->wrench, f0, R0);
-        if (!q[1].dynamic)
-          s->skull_reaction_mN = jaw_v3_add(s->skull_reaction_mN, f1);
-        else if (apply)
-          jaw_wrench_add(&s->wrench, f1, R1);
-      }
+      if (F > 0) straight_pull(s, q[0], q[1], R, U, F, apply, &s->skull_reaction_mN);
     } else {
       jaw_v3 R[JAW_MAX_VIA + 2], U[JAW_MAX_VIA + 1];
       int D[JAW_MAX_VIA + 2];
-      L = path_measure(bp, dy->lig_np[i], dy->lig[i], D, R, U, &v);
+      L = path_measure(bp, dy->lig_np[i], q, D, R, U, &v);
       F = jaw_ligament_tension_N(lp, L, v);
       if (F > 0) path_pull(s, dy->lig_np[i], D, R, U, F, apply, &s->skull_reaction_mN);
     }
@@ -298,7 +271,7 @@ int jaw_sim_get_ligaments(const jaw_sim *s, jaw_ligament_probe *out, int cap) {
 void jaw_sim_loads(jaw_sim *s, int apply) {
   const jaw_model_def *d = &s->model->def;
   int n = d->num_loads < JAW_MAX_LOADS ? d->num_loads : JAW_MAX_LOADS;
-  const body_pose *bp = &s->fpose;
+  const body_pose pose = jaw_sim_force_pose(s), *bp = &pose;
   jaw_v3 total = {0, 0, 0};
   s->load_mN[n] = total; /* the API force's slot, while it is unset */
   for (int k = 0; k < n + s->api_load; ++k) {
@@ -306,7 +279,7 @@ void jaw_sim_loads(jaw_sim *s, int apply) {
     if (k < n && d->loads[k].num_keys > 0)
       f = jaw_v3_scale(f, jaw_piecewise_linear_value(d->loads[k].num_keys,
                                                      (const double(*)[2])d->loads[k].keys, s->t));
-    f = jaw_v3_scale(f, 1.0 / JAW_N_PER_MN);
+    f = jaw_v3_scale(f, JAW_MN_PER_N);
     if (apply)
       jaw_wrench_add(
           &s->wrench, f,

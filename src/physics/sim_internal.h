@@ -4,6 +4,8 @@
 #ifndef JAW_PHYSICS_SIM_INTERNAL_H
 #define JAW_PHYSICS_SIM_INTERNAL_H
 
+#include <string.h>
+
 #include "collide/contact.h"
 #include "core/mat3.h"
 #include "core/units.h"
@@ -42,7 +44,6 @@ struct jaw_sim {
   /* per muscle: activation's decay over one substep toward a higher and a lower excitation
    * (jaw_activation_decay of s->h and the muscle's time constants) */
   double *decay_act, *decay_deact;
-  double (*probe_sums)[3]; /* per muscle: the batched fibres' summed length, speed, force */
   /* jaw_sim_set_excitation: per muscle how its override combines with the program, and the
    * override's value (REPLACE: already clamped to [0, 1]) */
   jaw_excitation_mode *override_mode;
@@ -72,7 +73,6 @@ struct jaw_sim {
 
   /* ---- the substep pipeline ---- */
   jaw_body_pose pose; /* read once at the start of the substep */
-  body_pose fpose;    /* the pose the applied-force stages use */
   jaw_wrench wrench;  /* applied forces and gravity of the substep */
   jaw_contact_cull cull;
   jaw_contact *contact; /* this substep's contacts: mesh patches, then joint constraints */
@@ -99,6 +99,16 @@ struct jaw_sim {
   double detect_s, solve_s, forces_s; /* wall seconds of the last substep's stages */
 };
 
+/* The substep's pose (s->pose) as the applied-force stages read it. */
+static inline body_pose jaw_sim_force_pose(const jaw_sim *s) {
+  body_pose bp;
+  memcpy(bp.R, s->pose.R, sizeof(bp.R));
+  bp.p = jaw_v3_load(s->pose.o);
+  bp.v = jaw_v3_load(s->pose.v);
+  bp.w = jaw_v3_load(s->pose.w);
+  return bp;
+}
+
 /* Body-frame coordinates of a model-frame point at rest. */
 static inline jaw_v3 jaw_sim_to_local(const jaw_sim *s, jaw_v3 x) {
   return jaw_model_to_body(s->model, x);
@@ -106,7 +116,7 @@ static inline jaw_v3 jaw_sim_to_local(const jaw_sim *s, jaw_v3 x) {
 
 /* Applied-force stages (sim_forces.c). With `apply` (a substep) activations and fibre states
  * advance over the substep and the forces go into s->wrench; otherwise only the probes are
- * refreshed from the current state. All read the pose in s->fpose. */
+ * refreshed from the current state. All read the pose s->pose (jaw_sim_force_pose). */
 void jaw_sim_muscles(jaw_sim *s, int apply);
 void jaw_sim_ligaments(jaw_sim *s, int apply);
 void jaw_sim_loads(jaw_sim *s, int apply);

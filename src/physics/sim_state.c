@@ -61,9 +61,7 @@ static int state_regions(jaw_sim *s, region *r) {
   FIELD(api_load);
   FIELD(ext_force_mN);
   FIELD(load_mN);
-  FIELD(pose);
-  FIELD(fpose);
-  FIELD(wrench);
+  FIELD(pose); /* the substep rebuilds the wrench; the force stages read this pose */
   FIELD(cull.have_prev);
   FIELD(cull.prev_R);
   FIELD(cull.prev_o);
