@@ -143,9 +143,13 @@ static void test_batch_equals_fibre_by_fibre(void **state) {
     jaw_fibre_batch_pose x;
     pose(&seed, &x);
     double act[2] = {uniform(&seed, 0, 1), uniform(&seed, 0, 1)};
-    jaw_fibre_batch_sums sums = {{1, 2, 3}, {4, 5, 6}, {0, 0, 0}, {7, 8, 9}};
-    double probe[2][3] = {{0}};
+    /* as the processor dispatches it (AVX2 where there is one), and the default build */
+    jaw_fibre_batch_sums sums = {{1, 2, 3}, {4, 5, 6}, {0, 0, 0}, {7, 8, 9}}, gsums = sums;
+    double probe[2][3] = {{0}}, gprobe[2][3] = {{0}};
     jaw_fibre_batch_eval(&b, 0, RUNS, act, &x, 1, &sums, probe);
+    jaw_fibre_batch_eval_generic(&b, 0, RUNS, act, &x, 1, &gsums, gprobe);
+    assert_memory_equal(&sums, &gsums, sizeof(sums));
+    assert_memory_equal(probe, gprobe, sizeof(probe));
     /* the same sums fibre by fibre: each run a fixed tree, then added */
     double ef[3] = {1, 2, 3}, et[3] = {4, 5, 6}, ea[3] = {0, 0, 0}, ec[3] = {7, 8, 9};
     double ep[2][3] = {{0}};
@@ -181,6 +185,19 @@ static void test_batch_equals_fibre_by_fibre(void **state) {
   jaw_fibre_batch_free(&b);
 }
 
+/* jaw_fibre_batch_eval, checked against the default build's bits. */
+static void eval_both(const jaw_fibre_batch *b, int r0, int r1, const double *act,
+                      const jaw_fibre_batch_pose *x, int apply, jaw_fibre_batch_sums *sums,
+                      double (*probe)[3]) {
+  jaw_fibre_batch_sums g = *sums;
+  double gp[2][3];
+  memcpy(gp, probe, sizeof(gp));
+  jaw_fibre_batch_eval(b, r0, r1, act, x, apply, sums, probe);
+  jaw_fibre_batch_eval_generic(b, r0, r1, act, x, apply, &g, gp);
+  assert_memory_equal(sums, &g, sizeof(g));
+  assert_memory_equal(probe, gp, sizeof(gp));
+}
+
 /* A fibre with coincident ends adds nothing; unusable speeds give no force; without
  * `apply` only the reaction and the probes move. */
 static void test_degenerate_and_probes_only(void **state) {
@@ -199,11 +216,11 @@ static void test_degenerate_and_probes_only(void **state) {
   memset(&a, 0, sizeof(a));
   memset(&c, 0, sizeof(c));
   double pa[2][3] = {{0}}, pc[2][3] = {{0}};
-  jaw_fibre_batch_eval(&b, 0, 1, act, &x, 1, &a, pa);
+  eval_both(&b, 0, 1, act, &x, 1, &a, pa);
   /* the same run without the degenerate fibre */
   jaw_fibre_batch_set(&b, 0, 0, f[0][1].s, f[0][1].q, &f[0][1].p, 0.0);
   f[0][0] = f[0][1];
-  jaw_fibre_batch_eval(&b, 0, 1, act, &x, 1, &c, pc);
+  eval_both(&b, 0, 1, act, &x, 1, &c, pc);
   for (int k = 0; k < 3; ++k) { /* no pull: the same sums as a fibre of share 0 */
     assert_true(a.force[k] == c.force[k] && a.torque[k] == c.torque[k]);
     assert_true(a.reaction[k] == c.reaction[k] && a.applied[k] == c.applied[k]);
@@ -216,7 +233,7 @@ static void test_degenerate_and_probes_only(void **state) {
   memset(&z, 0, sizeof(z));
   double pz[2][3] = {{0}};
   x.v[0] = 10;
-  jaw_fibre_batch_eval(&b, 0, RUNS, act, &x, 0, &z, pz);
+  eval_both(&b, 0, RUNS, act, &x, 0, &z, pz);
   for (int k = 0; k < 3; ++k)
     assert_true(z.force[k] == 0 && z.torque[k] == 0 && z.applied[k] == 0);
   assert_true(z.reaction[0] != 0 || z.reaction[1] != 0 || z.reaction[2] != 0);
@@ -226,7 +243,7 @@ static void test_degenerate_and_probes_only(void **state) {
   jaw_fibre_batch_sums inf;
   memset(&inf, 0, sizeof(inf));
   double pi[2][3] = {{0}};
-  jaw_fibre_batch_eval(&b, 0, RUNS, act, &x, 1, &inf, pi);
+  eval_both(&b, 0, RUNS, act, &x, 1, &inf, pi);
   assert_true(pi[0][2] == 0 && pi[1][2] == 0);
   for (int k = 0; k < 3; ++k)
     assert_true(inf.force[k] == 0 && inf.torque[k] == 0 && inf.reaction[k] == 0);

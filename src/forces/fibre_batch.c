@@ -6,9 +6,11 @@
 #include "forces/fibre_batch.h"
 
 #include <float.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/page_alloc.h"
 #include "core/units.h"
 #include "forces/hill_peck.h"
 
@@ -37,11 +39,11 @@ int jaw_fibre_batch_alloc(jaw_fibre_batch *b, int num_runs, const int *run_n,
     if (run_n[r] < 1 || run_n[r] > JAW_FIBRE_BATCH_RUN) return -1;
     total += HEAD_COUNT + (size_t)FIELD_COUNT * (size_t)run_n[r];
   }
-  /* one allocation for the blocks and the runs' lengths, muscles and offsets, so that a
-   * substep reads as few pages as it can */
+  /* one page-aligned allocation for the blocks and the runs' lengths, muscles and offsets,
+   * so that a substep reads as few pages as it can */
   size_t runs = (size_t)(num_runs > 0 ? num_runs : 0);
   size_t bytes = total * sizeof(double) + runs * (sizeof(size_t) + 2 * sizeof(int));
-  b->mem = calloc(bytes > 0 ? bytes : 1, 1);
+  b->mem = jaw_page_calloc(bytes);
   if (!b->mem) return -1;
   b->run_offset = (size_t *)(b->mem + total);
   b->run_n = (int *)(b->run_offset + runs);
@@ -91,118 +93,142 @@ void jaw_fibre_batch_free(jaw_fibre_batch *b) {
   memset(b, 0, sizeof(*b));
 }
 
-/* One run at pose x: per fibre length, speed, share of tension, pull and torque into o.
+/* One fibre (fibre_lane.h with a double for JAW_LANE_T). */
+#define JAW_LANE_FN lane_one
+#if defined(__GNUC__)
+#define JAW_LANE_ATTR __attribute__((always_inline))
+#else
+#define JAW_LANE_ATTR
+#endif
+#define JAW_LANE_T double
+#define JAW_LANE_M int
+#define JAW_LANE_SEL(m, a, b) ((m) ? (a) : (b))
+#define JAW_LANE_SPLAT(x) (x)
+#define JAW_LANE_LOAD(p) (*(p))
+#define JAW_LANE_SQRT(x) sqrt(x)
+#include "forces/fibre_lane.h"
+
+/* One run's sums, of its fibres' length, speed, share of tension, pull and torque, in the
+ * order of fibre_lane.h's out. */
+typedef double run_sums[9];
+
+/* Run r, any length, fibre by fibre (a loop the compiler may run several fibres at a time):
+ * each result slot padded with 0 to JAW_FIBRE_BATCH_RUN and summed as jaw_fibre_batch_sum8.
  * Always inlined, so that it is compiled for each instruction set of its caller. */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
 static inline void
 eval_run(const jaw_fibre_batch *b, int r, double activation, const jaw_fibre_batch_pose *x,
-         jaw_fibre_batch_out *o) {
-  const double R0 = x->R[0], R1 = x->R[1], R2 = x->R[2], R3 = x->R[3], R4 = x->R[4], R5 = x->R[5],
-               R6 = x->R[6], R7 = x->R[7], R8 = x->R[8];
-  const double px = x->p[0], py = x->p[1], pz = x->p[2];
-  const double vx = x->v[0], vy = x->v[1], vz = x->v[2];
-  const double wx = x->w[0], wy = x->w[1], wz = x->w[2];
+         run_sums s) {
   const double *head = b->mem + b->run_offset[r];
-  const int n = b->run_n[r];
+  const size_t n = (size_t)b->run_n[r];
   const double tr = head[HEAD_TR], fa = head[HEAD_FMAX] * activation;
   const double fpass = head[HEAD_FPASS], damp = head[HEAD_DAMP];
   const double *f = head + HEAD_COUNT;
-#define FIELD(k) (f + (size_t)(k) * (size_t)n)
-  const double *sx = FIELD(FIELD_SX), *sy = FIELD(FIELD_SY), *sz = FIELD(FIELD_SZ);
-  const double *qx = FIELD(FIELD_QX), *qy = FIELD(FIELD_QY), *qz = FIELD(FIELD_QZ);
-  const double *lo = FIELD(FIELD_LOPT), *lm = FIELD(FIELD_LMAX);
-  const double *ilf0 = FIELD(FIELD_INV_LF0), *ispan = FIELD(FIELD_INV_SPAN);
-  const double *share = FIELD(FIELD_SHARE);
-#undef FIELD
+  double o[9][JAW_FIBRE_BATCH_RUN];
   /* the model's blocks are only read and the run's results only written: no fibre's
    * results feed another's */
 #pragma GCC ivdep
-  for (int i = 0; i < n; ++i) {
-    /* the moving end: lever r = R q, position p + r, velocity v + w x r */
-    double rx = R0 * qx[i] + R1 * qy[i] + R2 * qz[i];
-    double ry = R3 * qx[i] + R4 * qy[i] + R5 * qz[i];
-    double rz = R6 * qx[i] + R7 * qy[i] + R8 * qz[i];
-    double Px = px + rx, Py = py + ry, Pz = pz + rz;
-    double Vx = vx + (wy * rz - wz * ry), Vy = vy + (wz * rx - wx * rz),
-           Vz = vz + (wx * ry - wy * rx);
-    /* length and unit direction from the fixed end */
-    double dx = Px - sx[i], dy = Py - sy[i], dz = Pz - sz[i];
-    double l = sqrt(dx * dx + dy * dy + dz * dz);
-    double inv = 1.0 / (l > 1e-12 ? l : 1.0);
-    double ux = l > 1e-12 ? dx * inv : 0.0, uy = l > 1e-12 ? dy * inv : 0.0,
-           uz = l > 1e-12 ? dz * inv : 0.0;
-    double L = 0.0 + l;
-    double v = 0.0 + (Vx * ux + Vy * uy + Vz * uz);
-    /* PECK tension (jaw_peck_force): active, passive ramp, damping */
-    const double lopt = lo[i], lmax = lm[i];
-    double fl = jaw_peck_window((L - tr * lopt) * ilf0[i]);
-    double fp = L <= lopt ? 0.0 : (L >= lmax ? 1.0 : (L - lopt) * ispan[i]);
-    double F = fa * fl + (lmax > lopt ? fpass * fp : 0.0) + damp * v;
-    int usable = (L > 1e-9) & (L <= DBL_MAX) & (v >= -DBL_MAX) & (v <= DBL_MAX);
-    double Fs = share[i] * (usable ? F : 0.0);
-    /* the pull on the moving end, toward the fixed end, and its torque r x f */
-    double k = Fs * JAW_MN_PER_N;
-    double fx = (0.0 - ux) * k, fy = (0.0 - uy) * k, fz = (0.0 - uz) * k;
-    int measured = L > 1e-9; /* else degenerate: counts as 0 */
-    o->L[i] = measured ? L : 0.0;
-    o->v[i] = measured ? v : 0.0;
-    o->F[i] = Fs;
-    o->fx[i] = fx;
-    o->fy[i] = fy;
-    o->fz[i] = fz;
-    o->tx[i] = ry * fz - rz * fy;
-    o->ty[i] = rz * fx - rx * fz;
-    o->tz[i] = rx * fy - ry * fx;
+  for (size_t i = 0; i < n; ++i) {
+    double out[9];
+    lane_one(x, tr, fa, fpass, damp, f, n, i, out);
+    o[0][i] = out[0], o[1][i] = out[1], o[2][i] = out[2]; /* (no inner loop: vectorisable) */
+    o[3][i] = out[3], o[4][i] = out[4], o[5][i] = out[5];
+    o[6][i] = out[6], o[7][i] = out[7], o[8][i] = out[8];
   }
-  for (int i = n; i < JAW_FIBRE_BATCH_RUN; ++i) /* the sums' unused slots */
-    o->L[i] = o->v[i] = o->F[i] = o->fx[i] = o->fy[i] = o->fz[i] = o->tx[i] = o->ty[i] = o->tz[i] =
-        0.0;
+  for (size_t i = n; i < JAW_FIBRE_BATCH_RUN; ++i) /* the sums' unused slots */
+    for (int k = 0; k < 9; ++k)
+      o[k][i] = 0.0;
+  for (int k = 0; k < 9; ++k)
+    s[k] = jaw_fibre_batch_sum8(o[k]);
 }
 
-/* All the runs: each evaluated, then its sums added. Always inlined into the two builds
- * below. */
+/* Run r's sums into the running sums and muscle m's probe. */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
 static inline void
-eval_runs(const jaw_fibre_batch *b, int r0, int r1, const double *activation,
-          const jaw_fibre_batch_pose *x, int apply, jaw_fibre_batch_sums *sums,
-          double (*probe)[3]) {
-  jaw_fibre_batch_out o;
-  for (int r = r0; r < r1; ++r) {
-    const int m = b->run_muscle[r];
-    eval_run(b, r, activation[m], x, &o);
-    const double f[3] = {jaw_fibre_batch_sum8(o.fx), jaw_fibre_batch_sum8(o.fy),
-                         jaw_fibre_batch_sum8(o.fz)};
-    const double t[3] = {jaw_fibre_batch_sum8(o.tx), jaw_fibre_batch_sum8(o.ty),
-                         jaw_fibre_batch_sum8(o.tz)};
-    for (int k = 0; k < 3; ++k) {
-      sums->reaction[k] -= f[k];
-      if (apply) {
-        sums->force[k] += f[k];
-        sums->torque[k] += t[k];
-        sums->applied[k] += f[k];
-      }
+add_run(const run_sums s, int m, int apply, jaw_fibre_batch_sums *sums, double (*probe)[3]) {
+  for (int k = 0; k < 3; ++k) {
+    sums->reaction[k] -= s[3 + k];
+    if (apply) {
+      sums->force[k] += s[3 + k];
+      sums->torque[k] += s[6 + k];
+      sums->applied[k] += s[3 + k];
     }
-    probe[m][0] += jaw_fibre_batch_sum8(o.L);
-    probe[m][1] += jaw_fibre_batch_sum8(o.v);
-    probe[m][2] += jaw_fibre_batch_sum8(o.F);
+    probe[m][k] += s[k];
   }
 }
 
-/* Built twice, for the default x86-64 instruction set and for AVX2 (four lanes), chosen by
- * the processor at run time; the lanes do the same IEEE operations either way (no
- * contraction into FMA, no reassociation), so the two give the same bits. */
+void jaw_fibre_batch_eval_generic(const jaw_fibre_batch *b, int r0, int r1,
+                                  const double *activation, const jaw_fibre_batch_pose *x,
+                                  int apply, jaw_fibre_batch_sums *sums, double (*probe)[3]) {
+  for (int r = r0; r < r1; ++r) {
+    const int m = b->run_muscle[r];
+    run_sums s;
+    eval_run(b, r, activation[m], x, s);
+    add_run(s, m, apply, sums, probe);
+  }
+}
+
+/* With AVX2 (chosen by the processor at run time) a full run is two groups of four fibres,
+ * fibre_lane.h on vectors of four doubles, summed in registers by the tree of
+ * jaw_fibre_batch_sum8: (x0 + x4) + (x2 + x6) and (x1 + x5) + (x3 + x7), then their sum.
+ * Shorter runs take the loop above, compiled for AVX2. The lanes do the same IEEE operations
+ * as one fibre does (no contraction into FMA, no reassociation), so both give the same bits
+ * as the generic build. */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define JAW_FIBRE_BATCH_AVX2 1
+typedef double v4d __attribute__((vector_size(32)));
+typedef long long v4i __attribute__((vector_size(32)));
+typedef double v2d __attribute__((vector_size(16)));
+
+#define JAW_LANE_FN lane_four
+#define JAW_LANE_ATTR __attribute__((always_inline, target("avx2")))
+#define JAW_LANE_T v4d
+#define JAW_LANE_M v4i
+#define JAW_LANE_SEL(m, a, b) ((v4d)(((m) & (v4i)(a)) | (~(m) & (v4i)(b))))
+#define JAW_LANE_SPLAT(x) ((v4d){(x), (x), (x), (x)})
+#define JAW_LANE_LOAD(p) load4(p)
+#define JAW_LANE_SQRT(x) sqrt4(x)
+__attribute__((always_inline, target("avx2"))) static inline v4d load4(const double *p) {
+  v4d v;
+  memcpy(&v, p, sizeof(v));
+  return v;
+}
+__attribute__((always_inline, target("avx2"))) static inline v4d sqrt4(v4d x) {
+  for (int k = 0; k < 4; ++k) /* one vsqrtpd */
+    x[k] = sqrt(x[k]);
+  return x;
+}
+#include "forces/fibre_lane.h"
+
 __attribute__((target("avx2"))) static void eval_avx2(const jaw_fibre_batch *b, int r0, int r1,
                                                       const double *activation,
                                                       const jaw_fibre_batch_pose *x, int apply,
                                                       jaw_fibre_batch_sums *sums,
                                                       double (*probe)[3]) {
-  eval_runs(b, r0, r1, activation, x, apply, sums, probe);
+  for (int r = r0; r < r1; ++r) {
+    const int m = b->run_muscle[r];
+    run_sums s;
+    if (b->run_n[r] == JAW_FIBRE_BATCH_RUN) {
+      const double *head = b->mem + b->run_offset[r];
+      const double tr = head[HEAD_TR], fa = head[HEAD_FMAX] * activation[m];
+      const double fpass = head[HEAD_FPASS], damp = head[HEAD_DAMP];
+      v4d lo[9], hi[9];
+      lane_four(x, tr, fa, fpass, damp, head + HEAD_COUNT, JAW_FIBRE_BATCH_RUN, 0, lo);
+      lane_four(x, tr, fa, fpass, damp, head + HEAD_COUNT, JAW_FIBRE_BATCH_RUN, 4, hi);
+      for (int k = 0; k < 9; ++k) {
+        v4d a = lo[k] + hi[k];                         /* x0 + x4, .., x3 + x7 */
+        v2d p = (v2d){a[0], a[1]} + (v2d){a[2], a[3]}; /* (a0 + a2), (a1 + a3) */
+        s[k] = p[0] + p[1];
+      }
+    } else {
+      eval_run(b, r, activation[m], x, s);
+    }
+    add_run(s, m, apply, sums, probe);
+  }
 }
 #endif
 
@@ -215,5 +241,5 @@ void jaw_fibre_batch_eval(const jaw_fibre_batch *b, int r0, int r1, const double
     return;
   }
 #endif
-  eval_runs(b, r0, r1, activation, x, apply, sums, probe);
+  jaw_fibre_batch_eval_generic(b, r0, r1, activation, x, apply, sums, probe);
 }

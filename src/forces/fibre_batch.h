@@ -2,12 +2,12 @@
  * run at a time (a run: up to JAW_FIBRE_BATCH_RUN fibres of one muscle). The model stores a
  * run as one block, its muscle's parameters then one array per quantity, and the runs one
  * after another, so a substep reads the fibres as a single stream and the per-fibre loop has
- * no branches or calls: the compiler runs it several fibres at a time. Results go to a small
- * caller buffer that stays in the first-level cache. Each fibre's length, lengthening speed,
- * tension and pull are the operations of the one-fibre path of the simulation
- * (sim_forces.c) in the same order, with the PECK curve of hill_peck.h, so the two give the
- * same bits; a run's pulls are summed as a fixed tree (jaw_fibre_batch_sum8) and then added
- * to the running sums, the same additions whatever the instruction set. PECK has no state:
+ * no branches or calls: several fibres go side by side (fibre_lane.h, written once for one
+ * fibre and for a vector of four). Each fibre's length, lengthening speed, tension and pull
+ * are the operations of the one-fibre path of the simulation (sim_forces.c) in the same
+ * order, with the PECK curve of hill_peck.h, so the two give the same bits; a run's pulls
+ * are summed as a fixed tree (jaw_fibre_batch_sum8) and then added to the running sums, the
+ * same additions whatever the instruction set. PECK has no state:
  * nothing of jaw_hill_state is read or advanced here.
  * Lengths mm, speeds mm/s, forces N (the pull: engine units, mN). */
 #ifndef JAW_FORCES_FIBRE_BATCH_H
@@ -28,16 +28,6 @@ typedef struct jaw_fibre_batch {
   size_t *run_offset; /* where each run's block starts in mem, doubles */
   double *mem;        /* the blocks (one allocation with the three arrays above) */
 } jaw_fibre_batch;
-
-/* Results of one run (index 0 = its first fibre): the evaluation's scratch, on its stack. */
-typedef struct jaw_fibre_batch_out {
-  double L[JAW_FIBRE_BATCH_RUN], v[JAW_FIBRE_BATCH_RUN]; /* length mm, speed mm/s */
-  double F[JAW_FIBRE_BATCH_RUN]; /* share x PECK tension, N (0 where unusable) */
-  /* pull on the moving end, mN, world, and its torque about the centre of mass,
-   * kg mm^2/s^2 (0 where unusable) */
-  double fx[JAW_FIBRE_BATCH_RUN], fy[JAW_FIBRE_BATCH_RUN], fz[JAW_FIBRE_BATCH_RUN];
-  double tx[JAW_FIBRE_BATCH_RUN], ty[JAW_FIBRE_BATCH_RUN], tz[JAW_FIBRE_BATCH_RUN];
-} jaw_fibre_batch_out;
 
 /* Pose of the moving body's principal frame: rotation R (row-major), centre of mass p (mm),
  * velocity v (mm/s), angular velocity w (rad/s), all world. */
@@ -80,5 +70,10 @@ static inline double jaw_fibre_batch_sum8(const double x[8]) {
 void jaw_fibre_batch_eval(const jaw_fibre_batch *b, int r0, int r1, const double *activation,
                           const jaw_fibre_batch_pose *x, int apply, jaw_fibre_batch_sums *sums,
                           double (*probe)[3]);
+/* The same for the default instruction set, whatever the processor (jaw_fibre_batch_eval
+ * takes AVX2 where the processor has it): the same bits, for tests to compare. */
+void jaw_fibre_batch_eval_generic(const jaw_fibre_batch *b, int r0, int r1,
+                                  const double *activation, const jaw_fibre_batch_pose *x,
+                                  int apply, jaw_fibre_batch_sums *sums, double (*probe)[3]);
 
 #endif

@@ -24,20 +24,25 @@ static inline int jaw_hill_usable(double activation, double length_mm, double sp
   return isfinite(activation) && isfinite(length_mm) && length_mm > 0.0 && isfinite(speed_mm_s);
 }
 
-/* The Peck window 0.5 (1 + cos(2 pi x)) = cos^2(pi (x - 1)) for 0.5 < x < 1.5, else 0. The
- * cosine is its Taylor series to the 22nd power on |theta| < pi/2 (truncation below 1e-19,
- * within a few 1e-16 of libm's cos), summed by Estrin's scheme (pairs of terms, then pairs of
- * pairs) so that a loop over fibres stays free of calls and of one long chain of roundings. */
+/* cos(t) for |t| < pi/2 from u = t^2 and its powers u2 = u^2, u4 = u^4, u8 = u^8: the Taylor
+ * series to the 22nd power of t (truncation below 1e-19, within a few 1e-16 of libm's cos),
+ * summed by Estrin's scheme (pairs of terms, then pairs of pairs) so that a loop over fibres
+ * stays free of calls and of one long chain of roundings. The coefficients are (-1)^k / (2k)!
+ * of u^k. A macro, so that the fibre lanes (fibre_lane.h) evaluate it on vectors too. */
+#define JAW_PECK_COS_SERIES(u, u2, u4, u8)                                                         \
+  (((1.0 + (-1.0 / 2.0) * (u)) + (1.0 / 24.0 + (-1.0 / 720.0) * (u)) * (u2)) +                     \
+   ((1.0 / 40320.0 + (-1.0 / 3628800.0) * (u)) +                                                   \
+    (1.0 / 479001600.0 + (-1.0 / 87178291200.0) * (u)) * (u2)) *                                   \
+       (u4) +                                                                                      \
+   ((1.0 / 20922789888000.0 + (-1.0 / 6402373705728000.0) * (u)) +                                 \
+    (1.0 / 2432902008176640000.0 + (-1.0 / 1124000727777607680000.0) * (u)) * (u2)) *              \
+       (u8))
+
+/* The Peck window 0.5 (1 + cos(2 pi x)) = cos^2(pi (x - 1)) for 0.5 < x < 1.5, else 0. */
 static inline double jaw_peck_window(double x) {
   double y = x - 1.0; /* exact for 0.5 <= x <= 2 */
   double t = JAW_PECK_PI * y, u = t * t, u2 = u * u, u4 = u2 * u2, u8 = u4 * u4;
-  /* coefficients (-1)^k / (2k)! of u^k */
-  double q0 = 1.0 + (-1.0 / 2.0) * u, q1 = 1.0 / 24.0 + (-1.0 / 720.0) * u;
-  double q2 = 1.0 / 40320.0 + (-1.0 / 3628800.0) * u;
-  double q3 = 1.0 / 479001600.0 + (-1.0 / 87178291200.0) * u;
-  double q4 = 1.0 / 20922789888000.0 + (-1.0 / 6402373705728000.0) * u;
-  double q5 = 1.0 / 2432902008176640000.0 + (-1.0 / 1124000727777607680000.0) * u;
-  double c = (q0 + q1 * u2) + (q2 + q3 * u2) * u4 + (q4 + q5 * u2) * u8;
+  double c = JAW_PECK_COS_SERIES(u, u2, u4, u8);
   return (y > JAW_PECK_MIN_STRETCH - 1.0) & (y < JAW_PECK_MAX_STRETCH - 1.0) ? c * c : 0.0;
 }
 

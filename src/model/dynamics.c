@@ -4,6 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/page_alloc.h"
+
 /* Mean rest length (mm) of muscle m's fibres. */
 static double mean_rest_length(const jaw_model *model, int m) {
   int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
@@ -52,6 +54,7 @@ static jaw_status muscles(const jaw_model *model, jaw_model_dynamics *d, jaw_err
       d->stiff_muscles = 1;
     int f0 = model->fibre_start[m], f1 = model->fibre_start[m + 1];
     d->via_n[m] = md->num_via;
+    d->fibre_n[m] = f1 - f0;
     for (int k = 0; k < md->num_via; ++k) {
       int vb = jaw_model_find_body(model, md->via[k].body);
       if (vb < 0)
@@ -128,15 +131,19 @@ static int batch_muscles(const jaw_model *model, jaw_model_dynamics *d) {
 
 /* Ligament paths and their force parameters. */
 static void ligaments(const jaw_model *model, jaw_model_dynamics *d) {
+  int first = 0;
   for (int i = 0; i < model->def.num_ligaments; ++i) {
     const jaw_ligament_def *ld = &model->def.ligaments[i];
     const jaw_ligament *lc = &model->ligaments[i];
+    jaw_path_point *q = &d->lig_point[first];
     int np = 0;
-    d->lig[i][np++] = path_point(model, lc->origin_body, ld->origin.point_mm);
-    for (int k = 0; k < ld->num_via; ++k)
-      d->lig[i][np++] = path_point(model, lc->via_body[k], ld->via[k].point_mm);
-    d->lig[i][np++] = path_point(model, lc->insertion_body, ld->insertion.point_mm);
+    q[np++] = path_point(model, lc->origin_body, ld->origin.point_mm);
+    for (int k = 0; k < ld->num_via && k < JAW_MAX_VIA; ++k)
+      q[np++] = path_point(model, lc->via_body[k], ld->via[k].point_mm);
+    q[np++] = path_point(model, lc->insertion_body, ld->insertion.point_mm);
     d->lig_np[i] = np;
+    d->lig_first[i] = first;
+    first += np;
     jaw_ligament_params *lp = &d->lig_params[i];
     lp->slack_mm = lc->slack_length_mm;
     lp->stiffness_N_mm = ld->stiffness_N_mm;
@@ -147,7 +154,8 @@ static void ligaments(const jaw_model *model, jaw_model_dynamics *d) {
 
 jaw_status jaw_model_dynamics_build(const jaw_model *m, jaw_model_dynamics **out, jaw_error *err) {
   *out = NULL;
-  jaw_model_dynamics *d = calloc(1, sizeof(*d));
+  /* page-aligned: the applied-force stage's fields open the struct (dynamics.h) */
+  jaw_model_dynamics *d = jaw_page_calloc(sizeof(*d));
   if (d) d->fibres = calloc((size_t)(m->num_fibres ? m->num_fibres : 1), sizeof(jaw_model_fibre));
   if (!d || !d->fibres) {
     jaw_model_dynamics_destroy(d);

@@ -28,23 +28,29 @@ typedef struct jaw_model_fibre {
 } jaw_model_fibre;
 
 typedef struct jaw_model_dynamics {
+  /* ---- read every substep by the applied-force stage: together at the start of a
+   * page-aligned allocation, so that the stage touches few pages ---- */
   jaw_model_fibre *fibres; /* num_fibres, muscle by muscle (jaw_model.fibre_start) */
   /* the straight PECK muscles from a static body to the dynamic one, in runs of fibres in
    * muscle order; muscle m's runs are batch_start[m] .. batch_end[m] - 1, both -1 when the
    * muscle is not in the batch (via points, another Hill model, or its origin on the dynamic
    * body) */
   jaw_fibre_batch batch;
+  jaw_program *program; /* the activation program (the model's channels) */
   int batch_start[JAW_MAX_MUSCLES], batch_end[JAW_MAX_MUSCLES];
+  int fibre_n[JAW_MAX_MUSCLES]; /* fibres of each muscle */
   int via_n[JAW_MAX_MUSCLES];
-  jaw_path_point via[JAW_MAX_MUSCLES][JAW_MAX_VIA];
-  int lig_np[JAW_MAX_LIGAMENTS]; /* origin, via points, insertion */
-  jaw_path_point lig[JAW_MAX_LIGAMENTS][JAW_MAX_VIA + 2];
   jaw_ligament_params lig_params[JAW_MAX_LIGAMENTS];
-  jaw_v3 landmark_local[3];         /* incisal, left and right condyle (the centre of mass when
-                                       absent), body frame */
   jaw_v3 load_local[JAW_MAX_LOADS]; /* application points of the loads, body frame */
-  int stiff_muscles;                /* a stateful muscle model with a stiff series element */
-  jaw_program *program;             /* the activation program (the model's channels) */
+  /* ligament i's path (origin, via points, insertion) is the lig_np[i] points from
+   * lig_point[lig_first[i]], the ligaments one after another */
+  int lig_np[JAW_MAX_LIGAMENTS], lig_first[JAW_MAX_LIGAMENTS];
+  jaw_path_point lig_point[JAW_MAX_LIGAMENTS * (JAW_MAX_VIA + 2)];
+  /* ---- the rest ---- */
+  jaw_path_point via[JAW_MAX_MUSCLES][JAW_MAX_VIA];
+  jaw_v3 landmark_local[3]; /* incisal, left and right condyle (the centre of mass when
+                               absent), body frame */
+  int stiff_muscles;        /* a stateful muscle model with a stiff series element */
 } jaw_model_dynamics;
 
 /* Build from a compiled model (its frame, fibres, ligaments, groups and inputs ready).

@@ -16,6 +16,7 @@
 
 #include "core/clock.h"
 #include "core/mat3.h"
+#include "core/page_alloc.h"
 #include "physics/sim_internal.h"
 
 /* Runaway guard: angular speed counts as the speed of a point this far (mm)
@@ -71,13 +72,7 @@ void jaw_sim_destroy(jaw_sim *s) {
   free(s->rows);
   free(s->warm);
   free(s->fibre_state);
-  free(s->excitation);
-  free(s->override_exc);
-  free(s->override_mode);
-  free(s->activation);
-  free(s->decay_act);
-  free(s->decay_deact);
-  free(s->muscle_probe);
+  free(s->muscle_mem);
   free(s->timings);
   free(s->initial);
   free(s);
@@ -308,7 +303,8 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   if (!model || model->dynamic_body < 0)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
                          "simulation: model has no dynamic body");
-  jaw_sim *s = calloc(1, sizeof(*s));
+  /* page-aligned: the applied-force stage's fields open the struct (sim_internal.h) */
+  jaw_sim *s = jaw_page_calloc(sizeof(*s));
   if (!s)
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                          "simulation: out of memory");
@@ -320,10 +316,10 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   if (s->def.substeps < 0 ||
       (!s->def.use_model_solver && s->def.solver != JAW_CONTACT_SOLVER_IMPLICIT &&
        s->def.solver != JAW_CONTACT_SOLVER_BULLET)) {
+    const int substeps = s->def.substeps, solver = (int)s->def.solver;
     jaw_sim_destroy(s);
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
-                         "simulation: invalid options (substeps %d, solver %d)", s->def.substeps,
-                         (int)s->def.solver);
+                         "simulation: invalid options (substeps %d, solver %d)", substeps, solver);
   }
   s->substeps = s->def.substeps > 0 ? s->def.substeps : ss->substeps;
   s->h = ss->step_s / s->substeps;
@@ -382,17 +378,25 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
   s->nm = model->def.num_muscles;
   s->nf = model->num_fibres;
   s->nl = model->def.num_ligaments;
+  s->num_loads = model->def.num_loads < JAW_MAX_LOADS ? model->def.num_loads : JAW_MAX_LOADS;
+  s->dy = model->dynamics;
   s->fibre_state = calloc((size_t)(s->nf ? s->nf : 1), sizeof(jaw_hill_state));
-  s->excitation = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
-  s->override_exc = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
-  s->override_mode = calloc((size_t)(s->nm ? s->nm : 1), sizeof(jaw_excitation_mode));
-  s->activation = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
-  s->decay_act = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
-  s->decay_deact = calloc((size_t)(s->nm ? s->nm : 1), sizeof(double));
-  s->muscle_probe = calloc((size_t)(s->nm ? s->nm : 1), sizeof(jaw_muscle_probe));
-  if (!s->contact || !s->rows || !s->warm || !s->fibre_state || !s->excitation ||
-      !s->override_exc || !s->override_mode || !s->activation || !s->decay_act || !s->decay_deact ||
-      !s->muscle_probe) {
+  /* the per-muscle arrays in one block, those of every substep first */
+  {
+    size_t nm = (size_t)(s->nm ? s->nm : 1);
+    size_t bytes = nm * (8 * sizeof(double) + sizeof(jaw_excitation_mode));
+    char *mem = s->muscle_mem = calloc(1, bytes);
+    if (mem) {
+      s->activation = (double *)mem;
+      s->excitation = s->activation + nm;
+      s->decay_act = s->excitation + nm;
+      s->decay_deact = s->decay_act + nm;
+      s->override_exc = s->decay_deact + nm;
+      s->muscle_sums = (double(*)[3])(s->override_exc + nm);
+      s->override_mode = (jaw_excitation_mode *)(s->muscle_sums + nm);
+    }
+  }
+  if (!s->contact || !s->rows || !s->warm || !s->fibre_state || !s->muscle_mem) {
     jaw_sim_destroy(s);
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                          "simulation: out of memory");
@@ -517,7 +521,7 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
     if (fc > largest) largest = fc;
   }
   for (int m = 0; m < s->nm; ++m)
-    if (s->muscle_probe[m].force_N > largest) largest = s->muscle_probe[m].force_N;
+    if (s->muscle_sums[m][2] > largest) largest = s->muscle_sums[m][2];
   for (int i = 0; i < s->nl; ++i) /* ligament tensions are applied forces too */
     if (s->lig_probe[i].tension_N > largest) largest = s->lig_probe[i].tension_N;
   for (int i = 0; i < s->boluses.n; ++i) /* so are food bolus forces */
@@ -541,8 +545,14 @@ void jaw_sim_get_state(const jaw_sim *s, jaw_sim_state *out) {
 }
 
 int jaw_sim_get_muscles(const jaw_sim *s, jaw_muscle_probe *out, int cap) {
-  for (int m = 0; out && m < s->nm && m < cap; ++m)
-    out[m] = s->muscle_probe[m];
+  for (int m = 0; out && m < s->nm && m < cap; ++m) {
+    int n = s->dy->fibre_n[m] > 0 ? s->dy->fibre_n[m] : 1;
+    out[m].excitation = s->excitation[m];
+    out[m].activation = s->activation[m];
+    out[m].length_mm = s->muscle_sums[m][0] / n; /* the fibres' means */
+    out[m].speed_mm_s = s->muscle_sums[m][1] / n;
+    out[m].force_N = s->muscle_sums[m][2];
+  }
   return s->nm;
 }
 
@@ -668,7 +678,7 @@ void jaw_sim_get_external_force(const jaw_sim *s, double force_N[3]) {
 }
 
 int jaw_sim_get_loads(const jaw_sim *s, jaw_load_probe *out, int cap) {
-  int n = s->model->def.num_loads < JAW_MAX_LOADS ? s->model->def.num_loads : JAW_MAX_LOADS;
+  int n = s->num_loads;
   for (int k = 0; out && k < n && k < cap; ++k)
     jaw_v3_store(jaw_v3_scale(s->load_mN[k], JAW_N_PER_MN), out[k].force_N);
   return n;

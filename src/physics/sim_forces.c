@@ -105,11 +105,12 @@ static double path_measure(const body_pose *bp, int np, const jaw_path_point *q,
 }
 
 /* Muscles m0 .. m1 - 1, all in the batch, their fibres evaluated together (fibre_batch.h):
- * each run's pulls join the wrench and the reaction as one sum, and the probes' sums start
- * from zero. PECK fibres have no state to advance. */
+ * each run's pulls join the wrench and the reaction as one sum, and the muscles' sums of
+ * fibre lengths, speeds and forces (probe) start from zero. PECK fibres have no state to advance.
+ */
 static void batched_muscles(jaw_sim *s, int m0, int m1, int apply, const body_pose *bp,
                             jaw_v3 *reaction, double (*probe)[3]) {
-  const jaw_model_dynamics *dy = s->model->dynamics;
+  const jaw_model_dynamics *dy = s->dy;
   jaw_fibre_batch_pose x;
   memcpy(x.R, bp->R, sizeof(x.R));
   jaw_v3_store(bp->p, x.p);
@@ -130,22 +131,10 @@ static void batched_muscles(jaw_sim *s, int m0, int m1, int apply, const body_po
   *reaction = jaw_v3_load(sums.reaction);
 }
 
-/* Muscle m's probe from its fibres' summed lengths (mm), speeds (mm/s) and forces (N). */
-static void muscle_probe(jaw_sim *s, int m, double len, double spd, double force) {
-  int n = s->model->fibre_start[m + 1] - s->model->fibre_start[m];
-  n = n > 0 ? n : 1;
-  jaw_muscle_probe *mp = &s->muscle_probe[m];
-  mp->excitation = s->excitation[m];
-  mp->activation = s->activation[m];
-  mp->length_mm = len / n;
-  mp->speed_mm_s = spd / n;
-  mp->force_N = force;
-}
-
 /* Muscle m fibre by fibre (via points, or a model other than PECK): states advance when
- * `apply`; the pulls join the wrench and the reaction; the probe is refreshed. */
+ * `apply`; the pulls join the wrench and the reaction; its sums are stored. */
 static void general_muscle(jaw_sim *s, int m, int apply, const body_pose *bp, jaw_v3 *reaction) {
-  const jaw_model_dynamics *dy = s->model->dynamics;
+  const jaw_model_dynamics *dy = s->dy;
   int f0 = s->model->fibre_start[m], f1 = s->model->fibre_start[m + 1], nv = dy->via_n[m];
   double len = 0, spd = 0, force = 0;
   for (int f = f0; f < f1; ++f) {
@@ -179,7 +168,9 @@ static void general_muscle(jaw_sim *s, int m, int apply, const body_pose *bp, ja
     else
       path_pull(s, np, D, R, U, F, apply, reaction);
   }
-  muscle_probe(s, m, len, spd, force);
+  s->muscle_sums[m][0] = len;
+  s->muscle_sums[m][1] = spd;
+  s->muscle_sums[m][2] = force;
 }
 
 /* Muscle states and forces at the current time and pose. When `apply` (the
@@ -187,8 +178,7 @@ static void general_muscle(jaw_sim *s, int m, int apply, const body_pose *bp, ja
  * and the forces act on the bodies; otherwise only the probes are refreshed
  * from the current states. */
 void jaw_sim_muscles(jaw_sim *s, int apply) {
-  const jaw_model *model = s->model;
-  const jaw_model_dynamics *dy = model->dynamics;
+  const jaw_model_dynamics *dy = s->dy;
   /* 1. excitations at the start of the substep */
   if (s->program)
     jaw_program_eval(s->program, s->t, s->excitation);
@@ -219,10 +209,8 @@ void jaw_sim_muscles(jaw_sim *s, int apply) {
     int m1 = m + 1;
     while (m1 < s->nm && dy->batch_start[m1] >= 0)
       ++m1;
-    double sums[JAW_MAX_MUSCLES][3];
-    batched_muscles(s, m, m1, apply, bp, &reaction, sums);
-    for (; m < m1; ++m)
-      muscle_probe(s, m, sums[m][0], sums[m][1], sums[m][2]);
+    batched_muscles(s, m, m1, apply, bp, &reaction, s->muscle_sums);
+    m = m1;
   }
   s->skull_reaction_mN = reaction;
 }
@@ -233,12 +221,12 @@ void jaw_sim_muscles(jaw_sim *s, int apply) {
  * forces act on the mandible when `apply` (the pre-tick), the reactions are
  * added to the skull reaction, and the probes are refreshed. */
 void jaw_sim_ligaments(jaw_sim *s, int apply) {
-  const jaw_model_dynamics *dy = s->model->dynamics;
+  const jaw_model_dynamics *dy = s->dy;
   const body_pose pose = jaw_sim_force_pose(s), *bp = &pose;
   for (int i = 0; i < s->nl; ++i) {
     const jaw_ligament_params *lp = &dy->lig_params[i];
     double v, L, F;
-    const jaw_path_point *q = dy->lig[i];
+    const jaw_path_point *q = &dy->lig_point[dy->lig_first[i]];
     if (dy->lig_np[i] == 2) {
       jaw_v3 R[2], U;
       L = straight_measure(bp, q[0], q[1], R, &U, &v);
@@ -254,14 +242,15 @@ void jaw_sim_ligaments(jaw_sim *s, int apply) {
     jaw_ligament_probe *pr = &s->lig_probe[i];
     pr->length_mm = L;
     pr->speed_mm_s = v;
-    pr->strain = jaw_ligament_strain(lp, L);
-    pr->tension_N = F;
+    pr->tension_N = F; /* the strain, a function of the length, when read */
   }
 }
 
 int jaw_sim_get_ligaments(const jaw_sim *s, jaw_ligament_probe *out, int cap) {
-  for (int i = 0; out && i < s->nl && i < cap; ++i)
+  for (int i = 0; out && i < s->nl && i < cap; ++i) {
     out[i] = s->lig_probe[i];
+    out[i].strain = jaw_ligament_strain(&s->dy->lig_params[i], out[i].length_mm);
+  }
   return s->nl;
 }
 
@@ -269,8 +258,8 @@ int jaw_sim_get_ligaments(const jaw_sim *s, jaw_ligament_probe *out, int cap) {
  * then the API force): applied to the mandible when `apply`, the equal and
  * opposite force added to the skull reaction. Run last in the pre-tick. */
 void jaw_sim_loads(jaw_sim *s, int apply) {
-  const jaw_model_def *d = &s->model->def;
-  int n = d->num_loads < JAW_MAX_LOADS ? d->num_loads : JAW_MAX_LOADS;
+  const jaw_model_def *d = &s->model->def; /* read only when there are loads */
+  const int n = s->num_loads;
   const body_pose pose = jaw_sim_force_pose(s), *bp = &pose;
   jaw_v3 total = {0, 0, 0};
   s->load_mN[n] = total; /* the API force's slot, while it is unset */
@@ -281,9 +270,8 @@ void jaw_sim_loads(jaw_sim *s, int apply) {
                                                      (const double(*)[2])d->loads[k].keys, s->t));
     f = jaw_v3_scale(f, JAW_MN_PER_N);
     if (apply)
-      jaw_wrench_add(
-          &s->wrench, f,
-          jaw_mat3_apply(bp->R, k < n ? s->model->dynamics->load_local[k] : s->api_local));
+      jaw_wrench_add(&s->wrench, f,
+                     jaw_mat3_apply(bp->R, k < n ? s->dy->load_local[k] : s->api_local));
     s->load_mN[k] = f;
     total = jaw_v3_add(total, f);
   }

@@ -33,47 +33,59 @@ typedef struct sim_tmj_law {
 } sim_tmj_law;
 
 struct jaw_sim {
+  /* ---- what the applied-force stage reads and writes every substep, together at the start
+   * of a page-aligned allocation: that stage runs right after contact detection has walked
+   * the meshes, and each further page it touches costs a TLB miss (jaw_sim_create) ---- */
   const jaw_model *model;
-  jaw_sim_def def;
-  const jaw_contact_data *contacts; /* the model's */
+  const jaw_model_dynamics *dy; /* model->dynamics */
+  const jaw_program *program;   /* the model's, or NULL (use_program = 0) */
   jaw_world *world;
-  const jaw_program *program; /* the model's, or NULL (use_program = 0) */
   int nm, nf, nl;
-  jaw_hill_state *fibre_state; /* per fibre */
+  int num_loads; /* the model's loads, at most JAW_MAX_LOADS */
+  /* per muscle, in one allocation (muscle_mem): */
   double *excitation, *activation;
-  /* per muscle: activation's decay over one substep toward a higher and a lower excitation
+  /* activation's decay over one substep toward a higher and a lower excitation
    * (jaw_activation_decay of s->h and the muscle's time constants) */
   double *decay_act, *decay_deact;
-  /* jaw_sim_set_excitation: per muscle how its override combines with the program, and the
-   * override's value (REPLACE: already clamped to [0, 1]) */
+  /* jaw_sim_set_excitation: how the override combines with the program, and the override's
+   * value (REPLACE: already clamped to [0, 1]) */
   jaw_excitation_mode *override_mode;
   double *override_exc;
-  jaw_muscle_probe *muscle_probe;
-  double t;     /* simulated time, s */
-  double h;     /* substep, s */
-  int substeps; /* per output step */
+  /* the fibres' summed lengths (mm), speeds (mm/s) and forces (N) at the last substep;
+   * jaw_sim_get_muscles makes the probes of them */
+  double (*muscle_sums)[3];
+  void *muscle_mem;
+  jaw_hill_state *fibre_state; /* per fibre */
+  double t;                    /* simulated time, s */
+  double h;                    /* substep, s */
+  jaw_body_pose pose;          /* read once at the start of the substep */
+  jaw_wrench wrench;           /* applied forces and gravity of the substep */
+  jaw_v3 skull_reaction_mN;
+  jaw_v3 applied_mN; /* sum of the applied forces (gravity excluded) */
+  double mass_kg;    /* of the dynamic body, as the integrator uses it */
+  double gravity[3]; /* mm/s^2 */
+  /* external loads: points body-local (principal frame) */
+  jaw_v3 api_local, api_force_N;     /* jaw_sim_set_external_force */
+  int api_load;                      /* 1 while that force is set */
+  jaw_v3 ext_force_mN;               /* total external force at the last substep */
+  jaw_v3 load_mN[JAW_MAX_LOADS + 1]; /* each load (then the API force) at the last substep */
+  jaw_ligament_probe lig_probe[JAW_MAX_LIGAMENTS];
+  jaw_sim_boluses boluses;
+  double detect_s, solve_s, forces_s; /* wall seconds of the last substep's stages */
+
+  /* ---- the rest ---- */
+  jaw_sim_def def;
+  const jaw_contact_data *contacts; /* the model's */
+  int substeps;                     /* per output step */
   long substeps_done;
   jaw_sim_timing *timings; /* per substep, with record_timing */
   long timings_cap, timings_n;
   void *initial;       /* the state right after create (jaw_sim_save), for jaw_sim_reset */
   size_t initial_size; /* bytes */
   int failed;
-  jaw_v3 skull_reaction_mN;
   int warned_unconverged; /* the implicit contact solve hit its iteration limit once */
-  double mass_kg;         /* of the dynamic body, as the integrator uses it */
-  double gravity[3];      /* mm/s^2 */
-  jaw_warnings warnings;
-  jaw_ligament_probe lig_probe[JAW_MAX_LIGAMENTS];
-  jaw_sim_boluses boluses;
-  /* external loads: points body-local (principal frame) */
-  jaw_v3 api_local, api_force_N;     /* jaw_sim_set_external_force */
-  int api_load;                      /* 1 while that force is set */
-  jaw_v3 ext_force_mN;               /* total external force at the last substep */
-  jaw_v3 load_mN[JAW_MAX_LOADS + 1]; /* each load (then the API force) at the last substep */
 
-  /* ---- the substep pipeline ---- */
-  jaw_body_pose pose; /* read once at the start of the substep */
-  jaw_wrench wrench;  /* applied forces and gravity of the substep */
+  /* ---- the contact stages ---- */
   jaw_contact_cull cull;
   jaw_contact *contact; /* this substep's contacts: mesh patches, then joint constraints */
   int num_contacts, contact_cap;
@@ -95,8 +107,7 @@ struct jaw_sim {
   jaw_v3 region_force[JAW_MAX_REGIONS];
   jaw_v3 tmj_force[2];
   int tmj_active[2];
-  jaw_v3 applied_mN;                  /* sum of the applied forces (gravity excluded) */
-  double detect_s, solve_s, forces_s; /* wall seconds of the last substep's stages */
+  jaw_warnings warnings;
 };
 
 /* The substep's pose (s->pose) as the applied-force stages read it. */

@@ -48,7 +48,7 @@ static int state_regions(jaw_sim *s, region *r) {
   ARRAY(s->override_mode, s->nm);
   ARRAY(s->override_exc, s->nm);
   ARRAY(s->activation, s->nm);
-  ARRAY(s->muscle_probe, s->nm);
+  ARRAY(s->muscle_sums, s->nm);
   ARRAY(s->fibre_state, s->nf);
   FIELD(lig_probe);
   for (int i = 0; i < s->boluses.n; ++i) {
