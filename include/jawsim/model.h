@@ -49,6 +49,7 @@ extern "C" {
 #define JAW_MAX_STRENGTH 64         /* strength entries of a model */
 #define JAW_MAX_BOLUSES 4
 #define JAW_MAX_LOADS 16
+#define JAW_DEFAULT_MAX_SUBSTEPS 100000000 /* jaw_sim_settings.max_substeps by default */
 #define JAW_MAX_LOAD_KEYS 32
 
 /* ---- bodies and meshes ---- */
@@ -499,9 +500,13 @@ typedef struct jaw_sim_settings {
   double duration_s;       /* simulated time (default 1) */
   double gravity_mm_s2[3]; /* default (0, 0, -9810) */
   double max_speed_mm_s;   /* runaway guard: faster stops the run (default 5000) */
+  /* most substeps a run may take (duration_s / step_s x substeps; default 100,000,000): a
+   * larger run is refused at validation, naming the keys */
+  int max_substeps;
 } jaw_sim_settings;
 
-/* 1 ms output steps, 2 substeps, 1 s, gravity (0, 0, -9810) mm/s^2, runaway guard 5000 mm/s. */
+/* 1 ms output steps, 2 substeps, 1 s, gravity (0, 0, -9810) mm/s^2, runaway guard 5000 mm/s,
+ * at most 100,000,000 substeps. */
 jaw_sim_settings jaw_sim_settings_default(void);
 
 /* ---- the whole description ---- */

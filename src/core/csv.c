@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/file_open.h"
+
 /* Trim spaces and tabs in place; returns the start. */
 static char *csv_trim(char *s) {
   while (*s == ' ' || *s == '\t')
@@ -211,11 +213,10 @@ jaw_status jaw_csv_read(const char *path, const char *const *columns, int num_co
   if (columns && num_columns < 1)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
                          "CSV: no columns requested");
-  FILE *f = fopen(path, "rb");
-  if (!f)
-    return jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
-                         "cannot read CSV file '%s': %s", path, strerror(errno));
-  jaw_status st = csv_parse(path, f, columns, num_columns, t, err);
+  FILE *f = NULL;
+  jaw_status st = jaw_file_open(path, "CSV file", JAW_FILE_MAX_CSV_BYTES, &f, NULL, err);
+  if (st != JAW_STATUS_OK) return st;
+  st = csv_parse(path, f, columns, num_columns, t, err);
   fclose(f);
   if (st != JAW_STATUS_OK) jaw_csv_free(t);
   return st;

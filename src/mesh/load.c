@@ -11,7 +11,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "core/file_open.h"
 #include "jawsim/mesh.h"
+#include "mesh/mesh_gate.h"
 #include "mesh/mesh_internal.h"
 
 /* Defaults: mm, 1e-6 mm weld tolerance, repair on, label = path. */
@@ -143,31 +145,6 @@ static long scene_find_nonfinite(const struct aiScene *s, double xyz[3]) {
     base += am->mNumVertices;
   }
   return -1;
-}
-
-/* Check that the file exists, is a regular readable file and is not empty. */
-static jaw_status check_file(const char *path, jaw_error *err) {
-  struct stat st;
-  if (stat(path, &st) != 0)
-    return jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
-                         "cannot open mesh file '%s': %s", path, strerror(errno));
-  if (S_ISDIR(st.st_mode))
-    return jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
-                         "cannot read mesh file '%s': it is a directory", path);
-  FILE *f = fopen(path, "rb");
-  if (!f)
-    return jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
-                         "cannot read mesh file '%s': %s", path, strerror(errno));
-  int ch = fgetc(f);
-  int rd_err = ferror(f);
-  fclose(f);
-  if (rd_err)
-    return jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
-                         "cannot read mesh file '%s'", path);
-  if (ch == EOF)
-    return jaw_error_set(err, JAW_STATUS_ERR_MESH, path, -1, -1, NULL, -1,
-                         "mesh file '%s' is empty (0 bytes, no triangles)", path);
-  return JAW_STATUS_OK;
 }
 
 /* Import with assimp: triangulate, strip normals/UVs/colours so vertices join
@@ -337,7 +314,7 @@ jaw_status jaw_mesh_load(const char *path, const jaw_mesh_load_def *def, jaw_mes
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
                          "%s: weld tolerance must be finite and >= 0 mm, got %g", label,
                          d.weld_tolerance_mm);
-  jaw_status st = check_file(path, err);
+  jaw_status st = jaw_mesh_gate(path, JAW_FILE_MAX_MESH_BYTES, JAW_MESH_MAX_TRIANGLES, err);
   if (st != JAW_STATUS_OK) return st;
   const struct aiScene *s = import_scene(path, label, &st, err);
   if (!s) return st;

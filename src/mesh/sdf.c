@@ -127,12 +127,30 @@ jaw_status jaw_sdf_build(const jaw_mesh *m, double cell, double band, jaw_sdf **
   if (!m || m->num_triangles == 0)
     return jaw_error_set(err, JAW_STATUS_ERR_MESH, NULL, -1, -1, NULL, -1,
                          "distance grid: empty mesh");
-  if (!(cell > 0) || !(band >= 2 * cell))
-    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
-                         "distance grid: cell %g mm and band %g mm (band must be >= 2 cells)", cell,
-                         band);
+  if (!(cell > 0) || !isfinite(cell) || !isfinite(band) || !(band >= 2 * cell))
+    return jaw_error_set(
+        err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+        "distance grid: cell %g mm and band %g mm (both finite, the band at least 2 "
+        "cells; from grid_cell_mm, max_penetration_mm and margin_mm)",
+        cell, band);
   double lo[3], hi[3];
   jaw_mesh_bounds(m, lo, hi);
+  /* the node counts in double first: a huge cell, band or mesh extent must not overflow the
+   * int dimensions (or their product) before the size check */
+  double dimf[3], nodes = 1;
+  for (int k = 0; k < 3; ++k) {
+    dimf[k] = ceil((hi[k] - lo[k] + 2 * (band + cell)) / cell) + 1;
+    nodes *= dimf[k];
+  }
+  if (!isfinite(nodes) || !(nodes <= JAW_SDF_MAX_NODES) || !isfinite(lo[0] + lo[1] + lo[2]) ||
+      !isfinite(hi[0] + hi[1] + hi[2]))
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "distance grid of %.3g x %.3g x %.3g nodes (cell %g mm, band %g mm, mesh "
+                         "extent %.3g x %.3g x %.3g mm) exceeds the limit of %.0f nodes: use a "
+                         "larger grid_cell_mm, a smaller max_penetration_mm or margin_mm, or check "
+                         "the mesh's units",
+                         dimf[0], dimf[1], dimf[2], cell, band, hi[0] - lo[0], hi[1] - lo[1],
+                         hi[2] - lo[2], (double)JAW_SDF_MAX_NODES);
   jaw_sdf *s = calloc(1, sizeof(*s));
   if (!s)
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
@@ -142,18 +160,11 @@ jaw_status jaw_sdf_build(const jaw_mesh *m, double cell, double band, jaw_sdf **
   int dims[3];
   for (int k = 0; k < 3; ++k) {
     s->origin[k] = lo[k] - band - cell;
-    dims[k] = (int)ceil((hi[k] - lo[k] + 2 * (band + cell)) / cell) + 1;
+    dims[k] = (int)dimf[k]; /* <= JAW_SDF_MAX_NODES: fits */
   }
   s->nx = dims[0];
   s->ny = dims[1];
   s->nz = dims[2];
-  double nodes = (double)s->nx * s->ny * s->nz;
-  if (nodes > 6e8) {
-    jaw_sdf_destroy(s);
-    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
-                         "distance grid of %.0f nodes is too large: use a larger grid_cell_mm",
-                         nodes);
-  }
   size_t N = (size_t)nodes;
   s->d = malloc(sizeof(float) * N);
   int *tri = malloc(sizeof(int) * N);

@@ -14,9 +14,14 @@ typedef struct jaw_sdf {
   float *d;         /* nx*ny*nz signed distances, x fastest */
 } jaw_sdf;
 
+/* Largest grid jaw_sdf_build makes, in nodes (about 14 bytes each while it builds). */
+#define JAW_SDF_MAX_NODES 600000000.0
+
 /* Build a grid over the mesh bounds padded by `band_mm`. Exact
  * point-triangle distances within the band (sign from angle-weighted
- * pseudo-normals), sign-only (+-band) beyond it by flood fill from outside. */
+ * pseudo-normals), sign-only (+-band) beyond it by flood fill from outside. Errors: a cell
+ * or band that is not positive and finite, a mesh with non-finite bounds, or more than
+ * JAW_SDF_MAX_NODES nodes (JAW_STATUS_ERR_INVALID, before anything is allocated). */
 jaw_status jaw_sdf_build(const jaw_mesh *m, double cell_mm, double band_mm, jaw_sdf **out,
                          jaw_error *err);
 void jaw_sdf_destroy(jaw_sdf *s);

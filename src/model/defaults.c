@@ -104,7 +104,7 @@ jaw_strength_def jaw_strength_def_default(void) { return (jaw_strength_def){.fac
 /* No force at the model origin, constant scale 1 (no keyframes). */
 jaw_load_def jaw_load_def_default(void) { return (jaw_load_def){0}; }
 
-/* 1 ms output steps, 2 substeps, 1 s, gravity along -z, 5 m/s runaway guard. */
+/* 1 ms output steps, 2 substeps, 1 s, gravity along -z, 5 m/s runaway guard, 1e8 substeps. */
 jaw_sim_settings jaw_sim_settings_default(void) {
   jaw_sim_settings s;
   memset(&s, 0, sizeof(s));
@@ -115,6 +115,7 @@ jaw_sim_settings jaw_sim_settings_default(void) {
   s.gravity_mm_s2[1] = 0.0;
   s.gravity_mm_s2[2] = -9810.0;
   s.max_speed_mm_s = 5000.0;
+  s.max_substeps = JAW_DEFAULT_MAX_SUBSTEPS;
   return s;
 }
 

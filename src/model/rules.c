@@ -137,6 +137,7 @@ static const jaw_rule simulation[] = {
     {SAME(jaw_sim_settings, substeps), INTEGER_MIN(1)},
     {SAME(jaw_sim_settings, duration_s), POS},
     {SAME(jaw_sim_settings, max_speed_mm_s), POS},
+    {SAME(jaw_sim_settings, max_substeps), INTEGER_MIN(1)},
 };
 const jaw_rule_set jaw_rules_simulation = RULES("simulation", "simulation", NULL, NULL, simulation);
 

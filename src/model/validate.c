@@ -336,6 +336,18 @@ static jaw_status check_settings(const jaw_model_def *def, jaw_error *err) {
   for (int a = 0; a < 3; ++a)
     if (!isfinite(s->gravity_mm_s2[a]))
       return bad(def, err, "simulation.gravity_mm_s2", -1, "simulation: gravity must be finite");
+  /* the run's length in steps and substeps, in double: no overflow before the checks */
+  double steps = floor(s->duration_s / s->step_s + 0.5);
+  if (!(steps >= 1))
+    return bad(def, err, "simulation.duration_s", -1,
+               "simulation: duration_s %g with step_s %g makes no output step (duration_s must be "
+               "at least half a step)",
+               s->duration_s, s->step_s);
+  if (!(steps * s->substeps <= s->max_substeps))
+    return bad(def, err, "simulation.duration_s", -1,
+               "simulation: duration_s %g / step_s %g x substeps %d = %.3g substeps, more than "
+               "max_substeps %d (raise it to run this long)",
+               s->duration_s, s->step_s, s->substeps, steps * s->substeps, s->max_substeps);
   if ((st = jaw_rules_validate(def, &jaw_rules_contact, NULL, &def->contact, -1, -1, NULL, err)) ||
       (st = jaw_rules_validate(def, &jaw_rules_contact_def, NULL, def, -1, -1, NULL, err)))
     return st;

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/file_open.h"
 #include "model/model_internal.h"
 #include "model/yaml_attach.h"
 #include "model/yaml_doc.h"
@@ -187,9 +188,16 @@ static void load_file(jaw_yctx *c, const char *path, jaw_yloc from) {
   const char *what = from.file >= 0 ? "included file" : "model file";
   char real[PATH_MAX];
   FILE *f = NULL;
-  if (!realpath(path, real) || !(f = fopen(real, "rb"))) {
+  if (!realpath(path, real)) {
     jaw_y_report(c, JAW_STATUS_ERR_IO, at, from.file >= 0 ? "include" : NULL,
                  "cannot open %s '%s': %s", what, path, strerror(errno));
+    c->fatal = 1;
+    return;
+  }
+  jaw_error ferr;
+  jaw_error_clear(&ferr);
+  if (jaw_file_open(path, what, JAW_FILE_MAX_YAML_BYTES, &f, NULL, &ferr) != JAW_STATUS_OK) {
+    jaw_y_report(c, JAW_STATUS_ERR_IO, at, from.file >= 0 ? "include" : NULL, "%s", ferr.message);
     c->fatal = 1;
     return;
   }

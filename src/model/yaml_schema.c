@@ -7,8 +7,8 @@
 
 #include "model/yaml_schema.h"
 
-static const char *const sim_keys[] = {"step_s",        "substeps",       "duration_s",
-                                       "gravity_mm_s2", "max_speed_mm_s", NULL};
+static const char *const sim_keys[] = {
+    "step_s", "substeps", "duration_s", "gravity_mm_s2", "max_speed_mm_s", "max_substeps", NULL};
 
 /* Check x read from node v (shown as `key`) against rule r of rs: its range,
  * then its bound in base; 1 if it passes. */
