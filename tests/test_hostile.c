@@ -2,8 +2,10 @@
  * and runs too large to represent. Each must end at once with a located error, never a
  * crash or a hang (ctest's timeout would catch a hang). The broken meshes are made here from
  * the shipped ones, byte for byte the cases that crashed or hung assimp. */
+#include <dirent.h>
 #include <math.h>
 #include <setjmp.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -11,6 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cmocka.h>
@@ -19,6 +23,7 @@
 #include "jawsim/jawsim.h"
 #include "mesh/sdf.h"
 #include "model/model_internal.h"
+#include "model/yaml_doc.h"
 
 static char g_dir[256];
 
@@ -263,6 +268,244 @@ static void test_run_length(void **state) {
   jaw_model_def_destroy(def);
 }
 
+/* Writes `text` to g_dir/name and loads it as a model; returns the status, err and problems
+ * filled. */
+static jaw_status load_text(const char *name, const char *text, jaw_error *err,
+                            jaw_warnings *problems) {
+  write_bytes(at(name), text, strlen(text));
+  jaw_model_def *def = NULL;
+  assert_int_equal(jaw_model_def_create(&def, err), JAW_STATUS_OK);
+  jaw_error_clear(err);
+  memset(problems, 0, sizeof(*problems));
+  jaw_status st = jaw_model_def_load(at(name), def, problems, err);
+  jaw_model_def_destroy(def);
+  return st;
+}
+
+/* Merge keys through repeated aliases are flattened once each (16 levels of
+ * '<<: [*a, *a, *a]' grew to 24 GB); deep nests and alias floods stop at their place. */
+static void test_yaml_budgets(void **state) {
+  (void)state;
+  static char text[400000];
+  jaw_error err;
+  jaw_warnings *probs = malloc(sizeof(*probs));
+  assert_non_null(probs);
+  size_t n = (size_t)sprintf(text, "templates:\n  a0: &a0 {step_s: 0.001, bogus: 1}\n");
+  for (int i = 1; i <= 15; ++i)
+    n += (size_t)sprintf(text + n, "  a%d: &a%d\n    <<: [*a%d, *a%d, *a%d]\n", i, i, i - 1, i - 1,
+                         i - 1);
+  sprintf(text + n, "simulation:\n  <<: *a15\n");
+  assert_int_not_equal(load_text("merge.yaml", text, &err, probs), JAW_STATUS_OK);
+  int bogus = 0;
+  for (int i = 0; i < probs->count; ++i)
+    bogus += strstr(probs->msg[i], "unknown key 'bogus'") != NULL;
+  assert_int_equal(bogus, 1); /* reported once, not 3^15 times */
+  assert_int_equal(probs->dropped, 0);
+  /* one level more: the merge depth limit */
+  n = (size_t)sprintf(text, "templates:\n  a0: &a0 {step_s: 0.001}\n");
+  for (int i = 1; i <= 17; ++i)
+    n += (size_t)sprintf(text + n, "  a%d: &a%d\n    <<: [*a%d, *a%d, *a%d]\n", i, i, i - 1, i - 1,
+                         i - 1);
+  sprintf(text + n, "simulation:\n  <<: *a17\n");
+  assert_int_equal(load_text("merge17.yaml", text, &err, probs), JAW_STATUS_ERR_INVALID);
+  assert_non_null(strstr(err.message, "merge keys nested deeper"));
+  /* 100,000 nested lists (200 KB) */
+  n = (size_t)sprintf(text, "x: ");
+  for (int i = 0; i < 100000; ++i)
+    text[n++] = '[';
+  for (int i = 0; i < 100000; ++i)
+    text[n++] = ']';
+  text[n++] = '\n';
+  text[n] = 0;
+  assert_int_equal(load_text("nest.yaml", text, &err, probs), JAW_STATUS_ERR_INVALID);
+  assert_non_null(strstr(err.message, "nested deeper than 64 levels"));
+  assert_int_equal(err.line, 1);
+  assert_int_equal(err.column, 67);
+  /* more aliases than a model needs */
+  n = (size_t)sprintf(text, "templates:\n  a: &a 1\n  b: [");
+  for (int i = 0; i <= JAW_Y_MAX_ALIASES; ++i)
+    n += (size_t)sprintf(text + n, "*a, ");
+  sprintf(text + n, "*a]\n");
+  assert_int_equal(load_text("alias.yaml", text, &err, probs), JAW_STATUS_ERR_INVALID);
+  assert_non_null(strstr(err.message, "aliases"));
+  free(probs);
+}
+
+/* Readers refuse what they cannot read, at its line and column: a hexadecimal or overflowing
+ * CSV field, a NUL inside a CSV line or a YAML string. */
+static void test_silent_readings(void **state) {
+  (void)state;
+  jaw_error err;
+  jaw_csv_table t;
+  const char *hex = "time_s,m\n0,0x1\n1,1\n";
+  write_bytes(at("hex.csv"), hex, strlen(hex));
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_csv_read(at("hex.csv"), NULL, 0, &t, &err), JAW_STATUS_ERR_FORMAT);
+  assert_int_equal(err.line, 2);
+  assert_int_equal(err.column, 2);
+  assert_non_null(strstr(err.message, "'0x1' is not a finite number"));
+  const char *big = "time_s,m\n0,1\n1,1e999\n";
+  write_bytes(at("big.csv"), big, strlen(big));
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_csv_read(at("big.csv"), NULL, 0, &t, &err), JAW_STATUS_ERR_FORMAT);
+  assert_int_equal(err.line, 3);
+  const char nul[] = "time_s,m\n0,1\n1,0.5\0garbage\n2,1\n";
+  write_bytes(at("nul.csv"), nul, sizeof(nul) - 1);
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_csv_read(at("nul.csv"), NULL, 0, &t, &err), JAW_STATUS_ERR_FORMAT);
+  assert_int_equal(err.line, 3);
+  assert_non_null(strstr(err.message, "NUL"));
+  jaw_warnings *probs = malloc(sizeof(*probs));
+  assert_non_null(probs);
+  assert_int_equal(load_text("nul.yaml", "name: \"ab\\0cd\"\n", &err, probs),
+                   JAW_STATUS_ERR_INVALID);
+  assert_non_null(strstr(err.message, "holds a NUL character"));
+  assert_int_equal(err.line, 1);
+  free(probs);
+}
+
+/* Names in g_dir/sub starting with '.' (temporary files), or -1 if it cannot be read. */
+static int hidden_files(const char *sub) {
+  DIR *d = opendir(at(sub));
+  if (!d) return -1;
+  int n = 0;
+  for (struct dirent *e; (e = readdir(d));)
+    n += e->d_name[0] == '.' && strcmp(e->d_name, ".") && strcmp(e->d_name, "..");
+  closedir(d);
+  return n;
+}
+
+/* The bytes of a file, or NULL. */
+static char *slurp(const char *path, size_t *n) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *d = malloc((size_t)len + 1);
+  *n = fread(d, 1, (size_t)len, f);
+  fclose(f);
+  return d;
+}
+
+/* SIGINT and SIGTERM during `jawsim run` stop it cleanly: exit status 128 + the signal, no
+ * temporary file left, the previous complete result untouched. */
+static void test_run_interrupted(void **state) {
+  (void)state;
+  char model[600];
+  snprintf(model, sizeof(model), "%s/examples/chew.yaml", JAW_SOURCE_DIR);
+  const char *out = at("out");
+  /* the previous result */
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execl(JAW_CLI_PATH, JAW_CLI_PATH, "run", model, "-o", out, (char *)NULL);
+    _exit(127);
+  }
+  int status = 0;
+  assert_int_equal(waitpid(pid, &status, 0), pid);
+  assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  char trace[700];
+  snprintf(trace, sizeof(trace), "%s/trace.csv", out);
+  size_t n0 = 0;
+  char *before = slurp(trace, &n0);
+  assert_non_null(before);
+  const int sigs[2] = {SIGINT, SIGTERM};
+  for (int k = 0; k < 2; ++k) {
+    pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+      freopen("/dev/null", "w", stdout);
+      freopen("/dev/null", "w", stderr);
+      execl(JAW_CLI_PATH, JAW_CLI_PATH, "run", model, "-o", out, (char *)NULL);
+      _exit(127);
+    }
+    /* signal once the run has opened its temporary files (the model compiled) */
+    const struct timespec tick = {0, 10000000}; /* 10 ms */
+    for (int i = 0; i < 6000 && hidden_files("out") <= 0; ++i)
+      nanosleep(&tick, NULL);
+    assert_true(hidden_files("out") > 0);
+    assert_int_equal(kill(pid, sigs[k]), 0);
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 128 + sigs[k]);
+    assert_int_equal(hidden_files("out"), 0);
+    size_t n1 = 0;
+    char *after = slurp(trace, &n1);
+    assert_non_null(after);
+    assert_true(n1 == n0 && memcmp(before, after, n0) == 0);
+    free(after);
+  }
+  free(before);
+}
+
+/* A mandible placed 0.5 mm up into the maxilla: the overlap at t = 0 is measured, warned
+ * about and counted as the run's deepest penetration; the model as shipped has none. */
+static void test_initial_overlap(void **state) {
+  (void)state;
+  char model[600];
+  snprintf(model, sizeof(model), "%s/examples/clench.yaml", JAW_SOURCE_DIR);
+  jaw_error err;
+  jaw_model_def *def = NULL;
+  assert_int_equal(jaw_model_def_create(&def, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_model_def_load(model, def, NULL, &err), JAW_STATUS_OK);
+  for (int up = 0; up < 2; ++up) {
+    if (up) { /* the lower teeth 0.5 mm higher, written as a mesh of their own */
+      jaw_mesh_ref_def *ref = NULL;
+      for (int b = 0; b < def->num_bodies; ++b)
+        for (int k = 0; k < def->bodies[b].num_meshes; ++k)
+          if (strcmp(def->bodies[b].meshes[k].name, "lower_teeth") == 0)
+            ref = &def->bodies[b].meshes[k];
+      assert_non_null(ref);
+      char src[1200];
+      if (ref->path[0] == '/')
+        snprintf(src, sizeof(src), "%s", ref->path);
+      else
+        snprintf(src, sizeof(src), "%s/%s", def->base_dir, ref->path);
+      jaw_mesh *m = NULL;
+      jaw_mesh_load_def ld = jaw_mesh_load_def_default();
+      jaw_error_clear(&err);
+      if (jaw_mesh_load(src, &ld, &m, NULL, NULL, &err) != JAW_STATUS_OK)
+        fail_msg("%s: %s", src, err.message);
+      for (int v = 0; v < m->num_vertices; ++v)
+        m->vertices[3 * v + 2] += 0.5;
+      assert_int_equal(jaw_mesh_write(m, at("lower_up.ply"), &err), JAW_STATUS_OK);
+      jaw_mesh_destroy(m);
+      snprintf(ref->path, sizeof(ref->path), "%s", at("lower_up.ply"));
+    }
+    jaw_model *mo = NULL;
+    jaw_error_clear(&err);
+    assert_int_equal(jaw_model_compile(def, &mo, &err), JAW_STATUS_OK);
+    jaw_sim *sim = NULL;
+    jaw_sim_def sd = jaw_sim_def_default();
+    assert_int_equal(jaw_sim_create(mo, &sd, &sim, &err), JAW_STATUS_OK);
+    int pair = -2;
+    double pen = jaw_sim_get_initial_penetration(sim, &pair);
+    jaw_warnings *w = malloc(sizeof(*w));
+    assert_non_null(w);
+    jaw_sim_get_warnings(sim, w);
+    int warned = 0;
+    for (int i = 0; i < w->count; ++i)
+      warned += strstr(w->msg[i], "already overlap by") != NULL;
+    printf("lower teeth %s: initial penetration %.3f mm (pair %d), warned %d\n",
+           up ? "0.5 mm up" : "as shipped", pen, pair, warned);
+    if (up) {
+      assert_true(pen > 0.4 && pen < 0.6);
+      assert_true(pair >= 0);
+      assert_int_equal(warned, 1);
+    } else {
+      assert_true(pen < JAW_SIM_INITIAL_OVERLAP_WARN_MM);
+      assert_int_equal(warned, 0);
+    }
+    free(w);
+    jaw_sim_destroy(sim);
+    jaw_model_destroy(mo);
+  }
+  jaw_model_def_destroy(def);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ply_misspelt_end_header),
@@ -272,6 +515,10 @@ int main(void) {
       cmocka_unit_test(test_not_regular_files),
       cmocka_unit_test(test_sdf_limits),
       cmocka_unit_test(test_run_length),
+      cmocka_unit_test(test_yaml_budgets),
+      cmocka_unit_test(test_silent_readings),
+      cmocka_unit_test(test_run_interrupted),
+      cmocka_unit_test(test_initial_overlap),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

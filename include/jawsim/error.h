@@ -14,14 +14,15 @@ extern "C" {
 /* Status returned by every function that can fail. JAW_STATUS_OK is zero. */
 typedef enum jaw_status {
   JAW_STATUS_OK = 0,
-  JAW_STATUS_ERR_IO,       /* file missing, unreadable or unwritable */
-  JAW_STATUS_ERR_FORMAT,   /* unsupported or unreadable file format */
-  JAW_STATUS_ERR_PARSE,    /* syntax error in a model file */
-  JAW_STATUS_ERR_INVALID,  /* a value or key is invalid (wrong type, range, unknown key) */
-  JAW_STATUS_ERR_MESH,     /* a mesh is unusable (empty, NaN, open where closed is needed) */
-  JAW_STATUS_ERR_NUMERIC,  /* numerical blow-up: NaN, runaway velocity, deep penetration */
-  JAW_STATUS_ERR_NOMEM,    /* allocation failed */
-  JAW_STATUS_ERR_INTERNAL, /* a dependency threw or an invariant broke */
+  JAW_STATUS_ERR_IO,        /* file missing, unreadable or unwritable */
+  JAW_STATUS_ERR_FORMAT,    /* unsupported or unreadable file format */
+  JAW_STATUS_ERR_PARSE,     /* syntax error in a model file */
+  JAW_STATUS_ERR_INVALID,   /* a value or key is invalid (wrong type, range, unknown key) */
+  JAW_STATUS_ERR_MESH,      /* a mesh is unusable (empty, NaN, open where closed is needed) */
+  JAW_STATUS_ERR_NUMERIC,   /* numerical blow-up: NaN, runaway velocity, deep penetration */
+  JAW_STATUS_ERR_NOMEM,     /* allocation failed */
+  JAW_STATUS_ERR_INTERNAL,  /* a dependency threw or an invariant broke */
+  JAW_STATUS_ERR_CANCELLED, /* stopped on request (jaw_run_def.cancel, e.g. by a signal) */
   JAW_STATUS_COUNT
 } jaw_status;
 

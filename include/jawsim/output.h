@@ -5,6 +5,8 @@
 #ifndef JAWSIM_OUTPUT_H
 #define JAWSIM_OUTPUT_H
 
+#include <signal.h>
+
 #include "error.h"
 #include "export.h"
 #include "model.h"
@@ -38,6 +40,9 @@ typedef struct jaw_run_def {
   jaw_progress_fn progress; /* simulated seconds (JAW_PROGRESS_UNIT_SECONDS), may be NULL */
   void *progress_user;
   int write_files; /* 1 (default): write trace/muscles/contacts/summary */
+  /* may be NULL; when *cancel becomes non-zero (a signal handler may set it) the run stops
+   * after its current step with JAW_STATUS_ERR_CANCELLED and writes nothing */
+  const volatile sig_atomic_t *cancel;
 } jaw_run_def;
 
 /* No output directory, no progress report, files written. */
@@ -105,6 +110,7 @@ typedef struct jaw_sweep_def {
   const char *out_dir;
   jaw_progress_fn progress; /* after each run (JAW_PROGRESS_UNIT_RUNS), may be NULL */
   void *progress_user;
+  const volatile sig_atomic_t *cancel; /* as jaw_run_def.cancel, for every run; may be NULL */
 } jaw_sweep_def;
 
 /* No target, no factors, no output directory, no progress report. */

@@ -69,6 +69,14 @@ jaw_status jaw_sim_substep(jaw_sim *sim, jaw_error *err);
 /* Simulated time, s. */
 double jaw_sim_get_time(const jaw_sim *sim);
 
+/* The deepest penetration of any mesh contact at the pose the simulation was created in
+ * (before its first substep), mm (0: none), measured once by jaw_sim_create; *pair (may be
+ * NULL) gets its contact pair (model def index), or -1. Above
+ * JAW_SIM_INITIAL_OVERLAP_WARN_MM it is also a warning (jaw_sim_get_warnings), and a run
+ * that then blows up names it in its diagnosis. */
+#define JAW_SIM_INITIAL_OVERLAP_WARN_MM 0.1
+double jaw_sim_get_initial_penetration(const jaw_sim *sim, int *pair);
+
 /* ---- the state snapshot ---- */
 
 /* Contact totals of one contact kind at the last substep. */

@@ -1,4 +1,5 @@
 /* The jawsim command: run, validate, phantom. Uses only the public API. */
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +30,22 @@ static void usage(FILE *f) {
 static void log_to_stderr(void *user, jaw_log_level level, const char *msg) {
   int *verbose = user;
   if (level >= JAW_LOG_LEVEL_WARN || (verbose && *verbose)) fprintf(stderr, "jawsim: %s\n", msg);
+}
+
+/* SIGINT or SIGTERM during run or sweep: the signal's number, which the library polls
+ * (jaw_run_def.cancel) to stop after its current step and remove its temporary files; the
+ * command then exits with 128 + the number, as the shell expects of a signalled process. */
+static volatile sig_atomic_t g_signal;
+
+static void on_signal(int signo) { g_signal = signo; }
+
+static void catch_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof(sa));
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
 }
 
 static void print_error(const jaw_error *err) {
@@ -85,14 +102,16 @@ static int cmd_run(int argc, char **argv) {
   rd.out_dir = out;
   rd.progress = progress;
   rd.progress_user = &ps;
+  rd.cancel = &g_signal;
   jaw_run_summary s;
+  catch_signals();
   jaw_status st = jaw_run(model, &rd, &s, &err);
   if (st != JAW_STATUS_OK) {
     if (ps.tty) fputc('\n', stderr);
     print_error(&err);
     fprintf(stderr, "jawsim: no results were written\n");
     jaw_model_destroy(model);
-    return 1;
+    return st == JAW_STATUS_ERR_CANCELLED && g_signal ? 128 + (int)g_signal : 1;
   }
   printf("jawsim: %s: %.3f s simulated in %.2f s wall (%.2fx real time, %ld substeps)\n",
          model->def.name, s.sim_time_s, s.wall_time_s, s.real_time_factor, s.substeps);
@@ -269,6 +288,8 @@ static int cmd_sweep(int argc, char **argv) {
   }
   sw.out_dir = out;
   sw.progress = sweep_progress;
+  sw.cancel = &g_signal;
+  catch_signals();
   jaw_error err;
   jaw_error_clear(&err);
   jaw_model_def *def = NULL;
@@ -287,7 +308,7 @@ static int cmd_sweep(int argc, char **argv) {
     rc = 1;
   } else if (jaw_sweep_strength(def, &sw, sum, &err) != JAW_STATUS_OK) {
     print_error(&err);
-    rc = 1;
+    rc = err.status == JAW_STATUS_ERR_CANCELLED && g_signal ? 128 + (int)g_signal : 1;
   } else {
     printf("jawsim sweep: %s strength of '%s'\n", def->name, target);
     printf("  %8s %12s %14s %14s %12s\n", "factor", "opening_mm", "condyle_fw_mm", "occlusal_N",

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "core/file_open.h"
+#include "core/number.h"
 
 /* Trim spaces and tabs in place; returns the start. */
 static char *csv_trim(char *s) {
@@ -133,14 +134,12 @@ static jaw_status csv_row(const char *path, int line, char **fields, int n, int 
   for (int c = 0; c < t->num_columns; ++c) {
     if (t->field[c] > n || t->field[c] > nfields) continue;
     const char *f = fields[t->field[c] - 1];
-    char *end = NULL;
-    row[c] = strtod(f, &end);
-    if ((!f[0] || *end || !isfinite(row[c])) && (bad < 0 || t->field[c] < t->field[bad])) bad = c;
+    if (!jaw_number_parse(f, &row[c]) && (bad < 0 || t->field[c] < t->field[bad])) bad = c;
   }
   if (bad >= 0) {
     return jaw_error_set(err, JAW_STATUS_ERR_FORMAT, path, line, t->field[bad], t->names[bad], -1,
-                         "column %d ('%s'): '%.40s' is not a finite number", t->field[bad],
-                         t->names[bad], fields[t->field[bad] - 1]);
+                         "column %d ('%s'): '%.40s' is not a finite number (a plain decimal)",
+                         t->field[bad], t->names[bad], fields[t->field[bad] - 1]);
   }
   if (n != nfields)
     return jaw_error_set(err, JAW_STATUS_ERR_FORMAT, path, line, -1, NULL, -1,

@@ -42,6 +42,7 @@ const char *jaw_status_name(jaw_status status) {
   case JAW_STATUS_ERR_NUMERIC: return "numeric";
   case JAW_STATUS_ERR_NOMEM: return "nomem";
   case JAW_STATUS_ERR_INTERNAL: return "internal";
+  case JAW_STATUS_ERR_CANCELLED: return "cancelled";
   default: break;
   }
   return "unknown";

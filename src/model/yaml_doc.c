@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/number.h"
 #include "model/model_internal.h"
 #include "model/yaml_doc.h"
 
@@ -43,6 +44,10 @@ void jaw_y_keypath(const jaw_yctx *c, const char *key, char *buf, size_t size) {
 /* Record one problem (emitted in file order by jaw_y_finish). */
 void jaw_y_report(jaw_yctx *c, jaw_status status, jaw_yloc loc, const char *key, const char *fmt,
                   ...) {
+  if (c->num_problems >= JAW_Y_MAX_PROBLEMS) { /* counted, not kept */
+    c->num_problems++;
+    return;
+  }
   if (c->num_problems >= c->cap_probs) {
     int cap = c->cap_probs ? 2 * c->cap_probs : 16;
     jaw_yproblem *p = realloc(c->probs, sizeof(*p) * (size_t)cap);
@@ -171,6 +176,21 @@ static int is_merge_key(const yaml_node_t *k) {
          strcmp(jaw_y_text(k), "<<") == 0;
 }
 
+static void ymap_flatten(jaw_yctx *c, yaml_node_t *node, jaw_ymap *m, int depth);
+
+/* Merge mapping `node` into m unless it is merged already (a repeat adds nothing: earlier
+ * keys win). */
+static void ymap_merge(jaw_yctx *c, yaml_node_t *node, jaw_ymap *m, int depth) {
+  for (int i = 0; i < m->num_merged; ++i)
+    if (m->merged[i] == node) return;
+  if (m->num_merged >= JAW_Y_MERGE_MAX) {
+    jaw_y_error(c, node, "<<", "merge keys bring more than %d mappings into one", JAW_Y_MERGE_MAX);
+    return;
+  }
+  m->merged[m->num_merged++] = node;
+  ymap_flatten(c, node, m, depth);
+}
+
 /* Flatten one mapping level: explicit keys first, then merged mappings. */
 static void ymap_flatten(jaw_yctx *c, yaml_node_t *node, jaw_ymap *m, int depth) {
   char d[64];
@@ -210,13 +230,13 @@ static void ymap_flatten(jaw_yctx *c, yaml_node_t *node, jaw_ymap *m, int depth)
     yaml_node_t *k = jaw_y_node(c, p->key), *v = jaw_y_node(c, p->value);
     if (!k || !v || !is_merge_key(k)) continue;
     if (v->type == YAML_MAPPING_NODE) {
-      ymap_flatten(c, v, m, depth + 1);
+      ymap_merge(c, v, m, depth + 1);
     } else if (v->type == YAML_SEQUENCE_NODE) {
       for (yaml_node_item_t *it = v->data.sequence.items.start; it < v->data.sequence.items.top;
            ++it) {
         yaml_node_t *item = jaw_y_node(c, *it);
         if (item && item->type == YAML_MAPPING_NODE)
-          ymap_flatten(c, item, m, depth + 1);
+          ymap_merge(c, item, m, depth + 1);
         else
           jaw_y_error(c, item ? item : v, "<<",
                       "merge key '<<' needs a mapping or a list of mappings, got a list item %s",
@@ -235,6 +255,7 @@ int jaw_ymap_open(jaw_yctx *c, yaml_node_t *node, const char *what, const char *
   char d[64];
   m->node = node;
   m->n = 0;
+  m->num_merged = 0;
   if (!node || node->type != YAML_MAPPING_NODE) {
     jaw_y_error(c, node, NULL, "%s must be a mapping (key: value), got %s", what,
                 jaw_y_describe(node, d, sizeof(d)));
@@ -305,12 +326,8 @@ static const char *number_text(jaw_yctx *c, yaml_node_t *node, const char *key, 
 int jaw_y_double(jaw_yctx *c, yaml_node_t *node, const char *key, double *out) {
   const char *s = number_text(c, node, key, "a number");
   if (!s) return 0;
-  char *end = NULL;
-  errno = 0;
-  double v = strtod(s, &end);
-  int bad = !s[0] || end == s || *end != 0 || errno == ERANGE || !isfinite(v) ||
-            strpbrk(s, "xXnNiI") != NULL || s[0] == ' ' || s[0] == '\t';
-  if (bad) {
+  double v = 0;
+  if (!jaw_number_parse(s, &v)) {
     jaw_y_error(c, node, key, "'%s' must be a finite number, got '%s'", key, s);
     return 0;
   }
@@ -345,6 +362,10 @@ int jaw_y_string(jaw_yctx *c, yaml_node_t *node, const char *key, char *out, siz
   }
   const char *s = jaw_y_text(node);
   size_t n = strlen(s);
+  if (n != node->data.scalar.length) { /* "ab\0cd" would silently become "ab" */
+    jaw_y_error(c, node, key, "'%s' holds a NUL character (\\0) after '%s'", key, s);
+    return 0;
+  }
   if (n >= cap) {
     jaw_y_error(c, node, key, "'%s' is too long: %zu characters (limit %s = %zu, at most %zu)", key,
                 n, limit_name, cap, cap - 1);
@@ -373,6 +394,10 @@ int jaw_y_enum(jaw_yctx *c, yaml_node_t *node, const char *key, const char *cons
                int *out) {
   char d[64];
   const char *s = (node && !jaw_y_is_null(node)) ? jaw_y_text(node) : NULL;
+  if (s && node->type == YAML_SCALAR_NODE && strlen(s) != node->data.scalar.length) {
+    jaw_y_error(c, node, key, "'%s' holds a NUL character (\\0) after '%s'", key, s);
+    return 0;
+  }
   if (s)
     for (int i = 0; names[i]; ++i)
       if (strcmp(names[i], s) == 0) {

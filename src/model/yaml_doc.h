@@ -8,10 +8,14 @@
 
 #include "jawsim/model.h"
 
-#define JAW_Y_MAX_FILES 16 /* model file plus included files */
-#define JAW_Y_MAX_DEPTH 8  /* include nesting */
-#define JAW_Y_MAP_MAX 256  /* entries of one mapping (after merging) */
-#define JAW_Y_KEY_LEN 128  /* key path, e.g. "muscles[3].origin.points_mm" */
+#define JAW_Y_MAX_FILES 16      /* model file plus included files */
+#define JAW_Y_MAX_DEPTH 8       /* include nesting */
+#define JAW_Y_MAP_MAX 256       /* entries of one mapping (after merging) */
+#define JAW_Y_KEY_LEN 128       /* key path, e.g. "muscles[3].origin.points_mm" */
+#define JAW_Y_MAX_NESTING 64    /* lists and mappings inside each other, per file */
+#define JAW_Y_MAX_ALIASES 10000 /* aliases (*name) per file */
+#define JAW_Y_MERGE_MAX 64      /* distinct mappings merged into one by '<<' keys */
+#define JAW_Y_MAX_PROBLEMS 1000 /* problems kept; more are counted only */
 
 /* A source position: file index into jaw_yctx.files, 1-based line/column. */
 typedef struct jaw_yloc {
@@ -116,6 +120,10 @@ typedef struct jaw_ymap {
   int n;
   yaml_node_t *key[JAW_Y_MAP_MAX];
   yaml_node_t *val[JAW_Y_MAP_MAX];
+  /* the mappings merged in so far: each is flattened once however often an alias repeats it
+   * (a chain of '<<: [*a, *a, *a]' would otherwise grow exponentially) */
+  const yaml_node_t *merged[JAW_Y_MERGE_MAX];
+  int num_merged;
 } jaw_ymap;
 
 /* Location of a node in the current document. */

@@ -169,6 +169,42 @@ static void report_parse_error(jaw_yctx *c, int idx, const yaml_parser_t *p) {
     jaw_y_report(c, JAW_STATUS_ERR_PARSE, loc, NULL, "YAML syntax error: %s", problem);
 }
 
+/* Nesting and alias budgets, checked on the event stream before the document is composed:
+ * libyaml composes recursively and expands nothing, but a deep nest takes time and stack,
+ * and aliases multiply through merge keys (ymap_flatten). Reports the first excess at its
+ * line and column; returns 0 then (the file is not loaded). A syntax error here is left to
+ * the real load, which reports it. */
+static int prescan(jaw_yctx *c, int idx, FILE *f) {
+  yaml_parser_t parser;
+  if (!yaml_parser_initialize(&parser)) return 1;
+  yaml_parser_set_input_file(&parser, f);
+  int depth = 0, ok = 1;
+  long aliases = 0;
+  for (;;) {
+    yaml_event_t ev;
+    if (!yaml_parser_parse(&parser, &ev)) break;
+    yaml_event_type_t type = ev.type;
+    jaw_yloc at = {idx, (int)ev.start_mark.line + 1, (int)ev.start_mark.column + 1};
+    if (type == YAML_SEQUENCE_START_EVENT || type == YAML_MAPPING_START_EVENT) {
+      if (++depth > JAW_Y_MAX_NESTING) {
+        jaw_y_report(c, JAW_STATUS_ERR_INVALID, at, NULL,
+                     "lists and mappings nested deeper than %d levels", JAW_Y_MAX_NESTING);
+        ok = 0;
+      }
+    } else if (type == YAML_SEQUENCE_END_EVENT || type == YAML_MAPPING_END_EVENT) {
+      --depth;
+    } else if (type == YAML_ALIAS_EVENT && ++aliases > JAW_Y_MAX_ALIASES) {
+      jaw_y_report(c, JAW_STATUS_ERR_INVALID, at, NULL, "more than %d aliases (*name) in one file",
+                   JAW_Y_MAX_ALIASES);
+      ok = 0;
+    }
+    yaml_event_delete(&ev);
+    if (!ok || type == YAML_STREAM_END_EVENT) break;
+  }
+  yaml_parser_delete(&parser);
+  return ok;
+}
+
 /* Parse one file and walk it; `from` is the include value (file -1 for the top). */
 static void load_file(jaw_yctx *c, const char *path, jaw_yloc from) {
   if (c->num_files >= JAW_Y_MAX_FILES) {
@@ -219,6 +255,12 @@ static void load_file(jaw_yctx *c, const char *path, jaw_yloc from) {
   snprintf(c->real[idx], sizeof(c->real[idx]), "%s", real);
   dir_of(real, c->dirs[idx], sizeof(c->dirs[idx]));
 
+  if (!prescan(c, idx, f)) {
+    c->fatal = 1;
+    fclose(f);
+    return;
+  }
+  rewind(f);
   yaml_parser_t parser;
   yaml_document_t doc;
   if (!yaml_parser_initialize(&parser)) {

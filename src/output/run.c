@@ -56,6 +56,9 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   sample_read(sim, &smp);
   jaw_run_acc acc;
   jaw_run_acc_begin(&acc, model, &smp);
+  /* the overlap of the starting pose counts too (no substep has measured it) */
+  double pen0 = jaw_sim_get_initial_penetration(sim, NULL);
+  if (pen0 > acc.sum.max_penetration_mm) acc.sum.max_penetration_mm = pen0;
   if (write) {
     jaw_run_files_rows(&rf, &smp);
     st = jaw_run_files_maps(&rf, sim, smp.state.time_s, err);
@@ -64,6 +67,12 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   long nsteps = (long)floor(duration / model->def.sim.step_s + 0.5);
   long report_every = nsteps / 100 > 0 ? nsteps / 100 : 1;
   for (long i = 0; i < nsteps && st == JAW_STATUS_OK; ++i) {
+    if (d.cancel && *d.cancel) {
+      st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
+                         "run stopped on request at t = %.3f s of %.3f s", smp.state.time_s,
+                         duration);
+      break;
+    }
     if ((st = jaw_sim_step(sim, err)) != JAW_STATUS_OK) break;
     sample_read(sim, &smp);
     if (write && (st = jaw_run_files_maps(&rf, sim, smp.state.time_s, err)) != JAW_STATUS_OK) break;

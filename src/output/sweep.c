@@ -77,6 +77,7 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
     snprintf(run_dir, sizeof(run_dir), "%s/run_%d", sw->out_dir, k + 1);
     jaw_run_def rd = jaw_run_def_default();
     rd.out_dir = run_dir;
+    rd.cancel = sw->cancel;
     jaw_run_summary s;
     st = jaw_run(m, &rd, &s, err);
     jaw_model_destroy(m);

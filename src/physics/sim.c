@@ -11,6 +11,7 @@
  *   5. readback and guards: per pair, probe and region forces; NaN, runaway speed and deep
  *      penetration stop the run with a diagnosis. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -215,6 +216,43 @@ static void stage_readback(jaw_sim *s) {
   }
 }
 
+/* The meshes' overlap at the starting pose, before any substep: a detection with culling
+ * state of its own, so that the run's history is untouched. A large one is warned about. */
+static jaw_status sim_initial_overlap(jaw_sim *s) {
+  s->overlap0_mm = 0;
+  s->overlap0_pair = -1;
+  jaw_contact_cull cull;
+  if (jaw_contact_cull_init(&cull, s->contacts) != 0) return JAW_STATUS_ERR_NOMEM;
+  jaw_contact_pair_stat stat[JAW_MAX_CONTACTS];
+  memset(stat, 0, sizeof(stat));
+  jaw_contact_band band = {-1.0, s->h};
+  int n = 0;
+  jaw_contact_detect(s->contacts, &s->pose, &band, &cull, s->contact, &n, s->contact_cap, stat,
+                     NULL);
+  jaw_contact_cull_free(&cull);
+  for (int i = 0; i < s->contacts->num_pairs; ++i)
+    if (stat[i].max_penetration_mm > s->overlap0_mm) {
+      s->overlap0_mm = stat[i].max_penetration_mm;
+      s->overlap0_pair = i;
+    }
+  if (s->overlap0_mm > JAW_SIM_INITIAL_OVERLAP_WARN_MM)
+    jaw_warnings_add(&s->warnings,
+                     "at t = 0 the meshes of contact '%s' already overlap by %.3f mm (its deepest "
+                     "point): the contact pushes them apart as the run starts; check the rest "
+                     "pose, the meshes' placement and their units",
+                     s->model->def.contacts[s->overlap0_pair].name, s->overlap0_mm);
+  return JAW_STATUS_OK;
+}
+
+/* Appended to blow-up messages when the meshes overlapped at the start. */
+static const char *overlap_hint(const jaw_sim *s, char *buf, size_t size) {
+  buf[0] = 0;
+  if (s->overlap0_mm > JAW_SIM_INITIAL_OVERLAP_WARN_MM)
+    snprintf(buf, size, "; the meshes of contact '%s' overlapped by %.3f mm at t = 0",
+             s->model->def.contacts[s->overlap0_pair].name, s->overlap0_mm);
+  return buf;
+}
+
 /* Appended to blow-up messages when stateful muscle models are in use. */
 static const char *stiff_hint(const jaw_sim *s) {
   return s->model->dynamics->stiff_muscles
@@ -229,20 +267,22 @@ static int finite3(jaw_v3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite
 static jaw_status stage_guards(jaw_sim *s, jaw_error *err) {
   const jaw_model *model = s->model;
   const jaw_sim_settings *ss = &model->def.sim;
+  char oh[160];
   jaw_body_pose bp;
   jaw_world_get_pose(s->world, &bp);
   jaw_v3 p = jaw_v3_load(bp.o), v = jaw_v3_load(bp.v), w = jaw_v3_load(bp.w);
   if (!finite3(p) || !finite3(v) || !finite3(w))
     return jaw_error_set(err, JAW_STATUS_ERR_NUMERIC, model->def.source_file, -1, -1, NULL, -1,
                          "numerical blow-up at t = %.4f s: the mandible state became NaN/Inf "
-                         "(try a smaller step_s or more substeps%s)",
-                         s->t, stiff_hint(s));
+                         "(try a smaller step_s or more substeps%s)%s",
+                         s->t, stiff_hint(s), overlap_hint(s, oh, sizeof(oh)));
   double speed = jaw_v3_norm(v) + jaw_v3_norm(w) * JAW_RUNAWAY_LEVER_MM;
   if (speed > ss->max_speed_mm_s)
     return jaw_error_set(err, JAW_STATUS_ERR_NUMERIC, model->def.source_file, -1, -1, NULL, -1,
                          "runaway velocity at t = %.4f s: %.0f mm/s (limit max_speed_mm_s = %g); "
-                         "check muscle forces and contact settings%s",
-                         s->t, speed, ss->max_speed_mm_s, stiff_hint(s));
+                         "check muscle forces and contact settings%s%s",
+                         s->t, speed, ss->max_speed_mm_s, stiff_hint(s),
+                         overlap_hint(s, oh, sizeof(oh)));
   for (int j = 0; j < 2; ++j)
     if (s->tmj_stat[j].penetration_mm > model->def.contact.max_penetration_mm)
       return jaw_error_set(err, JAW_STATUS_ERR_NUMERIC, model->def.source_file, -1, -1, NULL, -1,
@@ -254,9 +294,9 @@ static jaw_status stage_guards(jaw_sim *s, jaw_error *err) {
     if (s->pair_stat[i].max_penetration_mm > model->def.contact.max_penetration_mm)
       return jaw_error_set(err, JAW_STATUS_ERR_NUMERIC, model->def.source_file, -1, -1, NULL, -1,
                            "deep penetration at t = %.4f s: %.3f mm in contact '%s' (limit "
-                           "max_penetration_mm = %g)",
+                           "max_penetration_mm = %g)%s",
                            s->t, s->pair_stat[i].max_penetration_mm, model->def.contacts[i].name,
-                           model->def.contact.max_penetration_mm);
+                           model->def.contact.max_penetration_mm, overlap_hint(s, oh, sizeof(oh)));
   return JAW_STATUS_OK;
 }
 
@@ -421,6 +461,11 @@ jaw_status jaw_sim_create(const jaw_model *model, const jaw_sim_def *def, jaw_si
     jaw_sim_destroy(s);
     return st;
   }
+  if (sim_initial_overlap(s) != JAW_STATUS_OK) {
+    jaw_sim_destroy(s);
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                         "simulation: out of memory");
+  }
   /* readouts of the initial state, kept for jaw_sim_reset */
   stage_forces(s, 0);
   s->initial_size = jaw_sim_save_size(s);
@@ -452,6 +497,11 @@ jaw_status jaw_sim_step(jaw_sim *s, jaw_error *err) {
 }
 
 double jaw_sim_get_time(const jaw_sim *s) { return s->t; }
+
+double jaw_sim_get_initial_penetration(const jaw_sim *s, int *pair) {
+  if (pair) *pair = s->overlap0_pair;
+  return s->overlap0_mm;
+}
 
 /* The body's current pose, for the readouts. */
 static void read_pose(const jaw_sim *s, body_pose *bp) {

@@ -84,6 +84,10 @@ struct jaw_sim {
   size_t initial_size; /* bytes */
   int failed;
   int warned_unconverged; /* the implicit contact solve hit its iteration limit once */
+  /* the deepest mesh-contact penetration at the pose jaw_sim_create started from, mm, and
+   * its contact pair (-1: none) */
+  double overlap0_mm;
+  int overlap0_pair;
 
   /* ---- the contact stages ---- */
   jaw_contact_cull cull;
