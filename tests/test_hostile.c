@@ -506,6 +506,59 @@ static void test_initial_overlap(void **state) {
   jaw_model_def_destroy(def);
 }
 
+/* Temporary files a killed run left behind (SIGKILL cannot be caught) are removed by the
+ * next run into the same directory, with a warning; a live process's and other files stay. */
+static void test_stale_temporaries(void **state) {
+  (void)state;
+  const char *out = at("stale");
+  assert_int_equal(mkdir(out, 0700), 0);
+  pid_t dead = fork();
+  assert_true(dead >= 0);
+  if (dead == 0) _exit(0);
+  int status;
+  assert_int_equal(waitpid(dead, &status, 0), dead);
+  pid_t live = fork();
+  assert_true(live >= 0);
+  if (live == 0) {
+    pause();
+    _exit(0);
+  }
+  char dead_tmp[700], live_tmp[700], other[700];
+  snprintf(dead_tmp, sizeof(dead_tmp), "%s/.trace.csv.tmp.%ld", out, (long)dead);
+  snprintf(live_tmp, sizeof(live_tmp), "%s/.muscles.csv.tmp.%ld", out, (long)live);
+  snprintf(other, sizeof(other), "%s/.notes.tmp.txt", out);
+  write_bytes(dead_tmp, "half", 4);
+  write_bytes(live_tmp, "busy", 4);
+  write_bytes(other, "mine", 4);
+  char model_path[600];
+  snprintf(model_path, sizeof(model_path), "%s/examples/clench.yaml", JAW_SOURCE_DIR);
+  jaw_error err;
+  jaw_model_def *def = NULL;
+  assert_int_equal(jaw_model_def_create(&def, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_model_def_load(model_path, def, NULL, &err), JAW_STATUS_OK);
+  def->sim.duration_s = 0.01;
+  jaw_model *m = NULL;
+  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
+  jaw_run_def rd = jaw_run_def_default();
+  rd.out_dir = out;
+  jaw_run_summary *sum = malloc(sizeof(*sum));
+  assert_non_null(sum);
+  assert_int_equal(jaw_run(m, &rd, sum, &err), JAW_STATUS_OK);
+  struct stat st;
+  assert_int_not_equal(stat(dead_tmp, &st), 0); /* removed */
+  assert_int_equal(stat(live_tmp, &st), 0);     /* kept */
+  assert_int_equal(stat(other, &st), 0);        /* not a temporary file of ours */
+  int warned = 0;
+  for (int i = 0; i < sum->warnings.count; ++i)
+    warned += strstr(sum->warnings.msg[i], "removed 1 temporary file(s)") != NULL;
+  assert_int_equal(warned, 1);
+  kill(live, SIGKILL);
+  waitpid(live, &status, 0);
+  free(sum);
+  jaw_model_destroy(m);
+  jaw_model_def_destroy(def);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ply_misspelt_end_header),
@@ -519,6 +572,7 @@ int main(void) {
       cmocka_unit_test(test_silent_readings),
       cmocka_unit_test(test_run_interrupted),
       cmocka_unit_test(test_initial_overlap),
+      cmocka_unit_test(test_stale_temporaries),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

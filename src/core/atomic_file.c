@@ -1,7 +1,10 @@
 /* Atomic file writing (see atomic_file.h). */
 #include "core/atomic_file.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <signal.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -63,6 +66,29 @@ jaw_status jaw_atomic_commit(jaw_atomic_file *af, jaw_error *err) {
   }
   af->tmp[0] = 0;
   return JAW_STATUS_OK;
+}
+
+int jaw_atomic_remove_stale(const char *dir) {
+  DIR *d = opendir(dir);
+  if (!d) return -1;
+  int removed = 0;
+  for (struct dirent *e; (e = readdir(d));) {
+    const char *name = e->d_name, *tag = strstr(name, ".tmp.");
+    if (name[0] != '.' || !tag) continue;
+    const char *digits = tag + 5, *p = digits;
+    while (*p >= '0' && *p <= '9')
+      ++p;
+    if (p == digits || *p || p - digits > 9) continue; /* not ".tmp.<pid>" */
+    long pid = strtol(digits, NULL, 10);
+    if (pid <= 0 || pid == (long)getpid()) continue;
+    errno = 0;
+    if (kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue; /* alive, or not ours to ask */
+    char path[JAW_ATOMIC_PATH_LEN];
+    if ((size_t)snprintf(path, sizeof(path), "%s/%s", dir, name) >= sizeof(path)) continue;
+    if (unlink(path) == 0) ++removed;
+  }
+  closedir(d);
+  return removed;
 }
 
 void jaw_atomic_abort(jaw_atomic_file *af) {

@@ -35,4 +35,9 @@ jaw_status jaw_atomic_commit(jaw_atomic_file *af, jaw_error *err);
  * zeroed, committed or already aborted record. */
 void jaw_atomic_abort(jaw_atomic_file *af);
 
+/* Remove the temporary files ".<name>.tmp.<pid>" in `dir` whose process no longer exists
+ * (a run killed by SIGKILL or a power cut leaves them behind); a live process's are kept.
+ * Returns how many were removed, or -1 when the directory cannot be read. */
+int jaw_atomic_remove_stale(const char *dir);
+
 #endif

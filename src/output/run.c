@@ -56,6 +56,10 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   sample_read(sim, &smp);
   jaw_run_acc acc;
   jaw_run_acc_begin(&acc, model, &smp);
+  if (write && rf.stale_removed > 0)
+    jaw_warnings_add(&acc.sum.warnings,
+                     "removed %d temporary file(s) that an interrupted run left in '%s'",
+                     rf.stale_removed, d.out_dir);
   /* the overlap of the starting pose counts too (no substep has measured it) */
   double pen0 = jaw_sim_get_initial_penetration(sim, NULL);
   if (pen0 > acc.sum.max_penetration_mm) acc.sum.max_penetration_mm = pen0;

@@ -144,6 +144,7 @@ jaw_status jaw_run_files_open(jaw_run_files *rf, const jaw_model *model, const c
   if (jaw_mkdir_p(dir) != 0)
     return jaw_error_set(err, JAW_STATUS_ERR_IO, dir, -1, -1, NULL, -1,
                          "cannot create output directory: %s", strerror(errno));
+  rf->stale_removed = jaw_atomic_remove_stale(dir);
   for (int i = 0; i < JAW_RUN_NCSV; ++i) {
     char path[JAW_ATOMIC_PATH_LEN];
     snprintf(path, sizeof(path), "%s/%s", dir, k_files[i]);

@@ -25,6 +25,7 @@ typedef struct jaw_run_files {
   int next_map_time;      /* index of the next contact.pressure_maps_s time */
   jaw_contact_point *cp;  /* contact point readout, cp_cap */
   int cp_cap;
+  int stale_removed; /* temporary files of dead runs removed from dir at open */
 } jaw_run_files;
 
 /* Create `dir` (and its parents), open the CSV files and write their headers.

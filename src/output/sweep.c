@@ -47,6 +47,7 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
   if (jaw_mkdir_p(sw->out_dir) != 0)
     return jaw_error_set(err, JAW_STATUS_ERR_IO, sw->out_dir, -1, -1, NULL, -1,
                          "cannot create directory: %s", strerror(errno));
+  jaw_atomic_remove_stale(sw->out_dir); /* a killed sweep's sweep.csv; each run sweeps its own */
   char csv_path[JAW_ATOMIC_PATH_LEN];
   snprintf(csv_path, sizeof(csv_path), "%s/sweep.csv", sw->out_dir);
   jaw_atomic_file af;
