@@ -24,6 +24,7 @@
 #include "mesh/sdf.h"
 #include "model/model_internal.h"
 #include "model/yaml_doc.h"
+#include "sim_util.h"
 
 static char g_dir[256];
 
@@ -56,20 +57,13 @@ static void write_bytes(const char *path, const void *data, size_t n) {
   assert_int_equal(fclose(f), 0);
 }
 
-/* A shipped mesh's bytes. */
+/* A shipped mesh's bytes (read_all of sim_util.h). */
 static char *read_mesh(const char *name, size_t *n) {
   char path[512];
   snprintf(path, sizeof(path), "%s/meshes/%s", JAW_SOURCE_DIR, name);
-  FILE *f = fopen(path, "rb");
-  assert_non_null(f);
-  fseek(f, 0, SEEK_END);
-  long len = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *d = malloc((size_t)len + 1);
+  long len = 0;
+  char *d = read_all(path, &len);
   assert_non_null(d);
-  assert_int_equal(fread(d, 1, (size_t)len, f), (size_t)len);
-  fclose(f);
-  d[len] = 0;
   *n = (size_t)len;
   return d;
 }
@@ -375,17 +369,17 @@ static int hidden_files(const char *sub) {
   return n;
 }
 
-/* The bytes of a file, or NULL. */
-static char *slurp(const char *path, size_t *n) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long len = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *d = malloc((size_t)len + 1);
-  *n = fread(d, 1, (size_t)len, f);
-  fclose(f);
-  return d;
+/* `jawsim run MODEL -o OUT` in a child process, its output discarded; returns its pid. */
+static pid_t spawn_run(const char *model, const char *out) {
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execl(JAW_CLI_PATH, JAW_CLI_PATH, "run", model, "-o", out, (char *)NULL);
+    _exit(127);
+  }
+  return pid;
 }
 
 /* SIGINT and SIGTERM during `jawsim run` stop it cleanly: exit status 128 + the signal, no
@@ -396,32 +390,18 @@ static void test_run_interrupted(void **state) {
   snprintf(model, sizeof(model), "%s/examples/chew.yaml", JAW_SOURCE_DIR);
   const char *out = at("out");
   /* the previous result */
-  pid_t pid = fork();
-  assert_true(pid >= 0);
-  if (pid == 0) {
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execl(JAW_CLI_PATH, JAW_CLI_PATH, "run", model, "-o", out, (char *)NULL);
-    _exit(127);
-  }
+  pid_t pid = spawn_run(model, out);
   int status = 0;
   assert_int_equal(waitpid(pid, &status, 0), pid);
   assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   char trace[700];
   snprintf(trace, sizeof(trace), "%s/trace.csv", out);
-  size_t n0 = 0;
-  char *before = slurp(trace, &n0);
+  long n0 = 0;
+  char *before = read_all(trace, &n0);
   assert_non_null(before);
   const int sigs[2] = {SIGINT, SIGTERM};
   for (int k = 0; k < 2; ++k) {
-    pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-      freopen("/dev/null", "w", stdout);
-      freopen("/dev/null", "w", stderr);
-      execl(JAW_CLI_PATH, JAW_CLI_PATH, "run", model, "-o", out, (char *)NULL);
-      _exit(127);
-    }
+    pid = spawn_run(model, out);
     /* signal once the run has opened its temporary files (the model compiled) */
     const struct timespec tick = {0, 10000000}; /* 10 ms */
     for (int i = 0; i < 6000 && hidden_files("out") <= 0; ++i)
@@ -432,10 +412,10 @@ static void test_run_interrupted(void **state) {
     assert_true(WIFEXITED(status));
     assert_int_equal(WEXITSTATUS(status), 128 + sigs[k]);
     assert_int_equal(hidden_files("out"), 0);
-    size_t n1 = 0;
-    char *after = slurp(trace, &n1);
+    long n1 = 0;
+    char *after = read_all(trace, &n1);
     assert_non_null(after);
-    assert_true(n1 == n0 && memcmp(before, after, n0) == 0);
+    assert_true(n1 == n0 && memcmp(before, after, (size_t)n0) == 0);
     free(after);
   }
   free(before);

@@ -60,14 +60,6 @@ static int open_checked(const char *path, const char *what, unsigned long long m
   return fd;
 }
 
-jaw_status jaw_file_check(const char *path, const char *what, unsigned long long max_bytes,
-                          unsigned long long *size_out, jaw_error *err) {
-  int fd = open_checked(path, what, max_bytes, size_out, err);
-  if (fd < 0) return JAW_STATUS_ERR_IO;
-  close(fd);
-  return JAW_STATUS_OK;
-}
-
 jaw_status jaw_file_open(const char *path, const char *what, unsigned long long max_bytes,
                          FILE **out, unsigned long long *size_out, jaw_error *err) {
   *out = NULL;

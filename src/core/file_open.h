@@ -13,15 +13,11 @@
 #define JAW_FILE_MAX_CSV_BYTES (1ull << 30)   /* a program, EMG or trace CSV */
 #define JAW_FILE_MAX_MESH_BYTES (2ull << 30)  /* a mesh */
 
-/* Check that `path` names a regular file of at most max_bytes (0: any size); `what` names
- * the file in messages ("mesh file", "included file", ...). *size_out (may be NULL) gets its
- * size in bytes. Errors: JAW_STATUS_ERR_IO (missing, unreadable, not a regular file, too
- * large), with the path as the error's file. */
-jaw_status jaw_file_check(const char *path, const char *what, unsigned long long max_bytes,
-                          unsigned long long *size_out, jaw_error *err);
-
-/* jaw_file_check, then open it for reading in binary mode: *out is the stream (close with
- * fclose). */
+/* Open `path` for reading in binary mode if it names a regular file of at most max_bytes (0:
+ * any size); `what` names the file in messages ("mesh file", "included file", ...). *out is
+ * the stream (close with fclose); *size_out (may be NULL) gets its size in bytes. Errors:
+ * JAW_STATUS_ERR_IO (missing, unreadable, not a regular file, too large), with the path as
+ * the error's file. */
 jaw_status jaw_file_open(const char *path, const char *what, unsigned long long max_bytes,
                          FILE **out, unsigned long long *size_out, jaw_error *err);
 
