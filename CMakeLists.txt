@@ -29,7 +29,10 @@ option(JAW_BUILD_BENCH "Build the benchmarks" ${JAW_TOP_LEVEL})
 option(JAW_INSTALL "Generate the install rules" ${JAW_TOP_LEVEL})
 
 # Messages are truncated to their buffers on purpose: -Wformat-truncation is noise here.
-set(JAW_WARN -Wall -Wextra -Wno-format-truncation)
+set(JAW_WARN -Wall -Wextra)
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  list(APPEND JAW_WARN -Wno-format-truncation)
+endif()
 if(JAW_WERROR)
   list(APPEND JAW_WARN -Werror)
 endif()
@@ -41,6 +44,30 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 if(JAW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer targets of the loaders (tests/fuzz): a build of its own, with clang,
+# in which every object carries the fuzzer's coverage and ASan/UBSan. Without
+# clang's fuzzer runtime the targets are skipped with a message.
+option(JAW_FUZZ "Build the libFuzzer targets (needs clang and its fuzzer runtime)" OFF)
+set(JAW_FUZZ_OK OFF)
+if(JAW_FUZZ)
+  include(CheckCSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-fsanitize=fuzzer,address,undefined")
+  check_c_source_compiles("#include <stddef.h>
+#include <stdint.h>
+int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }"
+    JAW_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang" OR NOT JAW_HAVE_LIBFUZZER)
+    message(STATUS "jawsim: fuzz targets skipped: ${CMAKE_C_COMPILER} has no libFuzzer "
+      "runtime (configure with CC=clang CXX=clang++ and clang's libclang-rt-dev)")
+  else()
+    set(JAW_FUZZ_OK ON)
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+      -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+  endif()
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -81,8 +108,13 @@ file(GLOB JAW_COLLIDE_CXX CONFIGURE_DEPENDS src/collide/*.cpp)
 # The batched fibre loop is written for the vectoriser, at every build type: its sqrt never
 # needs errno, and its selects may evaluate both sides (no trap is ever enabled). Lanes do the
 # scalar operations, so the results are the same bits vectorised or not.
-set_source_files_properties(src/forces/fibre_batch.c PROPERTIES COMPILE_OPTIONS
-  "-fno-math-errno;-fno-trapping-math;-ftree-vectorize;-fvect-cost-model=dynamic")
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/forces/fibre_batch.c PROPERTIES COMPILE_OPTIONS
+    "-fno-math-errno;-fno-trapping-math;-ftree-vectorize;-fvect-cost-model=dynamic")
+else()
+  set_source_files_properties(src/forces/fibre_batch.c PROPERTIES COMPILE_OPTIONS
+    "-fno-math-errno;-fno-trapping-math")
+endif()
 add_library(jaw_geometry_objects OBJECT ${JAW_GEOMETRY_SOURCES} ${JAW_MESH_CXX})
 target_link_libraries(jaw_geometry_objects PRIVATE PkgConfig::ASSIMP PkgConfig::YAML)
 add_library(jaw_objects OBJECT ${JAW_C_SOURCES} ${JAW_PHYSICS_CXX})
@@ -177,4 +209,8 @@ if(JAW_BUILD_TESTS)
 endif()
 if(JAW_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(JAW_FUZZ_OK)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

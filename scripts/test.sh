@@ -13,3 +13,6 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DJAW_SANITIZE=ON >/d
 cmake --build build-asan -j"$jobs"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --output-on-failure -j"$jobs")
+# The loaders' libFuzzer targets, a bounded run of each (scripts/fuzz.sh; skipped with a
+# message where clang or its fuzzer runtime is missing).
+sh scripts/fuzz.sh 20

@@ -59,3 +59,26 @@ if(JAW_INSTALL AND TARGET ${JAW_OTHER_LIB})
     "${JAW_USER_FLAGS}")
   set_tests_properties(install PROPERTIES TIMEOUT 600 LABELS install SKIP_RETURN_CODE 77)
 endif()
+
+# The fuzz targets' entry points over their seeds and regression inputs (tests/fuzz/),
+# without libFuzzer: every input that once crashed, hung or leaked a loader is replayed in
+# this build too (scripts/fuzz.sh fuzzes with clang).
+set(JAW_FUZZ_SRC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+set(replay_model_dirs ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/tests/install
+  ${JAW_FUZZ_SRC}/seeds/model)
+set(replay_csv_dirs ${JAW_FUZZ_SRC}/seeds/csv)
+set(replay_mesh_dirs ${PROJECT_SOURCE_DIR}/meshes ${JAW_FUZZ_SRC}/seeds/mesh)
+foreach(target model csv mesh)
+  set(name test_fuzz_replay_${target})
+  add_executable(${name} ${JAW_FUZZ_SRC}/fuzz_${target}.c ${JAW_FUZZ_SRC}/replay.c)
+  target_compile_options(${name} PRIVATE ${JAW_WARN})
+  target_compile_definitions(${name} PRIVATE JAW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE ${JAW_STATIC_LIB})
+  set(dirs ${replay_${target}_dirs})
+  if(EXISTS ${JAW_FUZZ_SRC}/regressions/${target})
+    list(APPEND dirs ${JAW_FUZZ_SRC}/regressions/${target})
+  endif()
+  add_test(NAME ${name} COMMAND ${name} ${dirs})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS unit)
+endforeach()

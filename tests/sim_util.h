@@ -2,6 +2,7 @@
 #ifndef JAW_TESTS_SIM_UTIL_H
 #define JAW_TESTS_SIM_UTIL_H
 
+#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -70,6 +71,25 @@ static inline int write_box_obj(const char *path, double cx, double cy, double c
     fprintf(f, "f %d %d %d\n", q[k][0], q[k][2], q[k][3]);
   }
   return fclose(f) == 0 ? 0 : -1;
+}
+
+/* What a run into dir/sub leaves while it runs or after it died: hidden entries in dir/sub
+ * (temporary files) and ".sub.*" entries beside it (its staging directory); -1 when dir
+ * cannot be read. */
+static inline int run_leftovers(const char *dir, const char *sub) {
+  char path[1024], prefix[300];
+  snprintf(path, sizeof(path), "%s/%s", dir, sub);
+  snprintf(prefix, sizeof(prefix), ".%s.", sub);
+  int n = 0;
+  DIR *d = opendir(path);
+  for (struct dirent *e; d && (e = readdir(d));)
+    n += e->d_name[0] == '.' && strcmp(e->d_name, ".") && strcmp(e->d_name, "..");
+  if (d) closedir(d);
+  if (!(d = opendir(dir))) return -1;
+  for (struct dirent *e; (e = readdir(d));)
+    n += strncmp(e->d_name, prefix, strlen(prefix)) == 0;
+  closedir(d);
+  return n;
 }
 
 #endif

@@ -24,6 +24,7 @@
 #include "mesh/sdf.h"
 #include "model/model_internal.h"
 #include "model/yaml_doc.h"
+#include "output/run_summary.h"
 #include "sim_util.h"
 
 static char g_dir[256];
@@ -39,6 +40,17 @@ static int teardown(void **state) {
   char cmd[512];
   snprintf(cmd, sizeof(cmd), "rm -rf '%s'", g_dir);
   return system(cmd) == 0 ? 0 : -1;
+}
+
+/* The def of examples/clench.yaml (free with jaw_model_def_destroy). */
+static jaw_model_def *clench_def(void) {
+  char path[600];
+  snprintf(path, sizeof(path), "%s/examples/clench.yaml", JAW_SOURCE_DIR);
+  jaw_error err;
+  jaw_model_def *def = NULL;
+  assert_int_equal(jaw_model_def_create(&def, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_model_def_load(path, def, NULL, &err), JAW_STATUS_OK);
+  return def;
 }
 
 /* g_dir/name. */
@@ -237,10 +249,16 @@ static void test_run_length(void **state) {
   assert_int_equal(jaw_model_def_validate(def, &err), JAW_STATUS_ERR_INVALID);
   assert_non_null(strstr(err.message, "makes no output step"));
   assert_string_equal(err.key, "simulation.duration_s");
-  def->sim.duration_s = 1e20; /* 1e20 / 0.1 steps would overflow a long */
+  def->sim.duration_s = 1e20; /* beyond the largest duration */
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_model_def_validate(def, &err), JAW_STATUS_ERR_INVALID);
+  assert_string_equal(err.key, "simulation.duration_s");
+  def->sim.duration_s = 1e6; /* 1e6 / 1e-300 steps would overflow a long */
+  def->sim.step_s = 1e-300;
   jaw_error_clear(&err);
   assert_int_equal(jaw_model_def_validate(def, &err), JAW_STATUS_ERR_INVALID);
   assert_non_null(strstr(err.message, "more than max_substeps"));
+  def->sim.step_s = 0.1;
   def->sim.duration_s = 1;
   def->sim.step_s = 1e-9;
   jaw_error_clear(&err);
@@ -249,7 +267,7 @@ static void test_run_length(void **state) {
   def->sim.substeps = 1000000000;
   jaw_error_clear(&err);
   assert_int_equal(jaw_model_def_validate(def, &err), JAW_STATUS_ERR_INVALID);
-  assert_non_null(strstr(err.message, "substeps 1000000000"));
+  assert_string_equal(err.key, "simulation.substeps");
   def->sim.substeps = 2;
   jaw_error_clear(&err);
   assert_int_equal(jaw_model_def_validate(def, &err), JAW_STATUS_OK);
@@ -358,16 +376,7 @@ static void test_silent_readings(void **state) {
   free(probs);
 }
 
-/* Names in g_dir/sub starting with '.' (temporary files), or -1 if it cannot be read. */
-static int hidden_files(const char *sub) {
-  DIR *d = opendir(at(sub));
-  if (!d) return -1;
-  int n = 0;
-  for (struct dirent *e; (e = readdir(d));)
-    n += e->d_name[0] == '.' && strcmp(e->d_name, ".") && strcmp(e->d_name, "..");
-  closedir(d);
-  return n;
-}
+static int hidden_files(const char *sub) { return run_leftovers(g_dir, sub); }
 
 /* `jawsim run MODEL -o OUT` in a child process, its output discarded; returns its pid. */
 static pid_t spawn_run(const char *model, const char *out) {
@@ -421,40 +430,40 @@ static void test_run_interrupted(void **state) {
   free(before);
 }
 
+/* The def's lower teeth moved up by dz_mm, written as g_dir/name and used instead. */
+static void raise_lower_teeth(jaw_model_def *def, double dz_mm, const char *name) {
+  jaw_mesh_ref_def *ref = NULL;
+  for (int b = 0; b < def->num_bodies; ++b)
+    for (int k = 0; k < def->bodies[b].num_meshes; ++k)
+      if (strcmp(def->bodies[b].meshes[k].name, "lower_teeth") == 0)
+        ref = &def->bodies[b].meshes[k];
+  assert_non_null(ref);
+  char src[1200];
+  if (ref->path[0] == '/')
+    snprintf(src, sizeof(src), "%s", ref->path);
+  else
+    snprintf(src, sizeof(src), "%s/%s", def->base_dir, ref->path);
+  jaw_mesh *m = NULL;
+  jaw_mesh_load_def ld = jaw_mesh_load_def_default();
+  jaw_error err;
+  jaw_error_clear(&err);
+  if (jaw_mesh_load(src, &ld, &m, NULL, NULL, &err) != JAW_STATUS_OK)
+    fail_msg("%s: %s", src, err.message);
+  for (int v = 0; v < m->num_vertices; ++v)
+    m->vertices[3 * v + 2] += dz_mm;
+  assert_int_equal(jaw_mesh_write(m, at(name), &err), JAW_STATUS_OK);
+  jaw_mesh_destroy(m);
+  snprintf(ref->path, sizeof(ref->path), "%s", at(name));
+}
+
 /* A mandible placed 0.5 mm up into the maxilla: the overlap at t = 0 is measured, warned
  * about and counted as the run's deepest penetration; the model as shipped has none. */
 static void test_initial_overlap(void **state) {
   (void)state;
-  char model[600];
-  snprintf(model, sizeof(model), "%s/examples/clench.yaml", JAW_SOURCE_DIR);
   jaw_error err;
-  jaw_model_def *def = NULL;
-  assert_int_equal(jaw_model_def_create(&def, &err), JAW_STATUS_OK);
-  assert_int_equal(jaw_model_def_load(model, def, NULL, &err), JAW_STATUS_OK);
+  jaw_model_def *def = clench_def();
   for (int up = 0; up < 2; ++up) {
-    if (up) { /* the lower teeth 0.5 mm higher, written as a mesh of their own */
-      jaw_mesh_ref_def *ref = NULL;
-      for (int b = 0; b < def->num_bodies; ++b)
-        for (int k = 0; k < def->bodies[b].num_meshes; ++k)
-          if (strcmp(def->bodies[b].meshes[k].name, "lower_teeth") == 0)
-            ref = &def->bodies[b].meshes[k];
-      assert_non_null(ref);
-      char src[1200];
-      if (ref->path[0] == '/')
-        snprintf(src, sizeof(src), "%s", ref->path);
-      else
-        snprintf(src, sizeof(src), "%s/%s", def->base_dir, ref->path);
-      jaw_mesh *m = NULL;
-      jaw_mesh_load_def ld = jaw_mesh_load_def_default();
-      jaw_error_clear(&err);
-      if (jaw_mesh_load(src, &ld, &m, NULL, NULL, &err) != JAW_STATUS_OK)
-        fail_msg("%s: %s", src, err.message);
-      for (int v = 0; v < m->num_vertices; ++v)
-        m->vertices[3 * v + 2] += 0.5;
-      assert_int_equal(jaw_mesh_write(m, at("lower_up.ply"), &err), JAW_STATUS_OK);
-      jaw_mesh_destroy(m);
-      snprintf(ref->path, sizeof(ref->path), "%s", at("lower_up.ply"));
-    }
+    if (up) raise_lower_teeth(def, 0.5, "lower_up.ply");
     jaw_model *mo = NULL;
     jaw_error_clear(&err);
     assert_int_equal(jaw_model_compile(def, &mo, &err), JAW_STATUS_OK);
@@ -510,12 +519,8 @@ static void test_stale_temporaries(void **state) {
   write_bytes(dead_tmp, "half", 4);
   write_bytes(live_tmp, "busy", 4);
   write_bytes(other, "mine", 4);
-  char model_path[600];
-  snprintf(model_path, sizeof(model_path), "%s/examples/clench.yaml", JAW_SOURCE_DIR);
   jaw_error err;
-  jaw_model_def *def = NULL;
-  assert_int_equal(jaw_model_def_create(&def, &err), JAW_STATUS_OK);
-  assert_int_equal(jaw_model_def_load(model_path, def, NULL, &err), JAW_STATUS_OK);
+  jaw_model_def *def = clench_def();
   def->sim.duration_s = 0.01;
   jaw_model *m = NULL;
   assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
@@ -539,6 +544,280 @@ static void test_stale_temporaries(void **state) {
   jaw_model_def_destroy(def);
 }
 
+/* Every numeric field has a range the engine can represent: values beyond it stop at their
+ * file, line and column with the key named, and coordinates beyond JAW_MAX_COORD_MM are
+ * refused (points at 1e308 were "zero length" at -nan, a com_mm of 1e308 blamed a bolus
+ * damping limit). */
+static void test_range_checks(void **state) {
+  (void)state;
+  static const struct {
+    const char *yaml, *key;
+    int line;
+  } cases[] = {
+      {"contact: {sample_spacing_mm: 1e308}\n", "sample_spacing_mm", 2},
+      {"contact: {grid_cell_mm: 1e308}\n", "grid_cell_mm", 2},
+      {"contact: {max_penetration_mm: 3e8}\n", "max_penetration_mm", 2},
+      {"contact: {solver_iterations: 2000000000}\n", "solver_iterations", 2},
+      {"simulation: {substeps: 1000000000}\n", "substeps", 2},
+      {"simulation: {duration_s: 1e300}\n", "duration_s", 2},
+      {"strength: {closers: 1e6}\n", "closers", 2},
+      {"landmarks:\n  far: {body: mandible, point_mm: [1e308, 0, 0]}\n", "point_mm", 3},
+      {"bodies:\n  - {name: mandible, type: dynamic, mass: {mass_kg: 0.1, com_mm: [0, 1e308, 0],"
+       " inertia_kg_mm2: [40, 40, 40]}}\n",
+       "com_mm", 3},
+      {"loads:\n  - {name: l, point_mm: [0, 0, 0], force_N: [0, 0, 1e300]}\n", "force_N", 3},
+  };
+  char model[600];
+  snprintf(model, sizeof(model), "%s/examples/clench.yaml", JAW_SOURCE_DIR);
+  jaw_warnings *probs = malloc(sizeof(*probs));
+  assert_non_null(probs);
+  for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); ++i) {
+    char text[800];
+    snprintf(text, sizeof(text), "include: %s\n%s", model, cases[i].yaml);
+    jaw_error err;
+    jaw_status st = load_text("range.yaml", text, &err, probs);
+    printf("%s", cases[i].yaml);
+    printf("  -> %s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
+    assert_int_not_equal(st, JAW_STATUS_OK);
+    int found = 0;
+    for (int k = 0; k < probs->count; ++k)
+      found += strstr(probs->msg[k], cases[i].key) != NULL &&
+               strstr(probs->msg[k], "range.yaml:") != NULL;
+    if (!found) fail_msg("case %zu: no located problem naming '%s'", i, cases[i].key);
+    int said = 0; /* the limit itself, not a lower bound or a syntax complaint */
+    for (int k = 0; k < probs->count; ++k)
+      said += strstr(probs->msg[k], "at most") != NULL || strstr(probs->msg[k], "beyond") != NULL;
+    if (!said) fail_msg("case %zu: the limit is not named", i);
+    assert_true(err.line == cases[i].line || probs->count > 1);
+  }
+  free(probs);
+  /* a def built in code: the same coordinate limit at validation */
+  jaw_error err;
+  jaw_model_def *def = clench_def();
+  def->muscles[0].origin.points_mm[0][1] = 1e308;
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_model_def_validate(def, &err), JAW_STATUS_ERR_INVALID);
+  assert_non_null(strstr(err.message, "beyond"));
+  assert_int_equal(err.index, 0);
+  jaw_model_def_destroy(def);
+  /* a mesh vertex 1e9 mm out (the distance grid's int cast once overflowed on it) */
+  const char *far = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+                    "end_header\n0 0 0\n10 0 0\n0 10 0\n0 0 1e9\n3 0 2 1\n3 0 1 3\n3 0 3 2\n"
+                    "3 1 2 3\n";
+  write_bytes(at("far.ply"), far, strlen(far));
+  jaw_mesh *m = NULL;
+  jaw_mesh_load_def ld = jaw_mesh_load_def_default();
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_mesh_load(at("far.ply"), &ld, &m, NULL, NULL, &err), JAW_STATUS_ERR_MESH);
+  assert_int_equal(err.index, 3);
+  assert_non_null(strstr(err.message, "beyond"));
+}
+
+/* Results no jaw produces come with a warning naming the cause: a sample spacing that
+ * leaves a pair almost no points (contact effectively off), strength factors beyond
+ * physiology and the occlusal force they give, a force balance that does not close at rest
+ * (an unconverged contact solver). */
+static void test_implausible_warnings(void **state) {
+  (void)state;
+  jaw_error err;
+  jaw_model_def *def = clench_def();
+  def->contact.sample_spacing_mm = 10.0;
+  def->sim.duration_s = 0.3;
+  def->num_strength = 1;
+  def->strength[0] = jaw_strength_def_default();
+  snprintf(def->strength[0].target, sizeof(def->strength[0].target), "closers");
+  def->strength[0].factor = 100.0;
+  jaw_model *m = NULL;
+  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
+  int spacing = 0, strength = 0, occlusal = 0;
+  for (int i = 0; i < m->warnings.count; ++i) {
+    spacing += strstr(m->warnings.msg[i], "effectively switched off") != NULL;
+    strength += strstr(m->warnings.msg[i], "factor 100 makes its muscles") != NULL;
+  }
+  assert_true(spacing >= 1);
+  assert_int_equal(strength, 1);
+  jaw_model_destroy(m);
+  def->contact.sample_spacing_mm = 0.35;
+  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
+  jaw_run_def rd = jaw_run_def_default();
+  rd.write_files = 0;
+  jaw_run_summary *sum = malloc(sizeof(*sum));
+  assert_non_null(sum);
+  assert_int_equal(jaw_run(m, &rd, sum, &err), JAW_STATUS_OK);
+  for (int i = 0; i < sum->warnings.count; ++i)
+    occlusal += strstr(sum->warnings.msg[i], "beyond human physiology") != NULL;
+  printf("strength x100: peak occlusal force %.0f N, warned %d\n", sum->peak_occlusal_force_N,
+         occlusal);
+  assert_true(sum->peak_occlusal_force_N > JAW_RUN_PLAUSIBLE_OCCLUSAL_N);
+  assert_int_equal(occlusal, 1);
+  /* the force balance at rest: the end of a run whose reported forces leave 10 % over */
+  jaw_sim *sim = NULL;
+  assert_int_equal(jaw_sim_create(m, NULL, &sim, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_sim_step(sim, &err), JAW_STATUS_OK);
+  jaw_run_sample smp;
+  memset(&smp, 0, sizeof(smp));
+  jaw_sim_get_state(sim, &smp.state);
+  jaw_run_acc acc;
+  jaw_run_acc_begin(&acc, m, &smp);
+  for (int moving = 0; moving < 2; ++moving) {
+    memset(smp.state.com_velocity_mm_s, 0, sizeof(smp.state.com_velocity_mm_s));
+    memset(smp.state.angular_velocity_deg_s, 0, sizeof(smp.state.angular_velocity_deg_s));
+    smp.state.com_velocity_mm_s[2] = moving ? 50.0 : 0.0; /* in motion: residual = m a */
+    smp.state.largest_force_N = 500.0;
+    smp.state.force_residual_N[0] = 50.0;
+    smp.state.force_residual_N[1] = smp.state.force_residual_N[2] = 0.0;
+    memset(&acc.sum.warnings, 0, sizeof(acc.sum.warnings));
+    jaw_run_acc_end(&acc, m, sim, &smp, 1.0);
+    int balance = 0;
+    for (int i = 0; i < acc.sum.warnings.count; ++i)
+      balance += strstr(acc.sum.warnings.msg[i], "has not converged") != NULL;
+    assert_int_equal(balance, moving ? 0 : 1);
+  }
+  jaw_sim_destroy(sim);
+  free(sum);
+  jaw_model_destroy(m);
+  jaw_model_def_destroy(def);
+}
+
+/* EMG and plot inputs too large to process stop at their line and column (an EMG column of
+ * +-1e308 was "flat"; a plot of such a trace wrote -nan coordinates). */
+static void test_overflowing_inputs(void **state) {
+  (void)state;
+  jaw_error err;
+  jaw_model_def *def = clench_def();
+  char emg[2000] = "time_s,masseters\n";
+  for (int r = 0; r < 20; ++r)
+    snprintf(emg + strlen(emg), sizeof(emg) - strlen(emg), "%.3f,%s\n", 0.001 * r,
+             r == 7 ? "-1e308" : (r % 2 ? "1e308" : "0.5"));
+  write_bytes(at("emg_big.csv"), emg, strlen(emg));
+  def->num_channels = 1;
+  def->channels[0] = jaw_channel_def_default();
+  def->channels[0].kind = JAW_CHANNEL_KIND_EMG;
+  snprintf(def->channels[0].file, sizeof(def->channels[0].file), "%s", at("emg_big.csv"));
+  jaw_model *m = NULL;
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_ERR_INVALID);
+  printf("EMG: %s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
+  assert_int_equal(err.line, 3); /* the first 1e308 */
+  assert_int_equal(err.column, 2);
+  assert_non_null(strstr(err.message, "beyond"));
+  jaw_model_def_destroy(def);
+  /* a results directory whose trace holds 1e308 */
+  char dir[600];
+  snprintf(dir, sizeof(dir), "%s", at("plot_big"));
+  assert_int_equal(mkdir(dir, 0755), 0);
+  char trace[700], contacts[700];
+  snprintf(trace, sizeof(trace), "%s/trace.csv", dir);
+  snprintf(contacts, sizeof(contacts), "%s/contacts.csv", dir);
+  const char *cols = "time_s,incisal_x_mm,incisal_y_mm,incisal_z_mm,condyle_left_x_mm,"
+                     "condyle_left_y_mm,condyle_left_z_mm,condyle_right_x_mm,condyle_right_y_mm,"
+                     "condyle_right_z_mm\n";
+  char text[2000];
+  snprintf(text, sizeof(text), "%s0,0,0,0,0,0,0,0,0,0\n0.1,0,1e308,0,0,0,0,0,0,0\n", cols);
+  write_bytes(trace, text, strlen(text));
+  const char *ct = "time_s,tmj_left_fx_N,tmj_left_fy_N,tmj_left_fz_N,tmj_right_fx_N,"
+                   "tmj_right_fy_N,tmj_right_fz_N,occlusal_fx_N,occlusal_fy_N,occlusal_fz_N\n"
+                   "0,0,0,0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0,0,0,0\n";
+  write_bytes(contacts, ct, strlen(ct));
+  jaw_error_clear(&err);
+  jaw_status st = jaw_plot_results(dir, &err);
+  printf("plot: %s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
+  assert_int_equal(st, JAW_STATUS_ERR_FORMAT);
+  assert_int_equal(err.line, 3);
+  assert_int_equal(err.column, 3);
+  char svg[700];
+  snprintf(svg, sizeof(svg), "%s/incisal_path.svg", dir);
+  struct stat sb;
+  assert_int_not_equal(stat(svg, &sb), 0); /* nothing written */
+}
+
+/* Bodies assimp reads wrongly, leaks on or crashes on are refused at their line by jawsim's
+ * own checks: a PLY face index past the vertices, an ASCII STL vertex of two numbers, an OBJ
+ * face before its vertices or with a material library that is a FIFO, an OFF face index out
+ * of range; and each file limit can be raised or lowered for one mesh. */
+static void test_mesh_bodies(void **state) {
+  (void)state;
+  const char *ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                    "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
+  write_bytes(at("index.ply"), ply, strlen(ply));
+  mesh_fails(at("index.ply"), JAW_STATUS_ERR_FORMAT, "line 13: face 0: vertex index 7");
+  const char *stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0\n";
+  write_bytes(at("two.stl"), stl, strlen(stl));
+  mesh_fails(at("two.stl"), JAW_STATUS_ERR_FORMAT, "line 5: 'vertex' expected");
+  const char *obj = "v 0 0 0\nv 1 0 0\nf 1 2 3\nv 0 1 0\n";
+  write_bytes(at("early.obj"), obj, strlen(obj));
+  mesh_fails(at("early.obj"), JAW_STATUS_ERR_FORMAT, "line 3: '3' is not a reference");
+  assert_int_equal(mkfifo(at("pipe.mtl"), 0600), 0);
+  const char *mtl = "mtllib pipe.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  write_bytes(at("mtl.obj"), mtl, strlen(mtl));
+  mesh_fails(at("mtl.obj"), JAW_STATUS_ERR_FORMAT, "is not a regular file");
+  const char *off = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n";
+  write_bytes(at("index.off"), off, strlen(off));
+  mesh_fails(at("index.off"), JAW_STATUS_ERR_FORMAT, "line 6: face 0: '3' is not a vertex index");
+  /* the limits of one file */
+  char fossa[600];
+  snprintf(fossa, sizeof(fossa), "%s/meshes/fossa_left.ply", JAW_SOURCE_DIR);
+  jaw_mesh_load_def d = jaw_mesh_load_def_default();
+  jaw_mesh *m = NULL;
+  jaw_error err;
+  d.max_triangles = 1000;
+  assert_int_equal(jaw_mesh_load(fossa, &d, &m, NULL, NULL, &err), JAW_STATUS_ERR_FORMAT);
+  assert_non_null(strstr(err.message, "more than the limit of 1000"));
+  d = jaw_mesh_load_def_default();
+  d.max_file_mb = 0.01;
+  assert_int_equal(jaw_mesh_load(fossa, &d, &m, NULL, NULL, &err), JAW_STATUS_ERR_IO);
+  assert_non_null(strstr(err.message, "more than the limit of 10485 bytes"));
+  d = jaw_mesh_load_def_default();
+  assert_int_equal(jaw_mesh_load(fossa, &d, &m, NULL, NULL, &err), JAW_STATUS_OK);
+  jaw_mesh_destroy(m);
+  /* and in a model: a mesh entry's max_triangles, the contact grid's max_grid_nodes */
+  jaw_model_def *def = clench_def();
+  def->bodies[0].meshes[0].max_triangles = 100;
+  jaw_model *mo = NULL;
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_model_compile(def, &mo, &err), JAW_STATUS_ERR_FORMAT);
+  assert_non_null(strstr(err.message, "more than the limit of 100 "));
+  def->bodies[0].meshes[0].max_triangles = 0;
+  def->contact.max_grid_nodes = 1000;
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_model_compile(def, &mo, &err), JAW_STATUS_ERR_INVALID);
+  assert_non_null(strstr(err.message, "contact.max_grid_nodes"));
+  jaw_model_def_destroy(def);
+}
+
+/* Meshes that overlap deeply at t = 0 blow the run up: the diagnosis names the overlap, not
+ * only the runaway speed it causes. */
+static void test_overlap_diagnosis(void **state) {
+  (void)state;
+  jaw_model_def *def = clench_def();
+  raise_lower_teeth(def, 1.5, "lower_deep.ply"); /* 1.5 mm up into the upper teeth */
+  jaw_error err;
+  def->sim.duration_s = 0.2;
+  jaw_model *mo = NULL;
+  assert_int_equal(jaw_model_compile(def, &mo, &err), JAW_STATUS_OK);
+  jaw_run_def rd = jaw_run_def_default();
+  rd.write_files = 0;
+  jaw_run_summary *sum = malloc(sizeof(*sum));
+  assert_non_null(sum);
+  jaw_error_clear(&err);
+  jaw_status st = jaw_run(mo, &rd, sum, &err);
+  printf("1.5 mm overlap: status %d: %s\n", (int)st, err.message);
+  if (st == JAW_STATUS_OK) { /* pushed apart without a blow-up: warned and counted */
+    int warned = 0;
+    for (int i = 0; i < sum->warnings.count; ++i)
+      warned += strstr(sum->warnings.msg[i], "already overlap by") != NULL;
+    assert_int_equal(warned, 1);
+    assert_true(sum->max_penetration_mm > 1.0);
+  } else {
+    assert_non_null(strstr(err.message, "overlap"));
+  }
+  free(sum);
+  jaw_model_destroy(mo);
+  jaw_model_def_destroy(def);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ply_misspelt_end_header),
@@ -553,6 +832,11 @@ int main(void) {
       cmocka_unit_test(test_run_interrupted),
       cmocka_unit_test(test_initial_overlap),
       cmocka_unit_test(test_stale_temporaries),
+      cmocka_unit_test(test_range_checks),
+      cmocka_unit_test(test_implausible_warnings),
+      cmocka_unit_test(test_overflowing_inputs),
+      cmocka_unit_test(test_mesh_bodies),
+      cmocka_unit_test(test_overlap_diagnosis),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

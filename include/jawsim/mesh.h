@@ -9,6 +9,14 @@
 #include "error.h"
 #include "export.h"
 
+/* Largest coordinate magnitude of a mesh vertex, model point or landmark, mm (10 km): far
+ * outside any anatomy, and small enough that distances, grid sizes and forces stay
+ * representable. Loading and model validation refuse what lies beyond. */
+#define JAW_MAX_COORD_MM 1e7
+/* Limits of a mesh file by default (jaw_mesh_load_def, a model's mesh entries). */
+#define JAW_MESH_DEFAULT_MAX_TRIANGLES 50000000.0
+#define JAW_MESH_DEFAULT_MAX_FILE_MB 2048.0
+
 JAW_API_BEGIN
 #ifdef __cplusplus
 extern "C" {
@@ -63,9 +71,12 @@ typedef struct jaw_mesh_load_def {
   double weld_tolerance_mm; /* vertices closer than this are merged (default 1e-6) */
   int repair;               /* 1 (default): weld, drop degenerates, fix inversion */
   const char *label;        /* name used in warnings (default: the file name) */
+  double max_triangles;     /* most triangles the file may declare (default 5e7) */
+  double max_file_mb;       /* largest file, MiB (default 2048) */
 } jaw_mesh_load_def;
 
-/* Unit mm, weld tolerance 1e-6 mm, repair on, label from the file name. */
+/* Unit mm, weld tolerance 1e-6 mm, repair on, label from the file name, at most 5e7
+ * triangles and 2 GiB. */
 jaw_mesh_load_def jaw_mesh_load_def_default(void);
 
 /* Load any format assimp reads (STL, OBJ, PLY, OFF, glTF, ...); all meshes in

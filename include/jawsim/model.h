@@ -49,7 +49,11 @@ extern "C" {
 #define JAW_MAX_STRENGTH 64         /* strength entries of a model */
 #define JAW_MAX_BOLUSES 4
 #define JAW_MAX_LOADS 16
-#define JAW_DEFAULT_MAX_SUBSTEPS 100000000 /* jaw_sim_settings.max_substeps by default */
+#define JAW_MAX_FIBRES_PER_MUSCLE 10000       /* fibres of one muscle (muscles.fibres) */
+#define JAW_MAX_STRENGTH_FACTOR 1000.0        /* largest strength factor accepted */
+#define JAW_PLAUSIBLE_STRENGTH_FACTOR 5.0     /* strength factors above it are warned about */
+#define JAW_DEFAULT_MAX_SUBSTEPS 100000000    /* jaw_sim_settings.max_substeps by default */
+#define JAW_SDF_DEFAULT_MAX_NODES 600000000.0 /* jaw_contact_settings.max_grid_nodes by default */
 #define JAW_MAX_LOAD_KEYS 32
 
 /* ---- bodies and meshes ---- */
@@ -59,9 +63,11 @@ typedef struct jaw_mesh_ref_def {
   char name[JAW_NAME_LEN]; /* unique within the model, e.g. "fossa_left" */
   char path[JAW_PATH_LEN]; /* file path; relative paths are relative to the model file */
   jaw_length_unit unit;    /* unit of the file (default mm) */
+  double max_triangles;    /* most triangles the file may declare (0: 5e7) */
+  double max_file_mb;      /* largest file, MiB (0: 2048) */
 } jaw_mesh_ref_def;
 
-/* Empty name and path, unit mm. */
+/* Empty name and path, unit mm, the default file limits. */
 jaw_mesh_ref_def jaw_mesh_ref_def_default(void);
 
 typedef enum jaw_body_type {
@@ -303,6 +309,9 @@ typedef struct jaw_contact_settings {
    * (the vertex nearest its centre, carrying its cube's area; default 0.35; 0 = every
    * vertex), so detection cost stops growing with mesh resolution beyond it. */
   double sample_spacing_mm;
+  /* Most nodes of one fixed mesh's distance grid (default JAW_SDF_DEFAULT_MAX_NODES, 6e8: some
+   * 8 GB while it builds); a finer grid is refused at compile, naming the keys to change */
+  double max_grid_nodes;
   /* jaw_run writes a pressure map of every pair (PLY) and the loaded contact points
    * (contact_points.csv) at the first output step at or after each of these times, s */
   int num_pressure_times;

@@ -40,6 +40,10 @@ typedef struct jaw_run_def {
   jaw_progress_fn progress; /* simulated seconds (JAW_PROGRESS_UNIT_SECONDS), may be NULL */
   void *progress_user;
   int write_files; /* 1 (default): write trace/muscles/contacts/summary */
+  /* 1: the plots of jaw_plot_results (incisal_path.svg, forces.svg) are part of the result
+   * set (default 0). The set is committed as a whole: out_dir holds either its previous
+   * content or the complete new result, plots included, never a mix (README "Output") */
+  int plots;
   /* may be NULL; when *cancel becomes non-zero (a signal handler may set it) the run stops
    * after its current step with JAW_STATUS_ERR_CANCELLED and writes nothing */
   const volatile sig_atomic_t *cancel;

@@ -46,6 +46,10 @@ static void catch_signals(void) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  /* past a file-size limit (ulimit -f) a write fails with EFBIG and the run stops with an
+   * error, instead of the process being killed */
+  sa.sa_handler = SIG_IGN;
+  sigaction(SIGXFSZ, &sa, NULL);
 }
 
 static void print_error(const jaw_error *err) {
@@ -103,6 +107,7 @@ static int cmd_run(int argc, char **argv) {
   rd.progress = progress;
   rd.progress_user = &ps;
   rd.cancel = &g_signal;
+  rd.plots = 1;
   jaw_run_summary s;
   catch_signals();
   jaw_status st = jaw_run(model, &rd, &s, &err);
@@ -131,10 +136,7 @@ static int cmd_run(int argc, char **argv) {
   for (int i = 0; i < s.warnings.count; ++i)
     printf("    - %s\n", s.warnings.msg[i]);
   printf("results: %s/trace.csv, muscles.csv, contacts.csv, ligaments.csv, summary.json\n", out);
-  if (jaw_plot_results(out, &err) == JAW_STATUS_OK)
-    printf("plots:   %s/incisal_path.svg, forces.svg\n", out);
-  else
-    print_error(&err);
+  printf("plots:   %s/incisal_path.svg, forces.svg\n", out);
   jaw_model_destroy(model);
   return 0;
 }

@@ -8,10 +8,9 @@
 
 #include "jawsim/error.h"
 
-/* Largest file of each kind jawsim reads, bytes. */
+/* Largest file of each kind jawsim reads, bytes (a mesh's: jaw_mesh_load_def.max_file_mb). */
 #define JAW_FILE_MAX_YAML_BYTES (16ull << 20) /* a model file or an include */
 #define JAW_FILE_MAX_CSV_BYTES (1ull << 30)   /* a program, EMG or trace CSV */
-#define JAW_FILE_MAX_MESH_BYTES (2ull << 30)  /* a mesh */
 
 /* Open `path` for reading in binary mode if it names a regular file of at most max_bytes (0:
  * any size); `what` names the file in messages ("mesh file", "included file", ...). *out is

@@ -129,7 +129,9 @@ eval_run(const jaw_fibre_batch *b, int r, double activation, const jaw_fibre_bat
   double o[9][JAW_FIBRE_BATCH_RUN];
   /* the model's blocks are only read and the run's results only written: no fibre's
    * results feed another's */
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
+#endif
   for (size_t i = 0; i < n; ++i) {
     double out[9];
     lane_one(x, tr, fa, fpass, damp, f, n, i, out);

@@ -43,7 +43,7 @@ static inline double jaw_peck_window(double x) {
   double y = x - 1.0; /* exact for 0.5 <= x <= 2 */
   double t = JAW_PECK_PI * y, u = t * t, u2 = u * u, u4 = u2 * u2, u8 = u4 * u4;
   double c = JAW_PECK_COS_SERIES(u, u2, u4, u8);
-  return (y > JAW_PECK_MIN_STRETCH - 1.0) & (y < JAW_PECK_MAX_STRETCH - 1.0) ? c * c : 0.0;
+  return ((y > JAW_PECK_MIN_STRETCH - 1.0) & (y < JAW_PECK_MAX_STRETCH - 1.0)) ? c * c : 0.0;
 }
 
 /* Active force-length factor fl in [0, 1]. */

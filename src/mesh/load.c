@@ -21,6 +21,8 @@ jaw_mesh_load_def jaw_mesh_load_def_default(void) {
   d.weld_tolerance_mm = 1e-6;
   d.repair = 1;
   d.label = NULL;
+  d.max_triangles = JAW_MESH_DEFAULT_MAX_TRIANGLES;
+  d.max_file_mb = JAW_MESH_DEFAULT_MAX_FILE_MB;
   return d;
 }
 
@@ -312,7 +314,13 @@ jaw_status jaw_mesh_load(const char *path, const jaw_mesh_load_def *def, jaw_mes
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
                          "%s: weld tolerance must be finite and >= 0 mm, got %g", label,
                          d.weld_tolerance_mm);
-  jaw_status st = jaw_mesh_gate(path, JAW_FILE_MAX_MESH_BYTES, JAW_MESH_MAX_TRIANGLES, err);
+  /* the limits, in range (a def of 0 or less: the defaults) */
+  double tri = d.max_triangles > 0 && d.max_triangles <= 1e10 ? d.max_triangles
+                                                              : JAW_MESH_DEFAULT_MAX_TRIANGLES;
+  double mb =
+      d.max_file_mb > 0 && d.max_file_mb <= 1e7 ? d.max_file_mb : JAW_MESH_DEFAULT_MAX_FILE_MB;
+  jaw_status st =
+      jaw_mesh_gate(path, (unsigned long long)(mb * 1048576.0), (unsigned long long)tri, err);
   if (st != JAW_STATUS_OK) return st;
   const struct aiScene *s = import_scene(path, label, &st, err);
   if (!s) return st;
@@ -324,6 +332,19 @@ jaw_status jaw_mesh_load(const char *path, const jaw_mesh_load_def *def, jaw_mes
   for (long i = 0; i < 3L * m->num_vertices; ++i)
     m->vertices[i] *= scale;
   long bad = jaw_mesh_find_nonfinite(m); /* node transforms or scaling can overflow */
+  if (bad < 0) {
+    for (long i = 0; i < 3L * m->num_vertices && bad < 0; ++i)
+      if (fabs(m->vertices[i]) > JAW_MAX_COORD_MM) bad = i / 3;
+    if (bad >= 0) {
+      const double *v = m->vertices + 3 * bad;
+      jaw_error_set(err, JAW_STATUS_ERR_MESH, path, -1, -1, NULL, bad,
+                    "%s: vertex %ld at (%g, %g, %g) mm is beyond %g mm of the origin (check the "
+                    "file's unit and placement)",
+                    label, bad, v[0], v[1], v[2], JAW_MAX_COORD_MM);
+      jaw_mesh_destroy(m);
+      return JAW_STATUS_ERR_MESH;
+    }
+  }
   if (bad >= 0) {
     jaw_error_set(err, JAW_STATUS_ERR_MESH, path, -1, -1, NULL, bad,
                   "%s: vertex %ld has a non-finite coordinate after transforms and unit scaling",

@@ -10,9 +10,6 @@
 
 #include "jawsim/error.h"
 
-/* Most triangles a mesh file may declare (jaw_mesh_load's limit). */
-#define JAW_MESH_MAX_TRIANGLES 50000000ull
-
 jaw_status jaw_mesh_gate(const char *path, unsigned long long max_bytes,
                          unsigned long long max_triangles, jaw_error *err);
 

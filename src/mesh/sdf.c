@@ -123,7 +123,13 @@ void jaw_sdf_destroy(jaw_sdf *s) {
 
 jaw_status jaw_sdf_build(const jaw_mesh *m, double cell, double band, jaw_sdf **out,
                          jaw_error *err) {
+  return jaw_sdf_build_capped(m, cell, band, JAW_SDF_MAX_NODES, out, err);
+}
+
+jaw_status jaw_sdf_build_capped(const jaw_mesh *m, double cell, double band, double max_nodes,
+                                jaw_sdf **out, jaw_error *err) {
   *out = NULL;
+  if (!(max_nodes >= 1) || !(max_nodes <= 1e11)) max_nodes = JAW_SDF_MAX_NODES;
   if (!m || m->num_triangles == 0)
     return jaw_error_set(err, JAW_STATUS_ERR_MESH, NULL, -1, -1, NULL, -1,
                          "distance grid: empty mesh");
@@ -142,15 +148,15 @@ jaw_status jaw_sdf_build(const jaw_mesh *m, double cell, double band, jaw_sdf **
     dimf[k] = ceil((hi[k] - lo[k] + 2 * (band + cell)) / cell) + 1;
     nodes *= dimf[k];
   }
-  if (!isfinite(nodes) || !(nodes <= JAW_SDF_MAX_NODES) || !isfinite(lo[0] + lo[1] + lo[2]) ||
+  if (!isfinite(nodes) || !(nodes <= max_nodes) || !isfinite(lo[0] + lo[1] + lo[2]) ||
       !isfinite(hi[0] + hi[1] + hi[2]))
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
                          "distance grid of %.3g x %.3g x %.3g nodes (cell %g mm, band %g mm, mesh "
-                         "extent %.3g x %.3g x %.3g mm) exceeds the limit of %.0f nodes: use a "
-                         "larger grid_cell_mm, a smaller max_penetration_mm or margin_mm, or check "
-                         "the mesh's units",
+                         "extent %.3g x %.3g x %.3g mm) exceeds the limit of %.0f nodes "
+                         "(contact.max_grid_nodes): use a larger grid_cell_mm, a smaller "
+                         "max_penetration_mm or margin_mm, or check the mesh's units",
                          dimf[0], dimf[1], dimf[2], cell, band, hi[0] - lo[0], hi[1] - lo[1],
-                         hi[2] - lo[2], (double)JAW_SDF_MAX_NODES);
+                         hi[2] - lo[2], max_nodes);
   jaw_sdf *s = calloc(1, sizeof(*s));
   if (!s)
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,

@@ -15,7 +15,7 @@ typedef struct jaw_sdf {
 } jaw_sdf;
 
 /* Largest grid jaw_sdf_build makes, in nodes (about 14 bytes each while it builds). */
-#define JAW_SDF_MAX_NODES 600000000.0
+#define JAW_SDF_MAX_NODES 600000000.0 /* = JAW_SDF_DEFAULT_MAX_NODES of jawsim/model.h */
 
 /* Build a grid over the mesh bounds padded by `band_mm`. Exact
  * point-triangle distances within the band (sign from angle-weighted
@@ -24,6 +24,10 @@ typedef struct jaw_sdf {
  * JAW_SDF_MAX_NODES nodes (JAW_STATUS_ERR_INVALID, before anything is allocated). */
 jaw_status jaw_sdf_build(const jaw_mesh *m, double cell_mm, double band_mm, jaw_sdf **out,
                          jaw_error *err);
+/* jaw_sdf_build with a limit of max_nodes nodes instead of JAW_SDF_MAX_NODES (the model's
+ * contact.max_grid_nodes). */
+jaw_status jaw_sdf_build_capped(const jaw_mesh *m, double cell_mm, double band_mm, double max_nodes,
+                                jaw_sdf **out, jaw_error *err);
 void jaw_sdf_destroy(jaw_sdf *s);
 
 /* Trilinear distance and its gradient (unnormalised) at p (mm). Returns 0 when

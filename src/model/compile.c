@@ -71,6 +71,8 @@ static jaw_status load_meshes(jaw_model *m, jaw_error *err) {
       jaw_mesh_load_def ld = jaw_mesh_load_def_default();
       ld.unit = r->unit;
       ld.label = r->name;
+      if (r->max_triangles > 0) ld.max_triangles = r->max_triangles;
+      if (r->max_file_mb > 0) ld.max_file_mb = r->max_file_mb;
       jaw_error e;
       jaw_error_clear(&e);
       jaw_status st = jaw_mesh_load(path, &ld, &mm->mesh, &mm->report, &m->warnings, &e);
@@ -341,6 +343,11 @@ static jaw_status apply_strength(jaw_model *m, jaw_error *err) {
                   "strength entry %d: '%s' is neither a muscle nor a group", i, s->target);
     for (int k = 0; k < d->num_muscles; ++k)
       if (k == mu || (g >= 0 && m->group_muscles[g][k])) scale[k] *= s->factor;
+    if (s->factor > JAW_PLAUSIBLE_STRENGTH_FACTOR)
+      jaw_warnings_add(&m->warnings,
+                       "strength '%s': factor %g makes its muscles %g times as strong as the "
+                       "model's: forces beyond physiology (weakness studies use 0 to 1)",
+                       s->target, s->factor, s->factor);
   }
   for (int k = 0; k < d->num_muscles; ++k)
     d->muscles[k].hill.max_force_N *= scale[k];

@@ -7,6 +7,9 @@
 #include "core/mat3.h"
 #include "core/vec.h"
 #include "model/contact_data.h"
+
+/* Fewest sample points of a pair's moving surface before a spacing is warned about. */
+#define JAW_CONTACT_MIN_SAMPLES 20
 #include "model/tmj.h"
 
 void jaw_contact_data_destroy(jaw_contact_data *c) {
@@ -254,7 +257,8 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
     /* band covers the contact margin and the deepest penetration we diagnose */
     double band = cs->max_penetration_mm + 1.0;
     if (band < cd->margin_mm + 2 * cs->grid_cell_mm) band = cd->margin_mm + 2 * cs->grid_cell_mm;
-    jaw_status st = jaw_sdf_build(model->meshes[fi].mesh, cs->grid_cell_mm, band, &p->sdf, err);
+    jaw_status st = jaw_sdf_build_capped(model->meshes[fi].mesh, cs->grid_cell_mm, band,
+                                         cs->max_grid_nodes, &p->sdf, err);
     if (st != JAW_STATUS_OK) {
       char msg[sizeof(err->message)];
       snprintf(msg, sizeof(msg), "contact '%s' (fixed mesh '%s'): %s", cd->name, cd->fixed_mesh,
@@ -304,7 +308,17 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
       varea[nsel++] = varea[v]; /* compacted in step with the points (nsel <= v) */
       p->num_points++;
     }
+    int before = p->num_points;
     int bst = thin_points(p, varea, cs->sample_spacing_mm);
+    /* a spacing so coarse that a surface of many vertices keeps only a few points: the
+     * pair would barely touch (contact effectively switched off) */
+    if (bst == 0 && before >= 10 * JAW_CONTACT_MIN_SAMPLES &&
+        p->num_points < JAW_CONTACT_MIN_SAMPLES)
+      jaw_warnings_add(warnings,
+                       "contact '%s': contact.sample_spacing_mm %g mm leaves %d of the %d "
+                       "surface points of mesh '%s': contact is effectively switched off "
+                       "(the default is 0.35 mm)",
+                       cd->name, cs->sample_spacing_mm, p->num_points, before, cd->moving_mesh);
     if (bst == 0 && p->num_points > 0) bst = build_patches(p, varea);
     free(varea);
     if (bst != 0) {

@@ -130,6 +130,7 @@ jaw_contact_settings jaw_contact_settings_default(void) {
   c.solver = JAW_CONTACT_SOLVER_IMPLICIT;
   c.rigid_stiffness_N_mm3 = 2000.0;
   c.sample_spacing_mm = 0.35;
+  c.max_grid_nodes = JAW_SDF_DEFAULT_MAX_NODES;
   return c;
 }
 

@@ -16,6 +16,9 @@
 #define JAW_EMG_DEFAULT_CUTOFF_HZ 6.0
 /* EMG sample intervals may differ from their mean by this fraction (printed times). */
 #define JAW_EMG_DT_TOLERANCE 0.01
+/* Largest raw EMG magnitude accepted (any unit: V, mV, counts): the envelope filter's sums
+ * stay finite far beyond any recording. */
+#define JAW_EMG_MAX_ABS 1e100
 /* Fewest samples of an EMG recording. */
 #define JAW_EMG_MIN_SAMPLES 4
 
@@ -125,6 +128,12 @@ static jaw_status jaw_series_emg(const jaw_channel_def *ch, int ci, const char *
     if (st != JAW_STATUS_OK)
       return jaw_error_set(err, st, path, -1, -1, NULL, -1, "program channel %d: EMG filter failed",
                            ci);
+    for (int r = 0; r < n; ++r)
+      if (!isfinite(x[r]))
+        return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, t->row_line[r], col, NULL, -1,
+                             "column %d ('%s'): the EMG envelope is not finite here (the "
+                             "values are too large)",
+                             col, s->names[c]);
     if (ch->normalise != JAW_EMG_NORMALISE_MVC)
       for (int r = 0; r < n; ++r)
         if (x[r] > ref) ref = x[r];
@@ -182,6 +191,13 @@ static jaw_status jaw_series_load(const jaw_model_def *def, int ci, jaw_input_se
       memcpy(s->names[k], t.names[c], JAW_NAME_LEN);
       for (int r = 0; r < n; ++r) {
         double v = t.data[(size_t)r * (size_t)t.num_columns + (size_t)c];
+        if (ch->kind == JAW_CHANNEL_KIND_EMG && !(fabs(v) <= JAW_EMG_MAX_ABS)) {
+          st = jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, t.row_line[r], c + 1, NULL, -1,
+                             "column %d ('%s'): EMG value %g is beyond the largest accepted "
+                             "magnitude %g (its envelope would overflow)",
+                             c + 1, t.names[c], v, JAW_EMG_MAX_ABS);
+          break;
+        }
         if (ch->kind == JAW_CHANNEL_KIND_CSV && !(v >= 0.0 && v <= 1.0)) {
           st = jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, t.row_line[r], c + 1, NULL, -1,
                              "column %d ('%s'): excitation %g is outside [0, 1]", c + 1, t.names[c],

@@ -42,6 +42,9 @@ typedef struct jaw_rule {
   const char *zero;
   jaw_rule_bound bound_rel; /* the value against the field named `bound` */
   const char *bound;
+  /* 1: hi is a cap of what the engine represents rather than a range of the quantity; the
+   * requirement names it only for a value beyond it */
+  unsigned char cap;
 } jaw_rule;
 
 typedef struct jaw_rule_set {
@@ -78,8 +81,12 @@ int jaw_rule_applies(const jaw_rule *r, int kind);
 /* Is v inside the rule's range? (Not the bound.) */
 int jaw_rule_range_ok(const jaw_rule *r, double v);
 
-/* The range as a requirement: "> 0", "in [0, 1)", "an integer >= 1", ... */
+/* The range as a requirement: "> 0", "in [0, 1)", "an integer >= 1", ... (a cap left out) */
 void jaw_rule_range_text(const jaw_rule *r, char *buf, size_t size);
+
+/* The requirement that v fails: the range text, or for a value beyond a cap "at most 100
+ * (the largest the engine takes)". */
+void jaw_rule_requirement(const jaw_rule *r, double v, char *buf, size_t size);
 
 /* Is v right against the rule's bound in struct `base`? 1 when there is no
  * bound; else *req (size bytes) is the requirement, e.g. "> opt_length_mm (120)". */

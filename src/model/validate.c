@@ -34,6 +34,9 @@ static int in_range(double v, double lo, int lo_open, double hi, int hi_open) {
   return 1;
 }
 
+/* A coordinate: finite and within JAW_MAX_COORD_MM. */
+static int coord_ok(double v) { return isfinite(v) && fabs(v) <= JAW_MAX_COORD_MM; }
+
 /* A count within 0..max. */
 #define CHECK_COUNT(n, max, key)                                                                   \
   do {                                                                                             \
@@ -100,9 +103,11 @@ static jaw_status check_bodies(const jaw_model_def *def, jaw_error *err) {
                    "body '%s': explicit inertia needs mass_kg > 0", bd->name);
       for (int a = 0; a < 3; ++a) {
         if (!(isfinite(bd->inertia_kg_mm2[a]) && bd->inertia_kg_mm2[a] > 0) ||
-            !isfinite(bd->com_mm[a]))
+            !coord_ok(bd->com_mm[a]))
           return bad(def, err, "bodies.mass.inertia_kg_mm2", b,
-                     "body '%s': inertia moments must be finite and > 0, com finite", bd->name);
+                     "body '%s': inertia moments must be finite and > 0, com_mm finite and "
+                     "within %g mm",
+                     bd->name, JAW_MAX_COORD_MM);
       }
     } else if ((st = jaw_rules_validate(def, &jaw_rules_body_mass, "density_kg_mm3", bd, -1, b,
                                         bd->name, err))) {
@@ -124,8 +129,9 @@ static jaw_status check_curve(const jaw_model_def *def, jaw_error *err, int mi, 
                cv->num_points, JAW_MAX_CURVE_POINTS);
   for (int k = 0; k < cv->num_points; ++k)
     for (int a = 0; a < 3; ++a)
-      if (!isfinite(cv->points_mm[k][a]))
-        return bad(def, err, key, mi, "muscle '%s' %s: point %d is not finite", mn, key, k);
+      if (!coord_ok(cv->points_mm[k][a]))
+        return bad(def, err, key, mi, "muscle '%s' %s: point %d is not finite or beyond %g mm", mn,
+                   key, k, JAW_MAX_COORD_MM);
   return JAW_STATUS_OK;
 }
 
@@ -143,9 +149,10 @@ static jaw_status check_via(const jaw_model_def *def, jaw_error *err, int mi) {
                  "muscle '%s' via point %d refers to unknown body '%.*s'", mu->name, k + 1,
                  JAW_NAME_LEN - 1, vp->body);
     for (int a = 0; a < 3; ++a)
-      if (!isfinite(vp->point_mm[a]))
-        return bad(def, err, "muscles.via.point_mm", mi, "muscle '%s' via point %d is not finite",
-                   mu->name, k + 1);
+      if (!coord_ok(vp->point_mm[a]))
+        return bad(def, err, "muscles.via.point_mm", mi,
+                   "muscle '%s' via point %d is not finite or beyond %g mm", mu->name, k + 1,
+                   JAW_MAX_COORD_MM);
   }
   return JAW_STATUS_OK;
 }
@@ -294,9 +301,9 @@ static jaw_status check_strength(const jaw_model_def *def, jaw_error *err) {
     const jaw_strength_def *s = &def->strength[i];
     if (!memchr(s->target, 0, JAW_NAME_LEN) || !s->target[0])
       return bad(def, err, "strength", i, "strength entry %d has no target name", i);
-    if (!in_range(s->factor, 0, 0, INFINITY, 1))
-      return bad(def, err, "strength", i, "strength '%s': factor must be finite and >= 0",
-                 s->target);
+    if (!in_range(s->factor, 0, 0, JAW_MAX_STRENGTH_FACTOR, 0))
+      return bad(def, err, "strength", i, "strength '%s': factor must be in [0, %g] (got %g)",
+                 s->target, JAW_MAX_STRENGTH_FACTOR, s->factor);
   }
   return JAW_STATUS_OK;
 }
@@ -310,9 +317,11 @@ static jaw_status check_loads(const jaw_model_def *def, jaw_error *err) {
   for (int i = 0; i < def->num_loads; ++i) {
     const jaw_load_def *l = &def->loads[i];
     for (int a = 0; a < 3; ++a)
-      if (!isfinite(l->point_mm[a]) || !isfinite(l->force_N[a]))
-        return bad(def, err, "loads.force_N", i, "load '%s': point_mm and force_N must be finite",
-                   l->name);
+      if (!coord_ok(l->point_mm[a]) || !(fabs(l->force_N[a]) <= 1e6))
+        return bad(def, err, "loads.force_N", i,
+                   "load '%s': point_mm must be finite and within %g mm, force_N finite and "
+                   "within 1e6 N",
+                   l->name, JAW_MAX_COORD_MM);
     if (l->num_keys < 0 || l->num_keys > JAW_MAX_LOAD_KEYS)
       return bad(def, err, "loads.keyframes", i,
                  "load '%s': %d keyframes is outside 0..%d (limit JAW_MAX_LOAD_KEYS)", l->name,
@@ -432,9 +441,9 @@ jaw_status jaw_model_def_validate(const jaw_model_def *def, jaw_error *err) {
     return st;
   for (int i = 0; i < def->num_landmarks; ++i)
     for (int a = 0; a < 3; ++a)
-      if (!isfinite(def->landmarks[i].point_mm[a]))
-        return bad(def, err, "landmarks.point_mm", i, "landmark '%s' is not finite",
-                   def->landmarks[i].name);
+      if (!coord_ok(def->landmarks[i].point_mm[a]))
+        return bad(def, err, "landmarks.point_mm", i, "landmark '%s' is not finite or beyond %g mm",
+                   def->landmarks[i].name, JAW_MAX_COORD_MM);
   if ((st = check_muscles(def, err))) return st;
   if ((st = check_names(def, err, "group", "groups", def->groups[0].name, sizeof(jaw_group_def),
                         def->num_groups)))

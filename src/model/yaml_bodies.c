@@ -1,4 +1,5 @@
 /* Model file sections `bodies` (meshes, mass, damping) and `landmarks`. */
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -7,7 +8,8 @@
 
 /* Allowed keys and enumerations. */
 static const char *const body_keys[] = {"name", "type", "meshes", "mass", "damping", NULL};
-static const char *const mesh_keys[] = {"name", "file", "unit", NULL};
+static const char *const mesh_keys[] = {"name",          "file",        "unit",
+                                        "max_triangles", "max_file_mb", NULL};
 static const char *const mass_keys[] = {"mesh",   "density_kg_mm3", "mass_kg",
                                         "com_mm", "inertia_kg_mm2", NULL};
 static const char *const damping_keys[] = {"linear", "angular", NULL};
@@ -57,6 +59,23 @@ static int load_mesh(jaw_yctx *c, yaml_node_t *node, jaw_mesh_ref_def *r, yaml_n
                   base, JAW_NAME_LEN - 1);
       ok = 0;
     }
+  }
+  /* the file's limits (mesh.h), raised or lowered for this file */
+  static const struct {
+    const char *key;
+    size_t offset;
+    double hi;
+  } lim[] = {{"max_triangles", offsetof(jaw_mesh_ref_def, max_triangles), 1e10},
+             {"max_file_mb", offsetof(jaw_mesh_ref_def, max_file_mb), 1e7}};
+  for (int k = 0; k < 2; ++k) {
+    yaml_node_t *vl = jaw_ymap_get(&m, lim[k].key);
+    double x;
+    if (vl && jaw_y_double(c, vl, lim[k].key, &x) &&
+        jaw_y_check(c, vl, lim[k].key, x > 0 && x <= lim[k].hi,
+                    lim[k].hi > 1e9 ? "in (0, 1e10]" : "in (0, 1e7]"))
+      memcpy((char *)r + lim[k].offset, &x, sizeof(x));
+    else if (vl)
+      ok = 0;
   }
   yaml_node_t *vu = jaw_ymap_get(&m, "unit");
   int u;

@@ -17,6 +17,7 @@ static const char *const contact_keys[] = {"grid_cell_mm",
                                            "rigid_stiffness_N_mm3",
                                            "pressure_maps_s",
                                            "sample_spacing_mm",
+                                           "max_grid_nodes",
                                            NULL};
 static const char *const contact_region_keys[] = {"name", "pair", "landmark", NULL};
 static const char *const probe_keys[] = {"name", "pair", "landmark", "radius_mm", NULL};

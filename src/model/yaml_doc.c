@@ -431,8 +431,21 @@ int jaw_y_vec3(jaw_yctx *c, yaml_node_t *node, const char *key, double out[3]) {
     return 0;
   }
   int ok = 1;
-  for (int i = 0; i < 3; ++i)
-    ok &= jaw_y_double(c, jaw_y_node(c, node->data.sequence.items.start[i]), key, &out[i]);
+  /* coordinates (keys ending _mm) within JAW_MAX_COORD_MM, forces (_N) within 1e6 N */
+  size_t kl = strlen(key);
+  double cap = kl >= 3 && strcmp(key + kl - 3, "_mm") == 0  ? JAW_MAX_COORD_MM
+               : kl >= 2 && strcmp(key + kl - 2, "_N") == 0 ? 1e6
+                                                            : INFINITY;
+  for (int i = 0; i < 3; ++i) {
+    yaml_node_t *item = jaw_y_node(c, node->data.sequence.items.start[i]);
+    int ok_i = jaw_y_double(c, item, key, &out[i]);
+    if (ok_i && !(fabs(out[i]) <= cap)) {
+      jaw_y_error(c, item, key, "'%s' component %d is %g, beyond the largest accepted %g %s", key,
+                  i, out[i], cap, cap == JAW_MAX_COORD_MM ? "mm (JAW_MAX_COORD_MM)" : "N");
+      ok_i = 0;
+    }
+    ok &= ok_i;
+  }
   return ok;
 }
 

@@ -79,7 +79,9 @@ static void load_strength(jaw_yctx *c, yaml_node_t *node) {
       jaw_y_refer(c, JAW_YREF_MUSCLE_OR_GROUP, s.target, jaw_y_loc(c, m->key[i]), s.target,
                   "strength");
       if (!jaw_y_double(c, m->val[i], s.target, &f) ||
-          !jaw_y_check(c, m->val[i], s.target, f >= 0.0, "a factor >= 0 (0: paralysed)"))
+          !jaw_y_check(c, m->val[i], s.target, f >= 0.0, "a factor >= 0 (0: paralysed)") ||
+          !jaw_y_check(c, m->val[i], s.target, f <= JAW_MAX_STRENGTH_FACTOR,
+                       "a factor of at most 1000 (JAW_MAX_STRENGTH_FACTOR)"))
         continue;
       s.factor = f;
       if (jaw_yload_room(c, c->def->num_strength, JAW_MAX_STRENGTH, JAW_YLIM_STRENGTH,

@@ -15,7 +15,7 @@ static const char *const sim_keys[] = {
 int jaw_yload_rule_check(jaw_yctx *c, yaml_node_t *v, const char *key, const jaw_rule_set *rs,
                          const jaw_rule *r, const void *base, double x) {
   char req[96];
-  jaw_rule_range_text(r, req, sizeof(req));
+  jaw_rule_requirement(r, x, req, sizeof(req));
   if (!jaw_y_check(c, v, key, jaw_rule_range_ok(r, x), req)) return 0;
   return jaw_rule_bound_ok(rs, r, base, x, req, sizeof(req)) || jaw_y_check(c, v, key, 0, req);
 }

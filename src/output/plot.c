@@ -655,6 +655,26 @@ static jaw_status plot_forces(FILE *f, const jaw_csv_table *tr, const jaw_csv_ta
 
 /* ---------------------------------------------------------------- entry */
 
+/* Largest magnitude plotted (mm, N, s): beyond it a value is no result of a run and the
+ * axes' arithmetic would overflow. */
+#define PLOT_MAX_ABS 1e12
+
+/* Every value of table t (read from path) within PLOT_MAX_ABS; else an error at its line and
+ * column. */
+static jaw_status plot_check_values(const char *path, const jaw_csv_table *t, jaw_error *err) {
+  for (int r = 0; r < t->num_rows; ++r)
+    for (int c = 0; c < t->num_columns; ++c) {
+      double v = jaw_csv_at(t, r, c);
+      if (!(fabs(v) <= PLOT_MAX_ABS))
+        return jaw_error_set(err, JAW_STATUS_ERR_FORMAT, path, t->row_line[r], t->field[c],
+                             t->names[c], -1,
+                             "plot: '%s' line %d, column %d ('%s'): %g is beyond the largest "
+                             "value plotted (%g); not a result of a run",
+                             path, t->row_line[r], t->field[c], t->names[c], v, PLOT_MAX_ABS);
+    }
+  return JAW_STATUS_OK;
+}
+
 jaw_status jaw_plot_results(const char *dir, jaw_error *err) {
   if (!dir || !dir[0])
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
@@ -669,7 +689,13 @@ jaw_status jaw_plot_results(const char *dir, jaw_error *err) {
   jaw_csv_table tr, ct;
   jaw_status st = jaw_csv_read(in_trace, k_trace_cols, TR_N, &tr, err);
   if (st != JAW_STATUS_OK) return st;
+  if ((st = plot_check_values(in_trace, &tr, err)) != JAW_STATUS_OK) {
+    jaw_csv_free(&tr);
+    return st;
+  }
   st = jaw_csv_read(in_contacts, k_contact_cols, CT_N, &ct, err);
+  if (st == JAW_STATUS_OK && (st = plot_check_values(in_contacts, &ct, err)) != JAW_STATUS_OK)
+    jaw_csv_free(&ct);
   if (st != JAW_STATUS_OK) {
     jaw_csv_free(&tr);
     return st;
@@ -761,6 +787,7 @@ jaw_status jaw_plot_compare(const char *svg_path, int n, const char *const *dirs
     snprintf(in, sizeof(in), "%s/trace.csv", dirs[r]);
     st = jaw_csv_read(in, k_trace_cols, TR_N, &tr[r], err);
     if (st == JAW_STATUS_OK) nread++;
+    if (st == JAW_STATUS_OK) st = plot_check_values(in, &tr[r], err);
     lab[r] = labels && labels[r] ? labels[r] : dirs[r];
   }
   jaw_atomic_file af;

@@ -93,7 +93,7 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   if (st == JAW_STATUS_OK && write) {
     FILE *f = jaw_run_files_summary(&rf, err);
     if (f) jaw_run_acc_write_json(&acc, model, f);
-    st = f ? jaw_run_files_commit(&rf, err) : JAW_STATUS_ERR_IO;
+    st = f ? jaw_run_files_commit(&rf, d.plots, err) : JAW_STATUS_ERR_IO;
   }
   jaw_run_files_abort(&rf);
   /* a failed run still reports how far it got; failed files report nothing */

@@ -140,11 +140,12 @@ jaw_status jaw_run_files_open(jaw_run_files *rf, const jaw_model *model, const c
                               jaw_error *err) {
   memset(rf, 0, sizeof(*rf));
   rf->model = model;
-  rf->dir = dir;
-  if (jaw_mkdir_p(dir) != 0)
-    return jaw_error_set(err, JAW_STATUS_ERR_IO, dir, -1, -1, NULL, -1,
-                         "cannot create output directory: %s", strerror(errno));
-  rf->stale_removed = jaw_atomic_remove_stale(dir);
+  jaw_status bst = jaw_result_dir_begin(&rf->rd, dir, err);
+  if (bst != JAW_STATUS_OK) return bst;
+  rf->dir = rf->rd.stage;
+  dir = rf->dir; /* every file goes into the staging directory */
+  int stale = jaw_atomic_remove_stale(rf->rd.target); /* files of an older layout */
+  rf->stale_removed = rf->rd.removed + (stale > 0 ? stale : 0);
   for (int i = 0; i < JAW_RUN_NCSV; ++i) {
     char path[JAW_ATOMIC_PATH_LEN];
     snprintf(path, sizeof(path), "%s/%s", dir, k_files[i]);
@@ -226,16 +227,15 @@ FILE *jaw_run_files_summary(jaw_run_files *rf, jaw_error *err) {
              : NULL;
 }
 
-jaw_status jaw_run_files_commit(jaw_run_files *rf, jaw_error *err) {
+jaw_status jaw_run_files_commit(jaw_run_files *rf, int plots, jaw_error *err) {
   jaw_status st = JAW_STATUS_OK;
-  /* every file complete before any is renamed */
-  for (int i = 0; i < JAW_RUN_NFILES && st == JAW_STATUS_OK; ++i)
-    st = jaw_atomic_close(&rf->af[i], err);
   for (int i = 0; i < JAW_RUN_NFILES && st == JAW_STATUS_OK; ++i)
     st = jaw_atomic_commit(&rf->af[i], err);
   if (st == JAW_STATUS_OK && rf->points.tmp[0]) st = jaw_atomic_commit(&rf->points, err);
   for (int i = 0; i < rf->num_maps && st == JAW_STATUS_OK; ++i)
     st = jaw_atomic_commit(&rf->maps[i], err);
+  if (st == JAW_STATUS_OK && plots) st = jaw_plot_results(rf->dir, err);
+  if (st == JAW_STATUS_OK) st = jaw_result_dir_commit(&rf->rd, err);
   jaw_run_files_abort(rf);
   return st;
 }
@@ -246,6 +246,7 @@ void jaw_run_files_abort(jaw_run_files *rf) {
   for (int i = 0; i < rf->num_maps; ++i)
     jaw_atomic_abort(&rf->maps[i]);
   jaw_atomic_abort(&rf->points);
+  jaw_result_dir_abort(&rf->rd);
   free(rf->maps);
   free(rf->cp);
   rf->maps = NULL;

@@ -1,14 +1,16 @@
 /* Private: the result files of a run. trace.csv, muscles.csv, contacts.csv and
  * ligaments.csv get a row per output step, the pressure maps and
  * contact_points.csv are written at the model's contact.pressure_maps_s
- * times, summary.json at the end; all under temporary names (atomic_file.h),
- * renamed together by jaw_run_files_commit or removed by jaw_run_files_abort. */
+ * times, summary.json at the end (and the plots, when asked for); all into a
+ * staging directory that jaw_run_files_commit puts in place of the previous
+ * result as a whole (result_dir.h) and jaw_run_files_abort removes. */
 #ifndef JAW_OUTPUT_RUN_FILES_H
 #define JAW_OUTPUT_RUN_FILES_H
 
 #include <stdio.h>
 
 #include "core/atomic_file.h"
+#include "output/result_dir.h"
 #include "output/run_sample.h"
 
 /* The CSV files (JAW_RUN_NCSV of them) come first, summary.json last. */
@@ -16,7 +18,8 @@ enum { JAW_RUN_NCSV = 4, JAW_RUN_SUMMARY = 4, JAW_RUN_NFILES = 5 };
 
 typedef struct jaw_run_files {
   const jaw_model *model;
-  const char *dir;
+  jaw_result_dir rd; /* the output directory and the staging directory written into */
+  const char *dir;   /* the staging directory (rd.stage) */
   jaw_atomic_file af[JAW_RUN_NFILES];
   /* pressure maps and contact points */
   int num_maps, cap_maps;
@@ -25,11 +28,12 @@ typedef struct jaw_run_files {
   int next_map_time;      /* index of the next contact.pressure_maps_s time */
   jaw_contact_point *cp;  /* contact point readout, cp_cap */
   int cp_cap;
-  int stale_removed; /* temporary files of dead runs removed from dir at open */
+  int stale_removed; /* leftovers of dead runs removed from (or restored into) D at open */
 } jaw_run_files;
 
-/* Create `dir` (and its parents), open the CSV files and write their headers.
- * On failure nothing is left behind. */
+/* Begin the result of `dir` (jaw_result_dir_begin: parents created, leftovers of dead runs
+ * cleaned up), open the CSV files in the staging directory and write their headers. On
+ * failure nothing is left behind. */
 jaw_status jaw_run_files_open(jaw_run_files *rf, const jaw_model *model, const char *dir,
                               jaw_error *err);
 
@@ -43,8 +47,10 @@ jaw_status jaw_run_files_maps(jaw_run_files *rf, const jaw_sim *sim, double t, j
 /* Open summary.json: its stream, or NULL with err set. */
 FILE *jaw_run_files_summary(jaw_run_files *rf, jaw_error *err);
 
-/* Close every file and rename all into place; on failure, as abort. Frees rf. */
-jaw_status jaw_run_files_commit(jaw_run_files *rf, jaw_error *err);
+/* Close every file, write the plots (jaw_plot_results) when `plots` is 1, and commit the
+ * whole set in place of the previous result; on failure, as abort (the previous result
+ * stays). Frees rf. */
+jaw_status jaw_run_files_commit(jaw_run_files *rf, int plots, jaw_error *err);
 
 /* Remove every temporary file and free rf (safe after commit or a failed open). */
 void jaw_run_files_abort(jaw_run_files *rf);

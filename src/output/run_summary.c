@@ -91,6 +91,24 @@ void jaw_run_acc_end(jaw_run_acc *a, const jaw_model *model, const jaw_sim *sim,
   jaw_warnings w;
   jaw_sim_get_warnings(sim, &w);
   jaw_warnings_merge(&sum->warnings, &w);
+  /* results no jaw produces: said, so they are not taken for measurements */
+  if (sum->peak_occlusal_force_N > JAW_RUN_PLAUSIBLE_OCCLUSAL_N)
+    jaw_warnings_add(&sum->warnings,
+                     "peak occlusal force %.0f N is beyond human physiology (above %.0f N; "
+                     "maximum bite forces are some hundreds of N): check strength factors and "
+                     "max_force_N",
+                     sum->peak_occlusal_force_N, JAW_RUN_PLAUSIBLE_OCCLUSAL_N);
+  double v = jaw_v3_norm(jaw_v3_load(s->com_velocity_mm_s));
+  double om = jaw_v3_norm(jaw_v3_load(s->angular_velocity_deg_s));
+  if (v < JAW_RUN_REST_SPEED_MM_S && om < JAW_RUN_REST_SPEED_DEG_S && s->largest_force_N > 1.0 &&
+      sum->final_force_balance > JAW_RUN_BALANCE_WARN)
+    jaw_warnings_add(&sum->warnings,
+                     "force balance at the end: the jaw is at rest (%.2f mm/s) but the forces on "
+                     "it leave a residual of %.1f N, %.1f%% of the largest (%.1f N): the contact "
+                     "solver has not converged (contact.solver_iterations %d) and the contact "
+                     "forces are not to be trusted",
+                     v, sum->final_force_residual_N, 100.0 * sum->final_force_balance,
+                     s->largest_force_N, model->def.contact.solver_iterations);
 }
 
 /* An object `key` {name: value} of n numbers (dv) or integers (iv); name k is the string at

@@ -8,6 +8,16 @@
 #include "jawsim/output.h"
 #include "output/run_sample.h"
 
+/* Warnings at the end of a run. Occlusal force, N: human maximum bite forces are some
+ * hundreds of N, rarely above 1 kN; 3 kN is beyond physiology. */
+#define JAW_RUN_PLAUSIBLE_OCCLUSAL_N 3000.0
+/* The jaw counts as at rest (a hold) below these centre-of-mass and angular speeds. */
+#define JAW_RUN_REST_SPEED_MM_S 1.0
+#define JAW_RUN_REST_SPEED_DEG_S 1.0
+/* At rest the reported forces on the mandible balance; a larger residual (a fraction of the
+ * largest force) means the contact solver has not converged. */
+#define JAW_RUN_BALANCE_WARN 0.05
+
 typedef struct jaw_run_acc {
   jaw_run_summary sum;
   double peak_ligament_N[JAW_MAX_LIGAMENTS]; /* peak tension per ligament, N */
