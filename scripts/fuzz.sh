@@ -16,8 +16,7 @@ fi
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DJAW_FUZZ=ON \
   -DJAW_BUILD_TESTS=OFF -DJAW_BUILD_BENCH=OFF -DJAW_INSTALL=OFF \
   -DJAW_FUZZ_SECONDS="$seconds" >build-fuzz.log 2>&1 || { cat build-fuzz.log; exit 1; }
-if ! grep -q "^JAW_FUZZ_OK:INTERNAL=ON" build-fuzz/CMakeCache.txt 2>/dev/null &&
-   ! [ -f build-fuzz/tests/fuzz/CTestTestfile.cmake ]; then
+if ! [ -f build-fuzz/tests/fuzz/CTestTestfile.cmake ]; then
   grep "fuzz targets skipped" build-fuzz.log || echo "fuzz: skipped"
   exit 0
 fi

@@ -14,6 +14,11 @@ foreach(src ${JAW_TEST_SOURCES})
     JAW_CLI_PATH="$<TARGET_FILE:jawsim_cli>")
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE ${JAW_STATIC_LIB} PkgConfig::CMOCKA)
+  # The sanitizer build runs the same tests; a few repeat, 3-4x slower there, what the
+  # Release build checks of the same code (see JAW_TEST_SANITIZED in the tests).
+  if(JAW_SANITIZE)
+    target_compile_definitions(${name} PRIVATE JAW_TEST_SANITIZED=1)
+  endif()
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # test_sim_* run whole simulations (label "sim"); the rest are unit tests
   # (label "unit"), which the sanitizer build also runs.

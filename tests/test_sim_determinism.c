@@ -24,6 +24,12 @@ static void run_into(const char *model_path, const char *dir) {
 
 static void test_bit_identical(void **state) {
   (void)state;
+#ifdef JAW_TEST_SANITIZED
+  /* bit identity is a property of the optimised build; here the sanitizers check memory on
+   * the same runs as the other simulation tests */
+  printf("bit identity: checked in the Release build\n");
+  skip();
+#endif
   char a[] = "/tmp/jawsim-det-a-XXXXXX", b[] = "/tmp/jawsim-det-b-XXXXXX";
   assert_non_null(mkdtemp(a));
   assert_non_null(mkdtemp(b));

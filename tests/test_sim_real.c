@@ -37,6 +37,14 @@
 #define MANDIBLE_MASS "{mass_kg: 0.15, com_mm: [0, -9.9, 26.3], inertia_kg_mm2: [74, 141, 179]}"
 #define MANDIBLE_KG 0.15
 
+/* Both contact solvers; the sanitizer build runs the default (implicit) one only: Bullet's
+ * runs on these meshes take most of the time there, and the Release build checks them. */
+#ifdef JAW_TEST_SANITIZED
+#define LAST_SOLVER JAW_CONTACT_SOLVER_IMPLICIT
+#else
+#define LAST_SOLVER JAW_CONTACT_SOLVER_BULLET
+#endif
+
 static struct {
   int have;                  /* the meshes are there */
   char dir[600];             /* where they are */
@@ -410,7 +418,7 @@ static double vertical_overlap(const jaw_sim_state *x) {
 static void test_teeth_500(void **state) {
   (void)state;
   REQUIRE_MESHES();
-  for (int solver = JAW_CONTACT_SOLVER_IMPLICIT; solver <= JAW_CONTACT_SOLVER_BULLET; ++solver) {
+  for (int solver = JAW_CONTACT_SOLVER_IMPLICIT; solver <= LAST_SOLVER; ++solver) {
     run_result r;
     run_to_rest(teeth(), (jaw_contact_solver)solver, 500.0, &r);
     print_run("teeth, 500 N press", &r);
@@ -543,7 +551,7 @@ static void test_teeth_clench(void **state) {
     }
   /* frictionless stops for the implicit solver; friction 0.3 on them for Bullet's */
   jaw_model *models[2];
-  for (int solver = JAW_CONTACT_SOLVER_IMPLICIT; solver <= JAW_CONTACT_SOLVER_BULLET; ++solver) {
+  for (int solver = JAW_CONTACT_SOLVER_IMPLICIT; solver <= LAST_SOLVER; ++solver) {
     const char *fr = solver == JAW_CONTACT_SOLVER_BULLET ? ", friction: 0.3" : "";
     snprintf(
         text, sizeof(text),
@@ -578,7 +586,7 @@ static void test_teeth_clench(void **state) {
   }
   print_message("closer-like loads: %.1f N of maximum force, resultant (%.1f, %.1f, %.1f) N\n",
                 sum_max, total[0], total[1], total[2]);
-  for (int solver = JAW_CONTACT_SOLVER_IMPLICIT; solver <= JAW_CONTACT_SOLVER_BULLET; ++solver) {
+  for (int solver = JAW_CONTACT_SOLVER_IMPLICIT; solver <= LAST_SOLVER; ++solver) {
     run_result r;
     run_to_rest(models[solver], (jaw_contact_solver)solver, norm3(total), &r);
     print_run("teeth, full clench", &r);
