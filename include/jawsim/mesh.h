@@ -16,6 +16,8 @@
 /* Limits of a mesh file by default (jaw_mesh_load_def, a model's mesh entries). */
 #define JAW_MESH_DEFAULT_MAX_TRIANGLES 50000000.0
 #define JAW_MESH_DEFAULT_MAX_FILE_MB 2048.0
+/* The most a limit may be raised to: 3 indices per triangle in an int array */
+#define JAW_MESH_MAX_TRIANGLES_CAP 7e8
 
 JAW_API_BEGIN
 #ifdef __cplusplus
@@ -71,7 +73,7 @@ typedef struct jaw_mesh_load_def {
   double weld_tolerance_mm; /* vertices closer than this are merged (default 1e-6) */
   int repair;               /* 1 (default): weld, drop degenerates, fix inversion */
   const char *label;        /* name used in warnings (default: the file name) */
-  double max_triangles;     /* most triangles the file may declare (default 5e7) */
+  double max_triangles;     /* most triangles the file may declare (default 5e7, at most 7e8) */
   double max_file_mb;       /* largest file, MiB (default 2048) */
 } jaw_mesh_load_def;
 

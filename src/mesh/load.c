@@ -315,8 +315,9 @@ jaw_status jaw_mesh_load(const char *path, const jaw_mesh_load_def *def, jaw_mes
                          "%s: weld tolerance must be finite and >= 0 mm, got %g", label,
                          d.weld_tolerance_mm);
   /* the limits, in range (a def of 0 or less: the defaults) */
-  double tri = d.max_triangles > 0 && d.max_triangles <= 1e10 ? d.max_triangles
-                                                              : JAW_MESH_DEFAULT_MAX_TRIANGLES;
+  double tri = d.max_triangles > 0 && d.max_triangles <= JAW_MESH_MAX_TRIANGLES_CAP
+                   ? d.max_triangles
+                   : JAW_MESH_DEFAULT_MAX_TRIANGLES;
   double mb =
       d.max_file_mb > 0 && d.max_file_mb <= 1e7 ? d.max_file_mb : JAW_MESH_DEFAULT_MAX_FILE_MB;
   jaw_status st =

@@ -65,14 +65,15 @@ static int load_mesh(jaw_yctx *c, yaml_node_t *node, jaw_mesh_ref_def *r, yaml_n
     const char *key;
     size_t offset;
     double hi;
-  } lim[] = {{"max_triangles", offsetof(jaw_mesh_ref_def, max_triangles), 1e10},
-             {"max_file_mb", offsetof(jaw_mesh_ref_def, max_file_mb), 1e7}};
+    const char *req;
+  } lim[] = {{"max_triangles", offsetof(jaw_mesh_ref_def, max_triangles),
+              JAW_MESH_MAX_TRIANGLES_CAP, "in (0, 7e8]"},
+             {"max_file_mb", offsetof(jaw_mesh_ref_def, max_file_mb), 1e7, "in (0, 1e7]"}};
   for (int k = 0; k < 2; ++k) {
     yaml_node_t *vl = jaw_ymap_get(&m, lim[k].key);
     double x;
     if (vl && jaw_y_double(c, vl, lim[k].key, &x) &&
-        jaw_y_check(c, vl, lim[k].key, x > 0 && x <= lim[k].hi,
-                    lim[k].hi > 1e9 ? "in (0, 1e10]" : "in (0, 1e7]"))
+        jaw_y_check(c, vl, lim[k].key, x > 0 && x <= lim[k].hi, lim[k].req))
       memcpy((char *)r + lim[k].offset, &x, sizeof(x));
     else if (vl)
       ok = 0;
