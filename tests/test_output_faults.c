@@ -419,12 +419,31 @@ static void test_vanished_directory(void **state) {
   snap_free(&s);
 }
 
+/* An output directory that cannot be made (under /proc, where not even root may create one)
+ * or that is a regular file fails at once with a clean error, and the file stays as it was. */
+static void test_unwritable_directory(void **state) {
+  (void)state;
+  jaw_error err;
+  assert_int_equal(run_into(g_short, "/proc/jawsim_test_out", &err), JAW_STATUS_ERR_IO);
+  assert_non_null(strstr(err.message, "cannot create output directory"));
+  const char *file = at("a_file");
+  write_text(file, "not a directory\n");
+  assert_int_equal(run_into(g_short, file, &err), JAW_STATUS_ERR_IO);
+  assert_non_null(strstr(err.message, "is not a directory"));
+  long n = 0;
+  char *text = read_all(file, &n);
+  assert_non_null(text);
+  assert_string_equal(text, "not a directory\n");
+  free(text);
+  assert_int_equal(leftovers("a_file"), 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_commit_whole_set),     cmocka_unit_test(test_failed_exchange),
       cmocka_unit_test(test_failed_inner_renames), cmocka_unit_test(test_full_disk),
       cmocka_unit_test(test_killed_run),           cmocka_unit_test(test_interrupted_commits),
-      cmocka_unit_test(test_vanished_directory),
+      cmocka_unit_test(test_vanished_directory),   cmocka_unit_test(test_unwritable_directory),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
