@@ -29,7 +29,7 @@
 static char g_dir[256];
 static jaw_model *g_short, *g_long; /* clench for 0.01 s and for 0.02 s of simulated time */
 
-static jaw_model *compile_clench(double duration_s) {
+static jaw_model *compile_clench(double duration_s, int maps) {
   char path[600];
   snprintf(path, sizeof(path), "%s/examples/clench.yaml", JAW_SOURCE_DIR);
   jaw_error err;
@@ -38,7 +38,7 @@ static jaw_model *compile_clench(double duration_s) {
   if (jaw_model_def_create(&def, &err) != JAW_STATUS_OK) return NULL;
   if (jaw_model_def_load(path, def, NULL, &err) == JAW_STATUS_OK) {
     def->sim.duration_s = duration_s;
-    def->contact.num_pressure_times = 1; /* a pressure map and contact points in the set */
+    def->contact.num_pressure_times = maps; /* a pressure map and contact points in the set */
     def->contact.pressure_times_s[0] = 0.005;
     if (jaw_model_compile(def, &m, &err) != JAW_STATUS_OK) m = NULL;
   }
@@ -50,8 +50,8 @@ static int setup(void **state) {
   (void)state;
   snprintf(g_dir, sizeof(g_dir), "/tmp/jaw_test_outfaults_XXXXXX");
   if (!mkdtemp(g_dir)) return -1;
-  g_short = compile_clench(0.01);
-  g_long = compile_clench(0.02);
+  g_short = compile_clench(0.01, 1);
+  g_long = compile_clench(0.02, 1);
   return g_short && g_long ? 0 : -1;
 }
 
@@ -243,8 +243,9 @@ static void test_failed_inner_renames(void **state) {
   check_faults("inner", 1);
 }
 
-/* A full disk (a file-size limit: writes past it fail with EFBIG) stops the run with an
- * error; the previous result stays and nothing is left. */
+/* A full disk (a file-size limit: writes past it fail with EFBIG) stops the run at once
+ * with an error naming the file and the reason (not after simulating to the end); the
+ * previous result stays and nothing is left. */
 static void test_full_disk(void **state) {
   (void)state;
   const char *out = at("full");
@@ -252,15 +253,24 @@ static void test_full_disk(void **state) {
   assert_int_equal(run_into(g_short, out, &err), JAW_STATUS_OK);
   snapshot before, after;
   snap(out, &before);
+  jaw_model *longer = compile_clench(30.0, 0);
+  assert_non_null(longer);
   pid_t pid = fork();
   assert_true(pid >= 0);
   if (pid == 0) {
     signal(SIGXFSZ, SIG_IGN);
-    struct rlimit rl = {16384, 16384}; /* bytes: the trace outgrows it */
+    struct rlimit rl = {65536, 65536}; /* bytes: the muscles' CSV outgrows it within 0.1 s */
     setrlimit(RLIMIT_FSIZE, &rl);
+    jaw_run_def rd = jaw_run_def_default();
+    rd.out_dir = out;
+    jaw_run_summary *sum = malloc(sizeof(*sum));
     jaw_error e;
-    jaw_status st = run_into(g_long, out, &e);
-    _exit(st == JAW_STATUS_ERR_IO && strstr(e.message, "File too large") ? 0 : 1);
+    jaw_status st = jaw_run(longer, &rd, sum, &e);
+    int ok = st == JAW_STATUS_ERR_IO && strstr(e.message, "File too large") &&
+             strstr(e.message, ".csv") && sum->sim_time_s < 1.0;
+    if (!ok)
+      fprintf(stderr, "full disk: status %d at %.3f s: %s\n", (int)st, sum->sim_time_s, e.message);
+    _exit(ok ? 0 : 1);
   }
   int status = 0;
   assert_int_equal(waitpid(pid, &status, 0), pid);
@@ -271,6 +281,7 @@ static void test_full_disk(void **state) {
   assert_int_equal(leftovers("full"), 0);
   snap_free(&before);
   snap_free(&after);
+  jaw_model_destroy(longer);
 }
 
 /* A run killed outright (SIGKILL) leaves its staging directory; the previous result is

@@ -80,7 +80,11 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     if ((st = jaw_sim_step(sim, err)) != JAW_STATUS_OK) break;
     sample_read(sim, &smp);
     if (write && (st = jaw_run_files_maps(&rf, sim, smp.state.time_s, err)) != JAW_STATUS_OK) break;
-    if (write) jaw_run_files_rows(&rf, &smp);
+    if (write) {
+      jaw_run_files_rows(&rf, &smp);
+      /* a full disk stops the run now, not after it has simulated to the end */
+      if ((st = jaw_run_files_check(&rf, err)) != JAW_STATUS_OK) break;
+    }
     jaw_run_acc_add(&acc, &smp);
     if (d.progress && (i % report_every == 0 || i == nsteps - 1))
       d.progress(d.progress_user, smp.state.time_s, duration, JAW_PROGRESS_UNIT_SECONDS,

@@ -171,6 +171,13 @@ jaw_status jaw_run_files_open(jaw_run_files *rf, const jaw_model *model, const c
   return JAW_STATUS_OK;
 }
 
+jaw_status jaw_run_files_check(jaw_run_files *rf, jaw_error *err) {
+  for (int i = 0; i < JAW_RUN_NCSV; ++i)
+    if (rf->af[i].f && ferror(rf->af[i].f)) return jaw_atomic_close(&rf->af[i], err);
+  if (rf->points.f && ferror(rf->points.f)) return jaw_atomic_close(&rf->points, err);
+  return JAW_STATUS_OK;
+}
+
 jaw_status jaw_run_files_maps(jaw_run_files *rf, const jaw_sim *sim, double t, jaw_error *err) {
   const jaw_model *model = rf->model;
   const char *dir = rf->dir;

@@ -40,6 +40,10 @@ jaw_status jaw_run_files_open(jaw_run_files *rf, const jaw_model *model, const c
 /* One row of every CSV file. */
 void jaw_run_files_rows(jaw_run_files *rf, const jaw_run_sample *s);
 
+/* JAW_STATUS_ERR_IO naming the file and the system's reason (e.g. "No space left on
+ * device") once a write to one of the CSV files has failed; JAW_STATUS_OK otherwise. */
+jaw_status jaw_run_files_check(jaw_run_files *rf, jaw_error *err);
+
 /* At the first output step at or after the next pressure-map time (t, s): a
  * pressure map per contact pair and the loaded contact points. */
 jaw_status jaw_run_files_maps(jaw_run_files *rf, const jaw_sim *sim, double t, jaw_error *err);
