@@ -550,7 +550,7 @@ static void test_teeth_clench(void **state) {
                closers[i].insertion[1], closers[i].insertion[2], f[0], f[1], f[2]);
     }
   /* frictionless stops for the implicit solver; friction 0.3 on them for Bullet's */
-  jaw_model *models[2];
+  jaw_model *models[2] = {NULL, NULL};
   for (int solver = JAW_CONTACT_SOLVER_IMPLICIT; solver <= LAST_SOLVER; ++solver) {
     const char *fr = solver == JAW_CONTACT_SOLVER_BULLET ? ", friction: 0.3" : "";
     snprintf(
