@@ -784,6 +784,13 @@ static void test_mesh_bodies(void **state) {
   jaw_error_clear(&err);
   assert_int_equal(jaw_model_compile(def, &mo, &err), JAW_STATUS_ERR_INVALID);
   assert_non_null(strstr(err.message, "contact.max_grid_nodes"));
+  /* a millimetre mesh declared in metres: the grid error leads with the unit */
+  def->contact.max_grid_nodes = JAW_SDF_DEFAULT_MAX_NODES;
+  def->bodies[0].meshes[1].unit = JAW_LENGTH_UNIT_M; /* upper_teeth, a contact pair's */
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_model_compile(def, &mo, &err), JAW_STATUS_ERR_INVALID);
+  printf("unit: %s\n", err.message);
+  assert_non_null(strstr(err.message, "check its unit"));
   jaw_model_def_destroy(def);
 }
 

@@ -477,6 +477,96 @@ static void test_load_yaml(void **state) {
   assert_string_equal(e.key, "bodies[0].meshes[0].unit");
 }
 
+/* A mesh placed by `transform`: the shipped fossa written rotated (30 degrees about an oblique
+ * axis), shrunk by 1/1.1, shifted and in metres comes back to the shipped coordinates within
+ * the file's float precision; a mirror, a zero axis and both rotation forms at once are
+ * refused at their line. */
+static void test_mesh_transform(void **state) {
+  (void)state;
+  char src[600];
+  snprintf(src, sizeof(src), "%s/meshes/fossa_left.ply", JAW_SOURCE_DIR);
+  jaw_mesh *ref = NULL, *m = NULL;
+  jaw_mesh_load_def ld = jaw_mesh_load_def_default();
+  jaw_error err;
+  assert_int_equal(jaw_mesh_load(src, &ld, &ref, NULL, NULL, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_mesh_clone(ref, &m, &err), JAW_STATUS_OK);
+  /* x_file = R^T (x - t) / (1.1 * 1000): the inverse of the placement below, in metres */
+  const double ax[3] = {1, 2, 3}, t[3] = {5, -7, 12}, s = 1.1;
+  double l = sqrt(14.0), k[3] = {ax[0] / l, ax[1] / l, ax[2] / l};
+  double a = 30.0 * 3.14159265358979323846 / 180.0, c = cos(a), sn = sin(a), u = 1 - c;
+  double R[9] = {
+      c + u * k[0] * k[0],         u * k[0] * k[1] - sn * k[2], u * k[0] * k[2] + sn * k[1],
+      u * k[1] * k[0] + sn * k[2], c + u * k[1] * k[1],         u * k[1] * k[2] - sn * k[0],
+      u * k[2] * k[0] - sn * k[1], u * k[2] * k[1] + sn * k[0], c + u * k[2] * k[2]};
+  double Rt[9], zero[3] = {0, 0, 0}, back[3] = {-t[0], -t[1], -t[2]};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      Rt[3 * i + j] = R[3 * j + i] / (s * 1000.0);
+  double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  jaw_mesh_transform(m, I, back);
+  jaw_mesh_transform(m, Rt, zero);
+  const char *placed = tmp_path("placed_fossa.ply");
+  assert_int_equal(jaw_mesh_write(m, placed, &err), JAW_STATUS_OK);
+  jaw_mesh_destroy(m);
+  char text[2000];
+  snprintf(text, sizeof(text),
+           "bodies:\n"
+           "  - {name: skull, type: static, meshes: [{name: f, file: %s, unit: m,\n"
+           "     transform: {axis_angle: {axis: [1, 2, 3], angle_deg: 30}, scale: 1.1,\n"
+           "                 translation_mm: [5, -7, 12]}}]}\n"
+           "  - {name: jaw, type: dynamic, meshes: [{name: j, file: %s}], mass: {mass_kg: 0.1}}\n",
+           placed, g_box);
+  const char *yaml = tmp_path("placed.yaml");
+  FILE *f = fopen(yaml, "w");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+  jaw_model *mo = NULL;
+  jaw_status st = jaw_model_load(yaml, &mo, &err);
+  if (st != JAW_STATUS_OK) fail_msg("%s:%d:%d: %s", err.file, err.line, err.column, err.message);
+  const jaw_mesh *got = mo->meshes[0].mesh;
+  assert_int_equal(got->num_vertices, ref->num_vertices);
+  double worst = 0;
+  for (int i = 0; i < 3 * ref->num_vertices; ++i)
+    worst = fmax(worst, fabs(got->vertices[i] - ref->vertices[i]));
+  print_message("placed fossa: largest vertex error %.3g mm\n", worst);
+  assert_true(worst < 1e-4); /* float32 metres: about 4e-9 m */
+  jaw_model_destroy(mo);
+  jaw_mesh_destroy(ref);
+  /* bad transforms, at their line */
+  static const struct {
+    const char *transform, *want;
+  } bad[] = {
+      {"{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}", "a rotation matrix"},
+      {"{rotation: [[1, 0, 0], [0, 1, 0]]}", "3 rows of 3 numbers"},
+      {"{axis_angle: {axis: [0, 0, 0], angle_deg: 10}}", "a non-zero direction"},
+      {"{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]], axis_angle: {axis: [0, 0, 1], angle_deg: "
+       "1}}",
+       "not both"},
+      {"{scale: 0}", "'scale' must be in (0, 1000]"},
+      {"{translation_mm: [0, 0, 1e300]}", "beyond the largest accepted"},
+  };
+  for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); ++i) {
+    snprintf(text, sizeof(text),
+             "bodies:\n"
+             "  - {name: skull, type: static, meshes: [{name: f, file: %s,\n"
+             "     transform: %s}]}\n",
+             src, bad[i].transform);
+    f = fopen(yaml, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    jaw_model_def *def = NULL;
+    assert_int_equal(jaw_model_def_create(&def, &err), JAW_STATUS_OK);
+    jaw_error_clear(&err);
+    st = jaw_model_def_load(yaml, def, NULL, &err);
+    jaw_model_def_destroy(def);
+    if (st == JAW_STATUS_OK || !strstr(err.message, bad[i].want) || err.line != 3)
+      fail_msg("%s: %d at line %d: %s (wanted '%s')", bad[i].transform, (int)st, err.line,
+               err.message, bad[i].want);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_compile_code, setup_dir, teardown_dir),
@@ -484,6 +574,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(test_compile_errors, setup_dir, teardown_dir),
       cmocka_unit_test_setup_teardown(test_def_defaults, setup_dir, teardown_dir),
       cmocka_unit_test_setup_teardown(test_load_yaml, setup_dir, teardown_dir),
+      cmocka_unit_test_setup_teardown(test_mesh_transform, setup_dir, teardown_dir),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

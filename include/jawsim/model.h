@@ -65,9 +65,15 @@ typedef struct jaw_mesh_ref_def {
   jaw_length_unit unit;    /* unit of the file (default mm) */
   double max_triangles;    /* most triangles the file may declare (0: 5e7) */
   double max_file_mb;      /* largest file, MiB (0: 2048) */
+  /* Placement into the model frame (YAML `transform`), applied after the unit conversion:
+   * x' = scale * rotation x + translation_mm. Ignored unless has_transform is 1. */
+  int has_transform;
+  double rotation[9];       /* row-major, orthonormal with determinant +1 */
+  double translation_mm[3]; /* mm */
+  double scale;             /* uniform, > 0 (1: none) */
 } jaw_mesh_ref_def;
 
-/* Empty name and path, unit mm, the default file limits. */
+/* Empty name and path, unit mm, the default file limits, no transform (identity). */
 jaw_mesh_ref_def jaw_mesh_ref_def_default(void);
 
 typedef enum jaw_body_type {

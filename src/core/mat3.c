@@ -20,6 +20,34 @@ void jaw_mat3_transpose(const double A[9], double B[9]) {
   memcpy(B, T, sizeof(T));
 }
 
+int jaw_mat3_is_rotation(const double R[9], double tol) {
+  for (int i = 0; i < 9; ++i)
+    if (!isfinite(R[i])) return 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double d = R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] + R[3 * i + 2] * R[3 * j + 2];
+      if (fabs(d - (i == j)) > tol) return 0;
+    }
+  double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+               R[2] * (R[3] * R[7] - R[4] * R[6]);
+  return det > 0;
+}
+
+void jaw_mat3_axis_angle(const double axis[3], double angle_deg, double R[9]) {
+  double l = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  double k[3] = {axis[0] / l, axis[1] / l, axis[2] / l};
+  double a = angle_deg * (JAW_PI / 180.0), c = cos(a), s = sin(a), t = 1.0 - c;
+  R[0] = c + t * k[0] * k[0];
+  R[1] = t * k[0] * k[1] - s * k[2];
+  R[2] = t * k[0] * k[2] + s * k[1];
+  R[3] = t * k[1] * k[0] + s * k[2];
+  R[4] = c + t * k[1] * k[1];
+  R[5] = t * k[1] * k[2] - s * k[0];
+  R[6] = t * k[2] * k[0] - s * k[1];
+  R[7] = t * k[2] * k[1] + s * k[0];
+  R[8] = c + t * k[2] * k[2];
+}
+
 void jaw_mat3_sym_eigen(const double Ain[9], double w[3], double V[9]) {
   double A[9];
   memcpy(A, Ain, sizeof(A));

@@ -16,6 +16,10 @@ void jaw_quat_to_mat3(jaw_quat q, double R[9]);
 void jaw_mat3_mul(const double A[9], const double B[9], double C[9]);
 /* B = A^T */
 void jaw_mat3_transpose(const double A[9], double B[9]);
+/* Is R a rotation: rows orthonormal within tol, determinant positive (no mirror)? */
+int jaw_mat3_is_rotation(const double R[9], double tol);
+/* R = the rotation by angle_deg degrees about axis (any non-zero length; right hand). */
+void jaw_mat3_axis_angle(const double axis[3], double angle_deg, double R[9]);
 /* y = A x */
 static inline jaw_v3 jaw_mat3_apply(const double A[9], jaw_v3 x) {
   return jaw_v3_make(A[0] * x.x + A[1] * x.y + A[2] * x.z, A[3] * x.x + A[4] * x.y + A[5] * x.z,

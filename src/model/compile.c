@@ -84,6 +84,24 @@ static jaw_status load_meshes(jaw_model *m, jaw_error *err) {
         if (err) snprintf(err->file, sizeof(err->file), "%s", path);
         return st;
       }
+      if (r->has_transform) { /* placed into the model frame: x' = scale R x + t */
+        double M[9];
+        for (int i = 0; i < 9; ++i)
+          M[i] = r->scale * r->rotation[i];
+        jaw_mesh_transform(mm->mesh, M, r->translation_mm);
+        jaw_mesh_bounds(mm->mesh, mm->report.bbox_min, mm->report.bbox_max);
+        for (int a = 0; a < 3; ++a)
+          if (!(fabs(mm->report.bbox_min[a]) <= JAW_MAX_COORD_MM) ||
+              !(fabs(mm->report.bbox_max[a]) <= JAW_MAX_COORD_MM)) {
+            char key[64];
+            snprintf(key, sizeof(key), "bodies.meshes.%s", r->name);
+            jaw_mesh_destroy(mm->mesh);
+            mm->mesh = NULL;
+            return fail(m, err, JAW_STATUS_ERR_INVALID, key, b,
+                        "mesh '%s': its transform places it beyond %g mm of the origin", r->name,
+                        JAW_MAX_COORD_MM);
+          }
+      }
       mb->mesh_index[k] = m->num_meshes++;
     }
   }

@@ -260,9 +260,20 @@ jaw_status jaw_contact_data_build(const jaw_model *model, jaw_contact_data **out
     jaw_status st = jaw_sdf_build_capped(model->meshes[fi].mesh, cs->grid_cell_mm, band,
                                          cs->max_grid_nodes, &p->sdf, err);
     if (st != JAW_STATUS_OK) {
+      /* a mesh far from jaw size is most often in the wrong unit: say so first */
+      double lo[3], hi[3], d2 = 0;
+      jaw_mesh_bounds(model->meshes[fi].mesh, lo, hi);
+      for (int k = 0; k < 3; ++k)
+        d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+      char unit[200] = "";
+      if (!(sqrt(d2) <= 2000.0) || sqrt(d2) < 1.0)
+        snprintf(unit, sizeof(unit),
+                 "mesh '%s' is %.3g mm across where a jaw is 5-200 mm: check its unit "
+                 "(`unit:` of the mesh entry) and scale; ",
+                 cd->fixed_mesh, sqrt(d2));
       char msg[sizeof(err->message)];
-      snprintf(msg, sizeof(msg), "contact '%s' (fixed mesh '%s'): %s", cd->name, cd->fixed_mesh,
-               err ? err->message : "");
+      snprintf(msg, sizeof(msg), "contact '%s' (fixed mesh '%s'): %s%s", cd->name, cd->fixed_mesh,
+               unit, err ? err->message : "");
       jaw_contact_data_destroy(c);
       jaw_error_set(err, st, model->def.source_file, -1, -1, NULL, -1, "%s", msg);
       return st;

@@ -14,7 +14,8 @@
 
 /* A mesh file in millimetres. */
 jaw_mesh_ref_def jaw_mesh_ref_def_default(void) {
-  return (jaw_mesh_ref_def){.unit = JAW_LENGTH_UNIT_MM};
+  return (jaw_mesh_ref_def){
+      .unit = JAW_LENGTH_UNIT_MM, .rotation = {1, 0, 0, 0, 1, 0, 0, 0, 1}, .scale = 1.0};
 }
 
 /* A static body with no meshes; dynamic bodies take mass from their meshes. */

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "core/mat3.h"
 #include "model/ligament_spec.h"
 #include "model/model_internal.h"
 #include "model/rules.h"
@@ -86,6 +87,14 @@ static jaw_status check_bodies(const jaw_model_def *def, jaw_error *err) {
           r->unit != JAW_LENGTH_UNIT_M)
         return bad(def, err, "bodies.meshes.unit", b, "mesh '%s' has an invalid unit %d", r->name,
                    (int)r->unit);
+      if (r->has_transform &&
+          (!jaw_mat3_is_rotation(r->rotation, 1e-6) || !(r->scale > 0 && r->scale <= 1e3) ||
+           !coord_ok(r->translation_mm[0]) || !coord_ok(r->translation_mm[1]) ||
+           !coord_ok(r->translation_mm[2])))
+        return bad(def, err, "bodies.meshes.transform", b,
+                   "mesh '%s': the transform needs a rotation (orthonormal rows, determinant "
+                   "+1), a scale in (0, 1000] and a translation within %g mm",
+                   r->name, JAW_MAX_COORD_MM);
       /* Mesh names are unique over the whole model. */
       for (int b2 = 0; b2 <= b; ++b2)
         for (int k2 = 0; k2 < (b2 == b ? k : def->bodies[b2].num_meshes); ++k2)

@@ -1,15 +1,20 @@
 /* Model file sections `bodies` (meshes, mass, damping) and `landmarks`. */
+#include <math.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "core/mat3.h"
 #include "model/model_internal.h"
 #include "model/yaml_schema.h"
 
 /* Allowed keys and enumerations. */
 static const char *const body_keys[] = {"name", "type", "meshes", "mass", "damping", NULL};
-static const char *const mesh_keys[] = {"name",          "file",        "unit",
+static const char *const mesh_keys[] = {"name",          "file",        "unit", "transform",
                                         "max_triangles", "max_file_mb", NULL};
+static const char *const transform_keys[] = {"rotation", "axis_angle", "translation_mm", "scale",
+                                             NULL};
+static const char *const axis_angle_keys[] = {"axis", "angle_deg", NULL};
 static const char *const mass_keys[] = {"mesh",   "density_kg_mm3", "mass_kg",
                                         "com_mm", "inertia_kg_mm2", NULL};
 static const char *const damping_keys[] = {"linear", "angular", NULL};
@@ -19,11 +24,65 @@ static const char *const unit_names[] = {"mm", "cm", "m", NULL};
 
 /* ---- bodies ---- */
 
+/* A mesh's placement: `rotation` (three rows of three numbers) or `axis_angle` {axis,
+ * angle_deg}, `translation_mm`, `scale`; each optional. */
+static int load_transform(jaw_yctx *c, yaml_node_t *node, jaw_mesh_ref_def *r) {
+  jaw_ymap m;
+  if (!jaw_ymap_open(c, node, "transform", transform_keys, &m)) return 0;
+  r->has_transform = 1;
+  int ok = 1;
+  yaml_node_t *vr = jaw_ymap_get(&m, "rotation"), *va = jaw_ymap_get(&m, "axis_angle");
+  char d[64];
+  if (vr && va) {
+    jaw_y_error(c, va, "axis_angle", "give 'rotation' or 'axis_angle', not both");
+    ok = 0;
+  } else if (vr) {
+    int n = vr->type == YAML_SEQUENCE_NODE
+                ? (int)(vr->data.sequence.items.top - vr->data.sequence.items.start)
+                : -1;
+    if (n != 3) {
+      jaw_y_error(c, vr, "rotation", "'rotation' must be 3 rows of 3 numbers, got %s",
+                  jaw_y_describe(vr, d, sizeof(d)));
+      return 0;
+    }
+    for (int i = 0; i < 3; ++i)
+      ok &= jaw_y_vec3(c, jaw_y_node(c, vr->data.sequence.items.start[i]), "rotation",
+                       r->rotation + 3 * i);
+    if (ok && !jaw_mat3_is_rotation(r->rotation, 1e-6))
+      ok = jaw_y_check(c, vr, "rotation", 0,
+                       "a rotation matrix (orthonormal rows within 1e-6, determinant +1; a "
+                       "mirror would turn the mesh inside out)");
+  } else if (va) {
+    jaw_ymap am;
+    double axis[3], deg = 0;
+    yaml_node_t *vx, *vd;
+    if (!jaw_ymap_open(c, va, "axis_angle", axis_angle_keys, &am)) return 0;
+    if (!(vx = jaw_ymap_need(c, &am, "axis", "axis_angle")) ||
+        !(vd = jaw_ymap_need(c, &am, "angle_deg", "axis_angle")) ||
+        !jaw_y_vec3(c, vx, "axis", axis) || !jaw_y_double(c, vd, "angle_deg", &deg))
+      return 0;
+    double l = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    if (!jaw_y_check(c, vx, "axis", l > 1e-12 && isfinite(l), "a non-zero direction")) return 0;
+    jaw_mat3_axis_angle(axis, deg, r->rotation);
+  }
+  yaml_node_t *v;
+  if ((v = jaw_ymap_get(&m, "translation_mm")))
+    ok &= jaw_y_vec3(c, v, "translation_mm", r->translation_mm);
+  if ((v = jaw_ymap_get(&m, "scale"))) {
+    double s;
+    if (jaw_y_double(c, v, "scale", &s) &&
+        jaw_y_check(c, v, "scale", s > 0 && s <= 1e3, "in (0, 1000]"))
+      r->scale = s;
+    else
+      ok = 0;
+  }
+  return ok;
+}
+
 /* One mesh of a body. */
 static int load_mesh(jaw_yctx *c, yaml_node_t *node, jaw_mesh_ref_def *r, yaml_node_t **name_at) {
   jaw_ymap m;
-  memset(r, 0, sizeof(*r));
-  r->unit = JAW_LENGTH_UNIT_MM;
+  *r = jaw_mesh_ref_def_default();
   *name_at = node;
   if (!jaw_ymap_open(c, node, "mesh", mesh_keys, &m)) return 0;
   int ok = 1;
@@ -78,6 +137,8 @@ static int load_mesh(jaw_yctx *c, yaml_node_t *node, jaw_mesh_ref_def *r, yaml_n
     else if (vl)
       ok = 0;
   }
+  yaml_node_t *vt = jaw_ymap_get(&m, "transform");
+  if (vt) ok &= load_transform(c, vt, r);
   yaml_node_t *vu = jaw_ymap_get(&m, "unit");
   int u;
   if (vu) {
