@@ -74,6 +74,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(FCL REQUIRED fcl)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 
@@ -116,11 +117,12 @@ else()
     "-fno-math-errno;-fno-trapping-math")
 endif()
 add_library(jaw_geometry_objects OBJECT ${JAW_GEOMETRY_SOURCES} ${JAW_MESH_CXX})
-target_link_libraries(jaw_geometry_objects PRIVATE PkgConfig::ASSIMP PkgConfig::YAML)
+target_link_libraries(jaw_geometry_objects PRIVATE PkgConfig::ASSIMP PkgConfig::YAML PkgConfig::CJSON)
 add_library(jaw_objects OBJECT ${JAW_C_SOURCES} ${JAW_PHYSICS_CXX})
 # Bullet's double-precision define must reach every Bullet translation unit;
 # it comes from bullet-float64.pc and is checked by a static_assert in the adapter.
-target_link_libraries(jaw_objects PRIVATE PkgConfig::BULLET PkgConfig::ASSIMP PkgConfig::YAML)
+target_link_libraries(jaw_objects PRIVATE PkgConfig::BULLET PkgConfig::ASSIMP PkgConfig::YAML
+  PkgConfig::CJSON)
 add_library(jaw_fcl_objects OBJECT ${JAW_COLLIDE_CXX})
 target_link_libraries(jaw_fcl_objects PRIVATE jaw_fcl)
 target_compile_options(jaw_fcl_objects PRIVATE -Wno-deprecated-copy -Wno-unused-parameter)
@@ -149,7 +151,8 @@ function(jaw_add_library target kind)
     LINKER_LANGUAGE CXX)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  set(deps PkgConfig::BULLET PkgConfig::ASSIMP PkgConfig::YAML PkgConfig::CCD jaw_fcl)
+  set(deps PkgConfig::BULLET PkgConfig::ASSIMP PkgConfig::YAML PkgConfig::CJSON PkgConfig::CCD
+    jaw_fcl)
   target_link_libraries(${target} PRIVATE "$<BUILD_INTERFACE:${deps}>" m)
   if(kind STREQUAL "SHARED")
     # 0.x: a minor version may change the ABI. Every symbol must resolve at

@@ -44,7 +44,7 @@ target_compile_options(test_query_no_physics PRIVATE ${JAW_WARN})
 target_compile_definitions(test_query_no_physics PRIVATE JAW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(test_query_no_physics PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(test_query_no_physics PRIVATE PkgConfig::ASSIMP PkgConfig::YAML
-  PkgConfig::CMOCKA m)
+  PkgConfig::CJSON PkgConfig::CMOCKA m)
 add_test(NAME test_query_no_physics COMMAND test_query_no_physics)
 set_tests_properties(test_query_no_physics PROPERTIES TIMEOUT 300 LABELS unit)
 

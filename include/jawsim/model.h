@@ -587,6 +587,52 @@ typedef struct jaw_model_def {
   jaw_load_def loads[JAW_MAX_LOADS];
 } jaw_model_def;
 
+/* ---- landmark files ----
+ * Named points digitised on a patient's meshes, read from a 3D Slicer markups file
+ * (`.mrk.json`, or the older `.fcsv`) or a plain CSV (`.csv`: a header naming `name`, `x`,
+ * `y` and `z`, one point per row). Slicer writes its points in LPS (its default since 4.11)
+ * or RAS, the file says which; the points come back in the frame asked for (the frame of
+ * the meshes they were digitised on), mm. Labels must be jawsim names (letters, digits, _ -
+ * .), unique in the file. */
+
+/* Anatomical frames of scanner coordinates: LPS (x to the patient's left, y posterior, z
+ * superior: DICOM, Slicer's files) or RAS (x right, y anterior, z superior). */
+typedef enum jaw_point_frame {
+  JAW_POINT_FRAME_LPS = 0,
+  JAW_POINT_FRAME_RAS,
+  JAW_POINT_FRAME_COUNT
+} jaw_point_frame;
+
+typedef struct jaw_landmark_point {
+  char name[JAW_NAME_LEN];
+  double point_mm[3]; /* in the frame asked for, mm */
+  int line;           /* 1-based line of the point in its file (JSON: of its label) */
+} jaw_landmark_point;
+
+typedef struct jaw_landmark_set {
+  int count; /* 0..JAW_MAX_LANDMARKS */
+  jaw_landmark_point points[JAW_MAX_LANDMARKS];
+} jaw_landmark_set;
+
+/* How to read a landmark file. */
+typedef struct jaw_landmark_read_def {
+  jaw_length_unit unit;  /* plain CSV only: the unit of its numbers (default mm) */
+  jaw_point_frame frame; /* the frame the points are returned in (default LPS) */
+} jaw_landmark_read_def;
+
+/* Unit mm, frame LPS. */
+jaw_landmark_read_def jaw_landmark_read_def_default(void);
+
+/* Read the landmark file `path` (format from its extension) into *out. Points Slicer marks
+ * as not placed (positionStatus "undefined" or "missing") are left out with a warning.
+ * Errors name the file and the line and column (JSON syntax, a bad number, a short row) or
+ * the key (markups[m].controlPoints[p].position): JAW_STATUS_ERR_IO (not a regular file,
+ * unreadable, larger than 16 MiB), JAW_STATUS_ERR_FORMAT (syntax, unknown coordinate system
+ * or unit, more than JAW_MAX_LANDMARKS points), JAW_STATUS_ERR_INVALID (a label that is no
+ * name, or repeated). */
+jaw_status jaw_landmark_file_read(const char *path, const jaw_landmark_read_def *def,
+                                  jaw_landmark_set *out, jaw_warnings *warnings, jaw_error *err);
+
 /* Fill a def with the defaults of an empty model (no elements, default settings). */
 void jaw_model_def_init(jaw_model_def *def);
 /* A heap-allocated def filled as jaw_model_def_init does (the struct is large: keep it off the

@@ -17,7 +17,7 @@ foreach(target model csv mesh)
   target_compile_options(${name} PRIVATE ${JAW_WARN})
   target_compile_definitions(${name} PRIVATE JAW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(${name} PRIVATE PkgConfig::ASSIMP PkgConfig::YAML m)
+  target_link_libraries(${name} PRIVATE PkgConfig::ASSIMP PkgConfig::YAML PkgConfig::CJSON m)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   # The corpus a run grows is the build's; the seed folders are only read.
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus/${target})
