@@ -198,11 +198,90 @@ static void test_errors(void **state) {
   free(s);
 }
 
+/* A model's landmark_files: a Slicer file in RAS, digitised on meshes turned 90 degrees about
+ * z and shifted, becomes landmarks in the model frame with the meshes' transform; points of
+ * the anatomical set get their body, another one its `bodies` entry; an unplaced point is a
+ * warning; an unknown point without a body is an error at the file's line. */
+static void test_model_landmark_files(void **state) {
+  (void)state;
+  char p[256];
+  snprintf(p, sizeof(p), "%s/jaw.obj", g_dir);
+  assert_int_equal(write_box_obj(p, 0, 0, 0, 10), 0);
+  snprintf(p, sizeof(p), "%s/skull.obj", g_dir);
+  assert_int_equal(write_box_obj(p, 0, 0, 40, 10), 0);
+  /* model = Rz(90) scanner + (1, 2, 3); scanner = Rz(-90) (model - t); RAS = (-x, -y, z) */
+  static const struct {
+    const char *name;
+    double model[3];
+  } pts[] = {{"condyle_left", {0, 45.4, 0}},
+             {"condyle_right", {0, -45.4, 0}},
+             {"incisal_point", {84.1, 0, -42.1}},
+             {"pin", {10, 0, 30}}};
+  char text[3000] = "{\"markups\": [{\"coordinateSystem\": \"RAS\", \"controlPoints\": [\n";
+  for (int i = 0; i < 4; ++i) {
+    double q[3] = {pts[i].model[0] - 1, pts[i].model[1] - 2, pts[i].model[2] - 3};
+    double sc[3] = {q[1], -q[0], q[2]}; /* Rz(-90) */
+    snprintf(text + strlen(text), sizeof(text) - strlen(text),
+             "  {\"label\": \"%s\", \"position\": [%.17g, %.17g, %.17g]},\n", pts[i].name, -sc[0],
+             -sc[1], sc[2]);
+  }
+  strcat(text, "  {\"label\": \"menton\", \"position\": [0, 0, 0], \"positionStatus\": "
+               "\"missing\"}]}]}\n");
+  put("patient.mrk.json", text);
+  const char *model =
+      "bodies:\n"
+      "  - {name: skull, type: static, meshes: [{name: s, file: skull.obj}]}\n"
+      "  - {name: mandible, type: dynamic, meshes: [{name: j, file: jaw.obj}],\n"
+      "     mass: {mass_kg: 0.1}}\n"
+      "landmark_files:\n"
+      "  - file: patient.mrk.json\n"
+      "    transform: {axis_angle: {axis: [0, 0, 1], angle_deg: 90}, translation_mm: [1, 2, 3]}\n"
+      "    bodies: {pin: skull}\n";
+  const char *path = put("patient.yaml", model);
+  jaw_model_def *def = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_model_def_create(&def, &err), JAW_STATUS_OK);
+  jaw_warnings *w = calloc(1, sizeof(*w));
+  assert_non_null(w);
+  jaw_status st = jaw_model_def_load(path, def, w, &err);
+  if (st != JAW_STATUS_OK) fail_msg("%s:%d:%d: %s", err.file, err.line, err.column, err.message);
+  assert_int_equal(def->num_landmarks, 4);
+  for (int i = 0; i < 4; ++i) {
+    const jaw_landmark_def *l = &def->landmarks[i];
+    assert_string_equal(l->name, pts[i].name);
+    assert_string_equal(l->body, i < 3 ? "mandible" : "skull");
+    for (int k = 0; k < 3; ++k)
+      assert_true(fabs(l->point_mm[k] - pts[i].model[k]) < 1e-9);
+  }
+  assert_int_equal(w->count, 1);
+  assert_non_null(strstr(w->msg[0], "'menton'"));
+  /* without `bodies` the extra point is an error at the file's line */
+  const char *bad = put("bad.yaml", "bodies:\n"
+                                    "  - {name: skull, type: static, meshes: [{name: s, file: "
+                                    "skull.obj}]}\n"
+                                    "landmark_files:\n"
+                                    "  - {file: patient.mrk.json}\n");
+  jaw_model_def_init(def);
+  jaw_error_clear(&err);
+  assert_int_equal(jaw_model_def_load(bad, def, w, &err), JAW_STATUS_ERR_INVALID);
+  print_message("%s:%d:%d: %s\n", err.file, err.line, err.column, err.message);
+  int named = 0, body = 0;
+  for (int i = 0; i < w->count; ++i) {
+    named += strstr(w->msg[i], "point 'pin'") != NULL && strstr(w->msg[i], "bad.yaml:4:") != NULL;
+    body += strstr(w->msg[i], "unknown body 'mandible'") != NULL;
+  }
+  assert_int_equal(named, 1);
+  assert_true(body >= 1); /* the set's points need the model's mandible */
+  free(w);
+  jaw_model_def_destroy(def);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_markups_json),
       cmocka_unit_test(test_fcsv_and_csv),
       cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_model_landmark_files),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

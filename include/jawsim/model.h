@@ -633,6 +633,23 @@ jaw_landmark_read_def jaw_landmark_read_def_default(void);
 jaw_status jaw_landmark_file_read(const char *path, const jaw_landmark_read_def *def,
                                   jaw_landmark_set *out, jaw_warnings *warnings, jaw_error *err);
 
+/* The anatomical landmarks jawsim knows by name: their body in a jaw model and what point
+ * they are. A model's `landmark_files` give each point of this set its body without being
+ * told; `required` marks the points that fix the model frame of a patient's anatomy (the
+ * condylar midpoint, the direction to the lower incisal point, the occlusal plane through
+ * the first molars). */
+typedef struct jaw_anatomical_landmark {
+  const char *name;    /* e.g. "condyle_left" */
+  const char *body;    /* "mandible", "skull" or "hyoid" */
+  int required;        /* 1: needed to place a patient's anatomy in the model frame */
+  const char *meaning; /* which point, in words */
+} jaw_anatomical_landmark;
+
+/* The whole set (*count entries, in a fixed order). */
+const jaw_anatomical_landmark *jaw_anatomical_landmarks(int *count);
+/* The entry named `name`, or NULL. */
+const jaw_anatomical_landmark *jaw_anatomical_landmark_find(const char *name);
+
 /* Fill a def with the defaults of an empty model (no elements, default settings). */
 void jaw_model_def_init(jaw_model_def *def);
 /* A heap-allocated def filled as jaw_model_def_init does (the struct is large: keep it off the

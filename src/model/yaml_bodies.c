@@ -329,3 +329,101 @@ void jaw_yload_landmarks(jaw_yctx *c, yaml_node_t *node) {
   }
   jaw_y_pop(c, p0);
 }
+
+/* landmark_files: list of {file, unit, frame, transform, bodies}. Each file's points become
+ * landmarks now (references to them are checked with the others), placed into the model
+ * frame by the transform the meshes digitised on have; a point of the anatomical set gets
+ * its body from it, any other from `bodies`. */
+static const char *const landmark_file_keys[] = {"file",      "unit",   "frame",
+                                                 "transform", "bodies", NULL};
+static const char *const frame_names[] = {"lps", "ras", NULL};
+
+static void load_landmark_file(jaw_yctx *c, yaml_node_t *node) {
+  jaw_ymap m;
+  if (!jaw_ymap_open(c, node, "landmark file", landmark_file_keys, &m)) return;
+  char file[JAW_PATH_LEN] = "", path[JAW_PATH_LEN];
+  yaml_node_t *vf = jaw_ymap_need(c, &m, "file", "landmark file");
+  if (!vf || !jaw_y_string(c, vf, "file", file, sizeof(file), "JAW_PATH_LEN") ||
+      !jaw_yload_path(c, vf, file, path))
+    return;
+  jaw_landmark_read_def rd = jaw_landmark_read_def_default();
+  int e;
+  yaml_node_t *v;
+  if ((v = jaw_ymap_get(&m, "unit"))) {
+    if (!jaw_y_enum(c, v, "unit", unit_names, &e)) return;
+    rd.unit = (jaw_length_unit)e;
+  }
+  if ((v = jaw_ymap_get(&m, "frame"))) {
+    if (!jaw_y_enum(c, v, "frame", frame_names, &e)) return;
+    rd.frame = (jaw_point_frame)e;
+  }
+  jaw_mesh_ref_def place = jaw_mesh_ref_def_default(); /* its transform only */
+  if ((v = jaw_ymap_get(&m, "transform")) && !load_transform(c, v, &place)) return;
+  jaw_ymap bodies;
+  int have_bodies = 0;
+  if ((v = jaw_ymap_get(&m, "bodies"))) {
+    if (!jaw_ymap_open(c, v, "bodies", NULL, &bodies)) return;
+    have_bodies = 1;
+  }
+  jaw_landmark_set *set = malloc(sizeof(*set));
+  if (!set) {
+    jaw_y_report(c, JAW_STATUS_ERR_NOMEM, jaw_y_loc(c, vf), "file", "out of memory");
+    return;
+  }
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_warnings *w = calloc(1, sizeof(*w));
+  jaw_status st = jaw_landmark_file_read(path, &rd, set, w, &err);
+  if (st != JAW_STATUS_OK) {
+    jaw_y_report(c, err.status, jaw_y_loc(c, vf), "file", "%s", err.message);
+  } else {
+    for (int i = 0; w && i < w->count; ++i) /* not errors: they reach the model's warnings */
+      jaw_warnings_add(c->problems, "%s", w->msg[i]);
+    for (int i = 0; i < set->count; ++i) {
+      const jaw_landmark_point *p = &set->points[i];
+      jaw_landmark_def l = jaw_landmark_def_default();
+      snprintf(l.name, sizeof(l.name), "%s", p->name);
+      const jaw_anatomical_landmark *a = jaw_anatomical_landmark_find(p->name);
+      yaml_node_t *vb = have_bodies ? jaw_ymap_get(&bodies, p->name) : NULL;
+      if (vb) {
+        if (!jaw_y_name(c, vb, "body", l.body)) continue;
+      } else if (a) {
+        snprintf(l.body, sizeof(l.body), "%s", a->body);
+      } else {
+        jaw_y_error(c, vf, "bodies",
+                    "point '%s' of %s (line %d) is no anatomical landmark jawsim knows (README "
+                    "\"Landmark files\"): give its body in 'bodies'",
+                    p->name, file, p->line);
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) {
+        const double *R = place.rotation;
+        l.point_mm[k] = place.scale * (R[3 * k] * p->point_mm[0] + R[3 * k + 1] * p->point_mm[1] +
+                                       R[3 * k + 2] * p->point_mm[2]) +
+                        place.translation_mm[k];
+      }
+      char who[96];
+      snprintf(who, sizeof(who), "landmark '%s'", l.name);
+      jaw_y_define(c, JAW_YCAT_LANDMARK, l.name, jaw_y_loc(c, vf), 0);
+      jaw_y_refer(c, JAW_YREF_BODY, l.body, jaw_y_loc(c, vb ? vb : vf), "body", who);
+      if (jaw_yload_room(c, c->def->num_landmarks, JAW_MAX_LANDMARKS, JAW_YLIM_LANDMARKS,
+                         "landmarks", "JAW_MAX_LANDMARKS", vf))
+        c->def->landmarks[c->def->num_landmarks++] = l;
+    }
+  }
+  free(w);
+  free(set);
+}
+
+void jaw_yload_landmark_files(jaw_yctx *c, yaml_node_t *node) {
+  yaml_node_item_t *items;
+  int n;
+  size_t p0 = jaw_y_push(c, "landmark_files");
+  if (jaw_y_seq(c, node, "landmark_files", &items, &n))
+    for (int i = 0; i < n; ++i) {
+      size_t p1 = jaw_y_push(c, "[%d]", i);
+      load_landmark_file(c, jaw_y_node(c, items[i]));
+      jaw_y_pop(c, p1);
+    }
+  jaw_y_pop(c, p0);
+}

@@ -20,9 +20,9 @@
 #endif
 
 static const char *const top_keys[] = {
-    "name",   "include",   "templates",  "bodies",  "landmarks",   "muscles",
-    "groups", "contact",   "simulation", "program", "attachments", "strength",
-    "frames", "ligaments", "boluses",    "tmj",     "loads",       NULL};
+    "name",    "include",    "templates", "bodies",         "landmarks", "muscles", "groups",
+    "contact", "simulation", "program",   "attachments",    "strength",  "frames",  "ligaments",
+    "boluses", "tmj",        "loads",     "landmark_files", NULL};
 
 static void load_file(jaw_yctx *c, const char *path, jaw_yloc from);
 
@@ -124,6 +124,8 @@ static void load_root(jaw_yctx *c, yaml_node_t *root) {
       jaw_yload_bodies(c, val);
     } else if (!strcmp(k, "landmarks")) {
       jaw_yload_landmarks(c, val);
+    } else if (!strcmp(k, "landmark_files")) {
+      jaw_yload_landmark_files(c, val);
     } else if (!strcmp(k, "muscles")) {
       jaw_yload_muscles(c, val);
     } else if (!strcmp(k, "groups")) {

@@ -9,6 +9,7 @@
 /* The section loaders (file: yaml_<section>.c, simulation in yaml_schema.c). */
 void jaw_yload_bodies(jaw_yctx *c, yaml_node_t *node);
 void jaw_yload_landmarks(jaw_yctx *c, yaml_node_t *node);
+void jaw_yload_landmark_files(jaw_yctx *c, yaml_node_t *node);
 void jaw_yload_muscles(jaw_yctx *c, yaml_node_t *node);
 void jaw_yload_groups(jaw_yctx *c, yaml_node_t *node);
 void jaw_yload_contact(jaw_yctx *c, yaml_node_t *node);
