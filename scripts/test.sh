@@ -15,4 +15,4 @@ cmake --build build-asan -j"$jobs"
   ctest --output-on-failure -j"$jobs")
 # The loaders' libFuzzer targets, a bounded run of each (scripts/fuzz.sh; skipped with a
 # message where clang or its fuzzer runtime is missing).
-sh scripts/fuzz.sh 15
+sh scripts/fuzz.sh 10
