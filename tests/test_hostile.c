@@ -770,6 +770,10 @@ static void test_mesh_bodies(void **state) {
   assert_int_equal(jaw_mesh_load(fossa, &d, &m, NULL, NULL, &err), JAW_STATUS_ERR_IO);
   assert_non_null(strstr(err.message, "more than the limit of 10485 bytes"));
   d = jaw_mesh_load_def_default();
+  d.max_triangles = 1e12; /* beyond what an int index array holds: refused, not defaulted */
+  assert_int_equal(jaw_mesh_load(fossa, &d, &m, NULL, NULL, &err), JAW_STATUS_ERR_INVALID);
+  assert_non_null(strstr(err.message, "max_triangles must be in"));
+  d = jaw_mesh_load_def_default();
   assert_int_equal(jaw_mesh_load(fossa, &d, &m, NULL, NULL, &err), JAW_STATUS_OK);
   jaw_mesh_destroy(m);
   /* and in a model: a mesh entry's max_triangles, the contact grid's max_grid_nodes */

@@ -198,15 +198,7 @@ static void check_faults(const char *sub, int with_subdir) {
   }
   snapshot before, after;
   snap(out, &before);
-  /* count the renames of a good commit (into a copy of the directory's state) */
   jaw_result_dir_rename_fault = rename_fault;
-  g_renames = 0, g_fail_at = 0;
-  const char *probe = at("probe");
-  assert_int_equal(run_into(g_long, probe, &err), JAW_STATUS_OK); /* into nothing: one */
-  assert_int_equal(run_into(g_long, probe, &err), JAW_STATUS_OK);
-  int total = g_renames;
-  printf("%s: %d renames in two commits\n", sub, total);
-  rm_rf(probe);
   for (int k = 1; k <= (with_subdir ? 40 : 1); ++k) {
     g_renames = 0;
     g_fail_at = with_subdir ? k : -1;
@@ -394,8 +386,8 @@ static void test_interrupted_commits(void **state) {
   snap_free(&before);
 }
 
-/* The output directory removed by someone else during the run: the commit still puts the
- * complete result there. */
+/* The output directory removed by someone else during the run: gone at the exchange, the
+ * commit fails cleanly; gone before the commit, the complete result takes its place. */
 static int g_vanish;
 static int vanish_fault(const char *from, const char *to) {
   (void)from;
@@ -412,16 +404,21 @@ static void test_vanished_directory(void **state) {
   g_vanish = 0;
   jaw_status st = run_into(g_short, out, &err);
   jaw_result_dir_rename_fault = NULL;
-  /* the exchange finds no directory: a clean error, nothing left; or (had the directory gone
-   * before the commit looked) the new result */
-  if (st != JAW_STATUS_OK) {
-    assert_int_equal(st, JAW_STATUS_ERR_IO);
-    assert_non_null(strstr(err.message, "cannot commit the results"));
-  } else {
-    char p[600];
-    snprintf(p, sizeof(p), "%s/summary.json", out);
-    assert_true(file_exists(p));
-  }
+  /* gone at the exchange: a clean error, nothing left */
+  assert_int_equal(st, JAW_STATUS_ERR_IO);
+  assert_non_null(strstr(err.message, "cannot commit the results"));
+  assert_int_equal(leftovers("vanish"), 0);
+  /* gone before the commit looks: the staged set becomes the directory */
+  jaw_result_dir rd;
+  assert_int_equal(jaw_result_dir_begin(&rd, out, &err), JAW_STATUS_OK);
+  rm_rf(out);
+  char staged[1300];
+  snprintf(staged, sizeof(staged), "%s/summary.json", rd.stage);
+  write_text(staged, "{}\n");
+  assert_int_equal(jaw_result_dir_commit(&rd, &err), JAW_STATUS_OK);
+  char p[600];
+  snprintf(p, sizeof(p), "%s/summary.json", out);
+  assert_true(file_exists(p));
   assert_int_equal(leftovers("vanish"), 0);
   assert_int_equal(run_into(g_short, out, &err), JAW_STATUS_OK);
   snapshot s;

@@ -73,8 +73,8 @@ typedef struct jaw_mesh_load_def {
   double weld_tolerance_mm; /* vertices closer than this are merged (default 1e-6) */
   int repair;               /* 1 (default): weld, drop degenerates, fix inversion */
   const char *label;        /* name used in warnings (default: the file name) */
-  double max_triangles;     /* most triangles the file may declare (default 5e7, at most 7e8) */
-  double max_file_mb;       /* largest file, MiB (default 2048) */
+  double max_triangles;     /* most triangles the file may declare, in (0, 7e8] (default 5e7) */
+  double max_file_mb;       /* largest file, MiB, in (0, 1e7] (default 2048) */
 } jaw_mesh_load_def;
 
 /* Unit mm, weld tolerance 1e-6 mm, repair on, label from the file name, at most 5e7

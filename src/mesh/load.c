@@ -314,12 +314,13 @@ jaw_status jaw_mesh_load(const char *path, const jaw_mesh_load_def *def, jaw_mes
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
                          "%s: weld tolerance must be finite and >= 0 mm, got %g", label,
                          d.weld_tolerance_mm);
-  /* the limits, in range (a def of 0 or less: the defaults) */
-  double tri = d.max_triangles > 0 && d.max_triangles <= JAW_MESH_MAX_TRIANGLES_CAP
-                   ? d.max_triangles
-                   : JAW_MESH_DEFAULT_MAX_TRIANGLES;
-  double mb =
-      d.max_file_mb > 0 && d.max_file_mb <= 1e7 ? d.max_file_mb : JAW_MESH_DEFAULT_MAX_FILE_MB;
+  if (!(d.max_triangles > 0 && d.max_triangles <= JAW_MESH_MAX_TRIANGLES_CAP) ||
+      !(d.max_file_mb > 0 && d.max_file_mb <= 1e7))
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
+                         "%s: max_triangles must be in (0, %g] and max_file_mb in (0, 1e7], got "
+                         "%g and %g",
+                         label, JAW_MESH_MAX_TRIANGLES_CAP, d.max_triangles, d.max_file_mb);
+  double tri = d.max_triangles, mb = d.max_file_mb;
   jaw_status st =
       jaw_mesh_gate(path, (unsigned long long)(mb * 1048576.0), (unsigned long long)tri, err);
   if (st != JAW_STATUS_OK) return st;

@@ -128,12 +128,6 @@ static jaw_status jaw_series_emg(const jaw_channel_def *ch, int ci, const char *
     if (st != JAW_STATUS_OK)
       return jaw_error_set(err, st, path, -1, -1, NULL, -1, "program channel %d: EMG filter failed",
                            ci);
-    for (int r = 0; r < n; ++r)
-      if (!isfinite(x[r]))
-        return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, t->row_line[r], col, NULL, -1,
-                             "column %d ('%s'): the EMG envelope is not finite here (the "
-                             "values are too large)",
-                             col, s->names[c]);
     if (ch->normalise != JAW_EMG_NORMALISE_MVC)
       for (int r = 0; r < n; ++r)
         if (x[r] > ref) ref = x[r];

@@ -8,12 +8,9 @@
 #include "model/model_internal.h"
 
 /* Ranges. */
-#define POS .lo = 0, .hi = INFINITY, .lo_open = 1, .hi_open = 1
-#define NONNEG .lo = 0, .hi = INFINITY, .hi_open = 1
 #define UNIT .lo = 0, .hi = 1
 #define UNIT_HALFOPEN .lo = 0, .hi = 1, .hi_open = 1
 #define UNIT_POS .lo = 0, .hi = 1, .lo_open = 1
-#define AT_LEAST(x) .lo = (x), .hi = INFINITY, .hi_open = 1
 #define INTEGER_MIN(x) .type = JAW_RULE_INT, .lo = (x), .hi = INFINITY, .hi_open = 1
 /* What the engine can represent, for values without a physical bound of their own: beyond
  * these a length no longer fits the model (JAW_MAX_COORD_MM), a force, stiffness or time

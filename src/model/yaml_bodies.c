@@ -396,12 +396,10 @@ static void load_landmark_file(jaw_yctx *c, yaml_node_t *node) {
                     p->name, file, p->line);
         continue;
       }
-      for (int k = 0; k < 3; ++k) {
-        const double *R = place.rotation;
-        l.point_mm[k] = place.scale * (R[3 * k] * p->point_mm[0] + R[3 * k + 1] * p->point_mm[1] +
-                                       R[3 * k + 2] * p->point_mm[2]) +
-                        place.translation_mm[k];
-      }
+      jaw_v3 q = jaw_v3_add(
+          jaw_v3_scale(jaw_mat3_apply(place.rotation, jaw_v3_load(p->point_mm)), place.scale),
+          jaw_v3_load(place.translation_mm));
+      jaw_v3_store(q, l.point_mm);
       char who[96];
       snprintf(who, sizeof(who), "landmark '%s'", l.name);
       jaw_y_define(c, JAW_YCAT_LANDMARK, l.name, jaw_y_loc(c, vf), 0);
