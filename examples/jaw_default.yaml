@@ -52,6 +52,26 @@ landmarks:
   second_molar_left: {body: mandible, point_mm: [50.855, 22.100, -38.728]}
   third_molar_right: {body: mandible, point_mm: [41.741, -25.525, -37.669]}
   third_molar_left: {body: mandible, point_mm: [41.741, 25.525, -37.669]}
+  # The rest of the anatomical set (README "Landmark files"), measured on the phantom's
+  # meshes: gonion, the mandible vertex furthest along (-x - z) on its side; coronoid tip,
+  # its highest vertex in front of x = 8 mm; menton, its lowest vertex within 1.5 mm of the
+  # midline; upper incisal point and first molars, the lowest upper-crown points over the
+  # lower ones (0.05 mm occlusal clearance); fossa roof, the fossa's lowest roof point over
+  # the condyle; eminence, where the roof's articular slope meets the preglenoid plane;
+  # hyoid, the centroid of the digastrics' hyoid points.
+  gonion_right: {body: mandible, point_mm: [-3.115, -41.728, -60.326]}
+  gonion_left: {body: mandible, point_mm: [-3.115, 41.728, -60.326]}
+  coronoid_right: {body: mandible, point_mm: [35.104, -44.220, -1.972]}
+  coronoid_left: {body: mandible, point_mm: [35.104, 44.220, -1.972]}
+  menton: {body: mandible, point_mm: [73.868, 0.000, -72.384]}
+  upper_incisal_point: {body: skull, point_mm: [84.058, 0.000, -42.067]}
+  upper_first_molar_right: {body: skull, point_mm: [61.696, -19.575, -39.817]}
+  upper_first_molar_left: {body: skull, point_mm: [61.696, 19.575, -39.817]}
+  fossa_roof_right: {body: skull, point_mm: [0.000, -45.425, 4.547]}
+  fossa_roof_left: {body: skull, point_mm: [0.000, 45.425, 4.547]}
+  eminence_right: {body: skull, point_mm: [13.000, -45.425, -1.921]}
+  eminence_left: {body: skull, point_mm: [13.000, 45.425, -1.921]}
+  hyoid: {body: hyoid, point_mm: [37.260, 0.000, -86.010]}
 muscles:
   - name: right_superficial_masseter
     side: right

@@ -377,7 +377,7 @@ int jaw_y_string(jaw_yctx *c, yaml_node_t *node, const char *key, char *out, siz
 
 /* A name: [A-Za-z0-9_.-]+ shorter than JAW_NAME_LEN. */
 int jaw_y_name(jaw_yctx *c, yaml_node_t *node, const char *key, char out[JAW_NAME_LEN]) {
-  char tmp[JAW_NAME_LEN];
+  char tmp[JAW_NAME_LEN] = {0};
   if (!jaw_y_string(c, node, key, tmp, sizeof(tmp), "JAW_NAME_LEN")) return 0;
   if (!jaw_model_name_valid(tmp)) {
     jaw_y_error(c, node, key,

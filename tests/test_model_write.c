@@ -1,0 +1,147 @@
+/* Tests of jaw_model_def_write: every example model written and read back gives the same
+ * def, bit for bit; the written file names its meshes relative to itself; a def a model
+ * file cannot state is refused. */
+#define _XOPEN_SOURCE 700
+#include <limits.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "jawsim/jawsim.h"
+#include "model_util.h"
+
+static char g_dir[256];
+
+static int setup(void **state) {
+  (void)state;
+  snprintf(g_dir, sizeof(g_dir), "/tmp/jaw_model_write_XXXXXX");
+  return mkdtemp(g_dir) ? 0 : -1;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  char cmd[300];
+  snprintf(cmd, sizeof(cmd), "rm -rf '%s'", g_dir);
+  return system(cmd) == 0 ? 0 : -1;
+}
+
+/* Replace every file path of the def by its canonical form and clear what names the file
+ * the def came from, so two loads of the same model from different places compare equal. */
+static void canonical(jaw_model_def *d) {
+  char real[PATH_MAX];
+  for (int b = 0; b < d->num_bodies; ++b)
+    for (int k = 0; k < d->bodies[b].num_meshes; ++k) {
+      char *p = d->bodies[b].meshes[k].path;
+      assert_non_null(realpath(p, real));
+      memset(p, 0, JAW_PATH_LEN);
+      snprintf(p, JAW_PATH_LEN, "%s", real);
+    }
+  for (int c = 0; c < d->num_channels; ++c) {
+    char *p = d->channels[c].file;
+    if (!p[0]) continue;
+    assert_non_null(realpath(p, real));
+    memset(p, 0, JAW_PATH_LEN);
+    snprintf(p, JAW_PATH_LEN, "%s", real);
+  }
+  memset(d->source_file, 0, sizeof(d->source_file));
+  memset(d->base_dir, 0, sizeof(d->base_dir));
+}
+
+/* Load `path`, write it into the temporary directory, load that: the same def. */
+static void round_trip(const char *path) {
+  jaw_model_def *a = test_load_def(path);
+  char out[512];
+  const char *base = strrchr(path, '/');
+  snprintf(out, sizeof(out), "%s/%s", g_dir, base ? base + 1 : path);
+  jaw_error err;
+  jaw_status st = jaw_model_def_write(a, out, &err);
+  if (st != JAW_STATUS_OK) print_error("%s\n", err.message);
+  assert_int_equal(st, JAW_STATUS_OK);
+  jaw_model_def *b = test_load_def(out);
+  canonical(a);
+  canonical(b);
+  /* field by field first, for a readable failure */
+  assert_string_equal(a->name, b->name);
+  assert_int_equal(a->num_bodies, b->num_bodies);
+  assert_int_equal(a->num_muscles, b->num_muscles);
+  assert_int_equal(a->num_ligaments, b->num_ligaments);
+  assert_int_equal(a->num_landmarks, b->num_landmarks);
+  assert_int_equal(a->num_channels, b->num_channels);
+  for (int i = 0; i < a->num_bodies; ++i)
+    assert_memory_equal(&a->bodies[i], &b->bodies[i], sizeof(a->bodies[i]));
+  for (int i = 0; i < a->num_muscles; ++i)
+    assert_memory_equal(&a->muscles[i], &b->muscles[i], sizeof(a->muscles[i]));
+  for (int i = 0; i < a->num_ligaments; ++i)
+    assert_memory_equal(&a->ligaments[i], &b->ligaments[i], sizeof(a->ligaments[i]));
+  for (int i = 0; i < a->num_channels; ++i)
+    assert_memory_equal(&a->channels[i], &b->channels[i], sizeof(a->channels[i]));
+  assert_memory_equal(&a->contact, &b->contact, sizeof(a->contact));
+  assert_memory_equal(&a->sim, &b->sim, sizeof(a->sim));
+  assert_memory_equal(a, b, sizeof(*a));
+  jaw_model_def_destroy(a);
+  jaw_model_def_destroy(b);
+}
+
+static void test_examples_round_trip(void **state) {
+  (void)state;
+  static const char *const names[] = {"jaw_default", "open_close", "chew",    "clench",
+                                      "bite_force",  "chew_bolus", "opening", "max_bite_bolus"};
+  for (size_t i = 0; i < sizeof(names) / sizeof(names[0]); ++i) {
+    char p[512];
+    snprintf(p, sizeof(p), "%s/examples/%s.yaml", JAW_SOURCE_DIR, names[i]);
+    round_trip(p);
+  }
+}
+
+/* The written file names the phantom's meshes relative to itself: it stays valid when the
+ * directory of both moves. */
+static void test_relative_paths(void **state) {
+  (void)state;
+  char p[512];
+  snprintf(p, sizeof(p), "%s/examples/jaw_default.yaml", JAW_SOURCE_DIR);
+  jaw_model_def *a = test_load_def(p);
+  char out[600];
+  snprintf(out, sizeof(out), "%s/examples/written.yaml", JAW_SOURCE_DIR);
+  jaw_error err;
+  assert_int_equal(jaw_model_def_write(a, out, &err), JAW_STATUS_OK);
+  FILE *f = fopen(out, "r");
+  assert_non_null(f);
+  char text[200000];
+  size_t n = fread(text, 1, sizeof(text) - 1, f);
+  fclose(f);
+  unlink(out);
+  text[n] = 0;
+  assert_non_null(strstr(text, "file: \"../meshes/mandible.ply\""));
+  assert_null(strstr(text, JAW_SOURCE_DIR));
+  jaw_model_def_destroy(a);
+}
+
+static void test_refuses_tmj(void **state) {
+  (void)state;
+  jaw_model_def *d = NULL;
+  assert_int_equal(jaw_model_def_create(&d, NULL), JAW_STATUS_OK);
+  d->tmj[0].mode = JAW_TMJ_MODE_ANALYTIC;
+  char out[400];
+  snprintf(out, sizeof(out), "%s/tmj.yaml", g_dir);
+  jaw_error err;
+  assert_int_equal(jaw_model_def_write(d, out, &err), JAW_STATUS_ERR_INVALID);
+  assert_non_null(strstr(err.message, "tmj"));
+  assert_int_equal(access(out, F_OK), -1);
+  jaw_model_def_destroy(d);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_examples_round_trip),
+      cmocka_unit_test(test_relative_paths),
+      cmocka_unit_test(test_refuses_tmj),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
