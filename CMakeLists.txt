@@ -197,7 +197,9 @@ add_executable(jawsim_cli src/cli/main.c)
 file(GLOB JAW_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
 target_sources(jawsim_cli PRIVATE ${JAW_CLI_SOURCES})
 set_target_properties(jawsim_cli PROPERTIES OUTPUT_NAME jawsim)
-target_include_directories(jawsim_cli PRIVATE include)
+target_include_directories(jawsim_cli PRIVATE include src/cli)
+# `jawsim patient` maps the default anatomy (its model and programs in examples/) by default.
+target_compile_definitions(jawsim_cli PRIVATE JAW_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_options(jawsim_cli PRIVATE ${JAW_WARN})
 target_link_libraries(jawsim_cli PRIVATE jawsim)
 

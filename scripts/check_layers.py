@@ -26,6 +26,7 @@ LAYERS = [
     "kinematics",  # forward/inverse kinematics, prescribed motion, articulators
     "control",  # feedback controllers above the simulation
     "output",  # result files, plots, runs and sweeps
+    "patient",  # a patient's meshes and landmarks to a model: registration, model directories
     "cli",  # the jawsim command
 ]
 
@@ -44,6 +45,7 @@ PUBLIC = {
     "contact.h": "collide",
     "sim.h": "physics",
     "output.h": "output",
+    "patient.h": "patient",
     "jawsim.h": "cli",
 }
 

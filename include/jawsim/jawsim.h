@@ -12,6 +12,7 @@
 #include "model.h"
 #include "muscle.h"
 #include "output.h"
+#include "patient.h"
 #include "sim.h"
 #include "tmj.h"
 #define JAWSIM_VERSION "0.1.0"

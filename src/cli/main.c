@@ -5,6 +5,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "jawsim/jawsim.h"
 
 static void usage(FILE *f) {
@@ -20,6 +21,9 @@ static void usage(FILE *f) {
       "                                   following a condylar path: RG|CG|TG (Jehn 2021),\n"
       "                                   line:DEG, cubic:A,B,C,D, cubic:wen|artisynth,\n"
       "                                   piecewise:ALPHA,X_ATS,X_PP[,X_ATC], phantom:RG|CG|TG\n"
+      "  jawsim patient --mandible MESH --skull MESH --landmarks FILE -o DIR [options]\n"
+      "                                   a patient's meshes and landmarks to a model directory\n"
+      "                                   (jawsim patient --help for the options)\n"
       "  jawsim plot DIR                  SVG plots of a run's results\n"
       "  jawsim plot --compare OUT.svg [--title TEXT] LABEL=DIR ...\n"
       "                                   sagittal incisal and condyle paths of up to 4 runs\n"
@@ -52,11 +56,13 @@ static void catch_signals(void) {
   sigaction(SIGXFSZ, &sa, NULL);
 }
 
-static void print_error(const jaw_error *err) {
+void jaw_cli_print_error(const jaw_error *err) {
   char buf[2048];
   jaw_error_format(err, buf, sizeof(buf));
   fprintf(stderr, "jawsim: error: %s\n", buf);
 }
+
+static void print_error(const jaw_error *err) { jaw_cli_print_error(err); }
 
 typedef struct progress_state {
   int tty;
@@ -431,6 +437,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "phantom")) return cmd_phantom(argc - 2, argv + 2);
   if (!strcmp(cmd, "plot")) return cmd_plot(argc - 2, argv + 2);
   if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 2, argv + 2);
+  if (!strcmp(cmd, "patient")) return jaw_cli_patient(argc - 2, argv + 2);
   fprintf(stderr, "jawsim: unknown command '%s'\n\n", cmd);
   usage(stderr);
   return 2;

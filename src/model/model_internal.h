@@ -44,4 +44,17 @@ jaw_status jaw_model_def_fail(const jaw_model_def *def, jaw_error *err, jaw_stat
 #endif
     ;
 
+/* Parts of a def jaw_model_def_write_parts writes. */
+enum {
+  JAW_WRITE_ANATOMY = 1u, /* attachments, bodies, landmarks, muscles, groups, ligaments, contact */
+  JAW_WRITE_RUN = 2u      /* simulation, program, strength, boluses, loads */
+};
+
+/* jaw_model_def_write of the `parts` of a def, with `include: <include>` first when include
+ * is not NULL, the files the def names made relative to `rel_dir` (NULL: the directory of
+ * `path`; the directory the file will be read from when it is written elsewhere first). */
+jaw_status jaw_model_def_write_parts(const jaw_model_def *def, const char *path,
+                                     const char *rel_dir, const char *include, unsigned parts,
+                                     jaw_error *err);
+
 #endif

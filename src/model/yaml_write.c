@@ -64,16 +64,33 @@ static void put_str(wctx *w, const char *s) {
   put(w, "\"");
 }
 
+/* The canonical form of `path` into out: realpath of the file, or of its directory with
+ * its name appended when the file does not exist yet; 0 when neither resolves. */
+static int canonical(const char *path, char out[PATH_MAX]) {
+  if (realpath(path, out)) return 1;
+  char dir[PATH_MAX];
+  snprintf(dir, sizeof(dir), "%s", path);
+  char *slash = strrchr(dir, '/');
+  const char *name = slash ? path + (slash - dir) + 1 : path;
+  if (slash)
+    *slash = 0;
+  else
+    snprintf(dir, sizeof(dir), ".");
+  char real[PATH_MAX];
+  if (!realpath(slash == dir ? "/" : dir, real)) return 0;
+  return snprintf(out, PATH_MAX, "%s/%s", strcmp(real, "/") ? real : "", name) < PATH_MAX;
+}
+
 /* `path` (a file the def names) as the model file should name it: relative to the written
- * file's directory when both resolve, else absolute, else as given. */
+ * file's directory when both resolve, else as given. */
 static void put_path(wctx *w, const char *path) {
   char full[2 * PATH_MAX], real[PATH_MAX];
   if (path[0] == '/' || !w->base_dir[0])
     snprintf(full, sizeof(full), "%s", path);
   else
     snprintf(full, sizeof(full), "%s/%s", w->base_dir, path);
-  if (!realpath(full, real) || !w->out_dir[0]) {
-    put_str(w, real[0] == '/' ? real : full);
+  if (!w->out_dir[0] || !canonical(full, real)) {
+    put_str(w, full);
     return;
   }
   /* common leading directories of real and out_dir */
@@ -508,26 +525,31 @@ static const char *unwritable(const jaw_model_def *d) {
   return NULL;
 }
 
-jaw_status jaw_model_def_write(const jaw_model_def *d, const char *path, jaw_error *err) {
+jaw_status jaw_model_def_write_parts(const jaw_model_def *d, const char *path, const char *rel_dir,
+                                     const char *include, unsigned parts, jaw_error *err) {
   jaw_error_clear(err);
   if (!d || !path)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
                          "model file: NULL def or path");
-  const char *no = unwritable(d);
+  const char *no = (parts & JAW_WRITE_ANATOMY) ? unwritable(d) : NULL;
   if (no)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, "tmj", -1,
                          "model file: jaw_model_def_write cannot write %s", no);
   wctx w = {0};
   w.base_dir = d->base_dir;
   char dir[PATH_MAX];
-  snprintf(dir, sizeof(dir), "%s", path);
-  char *slash = strrchr(dir, '/');
-  if (slash == dir)
-    dir[1] = 0;
-  else if (slash)
-    *slash = 0;
-  else
-    snprintf(dir, sizeof(dir), ".");
+  if (rel_dir) {
+    snprintf(dir, sizeof(dir), "%s", rel_dir);
+  } else {
+    snprintf(dir, sizeof(dir), "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash == dir)
+      dir[1] = 0;
+    else if (slash)
+      *slash = 0;
+    else
+      snprintf(dir, sizeof(dir), ".");
+  }
   if (!realpath(dir, w.out_dir))
     return jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
                          "model file: directory '%s': %s", dir, strerror(errno));
@@ -535,22 +557,33 @@ jaw_status jaw_model_def_write(const jaw_model_def *d, const char *path, jaw_err
   jaw_status st = jaw_atomic_open(&af, path, err);
   if (st != JAW_STATUS_OK) return st;
   w.f = af.f;
-  put(&w, "# jawsim model file\nname: ");
+  put(&w, "# jawsim model file\n");
+  if (include) put(&w, "include: "), put_str(&w, include), put(&w, "\n");
+  put(&w, "name: ");
   put_str(&w, d->name);
-  put(&w, "\nattachments: {snap: %s", d->snap_attachments ? "true" : "false");
-  if (d->attachment_tolerance_mm > 0)
-    put(&w, ", tolerance_mm: "), put_num(&w, d->attachment_tolerance_mm);
-  put(&w, "}\n");
-  write_bodies(&w, d);
-  write_landmarks(&w, d);
-  write_muscles(&w, d);
-  write_groups(&w, d);
-  write_ligaments(&w, d);
-  write_contact(&w, d);
-  write_simulation(&w, d);
-  write_program(&w, d);
-  write_strength(&w, d);
-  write_boluses(&w, d);
-  write_loads(&w, d);
+  put(&w, "\n");
+  if (parts & JAW_WRITE_ANATOMY) {
+    put(&w, "attachments: {snap: %s", d->snap_attachments ? "true" : "false");
+    if (d->attachment_tolerance_mm > 0)
+      put(&w, ", tolerance_mm: "), put_num(&w, d->attachment_tolerance_mm);
+    put(&w, "}\n");
+    write_bodies(&w, d);
+    write_landmarks(&w, d);
+    write_muscles(&w, d);
+    write_groups(&w, d);
+    write_ligaments(&w, d);
+    write_contact(&w, d);
+  }
+  if (parts & JAW_WRITE_RUN) {
+    write_simulation(&w, d);
+    write_program(&w, d);
+    write_strength(&w, d);
+    write_boluses(&w, d);
+    write_loads(&w, d);
+  }
   return jaw_atomic_commit(&af, err);
+}
+
+jaw_status jaw_model_def_write(const jaw_model_def *d, const char *path, jaw_error *err) {
+  return jaw_model_def_write_parts(d, path, NULL, NULL, JAW_WRITE_ANATOMY | JAW_WRITE_RUN, err);
 }

@@ -321,8 +321,9 @@ jaw_status jaw_result_dir_begin(jaw_result_dir *rd, const char *dir, jaw_error *
   return JAW_STATUS_OK;
 }
 
-/* Hard-link every entry of D that is not a result into the staging directory; -1 when one
- * cannot be (a directory, or link() failing): the inner commit is used instead. */
+/* Hard-link every entry of D that is not a result, and that the staging directory does not
+ * hold (a file of the new set replaces D's file of that name), into the staging directory;
+ * -1 when one cannot be (a directory, or link() failing): the inner commit is used instead. */
 static int carry_user_files(const jaw_result_dir *rd) {
   DIR *d = opendir(rd->target);
   if (!d) return -1;
@@ -331,9 +332,12 @@ static int carry_user_files(const jaw_result_dir *rd) {
     const char *n = e->d_name;
     if (!strcmp(n, ".") || !strcmp(n, "..") || jaw_result_name_is(n)) continue;
     char p[PATH_CAP], q[PATH_CAP];
-    struct stat s;
-    if (join(p, rd->target, n) != 0 || join(q, rd->stage, n) != 0 || lstat(p, &s) != 0 ||
-        S_ISDIR(s.st_mode) || link(p, q) != 0)
+    struct stat s, s2;
+    if (join(p, rd->target, n) != 0 || join(q, rd->stage, n) != 0 || lstat(p, &s) != 0)
+      rc = -1;
+    else if (lstat(q, &s2) == 0)
+      continue;
+    else if (S_ISDIR(s.st_mode) || link(p, q) != 0)
       rc = -1;
   }
   closedir(d);

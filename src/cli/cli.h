@@ -1,0 +1,13 @@
+/* Private: what the jawsim command's files share. */
+#ifndef JAW_CLI_CLI_H
+#define JAW_CLI_CLI_H
+
+#include "jawsim/jawsim.h"
+
+/* "jawsim: error: <file:line:col: message>" on stderr. */
+void jaw_cli_print_error(const jaw_error *err);
+
+/* jawsim patient ARGS (argv after the command name); the exit status. */
+int jaw_cli_patient(int argc, char **argv);
+
+#endif

@@ -1,0 +1,998 @@
+/* A patient's meshes and landmarks to a jaw model (jawsim/patient.h). */
+#define _XOPEN_SOURCE 700
+#include "jawsim/patient.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "core/atomic_file.h"
+#include "core/mat3.h"
+#include "core/vec.h"
+#include "model/attach.h"
+#include "model/model_internal.h"
+#include "output/json.h"
+#include "output/result_dir.h"
+#include "patient/register.h"
+
+jaw_patient_def jaw_patient_def_default(void) {
+  jaw_patient_def d;
+  memset(&d, 0, sizeof(d));
+  snprintf(d.name, sizeof(d.name), "patient");
+  d.unit = JAW_LENGTH_UNIT_MM;
+  d.mesh_frame = JAW_POINT_FRAME_LPS;
+  d.landmark_unit = JAW_LENGTH_UNIT_MM;
+  d.max_move_mm = 5.0;
+  return d;
+}
+
+/* ---- bookkeeping of every point moved ---- */
+
+typedef enum pt_status {
+  PT_GIVEN = 0,     /* a landmark from the patient's file */
+  PT_WARPED,        /* placed by the warp alone (not on bone in the template or patient) */
+  PT_PROJECTED,     /* warped, then projected onto its bone */
+  PT_REFUSED_FAR,   /* projection longer than max_move_mm: left where the warp put it */
+  PT_REFUSED_OTHER, /* nearer the other bone: left where the warp put it */
+  PT_STATUS_COUNT
+} pt_status;
+
+static const char *const pt_status_names[] = {"given", "warped", "projected", "refused_far",
+                                              "refused_other_bone"};
+
+typedef struct pt_record {
+  char owner[JAW_NAME_LEN]; /* muscle, ligament or landmark */
+  char what[24];            /* "origin 1", "insertion 2", "via 1", "landmark" */
+  char body[JAW_NAME_LEN];
+  double template_mm[3], warped_mm[3], final_mm[3];
+  double moved_mm; /* projection length (0 when not projected) */
+  double other_mm; /* distance to the nearest other bone (-1: none) */
+  pt_status status;
+} pt_record;
+
+#define PT_MAX                                                                                     \
+  (JAW_MAX_MUSCLES * (2 * JAW_MAX_CURVE_POINTS + JAW_MAX_VIA) +                                    \
+   JAW_MAX_LIGAMENTS * (2 + JAW_MAX_VIA) + JAW_MAX_LANDMARKS)
+
+/* Mesh roles of the template, found from its contact pairs. */
+enum {
+  ROLE_MANDIBLE,
+  ROLE_LOWER_TEETH,
+  ROLE_SKULL,
+  ROLE_UPPER_TEETH,
+  ROLE_FOSSA_L,
+  ROLE_FOSSA_R,
+  ROLE_COUNT
+};
+static const char *const role_names[ROLE_COUNT] = {"mandible",    "lower_teeth", "maxilla",
+                                                   "upper_teeth", "fossa_left",  "fossa_right"};
+
+typedef struct pctx {
+  const jaw_patient_def *def;
+  jaw_patient_summary *sum;
+  jaw_warnings *warn;
+  jaw_model_def *tdef;    /* the template as loaded */
+  jaw_model *tm;          /* the template compiled without contact */
+  int t_dyn, t_skull;     /* template bodies: the dynamic one, the static one with the fossae */
+  int t_mesh[ROLE_COUNT]; /* template def meshes: body * JAW_MAX_BODY_MESHES + k, or -1 */
+  jaw_landmark_set lms;   /* the patient's landmarks, mesh frame, mm */
+  double Rf[9], tf[3];    /* mesh frame mm -> model frame: x' = Rf x + tf */
+  int frame_identity;
+  jaw_similarity S;
+  jaw_tps tps;
+  int use_tps, identity;
+  double pairs_t[JAW_MAX_LANDMARKS][3], pairs_p[JAW_MAX_LANDMARKS][3];
+  char pair_names[JAW_MAX_LANDMARKS][JAW_NAME_LEN];
+  double pair_res[JAW_MAX_LANDMARKS];
+  int num_pairs;
+  jaw_model_def *pdef; /* the patient's model being built */
+  jaw_model *pm;       /* the patient compiled without contact (its meshes) */
+  int num_pts;
+  pt_record *pts;
+  double muscle_len_t[JAW_MAX_MUSCLES], muscle_len_p[JAW_MAX_MUSCLES];
+  double lig_len_t[JAW_MAX_LIGAMENTS], lig_len_p[JAW_MAX_LIGAMENTS];
+  char stage_fossa[2][PATH_MAX]; /* generated fossae, where they are written */
+  char final_dir[PATH_MAX];
+  double mass_kg, com_mm[3], inertia_diag[3];
+} pctx;
+
+static jaw_status fail(jaw_error *err, jaw_status st, const char *file, const char *key,
+                       const char *fmt, ...) __attribute__((format(printf, 5, 6)));
+static jaw_status fail(jaw_error *err, jaw_status st, const char *file, const char *key,
+                       const char *fmt, ...) {
+  char msg[900];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof(msg), fmt, ap);
+  va_end(ap);
+  return jaw_error_set(err, st, file, -1, -1, key, -1, "patient: %s", msg);
+}
+
+static const double *landmark_of(const jaw_landmark_set *s, const char *name) {
+  for (int i = 0; i < s->count; ++i)
+    if (strcmp(s->points[i].name, name) == 0) return s->points[i].point_mm;
+  return NULL;
+}
+
+static int def_landmark(const jaw_model_def *d, const char *name) {
+  for (int i = 0; i < d->num_landmarks; ++i)
+    if (strcmp(d->landmarks[i].name, name) == 0) return i;
+  return -1;
+}
+
+static int def_body(const jaw_model_def *d, const char *name) {
+  for (int i = 0; i < d->num_bodies; ++i)
+    if (strcmp(d->bodies[i].name, name) == 0) return i;
+  return -1;
+}
+
+/* The mesh of the def named `name` as body * JAW_MAX_BODY_MESHES + k, or -1. */
+static int def_mesh(const jaw_model_def *d, const char *name) {
+  for (int b = 0; b < d->num_bodies; ++b)
+    for (int k = 0; k < d->bodies[b].num_meshes; ++k)
+      if (strcmp(d->bodies[b].meshes[k].name, name) == 0) return b * JAW_MAX_BODY_MESHES + k;
+  return -1;
+}
+
+static jaw_mesh_ref_def *mesh_at(jaw_model_def *d, int code) {
+  return &d->bodies[code / JAW_MAX_BODY_MESHES].meshes[code % JAW_MAX_BODY_MESHES];
+}
+
+/* A copy of a def that compiles quickly for its geometry alone: no contact, program,
+ * boluses or loads, and explicit mass properties (an open mandible mesh has none). */
+static jaw_status compile_geometry(const jaw_model_def *d, int dyn, const double inertia[3],
+                                   double mass, const double com[3], jaw_model **out,
+                                   jaw_error *err) {
+  jaw_model_def *c = NULL;
+  jaw_status st = jaw_model_def_create(&c, err);
+  if (st != JAW_STATUS_OK) return st;
+  *c = *d;
+  c->num_contacts = c->num_regions = c->num_probes = 0;
+  c->num_channels = c->num_boluses = c->num_loads = 0;
+  if (inertia) {
+    jaw_body_def *b = &c->bodies[dyn];
+    b->has_inertia = 1;
+    b->mass_kg = mass;
+    b->mass_mesh[0] = 0;
+    memcpy(b->com_mm, com, sizeof(b->com_mm));
+    memcpy(b->inertia_kg_mm2, inertia, sizeof(b->inertia_kg_mm2));
+  }
+  st = jaw_model_compile(c, out, err);
+  jaw_model_def_destroy(c);
+  return st;
+}
+
+/* ---- 1. the template ---- */
+
+static jaw_status load_template(pctx *c, jaw_error *err) {
+  const char *path = c->def->template_model;
+  jaw_status st = jaw_model_def_create(&c->tdef, err);
+  if (st != JAW_STATUS_OK) return st;
+  st = jaw_model_def_load(path, c->tdef, NULL, err);
+  if (st != JAW_STATUS_OK) return st;
+  jaw_model_def *t = c->tdef;
+  for (int r = 0; r < ROLE_COUNT; ++r)
+    c->t_mesh[r] = -1;
+  for (int i = 0; i < t->num_contacts; ++i) {
+    const jaw_contact_def *cd = &t->contacts[i];
+    int mv = def_mesh(t, cd->moving_mesh), fx = def_mesh(t, cd->fixed_mesh);
+    if (cd->kind == JAW_CONTACT_KIND_TMJ_LEFT) c->t_mesh[ROLE_FOSSA_L] = fx;
+    if (cd->kind == JAW_CONTACT_KIND_TMJ_RIGHT) c->t_mesh[ROLE_FOSSA_R] = fx;
+    if (cd->kind == JAW_CONTACT_KIND_TMJ_LEFT || cd->kind == JAW_CONTACT_KIND_TMJ_RIGHT)
+      c->t_mesh[ROLE_MANDIBLE] = mv;
+    if (cd->kind == JAW_CONTACT_KIND_OCCLUSION) {
+      c->t_mesh[ROLE_LOWER_TEETH] = mv;
+      c->t_mesh[ROLE_UPPER_TEETH] = fx;
+    }
+  }
+  static const char *const need[] = {"a tmj_left pair", "a tmj_right pair", "an occlusion pair"};
+  const int needed[] = {ROLE_FOSSA_L, ROLE_FOSSA_R, ROLE_LOWER_TEETH};
+  for (int k = 0; k < 3; ++k)
+    if (c->t_mesh[needed[k]] < 0)
+      return fail(err, JAW_STATUS_ERR_INVALID, path, "contact.pairs",
+                  "the template has no %s between two of its meshes", need[k]);
+  if (c->t_mesh[ROLE_MANDIBLE] == c->t_mesh[ROLE_LOWER_TEETH]) c->t_mesh[ROLE_LOWER_TEETH] = -1;
+  c->t_dyn = c->t_mesh[ROLE_MANDIBLE] / JAW_MAX_BODY_MESHES;
+  c->t_skull = c->t_mesh[ROLE_FOSSA_L] / JAW_MAX_BODY_MESHES;
+  if (t->bodies[c->t_dyn].type != JAW_BODY_TYPE_DYNAMIC ||
+      c->t_mesh[ROLE_FOSSA_R] / JAW_MAX_BODY_MESHES != c->t_skull)
+    return fail(err, JAW_STATUS_ERR_INVALID, path, "contact.pairs",
+                "the template's joints must join its dynamic body to one static body holding "
+                "both fossae");
+  /* the skull's bone: its mesh that is neither a fossa nor the upper teeth */
+  const jaw_body_def *sk = &t->bodies[c->t_skull];
+  for (int k = 0; k < sk->num_meshes; ++k) {
+    int code = c->t_skull * JAW_MAX_BODY_MESHES + k;
+    if (code != c->t_mesh[ROLE_FOSSA_L] && code != c->t_mesh[ROLE_FOSSA_R] &&
+        code != c->t_mesh[ROLE_UPPER_TEETH] && c->t_mesh[ROLE_SKULL] < 0)
+      c->t_mesh[ROLE_SKULL] = code;
+  }
+  if (c->t_mesh[ROLE_SKULL] < 0)
+    return fail(err, JAW_STATUS_ERR_INVALID, path, "bodies",
+                "the template's skull body '%s' has no bone mesh besides its fossae and teeth",
+                sk->name);
+  st = compile_geometry(t, c->t_dyn, NULL, 0, NULL, &c->tm, err);
+  if (st != JAW_STATUS_OK) return st;
+  /* fibre sampling and surfaces of the template (the compiled def holds the snapped points) */
+  for (int m = 0; m < c->tm->def.num_muscles; ++m) {
+    double sum = 0;
+    int n = c->tm->fibre_start[m + 1] - c->tm->fibre_start[m];
+    for (int f = c->tm->fibre_start[m]; f < c->tm->fibre_start[m + 1]; ++f)
+      sum += c->tm->fibres[f].rest_length_mm;
+    c->muscle_len_t[m] = n > 0 ? sum / n : 0;
+  }
+  for (int l = 0; l < c->tm->def.num_ligaments; ++l)
+    c->lig_len_t[l] = c->tm->ligaments[l].rest_length_mm;
+  return JAW_STATUS_OK;
+}
+
+/* ---- 2. landmarks and the model frame ---- */
+
+static jaw_status read_landmarks(pctx *c, jaw_error *err) {
+  jaw_landmark_read_def rd = jaw_landmark_read_def_default();
+  rd.unit = c->def->landmark_unit;
+  rd.frame = c->def->mesh_frame;
+  jaw_status st = jaw_landmark_file_read(c->def->landmarks, &rd, &c->lms, c->warn, err);
+  if (st != JAW_STATUS_OK) return st;
+  int n;
+  const jaw_anatomical_landmark *set = jaw_anatomical_landmarks(&n);
+  char missing[512] = "";
+  size_t len = 0;
+  for (int i = 0; i < n; ++i)
+    if (set[i].required && !landmark_of(&c->lms, set[i].name) && len < sizeof(missing))
+      len += (size_t)snprintf(missing + len, sizeof(missing) - len, "%s%s", len ? ", " : "",
+                              set[i].name);
+  if (len)
+    return fail(err, JAW_STATUS_ERR_INVALID, c->def->landmarks, "landmarks",
+                "required landmarks missing: %s (they fix the model frame; see README, "
+                "\"Landmark files\")",
+                missing);
+  for (int i = 0; i < set[0].required * n; ++i)
+    if (set[i].required && def_landmark(c->tdef, set[i].name) < 0)
+      return fail(err, JAW_STATUS_ERR_INVALID, c->def->template_model, "landmarks",
+                  "the template lacks the landmark '%s'", set[i].name);
+  return JAW_STATUS_OK;
+}
+
+static jaw_status occlusal(const char *who, const double *cl, const double *cr, const double *inc,
+                           const double *ml, const double *mr, double R[9], double o[3],
+                           jaw_error *err) {
+  jaw_status st = jaw_reg_occlusal_frame(cl, cr, inc, ml, mr, R, o, err);
+  if (st != JAW_STATUS_OK) {
+    char msg[sizeof(err->message)];
+    snprintf(msg, sizeof(msg), "%s", err->message);
+    return fail(err, st, who, "landmarks", "%s", msg);
+  }
+  return JAW_STATUS_OK;
+}
+
+static const char *const frame_names[5] = {"condyle_left", "condyle_right", "incisal_point",
+                                           "first_molar_left", "first_molar_right"};
+
+static jaw_status place_frame(pctx *c, jaw_error *err) {
+  const double *p[5], *t[5];
+  for (int k = 0; k < 5; ++k) {
+    p[k] = landmark_of(&c->lms, frame_names[k]);
+    t[k] = c->tdef->landmarks[def_landmark(c->tdef, frame_names[k])].point_mm;
+  }
+  double Rp[9], op[3], Rt[9], ot[3], Rpt[9];
+  jaw_status st = occlusal(c->def->landmarks, p[0], p[1], p[2], p[3], p[4], Rp, op, err);
+  if (st == JAW_STATUS_OK)
+    st = occlusal(c->def->template_model, t[0], t[1], t[2], t[3], t[4], Rt, ot, err);
+  if (st != JAW_STATUS_OK) return st;
+  jaw_mat3_transpose(Rp, Rpt);
+  jaw_mat3_mul(Rt, Rpt, c->Rf);
+  jaw_v3 r = jaw_mat3_apply(c->Rf, jaw_v3_load(op));
+  for (int k = 0; k < 3; ++k)
+    c->tf[k] = ot[k] - (&r.x)[k];
+  /* the meshes already in the model frame: no transform at all */
+  double dev = 0;
+  for (int i = 0; i < 9; ++i)
+    dev = fmax(dev, fabs(c->Rf[i] - (i % 4 == 0 ? 1.0 : 0.0)));
+  c->frame_identity =
+      dev < 1e-12 && fabs(c->tf[0]) < 1e-9 && fabs(c->tf[1]) < 1e-9 && fabs(c->tf[2]) < 1e-9;
+  if (c->frame_identity) {
+    static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    memcpy(c->Rf, I, sizeof(I));
+    memset(c->tf, 0, sizeof(c->tf));
+  }
+  return JAW_STATUS_OK;
+}
+
+static void to_model(const pctx *c, const double x[3], double y[3]) {
+  jaw_v3 r = jaw_mat3_apply(c->Rf, jaw_v3_load(x));
+  for (int k = 0; k < 3; ++k)
+    y[k] = (&r.x)[k] + c->tf[k];
+}
+
+/* ---- 3. similarity and warp ---- */
+
+static void warp(const pctx *c, const double p[3], double out[3]) {
+  if (c->identity) {
+    memcpy(out, p, 3 * sizeof(double));
+    return;
+  }
+  double s[3], d[3] = {0, 0, 0};
+  jaw_similarity_apply(&c->S, p, s);
+  if (c->use_tps) jaw_tps_eval(&c->tps, s, d);
+  for (int k = 0; k < 3; ++k)
+    out[k] = s[k] + d[k];
+}
+
+static jaw_status fit_warp(pctx *c, jaw_error *err) {
+  const jaw_model_def *t = c->tdef;
+  c->num_pairs = 0;
+  double dev = 0;
+  for (int i = 0; i < c->lms.count; ++i) {
+    int k = def_landmark(t, c->lms.points[i].name);
+    if (k < 0) continue;
+    int n = c->num_pairs++;
+    snprintf(c->pair_names[n], JAW_NAME_LEN, "%s", t->landmarks[k].name);
+    memcpy(c->pairs_t[n], t->landmarks[k].point_mm, sizeof(c->pairs_t[n]));
+    to_model(c, c->lms.points[i].point_mm, c->pairs_p[n]);
+    for (int a = 0; a < 3; ++a)
+      dev = fmax(dev, fabs(c->pairs_p[n][a] - c->pairs_t[n][a]));
+  }
+  c->sum->landmarks_used = c->num_pairs;
+  /* the template's own landmarks: no warp at all */
+  c->identity = dev < 1e-9;
+  c->S = jaw_similarity_identity();
+  if (!c->identity) {
+    jaw_status st = jaw_reg_similarity(c->num_pairs, (const double(*)[3])c->pairs_t,
+                                       (const double(*)[3])c->pairs_p, &c->S, err);
+    if (st != JAW_STATUS_OK) {
+      char msg[sizeof(err->message)];
+      snprintf(msg, sizeof(msg), "%s", err->message);
+      return fail(err, st, c->def->landmarks, "landmarks", "%s", msg);
+    }
+  }
+  double centres[JAW_MAX_LANDMARKS][3], disp[JAW_MAX_LANDMARKS][3], ss = 0;
+  c->sum->residual_max_mm = 0;
+  for (int i = 0; i < c->num_pairs; ++i) {
+    double s[3];
+    jaw_similarity_apply(&c->S, c->pairs_t[i], s);
+    double r2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      centres[i][k] = s[k];
+      disp[i][k] = c->pairs_p[i][k] - s[k];
+      r2 += disp[i][k] * disp[i][k];
+    }
+    c->pair_res[i] = sqrt(r2);
+    ss += r2;
+    if (c->pair_res[i] > c->sum->residual_max_mm) {
+      c->sum->residual_max_mm = c->pair_res[i];
+      snprintf(c->sum->residual_max_landmark, JAW_NAME_LEN, "%s", c->pair_names[i]);
+    }
+  }
+  c->sum->residual_rms_mm = c->num_pairs ? sqrt(ss / c->num_pairs) : 0;
+  c->sum->scale = c->S.s;
+  double tr = c->S.R[0] + c->S.R[4] + c->S.R[8];
+  c->sum->rotation_deg = acos(fmax(-1.0, fmin(1.0, (tr - 1) / 2))) * 180.0 / M_PI;
+  c->use_tps = 0;
+  if (!c->identity && c->num_pairs >= 5 && c->num_pairs <= JAW_TPS_MAX) {
+    jaw_error e2;
+    if (jaw_tps_fit(c->num_pairs, (const double(*)[3])centres, (const double(*)[3])disp, &c->tps,
+                    &e2) == JAW_STATUS_OK)
+      c->use_tps = 1;
+    else
+      jaw_warnings_add(c->warn, "%s: no warp beyond the similarity: %s", c->def->landmarks,
+                       e2.message);
+  } else if (!c->identity) {
+    jaw_warnings_add(c->warn,
+                     "%s: %d landmark pairs: no warp beyond the similarity (it takes 5 to %d)",
+                     c->def->landmarks, c->num_pairs, JAW_TPS_MAX);
+  }
+  return JAW_STATUS_OK;
+}
+
+/* ---- 4. the patient's def ---- */
+
+static void set_mesh(pctx *c, jaw_mesh_ref_def *r, const char *name, const char *path) {
+  *r = jaw_mesh_ref_def_default();
+  snprintf(r->name, sizeof(r->name), "%s", name);
+  snprintf(r->path, sizeof(r->path), "%s", path);
+  r->unit = c->def->unit;
+  if (!c->frame_identity) {
+    r->has_transform = 1;
+    memcpy(r->rotation, c->Rf, sizeof(r->rotation));
+    memcpy(r->translation_mm, c->tf, sizeof(r->translation_mm));
+    r->scale = 1.0;
+  }
+}
+
+/* The patient's bodies: the template's, their meshes replaced by the patient's by role. */
+static jaw_status build_bodies(pctx *c, jaw_error *err) {
+  jaw_model_def *d = c->pdef;
+  const jaw_patient_def *pd = c->def;
+  const char *given[ROLE_COUNT] = {pd->mandible,    pd->lower_teeth, pd->skull,
+                                   pd->upper_teeth, pd->fossa_left,  pd->fossa_right};
+  for (int r = 0; r < ROLE_COUNT; ++r)
+    if (given[r][0]) {
+      char real[PATH_MAX];
+      if (!realpath(given[r], real))
+        return fail(err, JAW_STATUS_ERR_IO, given[r], role_names[r], "%s mesh: %s", role_names[r],
+                    strerror(errno));
+    }
+  for (int b = 0; b < d->num_bodies; ++b) {
+    jaw_body_def *bd = &d->bodies[b];
+    if (b != c->t_dyn && b != c->t_skull) {
+      if (bd->num_meshes)
+        return fail(err, JAW_STATUS_ERR_INVALID, pd->template_model, "bodies",
+                    "template body '%s' has meshes of its own: a patient model has meshes only "
+                    "on the mandible and the skull",
+                    bd->name);
+      continue;
+    }
+    bd->num_meshes = 0;
+    for (int r = 0; r < ROLE_COUNT; ++r) {
+      if ((r <= ROLE_LOWER_TEETH ? c->t_dyn : c->t_skull) != b) continue;
+      const char *path = given[r];
+      char gen[PATH_MAX];
+      if (!path[0] && (r == ROLE_FOSSA_L || r == ROLE_FOSSA_R)) {
+        snprintf(gen, sizeof(gen), "%s/%s.ply", c->final_dir, role_names[r]);
+        path = gen;
+        c->sum->fossa_generated[r - ROLE_FOSSA_L] = 1;
+      }
+      if (!path[0]) continue;
+      set_mesh(c, &bd->meshes[bd->num_meshes++], role_names[r], path);
+      if (path == gen) {
+        /* a generated fossa is made in the model frame */
+        jaw_mesh_ref_def *m = &bd->meshes[bd->num_meshes - 1];
+        m->has_transform = 0;
+        m->unit = JAW_LENGTH_UNIT_MM;
+      }
+    }
+  }
+  /* contact pairs by role */
+  for (int i = 0; i < d->num_contacts; ++i) {
+    jaw_contact_def *cd = &d->contacts[i];
+    if (cd->kind == JAW_CONTACT_KIND_OCCLUSION) {
+      snprintf(cd->moving_mesh, sizeof(cd->moving_mesh), "%s",
+               pd->lower_teeth[0] ? "lower_teeth" : "mandible");
+      snprintf(cd->fixed_mesh, sizeof(cd->fixed_mesh), "%s",
+               pd->upper_teeth[0] ? "upper_teeth" : "maxilla");
+    } else if (cd->kind == JAW_CONTACT_KIND_TMJ_LEFT || cd->kind == JAW_CONTACT_KIND_TMJ_RIGHT) {
+      snprintf(cd->moving_mesh, sizeof(cd->moving_mesh), "mandible");
+      snprintf(cd->fixed_mesh, sizeof(cd->fixed_mesh), "%s",
+               cd->kind == JAW_CONTACT_KIND_TMJ_LEFT ? "fossa_left" : "fossa_right");
+      if (cd->region_radius_mm > 0 && !c->identity) cd->region_radius_mm *= c->S.s;
+    } else {
+      return fail(err, JAW_STATUS_ERR_INVALID, pd->template_model, "contact.pairs",
+                  "template pair '%s' is neither a joint nor the occlusion: a patient model "
+                  "has no mesh for it",
+                  cd->name);
+    }
+  }
+  if (d->bodies[c->t_dyn].mass_mesh[0])
+    snprintf(d->bodies[c->t_dyn].mass_mesh, JAW_NAME_LEN, "mandible");
+  return JAW_STATUS_OK;
+}
+
+/* A template fossa warped onto the patient, written (model frame, mm) to `path`. */
+static jaw_status warp_fossa(pctx *c, int role, const char *path, jaw_error *err) {
+  int mi = jaw_model_find_mesh(c->tm, mesh_at(c->tdef, c->t_mesh[role])->name);
+  jaw_mesh *m = NULL;
+  jaw_status st = jaw_mesh_clone(c->tm->meshes[mi].mesh, &m, err);
+  if (st != JAW_STATUS_OK) return st;
+  for (int v = 0; v < m->num_vertices; ++v) {
+    double p[3];
+    warp(c, &m->vertices[3 * v], p);
+    memcpy(&m->vertices[3 * v], p, sizeof(p));
+  }
+  st = jaw_mesh_write(m, path, err);
+  jaw_mesh_destroy(m);
+  return st;
+}
+
+/* Place one point: warp, then project onto its bone when the template has it on bone (or
+ * the patient has bone within the attachment tolerance). */
+static void place(pctx *c, const char *owner, const char *what, const char *body,
+                  const double tp[3], double out[3]) {
+  pt_record *r = &c->pts[c->num_pts < PT_MAX ? c->num_pts++ : PT_MAX - 1];
+  memset(r, 0, sizeof(*r));
+  snprintf(r->owner, sizeof(r->owner), "%s", owner);
+  snprintf(r->what, sizeof(r->what), "%s", what);
+  snprintf(r->body, sizeof(r->body), "%s", body);
+  memcpy(r->template_mm, tp, sizeof(r->template_mm));
+  warp(c, tp, r->warped_mm);
+  memcpy(r->final_mm, r->warped_mm, sizeof(r->final_mm));
+  r->status = PT_WARPED;
+  r->other_mm = -1;
+  double tol = c->tdef->attachment_tolerance_mm > 0 ? c->tdef->attachment_tolerance_mm
+                                                    : JAW_ATTACH_TOLERANCE_MM;
+  int tb = jaw_model_find_body(c->tm, body), pb = jaw_model_find_body(c->pm, body);
+  double q[3];
+  double dt = tb >= 0 ? jaw_attach_surface_distance(c->tm, tb, tp, q) : -1;
+  double dp = pb >= 0 ? jaw_attach_surface_distance(c->pm, pb, r->warped_mm, q) : -1;
+  int on_bone = (dt >= 0 && dt <= tol) || (dp >= 0 && dp <= tol);
+  if (!on_bone) {
+    /* where neither anatomy has bone: the warp's place */
+  } else if (dp < 0) {
+    jaw_warnings_add(c->warn,
+                     "%s '%s': %s is on '%s' in the template, but the patient's '%s' has no "
+                     "surface there: left where the warp puts it",
+                     what[0] == 'l' ? "landmark" : "muscle or ligament", owner, what, body, body);
+  } else if (dp <= 1e-9) {
+    r->status = PT_PROJECTED; /* on the surface to rounding: left exactly where it is */
+    c->sum->points_projected++;
+  } else {
+    /* the nearest other bone */
+    for (int b = 0; b < c->pm->num_bodies; ++b) {
+      if (b == pb) continue;
+      double q2[3], d2 = jaw_attach_surface_distance(c->pm, b, r->warped_mm, q2);
+      if (d2 >= 0 && (r->other_mm < 0 || d2 < r->other_mm)) r->other_mm = d2;
+    }
+    r->moved_mm = dp;
+    if (dp > c->def->max_move_mm) {
+      r->status = PT_REFUSED_FAR;
+      jaw_warnings_add(c->warn,
+                       "%s '%s': %s would move %.2f mm onto '%s' (more than %.1f mm): left "
+                       "where the warp puts it, (%.2f, %.2f, %.2f) mm; check the landmarks "
+                       "near it",
+                       what[0] == 'l' ? "landmark" : "muscle or ligament", owner, what, dp, body,
+                       c->def->max_move_mm, r->warped_mm[0], r->warped_mm[1], r->warped_mm[2]);
+    } else if (r->other_mm >= 0 && r->other_mm < dp) {
+      r->status = PT_REFUSED_OTHER;
+      jaw_warnings_add(c->warn,
+                       "%s '%s': %s is nearer another bone (%.2f mm) than its own '%s' "
+                       "(%.2f mm): not projected; check the landmarks near it",
+                       what[0] == 'l' ? "landmark" : "muscle or ligament", owner, what, r->other_mm,
+                       body, dp);
+    } else {
+      r->status = PT_PROJECTED;
+      memcpy(r->final_mm, q, sizeof(r->final_mm));
+      c->sum->points_projected++;
+      if (dp > c->sum->projection_max_mm) {
+        c->sum->projection_max_mm = dp;
+        snprintf(c->sum->projection_max_what, sizeof(c->sum->projection_max_what), "%s %s", owner,
+                 what);
+      }
+    }
+    if (r->status != PT_PROJECTED) {
+      r->moved_mm = 0;
+      c->sum->points_refused++;
+    }
+  }
+  memcpy(out, r->final_mm, 3 * sizeof(double));
+}
+
+static void place_points(pctx *c) {
+  jaw_model_def *d = c->pdef;
+  const jaw_model_def *t = &c->tm->def; /* the template's points after its own snapping */
+  char what[24];
+  for (int m = 0; m < d->num_muscles; ++m) {
+    jaw_muscle_def *mu = &d->muscles[m];
+    const jaw_muscle_def *tmu = &t->muscles[m];
+    for (int k = 0; k < mu->origin.num_points; ++k) {
+      snprintf(what, sizeof(what), "origin %d", k + 1);
+      place(c, mu->name, what, mu->origin.body, tmu->origin.points_mm[k], mu->origin.points_mm[k]);
+    }
+    for (int k = 0; k < mu->insertion.num_points; ++k) {
+      snprintf(what, sizeof(what), "insertion %d", k + 1);
+      place(c, mu->name, what, mu->insertion.body, tmu->insertion.points_mm[k],
+            mu->insertion.points_mm[k]);
+    }
+    for (int k = 0; k < mu->num_via; ++k) {
+      snprintf(what, sizeof(what), "via %d", k + 1);
+      place(c, mu->name, what, mu->via[k].body, tmu->via[k].point_mm, mu->via[k].point_mm);
+    }
+  }
+  for (int l = 0; l < d->num_ligaments; ++l) {
+    jaw_ligament_def *lg = &d->ligaments[l];
+    const jaw_ligament_def *tl = &t->ligaments[l];
+    place(c, lg->name, "origin", lg->origin.body, tl->origin.point_mm, lg->origin.point_mm);
+    place(c, lg->name, "insertion", lg->insertion.body, tl->insertion.point_mm,
+          lg->insertion.point_mm);
+    for (int k = 0; k < lg->num_via; ++k) {
+      snprintf(what, sizeof(what), "via %d", k + 1);
+      place(c, lg->name, what, lg->via[k].body, tl->via[k].point_mm, lg->via[k].point_mm);
+    }
+  }
+  /* landmarks: the patient's where given, else estimated */
+  char estimated[JAW_WARNING_LEN - 64] = "";
+  size_t len = 0;
+  for (int i = 0; i < d->num_landmarks; ++i) {
+    jaw_landmark_def *l = &d->landmarks[i];
+    const double *given = landmark_of(&c->lms, l->name);
+    if (given) {
+      pt_record *r = &c->pts[c->num_pts < PT_MAX ? c->num_pts++ : PT_MAX - 1];
+      memset(r, 0, sizeof(*r));
+      snprintf(r->owner, sizeof(r->owner), "%s", l->name);
+      snprintf(r->what, sizeof(r->what), "landmark");
+      snprintf(r->body, sizeof(r->body), "%s", l->body);
+      memcpy(r->template_mm, l->point_mm, sizeof(r->template_mm));
+      to_model(c, given, r->final_mm);
+      memcpy(r->warped_mm, r->final_mm, sizeof(r->warped_mm));
+      r->other_mm = -1;
+      r->status = PT_GIVEN;
+      memcpy(l->point_mm, r->final_mm, sizeof(l->point_mm));
+      continue;
+    }
+    double tp[3];
+    memcpy(tp, l->point_mm, sizeof(tp));
+    place(c, l->name, "landmark", l->body, tp, l->point_mm);
+    c->sum->landmarks_estimated++;
+    if (len + strlen(l->name) + 8 < sizeof(estimated))
+      len += (size_t)snprintf(estimated + len, sizeof(estimated) - len, "%s%s", len ? ", " : "",
+                              l->name);
+    else if (len + 5 < sizeof(estimated))
+      len += (size_t)snprintf(estimated + len, sizeof(estimated) - len, ", ...");
+  }
+  if (c->sum->landmarks_estimated)
+    jaw_warnings_add(c->warn, "%d landmarks not in %s estimated from the template by the warp: %s",
+                     c->sum->landmarks_estimated, c->def->landmarks, estimated);
+  /* landmarks of the file the template lacks: kept when the anatomical set names their body */
+  for (int i = 0; i < c->lms.count; ++i) {
+    const char *name = c->lms.points[i].name;
+    if (def_landmark(d, name) >= 0) continue;
+    const jaw_anatomical_landmark *a = jaw_anatomical_landmark_find(name);
+    if (a && def_body(d, a->body) >= 0 && d->num_landmarks < JAW_MAX_LANDMARKS) {
+      jaw_landmark_def *l = &d->landmarks[d->num_landmarks++];
+      *l = jaw_landmark_def_default();
+      snprintf(l->name, sizeof(l->name), "%s", name);
+      snprintf(l->body, sizeof(l->body), "%s", a->body);
+      to_model(c, c->lms.points[i].point_mm, l->point_mm);
+    } else {
+      jaw_warnings_add(c->warn,
+                       "%s:%d: landmark '%s' is neither the template's nor of the anatomical "
+                       "set: not used",
+                       c->def->landmarks, c->lms.points[i].line, name);
+    }
+  }
+}
+
+/* Muscle and ligament lengths, and the mass, from the patient's compiled geometry. */
+static jaw_status rescale(pctx *c, jaw_error *err) {
+  jaw_model_def *d = c->pdef;
+  const jaw_model *pm = c->pm;
+  c->sum->length_ratio_min = INFINITY;
+  c->sum->length_ratio_max = -INFINITY;
+  for (int m = 0; m < d->num_muscles; ++m) {
+    double sum = 0;
+    int n = pm->fibre_start[m + 1] - pm->fibre_start[m];
+    for (int f = pm->fibre_start[m]; f < pm->fibre_start[m + 1]; ++f)
+      sum += pm->fibres[f].rest_length_mm;
+    c->muscle_len_p[m] = n > 0 ? sum / n : 0;
+    double k = c->muscle_len_t[m] > 0 ? c->muscle_len_p[m] / c->muscle_len_t[m] : 1.0;
+    jaw_hill_params *h = &d->muscles[m].hill;
+    if (h->opt_length_mm > 0) h->opt_length_mm *= k;
+    if (h->max_length_mm > 0) h->max_length_mm *= k;
+    if (c->def->scale_forces && h->max_force_N > 0) h->max_force_N *= c->S.s * c->S.s;
+    if (k < c->sum->length_ratio_min) {
+      c->sum->length_ratio_min = k;
+      snprintf(c->sum->length_ratio_min_muscle, JAW_NAME_LEN, "%s", d->muscles[m].name);
+    }
+    if (k > c->sum->length_ratio_max) {
+      c->sum->length_ratio_max = k;
+      snprintf(c->sum->length_ratio_max_muscle, JAW_NAME_LEN, "%s", d->muscles[m].name);
+    }
+  }
+  for (int l = 0; l < d->num_ligaments; ++l) {
+    c->lig_len_p[l] = pm->ligaments[l].rest_length_mm;
+    double k = c->lig_len_t[l] > 0 ? c->lig_len_p[l] / c->lig_len_t[l] : 1.0;
+    jaw_ligament_def *lg = &d->ligaments[l];
+    if (lg->slack_kind != JAW_LIGAMENT_SLACK_REST_STRAIN) lg->slack_value *= k;
+  }
+  /* mass: the template's effective density over the patient's closed mandible */
+  jaw_body_def *bd = &d->bodies[c->t_dyn];
+  int mi = jaw_model_find_mesh(pm, "mandible");
+  const jaw_model_mesh *mm = &pm->meshes[mi];
+  double t_mass = c->tm->frame.mass_kg;
+  int ti = jaw_model_find_mesh(c->tm, mesh_at(c->tdef, c->t_mesh[ROLE_MANDIBLE])->name);
+  const jaw_model_mesh *tmm = &c->tm->meshes[ti];
+  jaw_mass_props pp, tp;
+  jaw_error e2;
+  if (mm->report.closed && tmm->report.closed &&
+      jaw_mesh_mass_properties(mm->mesh, 1e-6, &pp, &e2) == JAW_STATUS_OK &&
+      jaw_mesh_mass_properties(tmm->mesh, 1e-6, &tp, &e2) == JAW_STATUS_OK && tp.volume_mm3 > 0 &&
+      pp.volume_mm3 > 0) {
+    c->mass_kg = c->identity ? t_mass : t_mass * pp.volume_mm3 / tp.volume_mm3;
+    c->sum->mass_from_volume = 1;
+    bd->has_inertia = 0;
+    snprintf(bd->mass_mesh, JAW_NAME_LEN, "mandible");
+    bd->mass_kg = c->mass_kg;
+  } else {
+    double s = c->S.s;
+    c->mass_kg = t_mass * s * s * s;
+    const jaw_body_frame *f = &c->tm->frame;
+    /* the template's inertia tensor in model axes, its diagonal scaled by s^5 */
+    for (int a = 0; a < 3; ++a) {
+      double acc = 0;
+      for (int k = 0; k < 3; ++k)
+        acc += f->R[3 * a + k] * f->R[3 * a + k] * f->moments_kg_mm2[k];
+      c->inertia_diag[a] = acc * pow(s, 5);
+    }
+    warp(c, f->com_mm, c->com_mm);
+    bd->has_inertia = 1;
+    bd->mass_mesh[0] = 0;
+    bd->mass_kg = c->mass_kg;
+    memcpy(bd->com_mm, c->com_mm, sizeof(bd->com_mm));
+    memcpy(bd->inertia_kg_mm2, c->inertia_diag, sizeof(bd->inertia_kg_mm2));
+    jaw_warnings_add(c->warn,
+                     "%s: the mandible mesh is open: its mass (%.4f kg) and inertia are the "
+                     "template's scaled by the similarity (x%.4f); close the mesh for mass "
+                     "properties of its own",
+                     c->def->mandible, c->mass_kg, s);
+  }
+  c->sum->mass_kg = c->mass_kg;
+  (void)err;
+  return JAW_STATUS_OK;
+}
+
+/* ---- 5. the report ---- */
+
+static void json_vec(jaw_json *j, const char *key, const double *v, int n) {
+  jaw_json_array_open(j, key);
+  for (int k = 0; k < n; ++k)
+    jaw_json_number(j, NULL, v[k]);
+  jaw_json_array_close(j);
+}
+
+static jaw_status write_report(pctx *c, const char *path, jaw_error *err) {
+  jaw_atomic_file af = {0};
+  jaw_status st = jaw_atomic_open(&af, path, err);
+  if (st != JAW_STATUS_OK) return st;
+  jaw_json j;
+  jaw_json_begin(&j, af.f);
+  jaw_json_string(&j, "template", c->def->template_model);
+  jaw_json_string(&j, "landmark_file", c->def->landmarks);
+  jaw_json_string(&j, "model_frame",
+                  "the template's: origin at the condylar midpoint, x anterior, y to the "
+                  "subject's left, z superior, mm; the patient's occlusal frame (z normal to "
+                  "the plane of the incisal point and first molars, x towards the incisal "
+                  "point) placed onto the template's");
+  jaw_json_object_open(&j, "mesh_placement");
+  jaw_json_string(&j, "mesh_frame", c->def->mesh_frame == JAW_POINT_FRAME_RAS ? "RAS" : "LPS");
+  jaw_json_number(&j, "unit_to_mm", jaw_length_unit_scale(c->def->unit));
+  jaw_json_array_open(&j, "rotation");
+  for (int r = 0; r < 3; ++r)
+    json_vec(&j, NULL, &c->Rf[3 * r], 3);
+  jaw_json_array_close(&j);
+  json_vec(&j, "translation_mm", c->tf, 3);
+  jaw_json_object_close(&j);
+  jaw_json_object_open(&j, "similarity");
+  jaw_json_number(&j, "scale", c->S.s);
+  jaw_json_number(&j, "rotation_deg", c->sum->rotation_deg);
+  jaw_json_array_open(&j, "rotation");
+  for (int r = 0; r < 3; ++r)
+    json_vec(&j, NULL, &c->S.R[3 * r], 3);
+  jaw_json_array_close(&j);
+  json_vec(&j, "translation_mm", c->S.t, 3);
+  jaw_json_number(&j, "residual_rms_mm", c->sum->residual_rms_mm);
+  jaw_json_number(&j, "residual_max_mm", c->sum->residual_max_mm);
+  jaw_json_int(&j, "thin_plate_spline", c->use_tps);
+  jaw_json_object_close(&j);
+  jaw_json_array_open(&j, "landmark_pairs");
+  for (int i = 0; i < c->num_pairs; ++i) {
+    jaw_json_object_open(&j, NULL);
+    jaw_json_string(&j, "name", c->pair_names[i]);
+    json_vec(&j, "template_mm", c->pairs_t[i], 3);
+    json_vec(&j, "patient_mm", c->pairs_p[i], 3);
+    jaw_json_number(&j, "similarity_residual_mm", c->pair_res[i]);
+    jaw_json_object_close(&j);
+  }
+  jaw_json_array_close(&j);
+  jaw_json_array_open(&j, "points");
+  for (int i = 0; i < c->num_pts; ++i) {
+    const pt_record *r = &c->pts[i];
+    jaw_json_object_open(&j, NULL);
+    jaw_json_string(&j, "owner", r->owner);
+    jaw_json_string(&j, "point", r->what);
+    jaw_json_string(&j, "body", r->body);
+    jaw_json_string(&j, "status", pt_status_names[r->status]);
+    json_vec(&j, "template_mm", r->template_mm, 3);
+    json_vec(&j, "warped_mm", r->warped_mm, 3);
+    json_vec(&j, "final_mm", r->final_mm, 3);
+    jaw_json_number(&j, "projection_mm", r->moved_mm);
+    jaw_json_object_close(&j);
+  }
+  jaw_json_array_close(&j);
+  jaw_json_array_open(&j, "muscles");
+  for (int m = 0; m < c->pdef->num_muscles; ++m) {
+    const jaw_hill_params *h = &c->pdef->muscles[m].hill;
+    jaw_json_object_open(&j, NULL);
+    jaw_json_string(&j, "name", c->pdef->muscles[m].name);
+    jaw_json_number(&j, "rest_length_template_mm", c->muscle_len_t[m]);
+    jaw_json_number(&j, "rest_length_mm", c->muscle_len_p[m]);
+    jaw_json_number(&j, "length_ratio",
+                    c->muscle_len_t[m] > 0 ? c->muscle_len_p[m] / c->muscle_len_t[m] : 1.0);
+    jaw_json_number(&j, "opt_length_mm", h->opt_length_mm);
+    jaw_json_number(&j, "max_length_mm", h->max_length_mm);
+    jaw_json_number(&j, "max_force_N", h->max_force_N);
+    jaw_json_object_close(&j);
+  }
+  jaw_json_array_close(&j);
+  jaw_json_array_open(&j, "ligaments");
+  for (int l = 0; l < c->pdef->num_ligaments; ++l) {
+    jaw_json_object_open(&j, NULL);
+    jaw_json_string(&j, "name", c->pdef->ligaments[l].name);
+    jaw_json_number(&j, "rest_length_template_mm", c->lig_len_t[l]);
+    jaw_json_number(&j, "rest_length_mm", c->lig_len_p[l]);
+    jaw_json_object_close(&j);
+  }
+  jaw_json_array_close(&j);
+  jaw_json_object_open(&j, "tmj");
+  jaw_json_string(&j, "left", c->sum->fossa_generated[0] ? "template fossa, warped" : "given mesh");
+  jaw_json_string(&j, "right",
+                  c->sum->fossa_generated[1] ? "template fossa, warped" : "given mesh");
+  jaw_json_object_close(&j);
+  jaw_json_object_open(&j, "mass");
+  jaw_json_number(&j, "mass_kg", c->mass_kg);
+  jaw_json_string(&j, "source",
+                  c->sum->mass_from_volume ? "template mass x mandible volume ratio (closed mesh)"
+                                           : "template mass x scale^3 (open mesh; estimate)");
+  jaw_json_object_close(&j);
+  jaw_json_array_open(&j, "warnings");
+  for (int w = 0; c->warn && w < c->warn->count; ++w)
+    jaw_json_string(&j, NULL, c->warn->msg[w]);
+  jaw_json_array_close(&j);
+  jaw_json_end(&j);
+  return jaw_atomic_commit(&af, err);
+}
+
+/* ---- the whole ---- */
+
+static jaw_status check_def(const jaw_patient_def *d, jaw_error *err) {
+  const struct {
+    const char *key;
+    const char *v;
+  } req[] = {{"template_model", d->template_model},
+             {"mandible", d->mandible},
+             {"skull", d->skull},
+             {"landmarks", d->landmarks}};
+  for (size_t i = 0; i < sizeof(req) / sizeof(req[0]); ++i)
+    if (!req[i].v[0])
+      return fail(err, JAW_STATUS_ERR_INVALID, NULL, req[i].key, "no %s file given", req[i].key);
+  if (!jaw_model_name_valid(d->name))
+    return fail(err, JAW_STATUS_ERR_INVALID, NULL, "name", "'%s' is no model name", d->name);
+  if (!(d->max_move_mm > 0 && d->max_move_mm <= 1e3))
+    return fail(err, JAW_STATUS_ERR_INVALID, NULL, "max_move_mm",
+                "max_move_mm must be in (0, 1000] mm, got %g", d->max_move_mm);
+  if ((d->fossa_left[0] != 0) != (d->fossa_right[0] != 0))
+    return fail(err, JAW_STATUS_ERR_INVALID, NULL, d->fossa_left[0] ? "fossa_right" : "fossa_left",
+                "give both fossa meshes or neither");
+  if (d->num_programs < 0 || d->num_programs > JAW_PATIENT_MAX_PROGRAMS)
+    return fail(err, JAW_STATUS_ERR_INVALID, NULL, "programs", "%d programs (at most %d)",
+                d->num_programs, JAW_PATIENT_MAX_PROGRAMS);
+  return JAW_STATUS_OK;
+}
+
+static int mkdir_p(const char *dir) {
+  char p[PATH_MAX];
+  snprintf(p, sizeof(p), "%s", dir);
+  for (char *s = p + 1; *s; ++s)
+    if (*s == '/') {
+      *s = 0;
+      if (mkdir(p, 0777) != 0 && errno != EEXIST) return -1;
+      *s = '/';
+    }
+  return mkdir(p, 0777) != 0 && errno != EEXIST ? -1 : 0;
+}
+
+/* One program file: the RUN parts of `path` (which includes the template), including
+ * model.yaml. */
+static jaw_status write_program(pctx *c, const char *path, const char *stage, jaw_error *err) {
+  jaw_model_def *p = NULL;
+  jaw_status st = jaw_model_def_create(&p, err);
+  if (st == JAW_STATUS_OK) st = jaw_model_def_load(path, p, NULL, err);
+  if (st == JAW_STATUS_OK) {
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    char out[PATH_MAX];
+    if (snprintf(out, sizeof(out), "%s/%s", stage, base) >= (int)sizeof(out) ||
+        strcmp(base, "model.yaml") == 0 || strcmp(base, "registration.json") == 0)
+      st = fail(err, JAW_STATUS_ERR_INVALID, path, "programs",
+                "program file name '%s' is taken by the model directory's own files", base);
+    else
+      st = jaw_model_def_write_parts(p, out, c->final_dir, "model.yaml", JAW_WRITE_RUN, err);
+    if (st == JAW_STATUS_OK) c->sum->num_programs_written++;
+  }
+  jaw_model_def_destroy(p);
+  return st;
+}
+
+jaw_status jaw_patient_build(const jaw_patient_def *def, const char *dir,
+                             jaw_patient_summary *summary, jaw_warnings *warnings, jaw_error *err) {
+  jaw_error_clear(err);
+  jaw_patient_summary local;
+  if (!summary) summary = &local;
+  memset(summary, 0, sizeof(*summary));
+  if (!def || !dir || !dir[0])
+    return fail(err, JAW_STATUS_ERR_INVALID, NULL, NULL, "no def or dir");
+  jaw_status st = check_def(def, err);
+  if (st != JAW_STATUS_OK) return st;
+  pctx *c = calloc(1, sizeof(*c));
+  if (!c) return fail(err, JAW_STATUS_ERR_NOMEM, NULL, NULL, "out of memory");
+  c->pts = calloc(PT_MAX, sizeof(*c->pts));
+  c->def = def;
+  c->sum = summary;
+  c->warn = warnings;
+  jaw_result_dir rd = {0};
+  if (!c->pts) st = fail(err, JAW_STATUS_ERR_NOMEM, NULL, NULL, "out of memory");
+  if (st == JAW_STATUS_OK && (mkdir_p(dir) != 0 || !realpath(dir, c->final_dir)))
+    st = fail(err, JAW_STATUS_ERR_IO, dir, NULL, "cannot make the directory: %s", strerror(errno));
+  if (st == JAW_STATUS_OK) st = load_template(c, err);
+  if (st == JAW_STATUS_OK) st = read_landmarks(c, err);
+  if (st == JAW_STATUS_OK) st = place_frame(c, err);
+  if (st == JAW_STATUS_OK) st = fit_warp(c, err);
+  if (st == JAW_STATUS_OK) st = jaw_model_def_create(&c->pdef, err);
+  if (st == JAW_STATUS_OK) {
+    *c->pdef = *c->tdef;
+    snprintf(c->pdef->name, sizeof(c->pdef->name), "%s", def->name);
+    c->pdef->snap_attachments = 0;
+    c->pdef->num_channels = 0;
+    c->pdef->base_dir[0] = c->pdef->source_file[0] = 0;
+    st = build_bodies(c, err);
+  }
+  if (st == JAW_STATUS_OK) st = jaw_result_dir_begin(&rd, c->final_dir, err);
+  /* generated fossae: written into the staging directory, named by their final place */
+  jaw_model_def *geo = NULL;
+  if (st == JAW_STATUS_OK) st = jaw_model_def_create(&geo, err);
+  if (st == JAW_STATUS_OK) {
+    *geo = *c->pdef;
+    for (int s = 0; s < 2 && st == JAW_STATUS_OK; ++s) {
+      if (!summary->fossa_generated[s]) continue;
+      int code = def_mesh(geo, role_names[ROLE_FOSSA_L + s]);
+      snprintf(c->stage_fossa[s], PATH_MAX, "%s/%s.ply", rd.stage, role_names[ROLE_FOSSA_L + s]);
+      st = warp_fossa(c, ROLE_FOSSA_L + s, c->stage_fossa[s], err);
+      snprintf(mesh_at(geo, code)->path, JAW_PATH_LEN, "%s", c->stage_fossa[s]);
+    }
+  }
+  /* the patient's geometry with the warped points, for the projections */
+  const jaw_body_frame *tf = c->tm ? &c->tm->frame : NULL;
+  double tI[3] = {0};
+  if (tf)
+    for (int a = 0; a < 3; ++a)
+      for (int k = 0; k < 3; ++k)
+        tI[a] += tf->R[3 * a + k] * tf->R[3 * a + k] * tf->moments_kg_mm2[k];
+  if (st == JAW_STATUS_OK) {
+    for (int m = 0; m < geo->num_muscles; ++m) {
+      jaw_muscle_def *mu = &geo->muscles[m];
+      for (int k = 0; k < mu->origin.num_points; ++k)
+        warp(c, c->tm->def.muscles[m].origin.points_mm[k], mu->origin.points_mm[k]);
+      for (int k = 0; k < mu->insertion.num_points; ++k)
+        warp(c, c->tm->def.muscles[m].insertion.points_mm[k], mu->insertion.points_mm[k]);
+    }
+    st = compile_geometry(geo, c->t_dyn, tI, tf->mass_kg, tf->com_mm, &c->pm, err);
+  }
+  if (st == JAW_STATUS_OK) {
+    place_points(c);
+    /* again with the placed points, for their rest lengths */
+    for (int m = 0; m < geo->num_muscles; ++m)
+      geo->muscles[m] = c->pdef->muscles[m];
+    for (int l = 0; l < geo->num_ligaments; ++l)
+      geo->ligaments[l] = c->pdef->ligaments[l];
+    jaw_model_destroy(c->pm);
+    c->pm = NULL;
+    st = compile_geometry(geo, c->t_dyn, tI, tf->mass_kg, tf->com_mm, &c->pm, err);
+  }
+  if (st == JAW_STATUS_OK) st = rescale(c, err);
+  char path[PATH_MAX + 32];
+  if (st == JAW_STATUS_OK) {
+    snprintf(path, sizeof(path), "%s/model.yaml", rd.stage);
+    st = jaw_model_def_write_parts(c->pdef, path, c->final_dir, NULL, JAW_WRITE_ANATOMY, err);
+  }
+  for (int p = 0; st == JAW_STATUS_OK && p < def->num_programs; ++p)
+    st = write_program(c, def->programs[p], rd.stage, err);
+  if (st == JAW_STATUS_OK) {
+    snprintf(path, sizeof(path), "%s/registration.json", rd.stage);
+    st = write_report(c, path, err);
+  }
+  if (st == JAW_STATUS_OK)
+    st = jaw_result_dir_commit(&rd, err);
+  else
+    jaw_result_dir_abort(&rd);
+  jaw_model_def_destroy(geo);
+  jaw_model_def_destroy(c->pdef);
+  jaw_model_def_destroy(c->tdef);
+  jaw_model_destroy(c->pm);
+  jaw_model_destroy(c->tm);
+  free(c->pts);
+  free(c);
+  return st;
+}
