@@ -203,6 +203,13 @@ target_compile_definitions(jawsim_cli PRIVATE JAW_TEMPLATE_DIR="${PROJECT_SOURCE
 target_compile_options(jawsim_cli PRIVATE ${JAW_WARN})
 target_link_libraries(jawsim_cli PRIVATE jawsim)
 
+# The default anatomy exported as a patient's scan (examples/patient/, README "Your own
+# anatomy").
+add_executable(export_phantom examples/patient/export_phantom.c)
+target_include_directories(export_phantom PRIVATE include)
+target_compile_options(export_phantom PRIVATE ${JAW_WARN})
+target_link_libraries(export_phantom PRIVATE jawsim m)
+
 if(JAW_INSTALL)
   include(cmake/install.cmake)
 endif()

@@ -11,7 +11,8 @@ foreach(src ${JAW_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     JAW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     JAW_SHARED_DIR="${JAW_SHARED_DIR}"
-    JAW_CLI_PATH="$<TARGET_FILE:jawsim_cli>")
+    JAW_CLI_PATH="$<TARGET_FILE:jawsim_cli>"
+    JAW_EXPORT_PHANTOM_PATH="$<TARGET_FILE:export_phantom>")
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE ${JAW_STATIC_LIB} PkgConfig::CMOCKA)
   # The sanitizer build runs the same tests; a few repeat, 3-4x slower there, what the

@@ -129,6 +129,20 @@ void jaw_mesh_transform(jaw_mesh *m, const double R[9], const double t[3]);
  * .stl (binary), .obj. Written to a temporary name and renamed. */
 jaw_status jaw_mesh_write(const jaw_mesh *m, const char *path, jaw_error *err);
 
+/* How jaw_mesh_write_as writes. */
+typedef struct jaw_mesh_write_def {
+  /* 1: coordinates as doubles (PLY `property double`, OBJ 17 digits), so a mesh in metres
+   * keeps sub-nanometre detail; 0 (default): floats (about 1e-7 relative). STL is always
+   * float. */
+  int double_precision;
+} jaw_mesh_write_def;
+
+/* Single precision. */
+jaw_mesh_write_def jaw_mesh_write_def_default(void);
+/* jaw_mesh_write with the precision of `def` (NULL: the default). */
+jaw_status jaw_mesh_write_as(const jaw_mesh *m, const char *path, const jaw_mesh_write_def *def,
+                             jaw_error *err);
+
 /* ---- Phantom anatomy generator ---------------------------------------- */
 
 /* Condylar slope group of Jehn 2021 (condylar_slopes.csv): rotatory, central, translatory. */

@@ -553,6 +553,10 @@ typedef struct jaw_model_def {
    * left alone. */
   int snap_attachments;
   double attachment_tolerance_mm;
+  /* Longest snap, mm (0 = 5 mm): a point further from its body's surface, or nearer the
+   * surface of another body than its own, is not moved, with a warning naming the muscle
+   * (a point copied from another anatomy may lie by the wrong bone). */
+  double attachment_max_snap_mm;
   int num_channels;
   jaw_channel_def channels[JAW_MAX_CHANNELS];
   jaw_sim_settings sim;

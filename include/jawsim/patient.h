@@ -70,7 +70,7 @@ typedef struct jaw_patient_summary {
   double residual_max_mm;  /* mm */
   char residual_max_landmark[JAW_NAME_LEN];
   double warp_max_mm;       /* largest displacement of the warp at a template point */
-  int points_projected;     /* attachment and landmark points moved onto bone */
+  int points_projected;     /* points placed on bone (projected, or on it already) */
   int points_refused;       /* projections refused (too long or the other bone) */
   double projection_max_mm; /* longest projection made, mm */
   char projection_max_what[2 * JAW_NAME_LEN]; /* its muscle, ligament or landmark */

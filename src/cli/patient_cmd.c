@@ -169,7 +169,7 @@ int jaw_cli_patient(int argc, char **argv) {
   printf("  landmark residual rms / max     %.3f / %.3f mm%s%s%s\n", s.residual_rms_mm,
          s.residual_max_mm, s.residual_max_landmark[0] ? " (" : "", s.residual_max_landmark,
          s.residual_max_landmark[0] ? ")" : "");
-  printf("  points projected onto bone      %d", s.points_projected);
+  printf("  points placed on bone           %d", s.points_projected);
   if (s.projection_max_what[0])
     printf(" (longest %.2f mm: %s)", s.projection_max_mm, s.projection_max_what);
   printf(", refused %d\n", s.points_refused);
@@ -177,9 +177,8 @@ int jaw_cli_patient(int argc, char **argv) {
          s.length_ratio_min_muscle, s.length_ratio_max, s.length_ratio_max_muscle);
   printf("  mandible mass                   %.4f kg (%s)\n", s.mass_kg,
          s.mass_from_volume ? "from its volume" : "estimated: open mesh");
-  printf("  fossae                          left %s, right %s\n",
-         s.fossa_generated[0] ? "the template's, warped" : "given",
-         s.fossa_generated[1] ? "the template's, warped" : "given");
+  printf("  fossae                          %s\n",
+         s.fossa_generated[0] ? "the template's, warped onto the patient" : "given");
   printf("  programs                        %d\n", s.num_programs_written);
   printf("  warnings                        %d\n", w.count + w.dropped);
   for (int k = 0; k < w.count; ++k)

@@ -97,16 +97,25 @@ static void writer_str(jaw_writer *w, const char *s) { writer_bytes(w, s, strlen
  * float starts with 0x0a, 0x0d, 0x20 or 0x09 is read shifted by a byte; a big-endian float's
  * first byte is its sign and exponent, which are never whitespace for coordinates between
  * 1e-18 and 1e38 mm in size (or 0). */
-static void write_ply(jaw_writer *w, const jaw_mesh *m) {
+static void write_ply(jaw_writer *w, const jaw_mesh *m, int dbl) {
   char head[512];
+  const char *ty = dbl ? "double" : "float";
   snprintf(head, sizeof(head),
            "ply\nformat binary_big_endian 1.0\ncomment jawsim\nelement vertex %d\n"
-           "property float x\nproperty float y\nproperty float z\nelement face %d\n"
+           "property %s x\nproperty %s y\nproperty %s z\nelement face %d\n"
            "property list uchar int vertex_indices\n%send_header\n",
-           m->num_vertices, m->num_triangles, m->labels ? "property int label\n" : "");
+           m->num_vertices, ty, ty, ty, m->num_triangles, m->labels ? "property int label\n" : "");
   writer_str(w, head);
-  for (int i = 0; i < 3 * m->num_vertices; ++i)
-    writer_f32_be(w, m->vertices[i]);
+  for (int i = 0; i < 3 * m->num_vertices; ++i) {
+    if (!dbl) {
+      writer_f32_be(w, m->vertices[i]);
+      continue;
+    }
+    uint64_t u;
+    memcpy(&u, &m->vertices[i], sizeof(u));
+    writer_u32_be(w, (uint32_t)(u >> 32));
+    writer_u32_be(w, (uint32_t)u);
+  }
   for (int t = 0; t < m->num_triangles; ++t) {
     unsigned char three = 3;
     writer_bytes(w, &three, 1);
@@ -139,13 +148,14 @@ static void write_stl(jaw_writer *w, const jaw_mesh *m) {
   }
 }
 
-/* Wavefront OBJ text, 9 significant digits, 1-based indices. */
-static void write_obj(jaw_writer *w, const jaw_mesh *m) {
+/* Wavefront OBJ text, 9 significant digits (17 in double precision), 1-based indices. */
+static void write_obj(jaw_writer *w, const jaw_mesh *m, int dbl) {
   char line[128];
   writer_str(w, "# jawsim\n");
   for (int i = 0; i < m->num_vertices; ++i) {
     const double *v = &m->vertices[3 * i];
-    snprintf(line, sizeof(line), "v %.9g %.9g %.9g\n", v[0], v[1], v[2]);
+    snprintf(line, sizeof(line), "v %.*g %.*g %.*g\n", dbl ? 17 : 9, v[0], dbl ? 17 : 9, v[1],
+             dbl ? 17 : 9, v[2]);
     writer_str(w, line);
   }
   for (int t = 0; t < m->num_triangles; ++t) {
@@ -155,7 +165,19 @@ static void write_obj(jaw_writer *w, const jaw_mesh *m) {
   }
 }
 
+jaw_mesh_write_def jaw_mesh_write_def_default(void) {
+  jaw_mesh_write_def d = {0};
+  return d;
+}
+
 jaw_status jaw_mesh_write(const jaw_mesh *m, const char *path, jaw_error *err) {
+  jaw_mesh_write_def d = jaw_mesh_write_def_default();
+  return jaw_mesh_write_as(m, path, &d, err);
+}
+
+jaw_status jaw_mesh_write_as(const jaw_mesh *m, const char *path, const jaw_mesh_write_def *def,
+                             jaw_error *err) {
+  int dbl = def && def->double_precision;
   if (!m || !path || !path[0])
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
                          "mesh write: no mesh or no path");
@@ -179,9 +201,9 @@ jaw_status jaw_mesh_write(const jaw_mesh *m, const char *path, jaw_error *err) {
   }
   w->f = af.f;
   switch (fmt) {
-  case JAW_EXPORT_PLY: write_ply(w, m); break;
+  case JAW_EXPORT_PLY: write_ply(w, m, dbl); break;
   case JAW_EXPORT_STL: write_stl(w, m); break;
-  case JAW_EXPORT_OBJ: write_obj(w, m); break;
+  case JAW_EXPORT_OBJ: write_obj(w, m, dbl); break;
   case JAW_EXPORT_NONE: break;
   }
   writer_flush(w); /* a failed fwrite leaves the stream's error flag for the commit */

@@ -111,6 +111,41 @@ void jaw_attach_check(jaw_model *m, double tol) {
   }
 }
 
+/* The nearest surface of any body but b, mm (-1: none modelled near p). */
+static double other_body_distance(const jaw_model *m, int b, const double p[3]) {
+  double best = -1;
+  for (int o = 0; o < m->num_bodies; ++o) {
+    if (o == b) continue;
+    double q[3], d = jaw_attach_surface_distance(m, o, p, q);
+    if (d >= 0 && (best < 0 || d < best)) best = d;
+  }
+  return best;
+}
+
+/* May point p of muscle `who` (its `what`) snap the distance d onto body b? Warns when not. */
+static int snap_allowed(jaw_model *m, const char *who, const char *what, int k, int b,
+                        const double p[3], double d) {
+  double lim =
+      m->def.attachment_max_snap_mm > 0 ? m->def.attachment_max_snap_mm : JAW_ATTACH_MAX_SNAP_MM;
+  if (d > lim) {
+    jaw_warnings_add(&m->warnings,
+                     "muscle '%s': %s point %d (%.2f, %.2f, %.2f) mm is %.2f mm from '%s' (more "
+                     "than attachments.max_snap_mm = %.1f mm): not snapped; is it a point of "
+                     "another anatomy?",
+                     who, what, k + 1, p[0], p[1], p[2], d, m->def.bodies[b].name, lim);
+    return 0;
+  }
+  double o = other_body_distance(m, b, p);
+  if (o >= 0 && o < d) {
+    jaw_warnings_add(&m->warnings,
+                     "muscle '%s': %s point %d (%.2f, %.2f, %.2f) mm lies nearer another bone "
+                     "(%.2f mm) than its own '%s' (%.2f mm): not snapped",
+                     who, what, k + 1, p[0], p[1], p[2], o, m->def.bodies[b].name, d);
+    return 0;
+  }
+  return 1;
+}
+
 void jaw_attach_snap(jaw_model *m) {
   for (int i = 0; i < m->def.num_muscles; ++i) {
     jaw_muscle_def *mu = &m->def.muscles[i];
@@ -118,8 +153,9 @@ void jaw_attach_snap(jaw_model *m) {
       jaw_via_point_def *v = &mu->via[k];
       int b = jaw_model_find_body(m, v->body);
       if (b < 0 || !near_body_boxes(m, b, v->point_mm, JAW_ATTACH_UNMODELLED_MM)) continue;
-      double q[3];
-      if (jaw_attach_nearest(m, b, v->point_mm, q) > 0) memcpy(v->point_mm, q, sizeof(q));
+      double q[3], d = jaw_attach_nearest(m, b, v->point_mm, q);
+      if (d > 0 && snap_allowed(m, mu->name, "via", k, b, v->point_mm, d))
+        memcpy(v->point_mm, q, sizeof(q));
     }
     jaw_curve_def *curves[2] = {&mu->origin, &mu->insertion};
     for (int c = 0; c < 2; ++c) {
@@ -130,7 +166,7 @@ void jaw_attach_snap(jaw_model *m) {
         if (!near_body_boxes(m, b, p, JAW_ATTACH_UNMODELLED_MM)) continue;
         double q[3];
         double d = jaw_attach_nearest(m, b, p, q);
-        if (d <= 0) continue;
+        if (d <= 0 || !snap_allowed(m, mu->name, c ? "insertion" : "origin", k, b, p, d)) continue;
         jaw_log(JAW_LOG_LEVEL_INFO, "muscle '%s': %s point %d moved %.3f mm onto '%s'", mu->name,
                 c ? "insertion" : "origin", k + 1, d, curves[c]->body);
         memcpy(p, q, sizeof(q));

@@ -7,6 +7,8 @@
 /* Default distance (mm) beyond which an attachment point is reported as off
  * its bone's surface. */
 #define JAW_ATTACH_TOLERANCE_MM 2.0
+/* Default longest snap of a point onto its bone, mm (attachments.max_snap_mm). */
+#define JAW_ATTACH_MAX_SNAP_MM 5.0
 /* Points further than this (mm) outside every mesh box of their body lie
  * where the body's anatomy is not modelled (e.g. the temporal fossa on a
  * skull given only as maxilla and fossae): they are not checked. */

@@ -3,7 +3,7 @@
 
 #include "model/yaml_attach.h"
 
-static const char *const attach_keys[] = {"snap", "tolerance_mm", NULL};
+static const char *const attach_keys[] = {"snap", "tolerance_mm", "max_snap_mm", NULL};
 static const char *const bool_names[] = {"false", "true", NULL};
 
 void jaw_yload_attachments(jaw_yctx *c, yaml_node_t *node) {
@@ -21,5 +21,8 @@ void jaw_yload_attachments(jaw_yctx *c, yaml_node_t *node) {
   if ((v = jaw_ymap_get(&m, "tolerance_mm")) && jaw_y_double(c, v, "tolerance_mm", &t) &&
       jaw_y_check(c, v, "tolerance_mm", t > 0 && isfinite(t), "a number > 0"))
     c->def->attachment_tolerance_mm = t;
+  if ((v = jaw_ymap_get(&m, "max_snap_mm")) && jaw_y_double(c, v, "max_snap_mm", &t) &&
+      jaw_y_check(c, v, "max_snap_mm", t > 0 && t <= 1e4, "a length in (0, 1e4] mm"))
+    c->def->attachment_max_snap_mm = t;
   jaw_y_pop(c, p0);
 }

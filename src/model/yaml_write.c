@@ -566,6 +566,8 @@ jaw_status jaw_model_def_write_parts(const jaw_model_def *d, const char *path, c
     put(&w, "attachments: {snap: %s", d->snap_attachments ? "true" : "false");
     if (d->attachment_tolerance_mm > 0)
       put(&w, ", tolerance_mm: "), put_num(&w, d->attachment_tolerance_mm);
+    if (d->attachment_max_snap_mm > 0)
+      put(&w, ", max_snap_mm: "), put_num(&w, d->attachment_max_snap_mm);
     put(&w, "}\n");
     write_bodies(&w, d);
     write_landmarks(&w, d);

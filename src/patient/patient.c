@@ -55,6 +55,10 @@ typedef struct pt_record {
   pt_status status;
 } pt_record;
 
+/* A point this close to its bone is on it, mm: far below any scan's resolution, and above
+ * what rounding and the loader's vertex welding (1e-6 mm) change in a surface. */
+#define ON_SURFACE_MM 1e-4
+
 #define PT_MAX                                                                                     \
   (JAW_MAX_MUSCLES * (2 * JAW_MAX_CURVE_POINTS + JAW_MAX_VIA) +                                    \
    JAW_MAX_LIGAMENTS * (2 + JAW_MAX_VIA) + JAW_MAX_LANDMARKS)
@@ -484,7 +488,9 @@ static jaw_status warp_fossa(pctx *c, int role, const char *path, jaw_error *err
     warp(c, &m->vertices[3 * v], p);
     memcpy(&m->vertices[3 * v], p, sizeof(p));
   }
-  st = jaw_mesh_write(m, path, err);
+  jaw_mesh_write_def wd = jaw_mesh_write_def_default();
+  wd.double_precision = 1;
+  st = jaw_mesh_write_as(m, path, &wd, err);
   jaw_mesh_destroy(m);
   return st;
 }
@@ -508,8 +514,13 @@ static void place(pctx *c, const char *owner, const char *what, const char *body
   int tb = jaw_model_find_body(c->tm, body), pb = jaw_model_find_body(c->pm, body);
   double q[3];
   double dt = tb >= 0 ? jaw_attach_surface_distance(c->tm, tb, tp, q) : -1;
-  double dp = pb >= 0 ? jaw_attach_surface_distance(c->pm, pb, r->warped_mm, q) : -1;
-  int on_bone = (dt >= 0 && dt <= tol) || (dp >= 0 && dp <= tol);
+  int t_on = dt >= 0 && dt <= tol;
+  /* on bone in the template: the patient's nearest surface point wherever it is; else the
+   * patient's surface only where the patient's anatomy is modelled, and near */
+  double dp = pb < 0 ? -1
+              : t_on ? jaw_attach_nearest(c->pm, pb, r->warped_mm, q)
+                     : jaw_attach_surface_distance(c->pm, pb, r->warped_mm, q);
+  int on_bone = t_on || (dp >= 0 && dp <= tol);
   if (!on_bone) {
     /* where neither anatomy has bone: the warp's place */
   } else if (dp < 0) {
@@ -517,8 +528,8 @@ static void place(pctx *c, const char *owner, const char *what, const char *body
                      "%s '%s': %s is on '%s' in the template, but the patient's '%s' has no "
                      "surface there: left where the warp puts it",
                      what[0] == 'l' ? "landmark" : "muscle or ligament", owner, what, body, body);
-  } else if (dp <= 1e-9) {
-    r->status = PT_PROJECTED; /* on the surface to rounding: left exactly where it is */
+  } else if (dp <= ON_SURFACE_MM) {
+    r->status = PT_PROJECTED; /* on the surface: left exactly where the warp puts it */
     c->sum->points_projected++;
   } else {
     /* the nearest other bone */
@@ -594,7 +605,7 @@ static void place_points(pctx *c) {
     }
   }
   /* landmarks: the patient's where given, else estimated */
-  char estimated[JAW_WARNING_LEN - 64] = "";
+  char estimated[JAW_WARNING_LEN - 110] = "";
   size_t len = 0;
   for (int i = 0; i < d->num_landmarks; ++i) {
     jaw_landmark_def *l = &d->landmarks[i];
@@ -620,12 +631,14 @@ static void place_points(pctx *c) {
     if (len + strlen(l->name) + 8 < sizeof(estimated))
       len += (size_t)snprintf(estimated + len, sizeof(estimated) - len, "%s%s", len ? ", " : "",
                               l->name);
-    else if (len + 5 < sizeof(estimated))
+    else if (len + 5 < sizeof(estimated) && !strstr(estimated, "..."))
       len += (size_t)snprintf(estimated + len, sizeof(estimated) - len, ", ...");
   }
   if (c->sum->landmarks_estimated)
-    jaw_warnings_add(c->warn, "%d landmarks not in %s estimated from the template by the warp: %s",
-                     c->sum->landmarks_estimated, c->def->landmarks, estimated);
+    jaw_warnings_add(c->warn,
+                     "%d landmarks not in the landmark file estimated by the warp "
+                     "(registration.json lists them): %s",
+                     c->sum->landmarks_estimated, estimated);
   /* landmarks of the file the template lacks: kept when the anatomical set names their body */
   for (int i = 0; i < c->lms.count; ++i) {
     const char *name = c->lms.points[i].name;

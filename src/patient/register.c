@@ -144,6 +144,22 @@ jaw_status jaw_tps_fit(int n, const double (*c)[3], const double (*d)[3], jaw_tp
   if (n < 4 || n > JAW_TPS_MAX)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
                          "a thin-plate spline takes 4 to %d landmarks, got %d", JAW_TPS_MAX, n);
+  /* coplanar centres (the smallest spread across them below 1e-6 of the largest) leave the
+   * affine part undetermined */
+  double mean[3] = {0, 0, 0}, cov[9] = {0}, ev[3], V[9];
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      mean[k] += c[i][k] / n;
+  for (int i = 0; i < n; ++i)
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k)
+        cov[3 * r + k] += (c[i][r] - mean[r]) * (c[i][k] - mean[k]) / n;
+  jaw_mat3_sym_eigen(cov, ev, V);
+  if (!(sqrt(fmax(ev[0], 0.0)) > 1e-6 * sqrt(fmax(ev[2], 0.0))))
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "the %d landmarks are coplanar: a thin-plate spline through them is not "
+                         "determined",
+                         n);
   /* [K P; P^T 0] [w; a] = [d; 0], K_ij = |c_i - c_j|, P_i = [1 x y z] */
   enum { M = JAW_TPS_MAX + 4 };
   static _Thread_local double A[M][M], B[M][3];
@@ -170,8 +186,8 @@ jaw_status jaw_tps_fit(int n, const double (*c)[3], const double (*d)[3], jaw_tp
       rowmax = fmax(rowmax, fabs(A[piv][k]));
     if (!(fabs(A[piv][col]) > 1e-12 * rowmax))
       return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
-                           "the %d landmarks are coplanar (or two coincide): a thin-plate "
-                           "spline through them is not determined",
+                           "two of the %d landmarks coincide: a thin-plate spline through "
+                           "them is not determined",
                            n);
     if (piv != col) {
       for (int k = 0; k < m; ++k) {
