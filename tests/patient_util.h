@@ -46,7 +46,7 @@ static inline jaw_patient_def phantom_def(const char *landmarks) {
 }
 
 /* The default anatomy exported as examples/patient/ holds it (export_phantom) into `dir`,
- * and the def of it: meshes in metres, the .mrk.json landmarks, no fossae. */
+ * and the def of it: meshes in metres, the .mrk.json landmarks. */
 static inline jaw_patient_def export_def(const char *dir) {
   char cmd[1200];
   snprintf(cmd, sizeof(cmd), "mkdir -p '%s' && '%s' '%s' '%s' > /dev/null", dir,
@@ -58,6 +58,8 @@ static inline jaw_patient_def export_def(const char *dir) {
   snprintf(d.lower_teeth, sizeof(d.lower_teeth), "%s/lower_teeth.ply", dir);
   snprintf(d.skull, sizeof(d.skull), "%s/maxilla.ply", dir);
   snprintf(d.upper_teeth, sizeof(d.upper_teeth), "%s/upper_teeth.ply", dir);
+  snprintf(d.fossa_left, sizeof(d.fossa_left), "%s/fossa_left.ply", dir);
+  snprintf(d.fossa_right, sizeof(d.fossa_right), "%s/fossa_right.ply", dir);
   snprintf(d.landmarks, sizeof(d.landmarks), "%s/landmarks.mrk.json", dir);
   d.unit = JAW_LENGTH_UNIT_M;
   return d;

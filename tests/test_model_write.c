@@ -3,6 +3,7 @@
  * file cannot state is refused. */
 #define _XOPEN_SOURCE 700
 #include <limits.h>
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -123,6 +124,55 @@ static void test_relative_paths(void **state) {
   jaw_model_def_destroy(a);
 }
 
+/* A mesh's crop is written and read back, and at compile keeps only the triangles near its
+ * centre. */
+static void test_crop(void **state) {
+  (void)state;
+  char p[512];
+  snprintf(p, sizeof(p), "%s/examples/jaw_default.yaml", JAW_SOURCE_DIR);
+  jaw_model_def *a = test_load_def(p);
+  jaw_mesh_ref_def *r = &a->bodies[0].meshes[0]; /* the maxilla */
+  assert_string_equal(r->name, "maxilla");
+  r->has_crop = 1;
+  r->crop_center_mm[0] = 60;
+  r->crop_center_mm[1] = 20;
+  r->crop_center_mm[2] = -38;
+  r->crop_radius_mm = 10;
+  char out[400];
+  snprintf(out, sizeof(out), "%s/crop.yaml", g_dir);
+  jaw_error err;
+  assert_int_equal(jaw_model_def_write(a, out, &err), JAW_STATUS_OK);
+  jaw_model_def *b = test_load_def(out);
+  assert_int_equal(b->bodies[0].meshes[0].has_crop, 1);
+  assert_true(b->bodies[0].meshes[0].crop_radius_mm == 10);
+  a->num_contacts = a->num_regions = a->num_probes = 0;
+  jaw_model *full = NULL, *cut = NULL;
+  a->bodies[0].meshes[0].has_crop = 0;
+  assert_int_equal(jaw_model_compile(a, &full, &err), JAW_STATUS_OK);
+  a->bodies[0].meshes[0].has_crop = 1;
+  assert_int_equal(jaw_model_compile(a, &cut, &err), JAW_STATUS_OK);
+  const jaw_mesh *mf = full->meshes[0].mesh, *mc = cut->meshes[0].mesh;
+  print_message("crop: %d of %d triangles within 10 mm\n", mc->num_triangles, mf->num_triangles);
+  assert_true(mc->num_triangles > 0 && mc->num_triangles < mf->num_triangles / 4);
+  for (int t = 0; t < mc->num_triangles; ++t) {
+    double best = 1e9;
+    for (int k = 0; k < 3; ++k) {
+      const double *v = &mc->vertices[3 * mc->triangles[3 * t + k]];
+      best = fmin(best, sqrt(pow(v[0] - 60, 2) + pow(v[1] - 20, 2) + pow(v[2] + 38, 2)));
+    }
+    assert_true(best <= 10);
+  }
+  /* a crop that keeps nothing is an error naming the mesh */
+  a->bodies[0].meshes[0].crop_center_mm[2] = 500;
+  jaw_model *none = NULL;
+  assert_int_equal(jaw_model_compile(a, &none, &err), JAW_STATUS_ERR_INVALID);
+  assert_non_null(strstr(err.message, "maxilla"));
+  jaw_model_destroy(full);
+  jaw_model_destroy(cut);
+  jaw_model_def_destroy(a);
+  jaw_model_def_destroy(b);
+}
+
 static void test_refuses_tmj(void **state) {
   (void)state;
   jaw_model_def *d = NULL;
@@ -141,6 +191,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_examples_round_trip),
       cmocka_unit_test(test_relative_paths),
+      cmocka_unit_test(test_crop),
       cmocka_unit_test(test_refuses_tmj),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

@@ -13,6 +13,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
 #include <cmocka.h>
 
 #include "core/mat3.h"
@@ -214,8 +215,9 @@ static void test_similarity(void **state) {
   snprintf(out, sizeof(out), "%s/similar", g_dir);
   jaw_patient_def d = export_def(exp);
   /* the example's files are this export */
-  static const char *const files[] = {"mandible.ply", "lower_teeth.ply", "maxilla.ply",
-                                      "upper_teeth.ply", "landmarks.mrk.json"};
+  static const char *const files[] = {"mandible.ply",      "lower_teeth.ply", "maxilla.ply",
+                                      "upper_teeth.ply",   "fossa_left.ply",  "fossa_right.ply",
+                                      "landmarks.mrk.json"};
   for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); ++i) {
     snprintf(cmd, sizeof(cmd), "cmp -s '%s/%s' '%s/examples/patient/%s'", exp, files[i],
              JAW_SOURCE_DIR, files[i]);
@@ -233,7 +235,9 @@ static void test_similarity(void **state) {
   assert_true(s.residual_max_mm < 1e-6);
   assert_int_equal(s.landmarks_estimated, 14);
   assert_int_equal(s.points_refused, 0);
-  assert_true(s.fossa_generated[0] && s.fossa_generated[1]);
+  assert_true(!s.fossa_generated[0] && !s.fossa_generated[1]);
+  for (int k = 0; k < w.count; ++k)
+    print_message("warning: %s\n", w.msg[k]);
   assert_int_equal(w.count, 1); /* the estimated teeth landmarks */
   assert_non_null(strstr(w.msg[0], "estimated"));
   src_path(p, sizeof(p), "examples/jaw_default.yaml");
@@ -266,8 +270,18 @@ static void test_similarity(void **state) {
   long len = 0;
   char *json = read_all(p, &len);
   assert_non_null(json);
-  assert_non_null(strstr(json, "\"similarity\""));
-  assert_non_null(strstr(json, "right_superficial_masseter"));
+  cJSON *root = cJSON_Parse(json);
+  assert_non_null(root);
+  const cJSON *sim = cJSON_GetObjectItemCaseSensitive(root, "similarity");
+  assert_true(fabs(cJSON_GetObjectItemCaseSensitive(sim, "scale")->valuedouble - 1.1) < 1e-9);
+  const cJSON *muscles = cJSON_GetObjectItemCaseSensitive(root, "muscles");
+  assert_int_equal(cJSON_GetArraySize(muscles), 18);
+  const cJSON *m0 = cJSON_GetArrayItem(muscles, 0);
+  assert_string_equal(cJSON_GetObjectItemCaseSensitive(m0, "name")->valuestring,
+                      "right_superficial_masseter");
+  assert_true(fabs(cJSON_GetObjectItemCaseSensitive(m0, "length_ratio")->valuedouble - 1.1) < 1e-9);
+  assert_true(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "points")) > 100);
+  cJSON_Delete(root);
   free(json);
 }
 
@@ -322,6 +336,37 @@ static void test_loader_snap_refused(void **state) {
   rm_rf(dir);
 }
 
+/* Without fossa meshes each condyle is swept along its path (here through the default
+ * anatomy's eminence and fossa roof landmarks): the fossae clear the condyles at rest. */
+static void test_generated_fossae(void **state) {
+  (void)state;
+  char csv[200], out[200];
+  snprintf(csv, sizeof(csv), "%s/own_gen.csv", g_dir);
+  snprintf(out, sizeof(out), "%s/generated", g_dir);
+  write_template_csv(csv, NULL, NULL);
+  jaw_patient_def d = phantom_def(csv);
+  d.fossa_left[0] = d.fossa_right[0] = 0;
+  jaw_patient_summary s;
+  jaw_warnings w;
+  assert_int_equal(patient_build(&d, out, &s, &w), JAW_STATUS_OK);
+  print_message("generated fossae: slopes %.1f / %.1f deg, rest penetration %.3f mm, raised "
+                "%.3f / %.3f mm, mandible moved %.3f mm\n",
+                s.fossa_slope_deg[0], s.fossa_slope_deg[1], s.max_penetration_mm,
+                s.fossa_raised_mm[0], s.fossa_raised_mm[1], s.mandible_moved_mm);
+  assert_true(s.fossa_generated[0] && s.fossa_generated[1]);
+  assert_true(s.fossa_from_landmarks[0] && s.fossa_from_landmarks[1]);
+  assert_true(s.max_penetration_mm < 0.1);
+  assert_true(s.mandible_moved_mm == 0);
+  assert_true(s.fossa_raised_mm[0] < 0.2 && s.fossa_raised_mm[1] < 0.2);
+  char p[300];
+  snprintf(p, sizeof(p), "%s/fossa_left.ply", out);
+  assert_int_equal(access(p, R_OK), 0);
+  snprintf(p, sizeof(p), "%s/model.yaml", out);
+  jaw_model *m = load_geometry(p);
+  assert_true(jaw_model_find_mesh(m, "fossa_left") >= 0);
+  jaw_model_destroy(m);
+}
+
 /* A landmark file without a required landmark names it; nothing is written. */
 static void test_missing_landmark(void **state) {
   (void)state;
@@ -350,7 +395,8 @@ int main(void) {
       cmocka_unit_test(test_similarity_recovered), cmocka_unit_test(test_tps),
       cmocka_unit_test(test_occlusal_frame),       cmocka_unit_test(test_identity),
       cmocka_unit_test(test_similarity),           cmocka_unit_test(test_far_projection_warned),
-      cmocka_unit_test(test_loader_snap_refused),  cmocka_unit_test(test_missing_landmark),
+      cmocka_unit_test(test_loader_snap_refused),  cmocka_unit_test(test_generated_fossae),
+      cmocka_unit_test(test_missing_landmark),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

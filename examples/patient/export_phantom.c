@@ -17,7 +17,8 @@
 
 #include "jawsim/jawsim.h"
 
-static const char *const k_meshes[] = {"mandible", "lower_teeth", "maxilla", "upper_teeth"};
+static const char *const k_meshes[] = {"mandible",    "lower_teeth", "maxilla",
+                                       "upper_teeth", "fossa_left",  "fossa_right"};
 
 static void fail(const jaw_error *err) {
   char buf[2048];
@@ -112,7 +113,7 @@ int main(int argc, char **argv) {
     return 1;
   }
   jaw_model_def_destroy(def);
-  printf("export_phantom: %s: 4 meshes (m), %d landmarks (mm, LPS), scale %g, %g deg\n", argv[2],
+  printf("export_phantom: %s: 6 meshes (m), %d landmarks (mm, LPS), scale %g, %g deg\n", argv[2],
          count, scale, angle);
   return 0;
 }

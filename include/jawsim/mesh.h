@@ -125,6 +125,10 @@ void jaw_mesh_bounds(const jaw_mesh *m, double lo[3], double hi[3]);
 /* Apply x' = R x + t (R row-major 3x3, t mm) to every vertex. */
 void jaw_mesh_transform(jaw_mesh *m, const double R[9], const double t[3]);
 
+/* Keep only the triangles with a vertex within radius_mm of center_mm (mm) and the vertices
+ * they use (labels follow their triangles); returns the number of triangles kept. */
+int jaw_mesh_crop_sphere(jaw_mesh *m, const double center_mm[3], double radius_mm);
+
 /* Write a mesh; format from the extension: .ply (binary big-endian),
  * .stl (binary), .obj. Written to a temporary name and renamed. */
 jaw_status jaw_mesh_write(const jaw_mesh *m, const char *path, jaw_error *err);

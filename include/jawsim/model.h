@@ -71,6 +71,12 @@ typedef struct jaw_mesh_ref_def {
   double rotation[9];       /* row-major, orthonormal with determinant +1 */
   double translation_mm[3]; /* mm */
   double scale;             /* uniform, > 0 (1: none) */
+  /* The part of the mesh near a point (YAML `crop`): after the placement, only the triangles
+   * with a vertex within crop_radius_mm of crop_center_mm (model frame, mm) are kept, e.g. the
+   * glenoid fossa of a whole skull mesh. Ignored unless has_crop is 1. */
+  int has_crop;
+  double crop_center_mm[3]; /* mm */
+  double crop_radius_mm;    /* mm, > 0 */
 } jaw_mesh_ref_def;
 
 /* Empty name and path, unit mm, the default file limits, no transform (identity). */

@@ -53,7 +53,11 @@ typedef struct jaw_patient_def {
   jaw_length_unit landmark_unit;     /* plain CSV landmark files: their unit (default mm) */
   double max_move_mm;                /* longest projection onto bone, mm (default 5) */
   int scale_forces;                  /* 1: max forces x scale^2 (default 0) */
-  int num_programs;                  /* model files whose program is carried over */
+  int keep_overlap; /* 1: report the rest pose's interpenetration, do not resolve it */
+  /* 1: the fossae are the skull mesh's underside around each condyle, made closed solids
+   * (fossa_left.ply, fossa_right.ply of the model directory); fossa_left/right unused */
+  int fossae_from_skull;
+  int num_programs; /* model files whose program is carried over */
   char programs[JAW_PATIENT_MAX_PROGRAMS][JAW_PATH_LEN]; /* each includes the template */
 } jaw_patient_def;
 
@@ -76,10 +80,18 @@ typedef struct jaw_patient_summary {
   char projection_max_what[2 * JAW_NAME_LEN]; /* its muscle, ligament or landmark */
   double length_ratio_min, length_ratio_max;  /* muscle rest length, patient / template */
   char length_ratio_min_muscle[JAW_NAME_LEN], length_ratio_max_muscle[JAW_NAME_LEN];
-  double mass_kg;         /* mandible (with its teeth), kg */
-  int mass_from_volume;   /* 1: closed mesh volume; 0: estimated */
-  int fossa_generated[2]; /* left, right: 1 = template fossa warped */
+  double mass_kg;       /* mandible (with its teeth), kg */
+  int mass_from_volume; /* 1: closed mesh volume; 0: estimated */
+  /* left, right: 1 = generated (the patient's condyle swept along the condylar path) */
+  int fossa_generated[2];
+  int fossae_from_skull;       /* 1: the fossae are the skull's underside around each condyle */
+  int fossa_from_landmarks[2]; /* 1: that path runs through the eminence and roof landmarks */
+  double fossa_slope_deg[2];   /* the path's articular tubercle slope, degrees */
   int num_programs_written;
+  double mandible_moved_mm;  /* moved down (-z) out of the rest pose's interpenetration, mm */
+  double fossa_raised_mm[2]; /* generated fossae raised (+z) off the condyles, mm */
+  double max_penetration_mm; /* the rest pose's deepest interpenetration before, mm */
+  char max_penetration_pair[JAW_NAME_LEN];
 } jaw_patient_summary;
 
 /* Register the template onto the patient and write into `dir` (made if missing) the model
@@ -94,6 +106,17 @@ typedef struct jaw_patient_summary {
  * the template, JAW_STATUS_ERR_IO for `dir`. */
 jaw_status jaw_patient_build(const jaw_patient_def *def, const char *dir,
                              jaw_patient_summary *summary, jaw_warnings *warnings, jaw_error *err);
+
+/* What looks wrong in a compiled model of a patient's anatomy, one warning each into `out`
+ * (*count gets how many): a muscle fibre whose straight path crosses a mesh (other than a
+ * joint's fossa) more than 1.5 mm from both its ends (its line of action runs inside bone); a
+ * joint's condyle landmark with nothing of its fossa mesh within 30 mm above it; contact pairs
+ * interpenetrating at rest (the pose query); and, when `model_file` (may be NULL) has a
+ * registration.json beside it, every point projected more than 2 mm onto its bone or not projected.
+ * The model's own load warnings (attachments off their bone) are in m->warnings.
+ * JAW_STATUS_ERR_INVALID for NULL arguments; the pose query's errors. */
+jaw_status jaw_patient_check(const jaw_model *m, const char *model_file, jaw_warnings *out,
+                             int *count, jaw_error *err);
 
 #ifdef __cplusplus
 }

@@ -185,6 +185,21 @@ static int cmd_validate(int argc, char **argv) {
         printf("  mesh %-12s %7d triangles %s\n", model->meshes[i].name,
                model->meshes[i].mesh->num_triangles,
                model->meshes[i].report.closed ? "closed" : "OPEN");
+      /* what looks wrong in the anatomy (warnings: the model still runs) */
+      jaw_warnings *look = calloc(1, sizeof(*look));
+      int n = 0;
+      if (look && jaw_patient_check(model, argv[0], look, &n, &err) != JAW_STATUS_OK)
+        print_error(&err);
+      if (look && n > 0) {
+        printf("looks wrong (%d):\n", n);
+        for (int i = 0; i < look->count; ++i)
+          printf("  - %s\n", look->msg[i]);
+        if (look->dropped) printf("  ... and %d more\n", look->dropped);
+      } else if (look) {
+        printf("anatomy: no muscle line through bone, every condyle under its fossa, no "
+               "interpenetration at rest\n");
+      }
+      free(look);
       jaw_model_destroy(model);
     }
   }

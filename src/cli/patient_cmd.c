@@ -18,7 +18,9 @@ static void patient_usage(FILE *f) {
           "options:\n"
           "  --lower-teeth MESH     separate lower teeth\n"
           "  --upper-teeth MESH     separate upper teeth\n"
-          "  --fossae LEFT,RIGHT    glenoid fossa meshes (default: the template's, warped)\n"
+          "  --fossae LEFT,RIGHT    glenoid fossa meshes (default: generated, each condyle\n"
+          "                         swept along its condylar path)\n"
+          "  --fossae-from-skull    the fossae are the skull mesh around each condyle\n"
           "  --unit mm|cm|m         unit of the mesh files (default mm)\n"
           "  --frame lps|ras        anatomical frame of the mesh files (default lps)\n"
           "  --landmark-unit U      unit of a CSV landmark file (default mm)\n"
@@ -30,7 +32,10 @@ static void patient_usage(FILE *f) {
           "  --no-programs          carry no program over\n"
           "  --name NAME            model name (default patient)\n"
           "  --max-move MM          longest projection of a point onto bone (default 5)\n"
-          "  --scale-forces         scale maximum muscle forces by the size ratio squared\n",
+          "  --scale-forces         scale maximum muscle forces by the size ratio squared\n"
+          "  --keep-overlap         report an interpenetration of the rest pose, do not\n"
+          "                         resolve it (default: the mandible is moved down, a\n"
+          "                         generated fossa raised, until clear)\n",
           JAW_TEMPLATE_DIR);
 }
 
@@ -62,6 +67,12 @@ int jaw_cli_patient(int argc, char **argv) {
       continue;
     } else if (!strcmp(a, "--scale-forces")) {
       d.scale_forces = 1;
+      continue;
+    } else if (!strcmp(a, "--fossae-from-skull")) {
+      d.fossae_from_skull = 1;
+      continue;
+    } else if (!strcmp(a, "--keep-overlap")) {
+      d.keep_overlap = 1;
       continue;
     }
     if (!v) {
@@ -166,9 +177,10 @@ int jaw_cli_patient(int argc, char **argv) {
   printf("  landmarks used / estimated     %d / %d\n", s.landmarks_used, s.landmarks_estimated);
   printf("  similarity scale                %.4f (rotation %.2f deg after the frame)\n", s.scale,
          s.rotation_deg);
+  int named = s.residual_max_landmark[0] && s.residual_max_mm >= 0.0005;
   printf("  landmark residual rms / max     %.3f / %.3f mm%s%s%s\n", s.residual_rms_mm,
-         s.residual_max_mm, s.residual_max_landmark[0] ? " (" : "", s.residual_max_landmark,
-         s.residual_max_landmark[0] ? ")" : "");
+         s.residual_max_mm, named ? " (" : "", named ? s.residual_max_landmark : "",
+         named ? ")" : "");
   printf("  points placed on bone           %d", s.points_projected);
   if (s.projection_max_what[0])
     printf(" (longest %.2f mm: %s)", s.projection_max_mm, s.projection_max_what);
@@ -176,9 +188,26 @@ int jaw_cli_patient(int argc, char **argv) {
   printf("  muscle rest length ratio        %.4f (%s) .. %.4f (%s)\n", s.length_ratio_min,
          s.length_ratio_min_muscle, s.length_ratio_max, s.length_ratio_max_muscle);
   printf("  mandible mass                   %.4f kg (%s)\n", s.mass_kg,
-         s.mass_from_volume ? "from its volume" : "estimated: open mesh");
-  printf("  fossae                          %s\n",
-         s.fossa_generated[0] ? "the template's, warped onto the patient" : "given");
+         s.mass_from_volume ? "from its volume" : "estimated from its size");
+  if (s.fossa_generated[0])
+    printf("  fossae                          generated: each condyle swept along a %.1f / "
+           "%.1f deg path (%s)\n",
+           s.fossa_slope_deg[0], s.fossa_slope_deg[1],
+           s.fossa_from_landmarks[0] ? "through the eminence landmarks" : "slope group CG");
+  else if (s.fossae_from_skull)
+    printf("  fossae                          the skull's underside around each condyle, made "
+           "solids\n");
+  else
+    printf("  fossae                          given\n");
+  if (s.max_penetration_mm > 0)
+    printf("  rest pose interpenetration      %.3f mm (%s): %s\n", s.max_penetration_mm,
+           s.max_penetration_pair, d.keep_overlap ? "kept (--keep-overlap)" : "resolved");
+  else
+    printf("  rest pose interpenetration      none\n");
+  if (s.mandible_moved_mm > 0 || s.fossa_raised_mm[0] > 0 || s.fossa_raised_mm[1] > 0)
+    printf("  resolved by                     mandible %.3f mm down, fossae raised %.3f / %.3f "
+           "mm\n",
+           s.mandible_moved_mm, s.fossa_raised_mm[0], s.fossa_raised_mm[1]);
   printf("  programs                        %d\n", s.num_programs_written);
   printf("  warnings                        %d\n", w.count + w.dropped);
   for (int k = 0; k < w.count; ++k)

@@ -110,6 +110,45 @@ void jaw_mesh_bounds(const jaw_mesh *m, double lo[3], double hi[3]) {
     }
 }
 
+int jaw_mesh_crop_sphere(jaw_mesh *m, const double c[3], double radius_mm) {
+  if (!m || m->num_vertices <= 0) return 0;
+  int *map = malloc(sizeof(int) * (size_t)m->num_vertices);
+  if (!map) return -1;
+  double r2 = radius_mm * radius_mm;
+  for (int v = 0; v < m->num_vertices; ++v) {
+    const double *p = &m->vertices[3 * v];
+    double d2 = (p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) +
+                (p[2] - c[2]) * (p[2] - c[2]);
+    map[v] = d2 <= r2 ? 1 : 0; /* 1: near; then: used */
+  }
+  int nt = 0;
+  for (int t = 0; t < m->num_triangles; ++t) {
+    const int *T = &m->triangles[3 * t];
+    if (!(map[T[0]] & 1) && !(map[T[1]] & 1) && !(map[T[2]] & 1)) continue;
+    for (int k = 0; k < 3; ++k)
+      m->triangles[3 * nt + k] = T[k];
+    if (m->labels) m->labels[nt] = m->labels[t];
+    for (int k = 0; k < 3; ++k)
+      map[m->triangles[3 * nt + k]] |= 2;
+    ++nt;
+  }
+  int nv = 0;
+  for (int v = 0; v < m->num_vertices; ++v) {
+    if (!(map[v] & 2)) {
+      map[v] = -1;
+      continue;
+    }
+    memmove(&m->vertices[3 * nv], &m->vertices[3 * v], 3 * sizeof(double));
+    map[v] = nv++;
+  }
+  for (int i = 0; i < 3 * nt; ++i)
+    m->triangles[i] = map[m->triangles[i]];
+  m->num_vertices = nv;
+  m->num_triangles = nt;
+  free(map);
+  return nt;
+}
+
 void jaw_mesh_transform(jaw_mesh *m, const double R[9], const double t[3]) {
   if (!m) return;
   for (int i = 0; i < m->num_vertices; ++i) {

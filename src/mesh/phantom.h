@@ -4,6 +4,7 @@
 #ifndef JAW_MESH_PHANTOM_H
 #define JAW_MESH_PHANTOM_H
 
+#include "jawsim/condylar_path.h"
 #include "jawsim/mesh.h"
 
 /* Condyle centres at rest: (0, +-JAW_PHANTOM_CONDYLE_Y, 0). */
@@ -53,6 +54,43 @@ double jaw_phantom_path_end(jaw_slope_group g);
  * not dip below h. */
 jaw_status jaw_phantom_fossa_build(jaw_slope_group g, int side, int triangles, jaw_mesh **out,
                                    jaw_error *err);
+/* A glenoid fossa solid as a closed heightfield block: roof z = h(x, y) over the rectangle
+ * [xlo, xhi] x [ylo, yhi] (mm), a flat top at top_z, grid nodes denser over [dxa, dxb] x
+ * [dya, dyb]; the roof's corners are lifted so that the flat triangles do not dip below h at
+ * their edge midpoints and centroids. */
+typedef struct jaw_fossa_shape {
+  double (*h)(const void *ctx, double x, double y); /* roof height, mm */
+  const void *ctx;
+  double xlo, xhi, ylo, yhi; /* footprint, mm */
+  double dxa, dxb, dya, dyb; /* where the grid is dense, mm */
+  double top_z;              /* mm, above every roof height */
+} jaw_fossa_shape;
+
+/* Build it with about `triangles` triangles; side < 0 mirrors it in y (a right fossa from a
+ * left one's shape). */
+jaw_status jaw_fossa_heightfield_build(const jaw_fossa_shape *sh, int side, int triangles,
+                                       jaw_mesh **out, jaw_error *err);
+
+/* A fossa for a patient's condyle: the cavity is the sweep, along `path`, of the mandible's
+ * upper surface within reach of the condyle centre `condyle_mm` (its head) turned about the
+ * condylar axis through -5 to 35 degrees (the rotations of opening), raised by
+ * `clearance_mm` and falling off at 60 degrees around it (as the default anatomy's does);
+ * the block spans `size` times the default anatomy's (14 mm behind, 16 mm either side,
+ * floor 12 mm below and top 16 mm above the centre). Model frame, mm. */
+jaw_status jaw_fossa_sweep_condyle(const jaw_mesh *mandible, const double condyle_mm[3],
+                                   double size, const struct jaw_condylar_path_def *path,
+                                   double clearance_mm, int triangles, jaw_mesh **out,
+                                   jaw_error *err);
+
+/* A fossa solid from a skull mesh: over the block of jaw_fossa_sweep_condyle around the
+ * condyle centre, the roof is the skull's first downward-facing surface above the floor (12
+ * mm times `size` below the centre), capped 1 mm under the block's top where the skull has
+ * none. The part of the skull around the joint made a closed solid, so that contact has a
+ * well-defined inside however the condyle moves. Model frame, mm. JAW_STATUS_ERR_MESH when
+ * no skull surface lies over the condyle. */
+jaw_status jaw_fossa_from_skull(const jaw_mesh *skull, const double condyle_mm[3], double size,
+                                int triangles, jaw_mesh **out, jaw_error *err);
+
 /* Analytic fossa roof height z = h(x, y) (mm) of the left fossa (y near +45.425)
  * before triangulation. */
 double jaw_phantom_fossa_height(jaw_slope_group g, double x, double y);

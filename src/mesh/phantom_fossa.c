@@ -221,15 +221,41 @@ static void axis_nodes(double lo, double hi, double a, double b, int n, double *
 static long fossa_tris(long nx, long ny) { return 2 * nx * ny + 4 * (nx + ny) + 2 * (nx + ny) - 2; }
 
 /* The fossa of a profile for the condyle at (0, yc, 0) (left; side -1 mirrors). */
+static double path_h(const void *ctx, double x, double y) { return fossa_h(ctx, x, y); }
+
 static jaw_status fossa_build(const fossa_profile *pr, double yc, int side, int triangles,
                               jaw_mesh **out, jaw_error *err) {
   *out = NULL;
   double ax = JAW_PHANTOM_CONDYLE_AX + JAW_PHANTOM_FOSSA_CLEARANCE;
-  double xlo = FOSSA_X_MIN, xhi = fmin(pr->travel + FOSSA_X_MARGIN + FOSSA_X_MARGIN, FOSSA_X_MAX);
-  double ylo = yc - FOSSA_HALF_Y, yhi = yc + FOSSA_HALF_Y;
+  jaw_fossa_shape sh;
+  sh.xlo = FOSSA_X_MIN;
+  sh.xhi = fmin(pr->travel + FOSSA_X_MARGIN + FOSSA_X_MARGIN, FOSSA_X_MAX);
+  sh.ylo = yc - FOSSA_HALF_Y;
+  sh.yhi = yc + FOSSA_HALF_Y;
   /* Dense where the condyle can touch: behind it at rest to in front of the path end. */
-  double dxa = -ax, dxb = fmin(pr->travel + ax, xhi);
-  double dya = yc - 9.0, dyb = yc + 9.0;
+  sh.dxa = -ax;
+  sh.dxb = fmin(pr->travel + ax, sh.xhi);
+  sh.dya = yc - 9.0;
+  sh.dyb = yc + 9.0;
+  sh.top_z = FOSSA_TOP_Z;
+  fossa_path fp;
+  if (fossa_path_init(&fp, pr, yc) != 0) {
+    fossa_path_free(&fp);
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                         "phantom: out of memory (fossa)");
+  }
+  sh.h = path_h;
+  sh.ctx = &fp;
+  jaw_status st = jaw_fossa_heightfield_build(&sh, side, triangles, out, err);
+  fossa_path_free(&fp);
+  return st;
+}
+
+jaw_status jaw_fossa_heightfield_build(const jaw_fossa_shape *sh, int side, int triangles,
+                                       jaw_mesh **out, jaw_error *err) {
+  *out = NULL;
+  double xlo = sh->xlo, xhi = sh->xhi, ylo = sh->ylo, yhi = sh->yhi;
+  double dxa = sh->dxa, dxb = sh->dxb, dya = sh->dya, dyb = sh->dyb;
   double Fx = density_integral(xlo, xhi, dxa, dxb), Fy = density_integral(ylo, yhi, dya, dyb);
   /* Spacing (in density measure) that meets the budget, by bisection. */
   double lo = 1e-3, hi = 50;
@@ -255,10 +281,8 @@ static jaw_status fossa_build(const fossa_profile *pr, double yc, int side, int 
   double *V = malloc(sizeof(double) * 3 * (size_t)nv);
   int *Tr = malloc(sizeof(int) * 3 * (size_t)ntri);
   unsigned char *diag = malloc((size_t)nx * ny);
-  fossa_path fp;
-  int pok = fossa_path_init(&fp, pr, yc) == 0;
   jaw_status st = JAW_STATUS_OK;
-  if (!xs || !ys || !H || !lift || !eh || !ev || !V || !Tr || !diag || !pok) {
+  if (!xs || !ys || !H || !lift || !eh || !ev || !V || !Tr || !diag) {
     st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                        "phantom: out of memory (fossa)");
     goto done;
@@ -267,13 +291,13 @@ static jaw_status fossa_build(const fossa_profile *pr, double yc, int side, int 
   axis_nodes(ylo, yhi, dya, dyb, ny, ys);
   for (int j = 0; j < NY; ++j)
     for (int i = 0; i < NX; ++i)
-      H[(size_t)j * NX + i] = fossa_h(&fp, xs[i], ys[j]);
+      H[(size_t)j * NX + i] = sh->h(sh->ctx, xs[i], ys[j]);
   for (int j = 0; j < NY; ++j)
     for (int i = 0; i < nx; ++i)
-      eh[(size_t)j * nx + i] = fossa_h(&fp, 0.5 * (xs[i] + xs[i + 1]), ys[j]);
+      eh[(size_t)j * nx + i] = sh->h(sh->ctx, 0.5 * (xs[i] + xs[i + 1]), ys[j]);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < NX; ++i)
-      ev[(size_t)j * NX + i] = fossa_h(&fp, xs[i], 0.5 * (ys[j] + ys[j + 1]));
+      ev[(size_t)j * NX + i] = sh->h(sh->ctx, xs[i], 0.5 * (ys[j] + ys[j + 1]));
   /* Per cell: diagonal through the higher pair (better for a concave roof),
    * then lift the corners so the linear roof does not dip below h at the
    * edge midpoints and centroids (interpolation sag of the concave cavity). */
@@ -288,14 +312,14 @@ static jaw_status fossa_build(const fossa_profile *pr, double yc, int side, int 
       double et = eh[(size_t)(j + 1) * nx + i] - 0.5 * (h01 + h11); /* y = y_j+1 edge */
       double el = ev[(size_t)j * NX + i] - 0.5 * (h00 + h01);       /* x = x_i edge */
       double er = ev[(size_t)j * NX + i + 1] - 0.5 * (h10 + h11);   /* x = x_i+1 edge */
-      double hd = fossa_h(&fp, xm, ym), tA, tB, ed;
+      double hd = sh->h(sh->ctx, xm, ym), tA, tB, ed;
       size_t ta[3], tb[3];
       if (d) {
         ed = hd - 0.5 * (h00 + h11);
         /* triangles (00,10,11) and (00,11,01) */
-        double cA = fossa_h(&fp, (xs[i] + 2 * xs[i + 1]) / 3, (2 * ys[j] + ys[j + 1]) / 3) -
+        double cA = sh->h(sh->ctx, (xs[i] + 2 * xs[i + 1]) / 3, (2 * ys[j] + ys[j + 1]) / 3) -
                     (h00 + h10 + h11) / 3;
-        double cB = fossa_h(&fp, (2 * xs[i] + xs[i + 1]) / 3, (ys[j] + 2 * ys[j + 1]) / 3) -
+        double cB = sh->h(sh->ctx, (2 * xs[i] + xs[i + 1]) / 3, (ys[j] + 2 * ys[j + 1]) / 3) -
                     (h00 + h11 + h01) / 3;
         tA = fmax(fmax(eb, er), fmax(ed, cA));
         tB = fmax(fmax(et, el), fmax(ed, cB));
@@ -304,9 +328,9 @@ static jaw_status fossa_build(const fossa_profile *pr, double yc, int side, int 
       } else {
         ed = hd - 0.5 * (h10 + h01);
         /* triangles (00,10,01) and (10,11,01) */
-        double cA = fossa_h(&fp, (2 * xs[i] + xs[i + 1]) / 3, (2 * ys[j] + ys[j + 1]) / 3) -
+        double cA = sh->h(sh->ctx, (2 * xs[i] + xs[i + 1]) / 3, (2 * ys[j] + ys[j + 1]) / 3) -
                     (h00 + h10 + h01) / 3;
-        double cB = fossa_h(&fp, (xs[i] + 2 * xs[i + 1]) / 3, (ys[j] + 2 * ys[j + 1]) / 3) -
+        double cB = sh->h(sh->ctx, (xs[i] + 2 * xs[i + 1]) / 3, (ys[j] + 2 * ys[j + 1]) / 3) -
                     (h10 + h11 + h01) / 3;
         tA = fmax(fmax(eb, el), fmax(ed, cA));
         tB = fmax(fmax(et, er), fmax(ed, cB));
@@ -348,7 +372,7 @@ static jaw_status fossa_build(const fossa_profile *pr, double yc, int side, int 
     int q = (int)nn + r;
     V[3 * q] = V[3 * rnode[r]];
     V[3 * q + 1] = V[3 * rnode[r] + 1];
-    V[3 * q + 2] = FOSSA_TOP_Z;
+    V[3 * q + 2] = sh->top_z;
   }
   {
     long t = 0;
@@ -412,7 +436,6 @@ static jaw_status fossa_build(const fossa_profile *pr, double yc, int side, int 
   }
   st = jaw_mesh_create(nv, V, (int)ntri, Tr, out, err);
 done:
-  fossa_path_free(&fp);
   free(xs);
   free(ys);
   free(H);

@@ -102,6 +102,25 @@ static jaw_status load_meshes(jaw_model *m, jaw_error *err) {
                         JAW_MAX_COORD_MM);
           }
       }
+      if (r->has_crop) {
+        int before = mm->mesh->num_triangles;
+        int kept = jaw_mesh_crop_sphere(mm->mesh, r->crop_center_mm, r->crop_radius_mm);
+        char key[64];
+        snprintf(key, sizeof(key), "bodies.meshes.%s.crop", r->name);
+        if (kept <= 0) {
+          jaw_mesh_destroy(mm->mesh);
+          mm->mesh = NULL;
+          return fail(m, err, kept < 0 ? JAW_STATUS_ERR_NOMEM : JAW_STATUS_ERR_INVALID, key, b,
+                      "mesh '%s' (%s): no triangle within %g mm of (%g, %g, %g) mm", r->name, path,
+                      r->crop_radius_mm, r->crop_center_mm[0], r->crop_center_mm[1],
+                      r->crop_center_mm[2]);
+        }
+        jaw_log(JAW_LOG_LEVEL_INFO,
+                "mesh '%s': %d of %d triangles within %g mm of (%.2f, %.2f, %.2f) mm kept", r->name,
+                kept, before, r->crop_radius_mm, r->crop_center_mm[0], r->crop_center_mm[1],
+                r->crop_center_mm[2]);
+        jaw_mesh_analyze(mm->mesh, &mm->report, NULL);
+      }
       mb->mesh_index[k] = m->num_meshes++;
     }
   }

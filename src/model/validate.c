@@ -95,6 +95,12 @@ static jaw_status check_bodies(const jaw_model_def *def, jaw_error *err) {
                    "mesh '%s': the transform needs a rotation (orthonormal rows, determinant "
                    "+1), a scale in (0, 1000] and a translation within %g mm",
                    r->name, JAW_MAX_COORD_MM);
+      if (r->has_crop && (!(r->crop_radius_mm > 0 && r->crop_radius_mm <= 1e4) ||
+                          !coord_ok(r->crop_center_mm[0]) || !coord_ok(r->crop_center_mm[1]) ||
+                          !coord_ok(r->crop_center_mm[2])))
+        return bad(def, err, "bodies.meshes.crop", b,
+                   "mesh '%s': the crop needs a radius in (0, 1e4] mm and a centre within %g mm",
+                   r->name, JAW_MAX_COORD_MM);
       /* Mesh names are unique over the whole model. */
       for (int b2 = 0; b2 <= b; ++b2)
         for (int k2 = 0; k2 < (b2 == b ? k : def->bodies[b2].num_meshes); ++k2)

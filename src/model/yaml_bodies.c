@@ -11,7 +11,8 @@
 /* Allowed keys and enumerations. */
 static const char *const body_keys[] = {"name", "type", "meshes", "mass", "damping", NULL};
 static const char *const mesh_keys[] = {"name",          "file",        "unit", "transform",
-                                        "max_triangles", "max_file_mb", NULL};
+                                        "max_triangles", "max_file_mb", "crop", NULL};
+static const char *const crop_keys[] = {"center_mm", "radius_mm", NULL};
 static const char *const transform_keys[] = {"rotation", "axis_angle", "translation_mm", "scale",
                                              NULL};
 static const char *const axis_angle_keys[] = {"axis", "angle_deg", NULL};
@@ -139,6 +140,23 @@ static int load_mesh(jaw_yctx *c, yaml_node_t *node, jaw_mesh_ref_def *r, yaml_n
   }
   yaml_node_t *vt = jaw_ymap_get(&m, "transform");
   if (vt) ok &= load_transform(c, vt, r);
+  yaml_node_t *vc = jaw_ymap_get(&m, "crop");
+  if (vc) {
+    jaw_ymap cm;
+    yaml_node_t *vcc, *vcr;
+    double rad;
+    if (!jaw_ymap_open(c, vc, "crop", crop_keys, &cm) ||
+        !(vcc = jaw_ymap_need(c, &cm, "center_mm", "crop")) ||
+        !(vcr = jaw_ymap_need(c, &cm, "radius_mm", "crop")) ||
+        !jaw_y_vec3(c, vcc, "center_mm", r->crop_center_mm) ||
+        !jaw_y_double(c, vcr, "radius_mm", &rad) ||
+        !jaw_y_check(c, vcr, "radius_mm", rad > 0 && rad <= 1e4, "a length in (0, 1e4] mm"))
+      ok = 0;
+    else {
+      r->has_crop = 1;
+      r->crop_radius_mm = rad;
+    }
+  }
   yaml_node_t *vu = jaw_ymap_get(&m, "unit");
   int u;
   if (vu) {

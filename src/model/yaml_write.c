@@ -183,6 +183,13 @@ static void write_bodies(wctx *w, const jaw_model_def *d) {
         put_num(w, r->scale);
         put(w, "}");
       }
+      if (r->has_crop) {
+        put(w, ",\n         crop: {center_mm: ");
+        put_vec(w, r->crop_center_mm, 3);
+        put(w, ", radius_mm: ");
+        put_num(w, r->crop_radius_mm);
+        put(w, "}");
+      }
       put(w, "}\n");
     }
     if (bd->type == JAW_BODY_TYPE_DYNAMIC) {

@@ -14,6 +14,8 @@
 #include "core/atomic_file.h"
 #include "core/mat3.h"
 #include "core/vec.h"
+#include "jawsim/contact.h"
+#include "mesh/phantom.h"
 #include "model/attach.h"
 #include "model/model_internal.h"
 #include "output/json.h"
@@ -59,6 +61,15 @@ typedef struct pt_record {
  * what rounding and the loader's vertex welding (1e-6 mm) change in a surface. */
 #define ON_SURFACE_MM 1e-4
 
+/* The warp's non-rigid part fades as exp(-(d / (WARP_FADE_MM x scale))^2) with the distance
+ * d to the nearest landmark, mm. */
+#define WARP_FADE_MM 20.0
+
+/* A generated fossa's gap over the condyle (mm; the default anatomy's) and triangles. */
+#define FOSSA_CLEARANCE_MM 0.05
+
+#define FOSSA_TRIANGLES 4000
+
 #define PT_MAX                                                                                     \
   (JAW_MAX_MUSCLES * (2 * JAW_MAX_CURVE_POINTS + JAW_MAX_VIA) +                                    \
    JAW_MAX_LIGAMENTS * (2 + JAW_MAX_VIA) + JAW_MAX_LANDMARKS)
@@ -101,8 +112,17 @@ typedef struct pctx {
   double muscle_len_t[JAW_MAX_MUSCLES], muscle_len_p[JAW_MAX_MUSCLES];
   double lig_len_t[JAW_MAX_LIGAMENTS], lig_len_p[JAW_MAX_LIGAMENTS];
   char stage_fossa[2][PATH_MAX]; /* generated fossae, where they are written */
+  int fossa_from_landmarks[2];   /* generated fossae: path through eminence and roof landmarks */
+  double fossa_slope_deg[2];     /* their slope (articular tubercle inclination), degrees */
   char final_dir[PATH_MAX];
   double mass_kg, com_mm[3], inertia_diag[3];
+  /* the rest pose's contact, before and after the resolution */
+  int num_pairs_checked;
+  char pair_name[JAW_MAX_CONTACTS][JAW_NAME_LEN];
+  double pair_gap0[JAW_MAX_CONTACTS], pair_pen0[JAW_MAX_CONTACTS], pair_at0[JAW_MAX_CONTACTS][3];
+  double pair_need[JAW_MAX_CONTACTS]; /* downward move of the mandible that clears the pair */
+  double mandible_drop_mm;            /* the mandible moved down (-z) by this, mm */
+  double fossa_raise_mm[2];           /* generated fossae raised (+z) by this, mm */
 } pctx;
 
 static jaw_status fail(jaw_error *err, jaw_status st, const char *file, const char *key,
@@ -149,14 +169,14 @@ static jaw_mesh_ref_def *mesh_at(jaw_model_def *d, int code) {
 
 /* A copy of a def that compiles quickly for its geometry alone: no contact, program,
  * boluses or loads, and explicit mass properties (an open mandible mesh has none). */
-static jaw_status compile_geometry(const jaw_model_def *d, int dyn, const double inertia[3],
-                                   double mass, const double com[3], jaw_model **out,
-                                   jaw_error *err) {
+static jaw_status compile_model(const jaw_model_def *d, int with_contact, int dyn,
+                                const double inertia[3], double mass, const double com[3],
+                                jaw_model **out, jaw_error *err) {
   jaw_model_def *c = NULL;
   jaw_status st = jaw_model_def_create(&c, err);
   if (st != JAW_STATUS_OK) return st;
   *c = *d;
-  c->num_contacts = c->num_regions = c->num_probes = 0;
+  if (!with_contact) c->num_contacts = c->num_regions = c->num_probes = 0;
   c->num_channels = c->num_boluses = c->num_loads = 0;
   if (inertia) {
     jaw_body_def *b = &c->bodies[dyn];
@@ -169,6 +189,12 @@ static jaw_status compile_geometry(const jaw_model_def *d, int dyn, const double
   st = jaw_model_compile(c, out, err);
   jaw_model_def_destroy(c);
   return st;
+}
+
+static jaw_status compile_geometry(const jaw_model_def *d, int dyn, const double inertia[3],
+                                   double mass, const double com[3], jaw_model **out,
+                                   jaw_error *err) {
+  return compile_model(d, 0, dyn, inertia, mass, com, out, err);
 }
 
 /* ---- 1. the template ---- */
@@ -321,11 +347,22 @@ static void warp(const pctx *c, const double p[3], double out[3]) {
     memcpy(out, p, 3 * sizeof(double));
     return;
   }
-  double s[3], d[3] = {0, 0, 0};
+  double s[3], d[3] = {0, 0, 0}, w = 0;
   jaw_similarity_apply(&c->S, p, s);
-  if (c->use_tps) jaw_tps_eval(&c->tps, s, d);
+  if (c->use_tps) {
+    /* the spline's part fades with the distance to the nearest landmark: exact at the
+     * landmarks, the similarity alone far from all of them (where the spline would only
+     * extrapolate the landmarks' differences) */
+    double dmin = INFINITY;
+    for (int i = 0; i < c->tps.n; ++i)
+      dmin = fmin(
+          dmin, hypot(hypot(s[0] - c->tps.c[i][0], s[1] - c->tps.c[i][1]), s[2] - c->tps.c[i][2]));
+    double r = dmin / (WARP_FADE_MM * c->S.s);
+    w = exp(-r * r);
+    jaw_tps_eval(&c->tps, s, d);
+  }
   for (int k = 0; k < 3; ++k)
-    out[k] = s[k] + d[k];
+    out[k] = s[k] + w * d[k];
 }
 
 static jaw_status fit_warp(pctx *c, jaw_error *err) {
@@ -440,7 +477,10 @@ static jaw_status build_bodies(pctx *c, jaw_error *err) {
       if (!path[0] && (r == ROLE_FOSSA_L || r == ROLE_FOSSA_R)) {
         snprintf(gen, sizeof(gen), "%s/%s.ply", c->final_dir, role_names[r]);
         path = gen;
-        c->sum->fossa_generated[r - ROLE_FOSSA_L] = 1;
+        if (pd->fossae_from_skull)
+          c->sum->fossae_from_skull = 1;
+        else
+          c->sum->fossa_generated[r - ROLE_FOSSA_L] = 1;
       }
       if (!path[0]) continue;
       set_mesh(c, &bd->meshes[bd->num_meshes++], role_names[r], path);
@@ -477,16 +517,81 @@ static jaw_status build_bodies(pctx *c, jaw_error *err) {
   return JAW_STATUS_OK;
 }
 
-/* A template fossa warped onto the patient, written (model frame, mm) to `path`. */
-static jaw_status warp_fossa(pctx *c, int role, const char *path, jaw_error *err) {
-  int mi = jaw_model_find_mesh(c->tm, mesh_at(c->tdef, c->t_mesh[role])->name);
+/* One of the patient's meshes in the model frame. */
+static jaw_status load_placed(const pctx *c, const char *path, jaw_mesh **out, jaw_error *err) {
+  jaw_mesh_load_def ld = jaw_mesh_load_def_default();
+  ld.unit = c->def->unit;
+  jaw_status st = jaw_mesh_load(path, &ld, out, NULL, NULL, err);
+  if (st == JAW_STATUS_OK) jaw_mesh_transform(*out, c->Rf, c->tf);
+  return st;
+}
+
+static jaw_status load_mandible(const pctx *c, jaw_mesh **out, jaw_error *err) {
+  return load_placed(c, c->def->mandible, out, err);
+}
+
+/* The condylar path a generated fossa is swept along: through the patient's eminence and
+ * fossa roof landmarks of that side when both are given (the slope from the roof down to the
+ * eminence crest, in the model frame), else the default (slope group CG, Jehn 2021). */
+static jaw_condylar_path_def fossa_path(const pctx *c, int side, int *from_landmarks) {
+  jaw_condylar_path_def p = jaw_condylar_path_def_default();
+  *from_landmarks = 0;
+  const double *em = landmark_of(&c->lms, side ? "eminence_right" : "eminence_left");
+  const double *rf = landmark_of(&c->lms, side ? "fossa_roof_right" : "fossa_roof_left");
+  if (!em || !rf) return p;
+  double e[3], r[3];
+  to_model(c, em, e);
+  to_model(c, rf, r);
+  double d = e[0] - r[0], h = r[2] - e[2];
+  if (!(d > 3.0 && h > 0.2)) return p;
+  /* the crest (2 mm) centred on the eminence; the slope ends 1 mm before it */
+  p.x_ats_mm = d - 1.0;
+  p.alpha_deg = atan(h / (d - 0.75)) * 180.0 / M_PI;
+  if (p.alpha_deg < 5) p.alpha_deg = 5;
+  if (p.alpha_deg > 70) p.alpha_deg = 70;
+  snprintf(p.name, sizeof(p.name), "landmarks");
+  *from_landmarks = 1;
+  return p;
+}
+
+/* A fossa from the patient's skull: its underside around the condyle made a solid, written
+ * (model frame, mm) to `path`. */
+static jaw_status skull_fossa(pctx *c, int side, const jaw_mesh *skull, const char *path,
+                              jaw_error *err) {
+  const char *cname = side ? "condyle_right" : "condyle_left";
+  double cond[3];
+  to_model(c, landmark_of(&c->lms, cname), cond);
   jaw_mesh *m = NULL;
-  jaw_status st = jaw_mesh_clone(c->tm->meshes[mi].mesh, &m, err);
-  if (st != JAW_STATUS_OK) return st;
-  for (int v = 0; v < m->num_vertices; ++v) {
-    double p[3];
-    warp(c, &m->vertices[3 * v], p);
-    memcpy(&m->vertices[3 * v], p, sizeof(p));
+  jaw_status st = jaw_fossa_from_skull(skull, cond, c->S.s, FOSSA_TRIANGLES, &m, err);
+  if (st != JAW_STATUS_OK) {
+    char msg[sizeof(err->message)];
+    snprintf(msg, sizeof(msg), "%s", err->message);
+    return fail(err, st, c->def->skull, cname, "%s", msg);
+  }
+  jaw_mesh_write_def wd = jaw_mesh_write_def_default();
+  wd.double_precision = 1;
+  st = jaw_mesh_write_as(m, path, &wd, err);
+  jaw_mesh_destroy(m);
+  return st;
+}
+
+/* A fossa for the patient's condyle, swept along its path, written (model frame, mm) to
+ * `path`. */
+static jaw_status make_fossa(pctx *c, int side, const jaw_mesh *mand, const char *path,
+                             jaw_error *err) {
+  double cond[3];
+  to_model(c, landmark_of(&c->lms, side ? "condyle_right" : "condyle_left"), cond);
+  int from_lm;
+  jaw_condylar_path_def cp = fossa_path(c, side, &from_lm);
+  c->fossa_from_landmarks[side] = c->sum->fossa_from_landmarks[side] = from_lm;
+  c->fossa_slope_deg[side] = c->sum->fossa_slope_deg[side] = cp.alpha_deg;
+  jaw_mesh *m = NULL;
+  jaw_status st = jaw_fossa_sweep_condyle(mand, cond, c->S.s, &cp, FOSSA_CLEARANCE_MM,
+                                          FOSSA_TRIANGLES, &m, err);
+  if (st != JAW_STATUS_OK) {
+    char msg[sizeof(err->message)];
+    snprintf(msg, sizeof(msg), "%s", err->message);
+    return fail(err, st, c->def->mandible, side ? "condyle_right" : "condyle_left", "%s", msg);
   }
   jaw_mesh_write_def wd = jaw_mesh_write_def_default();
   wd.double_precision = 1;
@@ -496,7 +601,9 @@ static jaw_status warp_fossa(pctx *c, int role, const char *path, jaw_error *err
 }
 
 /* Place one point: warp, then project onto its bone when the template has it on bone (or
- * the patient has bone within the attachment tolerance). */
+ * the patient has bone within the attachment tolerance). A projection is refused when it
+ * is longer than max_move_mm, or longer than the tolerance while another bone is nearer
+ * (the point would land on the wrong bone). */
 static void place(pctx *c, const char *owner, const char *what, const char *body,
                   const double tp[3], double out[3]) {
   pt_record *r = &c->pts[c->num_pts < PT_MAX ? c->num_pts++ : PT_MAX - 1];
@@ -547,7 +654,7 @@ static void place(pctx *c, const char *owner, const char *what, const char *body
                        "near it",
                        what[0] == 'l' ? "landmark" : "muscle or ligament", owner, what, dp, body,
                        c->def->max_move_mm, r->warped_mm[0], r->warped_mm[1], r->warped_mm[2]);
-    } else if (r->other_mm >= 0 && r->other_mm < dp) {
+    } else if (r->other_mm >= 0 && r->other_mm < dp && dp > tol) {
       r->status = PT_REFUSED_OTHER;
       jaw_warnings_add(c->warn,
                        "%s '%s': %s is nearer another bone (%.2f mm) than its own '%s' "
@@ -700,18 +807,23 @@ static jaw_status rescale(pctx *c, jaw_error *err) {
   const jaw_model_mesh *tmm = &c->tm->meshes[ti];
   jaw_mass_props pp, tp;
   jaw_error e2;
-  if (mm->report.closed && tmm->report.closed &&
-      jaw_mesh_mass_properties(mm->mesh, 1e-6, &pp, &e2) == JAW_STATUS_OK &&
-      jaw_mesh_mass_properties(tmm->mesh, 1e-6, &tp, &e2) == JAW_STATUS_OK && tp.volume_mm3 > 0 &&
-      pp.volume_mm3 > 0) {
-    c->mass_kg = c->identity ? t_mass : t_mass * pp.volume_mm3 / tp.volume_mm3;
+  double s = c->S.s, by_size = t_mass * s * s * s, by_volume = 0;
+  int closed = mm->report.closed && tmm->report.closed &&
+               jaw_mesh_mass_properties(mm->mesh, 1e-6, &pp, &e2) == JAW_STATUS_OK &&
+               jaw_mesh_mass_properties(tmm->mesh, 1e-6, &tp, &e2) == JAW_STATUS_OK &&
+               tp.volume_mm3 > 0 && pp.volume_mm3 > 0;
+  if (closed) by_volume = c->identity ? t_mass : t_mass * pp.volume_mm3 / tp.volume_mm3;
+  /* a closed mesh far from the size's volume is a part of the bone (a collision proxy of
+   * the condyles and teeth, a cut-out), not the bone */
+  int plausible = closed && by_volume >= 0.5 * by_size && by_volume <= 2.0 * by_size;
+  if (plausible) {
+    c->mass_kg = by_volume;
     c->sum->mass_from_volume = 1;
     bd->has_inertia = 0;
     snprintf(bd->mass_mesh, JAW_NAME_LEN, "mandible");
     bd->mass_kg = c->mass_kg;
   } else {
-    double s = c->S.s;
-    c->mass_kg = t_mass * s * s * s;
+    c->mass_kg = by_size;
     const jaw_body_frame *f = &c->tm->frame;
     /* the template's inertia tensor in model axes, its diagonal scaled by s^5 */
     for (int a = 0; a < 3; ++a) {
@@ -721,23 +833,200 @@ static jaw_status rescale(pctx *c, jaw_error *err) {
       c->inertia_diag[a] = acc * pow(s, 5);
     }
     warp(c, f->com_mm, c->com_mm);
+    c->com_mm[2] -= c->mandible_drop_mm;
     bd->has_inertia = 1;
     bd->mass_mesh[0] = 0;
     bd->mass_kg = c->mass_kg;
     memcpy(bd->com_mm, c->com_mm, sizeof(bd->com_mm));
     memcpy(bd->inertia_kg_mm2, c->inertia_diag, sizeof(bd->inertia_kg_mm2));
-    jaw_warnings_add(c->warn,
-                     "%s: the mandible mesh is open: its mass (%.4f kg) and inertia are the "
-                     "template's scaled by the similarity (x%.4f); close the mesh for mass "
-                     "properties of its own",
-                     c->def->mandible, c->mass_kg, s);
+    if (closed)
+      jaw_warnings_add(c->warn,
+                       "%s: the mandible mesh's volume gives %.4f kg, far from the %.4f kg of "
+                       "its size (is it a part of the bone?): mass and inertia are the "
+                       "template's scaled by the similarity (x%.4f)",
+                       c->def->mandible, by_volume, by_size, s);
+    else
+      jaw_warnings_add(c->warn,
+                       "%s: the mandible mesh is open: its mass (%.4f kg) and inertia are the "
+                       "template's scaled by the similarity (x%.4f); close the mesh for mass "
+                       "properties of its own",
+                       c->def->mandible, c->mass_kg, s);
   }
   c->sum->mass_kg = c->mass_kg;
   (void)err;
   return JAW_STATUS_OK;
 }
 
-/* ---- 5. the report ---- */
+/* ---- 5. the rest pose's contact ---- */
+
+/* Clearance the resolution leaves at each pair, mm: the default anatomy's gaps. */
+#define TEETH_CLEARANCE_MM 0.02
+
+/* Move a mesh's placement by dz along the model frame's z. */
+static void lift_mesh(jaw_mesh_ref_def *r, double dz) {
+  if (!r->has_transform) {
+    static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    r->has_transform = 1;
+    memcpy(r->rotation, I, sizeof(I));
+    memset(r->translation_mm, 0, sizeof(r->translation_mm));
+    r->scale = 1.0;
+  }
+  r->translation_mm[2] += dz;
+}
+
+/* Move body b of def d by dz along the model frame's z: its meshes' placement and every
+ * point the def has on it. */
+static void shift_body(jaw_model_def *d, int b, double dz) {
+  jaw_body_def *bd = &d->bodies[b];
+  for (int k = 0; k < bd->num_meshes; ++k)
+    lift_mesh(&bd->meshes[k], dz);
+  const char *name = bd->name;
+  for (int m = 0; m < d->num_muscles; ++m) {
+    jaw_muscle_def *mu = &d->muscles[m];
+    jaw_curve_def *cv[2] = {&mu->origin, &mu->insertion};
+    for (int i = 0; i < 2; ++i)
+      if (strcmp(cv[i]->body, name) == 0)
+        for (int k = 0; k < cv[i]->num_points; ++k)
+          cv[i]->points_mm[k][2] += dz;
+    for (int k = 0; k < mu->num_via; ++k)
+      if (strcmp(mu->via[k].body, name) == 0) mu->via[k].point_mm[2] += dz;
+  }
+  for (int l = 0; l < d->num_ligaments; ++l) {
+    jaw_ligament_def *lg = &d->ligaments[l];
+    jaw_via_point_def *pt[2] = {&lg->origin, &lg->insertion};
+    for (int i = 0; i < 2; ++i)
+      if (strcmp(pt[i]->body, name) == 0) pt[i]->point_mm[2] += dz;
+    for (int k = 0; k < lg->num_via; ++k)
+      if (strcmp(lg->via[k].body, name) == 0) lg->via[k].point_mm[2] += dz;
+  }
+  for (int i = 0; i < d->num_landmarks; ++i)
+    if (strcmp(d->landmarks[i].body, name) == 0) d->landmarks[i].point_mm[2] += dz;
+}
+
+/* Is pair p clear (no penetration, at least `need` mm apart) with the mandible `drop` mm
+ * down? -1 when the query fails. */
+static int pair_clear(jaw_query *q, int p, double drop, double need, jaw_query_pair *out) {
+  jaw_pose pose = jaw_pose_identity();
+  pose.t_mm[2] = -drop;
+  jaw_error e;
+  if (jaw_query_pose(q, &pose, &e) != JAW_STATUS_OK) return -1;
+  jaw_query_pair pairs[JAW_MAX_CONTACTS];
+  int n = jaw_query_get_pairs(q, pairs, JAW_MAX_CONTACTS);
+  if (p >= n) return -1;
+  if (out) *out = pairs[p];
+  return !pairs[p].penetrating && pairs[p].min_gap_mm >= need;
+}
+
+/* The rest pose's interpenetration, found with the pose query and, unless the def keeps it,
+ * resolved: a generated fossa is raised off its condyle, and the mandible moved down (along
+ * the opening direction, -z) until the teeth and given fossae are clear. geo (the def with
+ * the staged fossae) and the patient's def are both changed. */
+static jaw_status check_overlap(pctx *c, jaw_model_def *geo, const double inertia[3],
+                                jaw_error *err) {
+  const jaw_body_frame *tf = &c->tm->frame;
+  jaw_model *full = NULL;
+  jaw_status st = compile_model(geo, 1, c->t_dyn, inertia, tf->mass_kg, tf->com_mm, &full, err);
+  if (st != JAW_STATUS_OK) return st;
+  jaw_query *q = NULL;
+  jaw_query_def qd = jaw_query_def_default();
+  st = jaw_query_create(full, &qd, &q, err);
+  if (st != JAW_STATUS_OK) {
+    jaw_model_destroy(full);
+    return st;
+  }
+  int n = geo->num_contacts;
+  c->num_pairs_checked = n;
+  double reach = fmin(jaw_query_get_reach_mm(q), 5.0 * c->S.s);
+  double drop_m = 0; /* the mandible's move: the largest need of a pair that is not ours */
+  for (int p = 0; p < n && st == JAW_STATUS_OK; ++p) {
+    const jaw_contact_def *cd = &geo->contacts[p];
+    snprintf(c->pair_name[p], JAW_NAME_LEN, "%s", cd->name);
+    int side = cd->kind == JAW_CONTACT_KIND_TMJ_LEFT    ? 0
+               : cd->kind == JAW_CONTACT_KIND_TMJ_RIGHT ? 1
+                                                        : -1;
+    int ours = side >= 0 && c->sum->fossa_generated[side];
+    double need = ours ? FOSSA_CLEARANCE_MM : TEETH_CLEARANCE_MM;
+    jaw_query_pair r;
+    int ok = pair_clear(q, p, 0, need, &r);
+    if (ok < 0) {
+      st = fail(err, JAW_STATUS_ERR_INTERNAL, NULL, cd->name, "pose query of pair '%s' failed",
+                cd->name);
+      break;
+    }
+    c->pair_gap0[p] = r.min_gap_mm;
+    c->pair_pen0[p] = r.max_penetration_mm;
+    memcpy(c->pair_at0[p], r.point_mandible_mm, sizeof(c->pair_at0[p]));
+    c->pair_need[p] = 0;
+    if (ok || c->def->keep_overlap) continue;
+    /* the smallest downward move that clears it, by bisection to 0.001 mm */
+    double lo = 0, hi = reach;
+    if (pair_clear(q, p, hi, need, NULL) != 1) {
+      jaw_warnings_add(c->warn,
+                       "contact '%s': the rest pose interpenetrates (%.3f mm at (%.2f, %.2f, "
+                       "%.2f) mm) and moving the mandible %.1f mm down does not clear it: left "
+                       "as it is; check the meshes",
+                       cd->name, r.max_penetration_mm, r.point_mandible_mm[0],
+                       r.point_mandible_mm[1], r.point_mandible_mm[2], hi);
+      continue;
+    }
+    while (hi - lo > 1e-3) {
+      double mid = 0.5 * (lo + hi);
+      if (pair_clear(q, p, mid, need, NULL) == 1)
+        hi = mid;
+      else
+        lo = mid;
+    }
+    c->pair_need[p] = hi;
+    if (!ours) drop_m = fmax(drop_m, hi);
+  }
+  jaw_query_destroy(q);
+  jaw_model_destroy(full);
+  if (st != JAW_STATUS_OK) return st;
+  for (int p = 0; p < n; ++p) {
+    const jaw_contact_def *cd = &geo->contacts[p];
+    if (c->pair_pen0[p] > 0 || c->pair_need[p] > 0)
+      jaw_warnings_add(c->warn,
+                       "contact '%s': at rest the surfaces %s (%.3f mm deep) at (%.2f, %.2f, "
+                       "%.2f) mm%s",
+                       cd->name, c->pair_pen0[p] > 0 ? "interpenetrate" : "touch or cross",
+                       c->pair_pen0[p], c->pair_at0[p][0], c->pair_at0[p][1], c->pair_at0[p][2],
+                       c->def->keep_overlap ? " (kept: the def asks to keep it)" : "");
+  }
+  for (int p = 0; p < n; ++p)
+    if (c->pair_pen0[p] > c->sum->max_penetration_mm) {
+      c->sum->max_penetration_mm = c->pair_pen0[p];
+      snprintf(c->sum->max_penetration_pair, JAW_NAME_LEN, "%s", c->pair_name[p]);
+    }
+  if (c->def->keep_overlap) return JAW_STATUS_OK;
+  c->mandible_drop_mm = drop_m;
+  c->sum->mandible_moved_mm = drop_m;
+  if (drop_m > 0) {
+    shift_body(geo, c->t_dyn, -drop_m);
+    shift_body(c->pdef, c->t_dyn, -drop_m);
+    jaw_warnings_add(c->warn,
+                     "the mandible is moved %.3f mm down (-z) out of the rest pose's "
+                     "interpenetration (registration.json lists the pairs)",
+                     drop_m);
+  }
+  for (int p = 0; p < n; ++p) {
+    const jaw_contact_def *cd = &geo->contacts[p];
+    int side = cd->kind == JAW_CONTACT_KIND_TMJ_LEFT    ? 0
+               : cd->kind == JAW_CONTACT_KIND_TMJ_RIGHT ? 1
+                                                        : -1;
+    if (side < 0 || !c->sum->fossa_generated[side] || c->pair_need[p] <= drop_m) continue;
+    double raise = c->pair_need[p] - drop_m;
+    c->fossa_raise_mm[side] = raise;
+    c->sum->fossa_raised_mm[side] = raise;
+    const char *mesh = role_names[ROLE_FOSSA_L + side];
+    jaw_model_def *ds[2] = {geo, c->pdef};
+    for (int i = 0; i < 2; ++i) {
+      lift_mesh(mesh_at(ds[i], def_mesh(ds[i], mesh)), raise);
+    }
+  }
+  return JAW_STATUS_OK;
+}
+
+/* ---- 6. the report ---- */
 
 static void json_vec(jaw_json *j, const char *key, const double *v, int n) {
   jaw_json_array_open(j, key);
@@ -752,6 +1041,7 @@ static jaw_status write_report(pctx *c, const char *path, jaw_error *err) {
   if (st != JAW_STATUS_OK) return st;
   jaw_json j;
   jaw_json_begin(&j, af.f);
+  jaw_json_object_open(&j, NULL);
   jaw_json_string(&j, "template", c->def->template_model);
   jaw_json_string(&j, "landmark_file", c->def->landmarks);
   jaw_json_string(&j, "model_frame",
@@ -830,9 +1120,39 @@ static jaw_status write_report(pctx *c, const char *path, jaw_error *err) {
   }
   jaw_json_array_close(&j);
   jaw_json_object_open(&j, "tmj");
-  jaw_json_string(&j, "left", c->sum->fossa_generated[0] ? "template fossa, warped" : "given mesh");
-  jaw_json_string(&j, "right",
-                  c->sum->fossa_generated[1] ? "template fossa, warped" : "given mesh");
+  for (int s = 0; s < 2; ++s) {
+    jaw_json_object_open(&j, s ? "right" : "left");
+    jaw_json_string(&j, "fossa",
+                    c->sum->fossae_from_skull ? "the skull's underside around the condyle, made "
+                                                "a solid (fossa_left.ply, fossa_right.ply)"
+                    : !c->sum->fossa_generated[s] ? "given mesh"
+                    : c->fossa_from_landmarks[s]
+                        ? "generated: the condyle swept along a path through the "
+                          "eminence and fossa roof landmarks"
+                        : "generated: the condyle swept along the default path (slope "
+                          "group CG)");
+    if (c->sum->fossa_generated[s]) jaw_json_number(&j, "slope_deg", c->fossa_slope_deg[s]);
+    jaw_json_object_close(&j);
+  }
+  jaw_json_object_close(&j);
+  jaw_json_object_open(&j, "rest_contact");
+  jaw_json_string(&j, "method",
+                  "pose query at the rest pose; an interpenetrating pair cleared by the smallest "
+                  "downward move of the mandible (0.001 mm bisection), a generated fossa raised "
+                  "instead");
+  jaw_json_number(&j, "mandible_moved_down_mm", c->mandible_drop_mm);
+  json_vec(&j, "fossae_raised_mm", c->fossa_raise_mm, 2);
+  jaw_json_array_open(&j, "pairs");
+  for (int p = 0; p < c->num_pairs_checked; ++p) {
+    jaw_json_object_open(&j, NULL);
+    jaw_json_string(&j, "name", c->pair_name[p]);
+    jaw_json_number(&j, "min_gap_mm", c->pair_gap0[p]);
+    jaw_json_number(&j, "max_penetration_mm", c->pair_pen0[p]);
+    json_vec(&j, "at_mm", c->pair_at0[p], 3);
+    jaw_json_number(&j, "clearing_move_mm", c->pair_need[p]);
+    jaw_json_object_close(&j);
+  }
+  jaw_json_array_close(&j);
   jaw_json_object_close(&j);
   jaw_json_object_open(&j, "mass");
   jaw_json_number(&j, "mass_kg", c->mass_kg);
@@ -844,6 +1164,7 @@ static jaw_status write_report(pctx *c, const char *path, jaw_error *err) {
   for (int w = 0; c->warn && w < c->warn->count; ++w)
     jaw_json_string(&j, NULL, c->warn->msg[w]);
   jaw_json_array_close(&j);
+  jaw_json_object_close(&j);
   jaw_json_end(&j);
   return jaw_atomic_commit(&af, err);
 }
@@ -866,6 +1187,9 @@ static jaw_status check_def(const jaw_patient_def *d, jaw_error *err) {
   if (!(d->max_move_mm > 0 && d->max_move_mm <= 1e3))
     return fail(err, JAW_STATUS_ERR_INVALID, NULL, "max_move_mm",
                 "max_move_mm must be in (0, 1000] mm, got %g", d->max_move_mm);
+  if (d->fossae_from_skull && (d->fossa_left[0] || d->fossa_right[0]))
+    return fail(err, JAW_STATUS_ERR_INVALID, NULL, "fossae_from_skull",
+                "fossae from the skull and fossa meshes exclude each other");
   if ((d->fossa_left[0] != 0) != (d->fossa_right[0] != 0))
     return fail(err, JAW_STATUS_ERR_INVALID, NULL, d->fossa_left[0] ? "fossa_right" : "fossa_left",
                 "give both fossa meshes or neither");
@@ -948,13 +1272,20 @@ jaw_status jaw_patient_build(const jaw_patient_def *def, const char *dir,
   if (st == JAW_STATUS_OK) st = jaw_model_def_create(&geo, err);
   if (st == JAW_STATUS_OK) {
     *geo = *c->pdef;
+    jaw_mesh *mand = NULL;
+    if (summary->fossa_generated[0] || summary->fossa_generated[1])
+      st = load_mandible(c, &mand, err);
+    else if (summary->fossae_from_skull)
+      st = load_placed(c, def->skull, &mand, err);
     for (int s = 0; s < 2 && st == JAW_STATUS_OK; ++s) {
-      if (!summary->fossa_generated[s]) continue;
+      if (!summary->fossa_generated[s] && !summary->fossae_from_skull) continue;
       int code = def_mesh(geo, role_names[ROLE_FOSSA_L + s]);
       snprintf(c->stage_fossa[s], PATH_MAX, "%s/%s.ply", rd.stage, role_names[ROLE_FOSSA_L + s]);
-      st = warp_fossa(c, ROLE_FOSSA_L + s, c->stage_fossa[s], err);
+      st = summary->fossae_from_skull ? skull_fossa(c, s, mand, c->stage_fossa[s], err)
+                                      : make_fossa(c, s, mand, c->stage_fossa[s], err);
       snprintf(mesh_at(geo, code)->path, JAW_PATH_LEN, "%s", c->stage_fossa[s]);
     }
+    jaw_mesh_destroy(mand);
   }
   /* the patient's geometry with the warped points, for the projections */
   const jaw_body_frame *tf = c->tm ? &c->tm->frame : NULL;
@@ -975,11 +1306,17 @@ jaw_status jaw_patient_build(const jaw_patient_def *def, const char *dir,
   }
   if (st == JAW_STATUS_OK) {
     place_points(c);
-    /* again with the placed points, for their rest lengths */
     for (int m = 0; m < geo->num_muscles; ++m)
       geo->muscles[m] = c->pdef->muscles[m];
     for (int l = 0; l < geo->num_ligaments; ++l)
       geo->ligaments[l] = c->pdef->ligaments[l];
+    for (int i = 0; i < geo->num_landmarks; ++i)
+      geo->landmarks[i] = c->pdef->landmarks[i];
+    geo->num_landmarks = c->pdef->num_landmarks;
+    st = check_overlap(c, geo, tI, err);
+  }
+  if (st == JAW_STATUS_OK) {
+    /* again with the placed points, for their rest lengths */
     jaw_model_destroy(c->pm);
     c->pm = NULL;
     st = compile_geometry(geo, c->t_dyn, tI, tf->mass_kg, tf->com_mm, &c->pm, err);

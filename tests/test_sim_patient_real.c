@@ -1,0 +1,199 @@
+/* jawsim patient on real CT-derived meshes (../shared/real/, skipped with a message when it
+ * is absent), with the landmark files of tests/data/patient/ (README there): each model
+ * builds, the rest pose's interpenetration of exosim-jaw1 is found and resolved, and the
+ * open_close, chew and clench programs run with little penetration, per-tooth forces in the
+ * clench and the mandible's forces in balance. */
+#define _XOPEN_SOURCE 700
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "jawsim/jawsim.h"
+#include "model_util.h"
+#include "patient_util.h"
+
+static char g_dir[64];
+
+static int setup(void **state) {
+  (void)state;
+  snprintf(g_dir, sizeof(g_dir), "/tmp/jaw_patient_real_XXXXXX");
+  return mkdtemp(g_dir) ? 0 : -1;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  rm_rf(g_dir);
+  return 0;
+}
+
+/* What a run of one program gave. */
+typedef struct outcome {
+  double opening_mm;     /* largest incisal displacement from rest */
+  double penetration_mm; /* deepest penetration of any step */
+  double balance;        /* at the end: the sum of the forces on the mandible less its mass
+                            times its acceleration, over the largest force */
+  double residual;       /* the same without the acceleration (the static balance) */
+  int regions_loaded;    /* regions carrying more than 5 N at the end */
+  double occlusal_N;     /* occlusal force at the end */
+} outcome;
+
+static outcome run(const char *path) {
+  outcome o = {0};
+  jaw_model *m = test_load_model(path);
+  jaw_sim_def sd = jaw_sim_def_default();
+  jaw_sim *sim = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_sim_create(m, &sd, &sim, &err), JAW_STATUS_OK);
+  jaw_sim_state s0, s, prev;
+  jaw_sim_get_state(sim, &s0);
+  prev = s0;
+  int steps = (int)lround(m->def.sim.duration_s / m->def.sim.step_s);
+  for (int i = 0; i < steps; ++i) {
+    jaw_status st = jaw_sim_step(sim, &err);
+    if (st != JAW_STATUS_OK) print_error("%s: %s\n", path, err.message);
+    assert_int_equal(st, JAW_STATUS_OK);
+    if (i > 0) prev = s;
+    jaw_sim_get_state(sim, &s);
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k)
+      d2 += pow(s.incisal_mm[k] - s0.incisal_mm[k], 2);
+    o.opening_mm = fmax(o.opening_mm, sqrt(d2));
+    o.penetration_mm = fmax(o.penetration_mm, s.max_penetration_mm);
+  }
+  double r = 0, rd = 0, dt = s.time_s - prev.time_s;
+  for (int k = 0; k < 3; ++k) {
+    /* kg x mm/s^2 = 1e-3 N */
+    double ma = m->frame.mass_kg * (s.com_velocity_mm_s[k] - prev.com_velocity_mm_s[k]) / dt * 1e-3;
+    r += s.force_residual_N[k] * s.force_residual_N[k];
+    rd += (s.force_residual_N[k] - ma) * (s.force_residual_N[k] - ma);
+  }
+  o.residual = s.largest_force_N > 0 ? sqrt(r) / s.largest_force_N : 0;
+  o.balance = s.largest_force_N > 0 ? sqrt(rd) / s.largest_force_N : 0;
+  for (int g = 0; g < s.num_regions; ++g)
+    if (hypot(hypot(s.region_force_N[g][0], s.region_force_N[g][1]), s.region_force_N[g][2]) > 5)
+      o.regions_loaded++;
+  const double *f = s.contact[JAW_CONTACT_KIND_OCCLUSION].force_N;
+  o.occlusal_N = hypot(hypot(f[0], f[1]), f[2]);
+  jaw_sim_destroy(sim);
+  jaw_model_destroy(m);
+  return o;
+}
+
+static int have_corpus(const char *name) {
+  char p[600];
+  snprintf(p, sizeof(p), "%s/real/%s", JAW_SHARED_DIR, name);
+  if (access(p, R_OK) == 0) return 1;
+  print_message("skipped: %s not found (the real corpora are optional)\n", p);
+  return 0;
+}
+
+/* Build in `out`, then run its three programs; the report's rest contact on the way. */
+static void build_and_run(const jaw_patient_def *d, const char *out, const char *what,
+                          jaw_patient_summary *s, outcome o[3]) {
+  jaw_warnings w;
+  assert_int_equal(patient_build(d, out, s, &w), JAW_STATUS_OK);
+  print_message("%s: scale %.4f, residual rms %.2f mm, %d placed on bone, %d refused, muscle "
+                "length ratio %.3f (%s) .. %.3f (%s), mass %.4f kg, rest penetration %.3f mm "
+                "(%s), mandible moved %.3f mm, fossae raised %.3f / %.3f mm, %d warnings\n",
+                what, s->scale, s->residual_rms_mm, s->points_projected, s->points_refused,
+                s->length_ratio_min, s->length_ratio_min_muscle, s->length_ratio_max,
+                s->length_ratio_max_muscle, s->mass_kg, s->max_penetration_mm,
+                s->max_penetration_pair, s->mandible_moved_mm, s->fossa_raised_mm[0],
+                s->fossa_raised_mm[1], w.count + w.dropped);
+  static const char *const progs[3] = {"open_close", "chew", "clench"};
+  for (int k = 0; k < 3; ++k) {
+    char p[600];
+    snprintf(p, sizeof(p), "%s/%s.yaml", out, progs[k]);
+    o[k] = run(p);
+    print_message("%s %s: opening %.2f mm, penetration %.3f mm, balance %.2g (static %.2g), "
+                  "%d regions loaded, occlusal %.1f N\n",
+                  what, progs[k], o[k].opening_mm, o[k].penetration_mm, o[k].balance, o[k].residual,
+                  o[k].regions_loaded, o[k].occlusal_N);
+    assert_true(o[k].penetration_mm <= 0.3);
+  }
+  /* the clench holds: per-tooth forces and the balance of the mandible */
+  assert_true(o[2].regions_loaded >= 2);
+  assert_true(o[2].occlusal_N > 50);
+  assert_true(o[2].balance < 0.02);
+}
+
+static void programs(jaw_patient_def *d) {
+  static const char *const progs[3] = {"open_close", "chew", "clench"};
+  d->num_programs = 3;
+  for (int k = 0; k < 3; ++k)
+    snprintf(d->programs[k], JAW_PATH_LEN, "%s/examples/%s.yaml", JAW_SOURCE_DIR, progs[k]);
+}
+
+/* exosim-jaw1: metres, its own frame (y up, z anterior), fossae in the skull mesh, the
+ * mandible 0.2 mm into the skull at rest. */
+static void test_exosim(void **state) {
+  (void)state;
+#ifdef JAW_TEST_SANITIZED
+  print_message("skipped under the sanitizers (the Release build runs it)\n");
+  return;
+#endif
+  if (!have_corpus("exosim-jaw1")) return;
+  jaw_patient_def d = jaw_patient_def_default();
+  src_path(d.template_model, sizeof(d.template_model), "examples/jaw_default.yaml");
+  snprintf(d.mandible, sizeof(d.mandible), "%s/real/exosim-jaw1/mandible_smooth_coll.obj",
+           JAW_SHARED_DIR);
+  snprintf(d.skull, sizeof(d.skull), "%s/real/exosim-jaw1/skull_smooth_coll.obj", JAW_SHARED_DIR);
+  snprintf(d.upper_teeth, sizeof(d.upper_teeth), "%s/real/exosim-jaw1/maxilla_coll.obj",
+           JAW_SHARED_DIR);
+  src_path(d.landmarks, sizeof(d.landmarks), "tests/data/patient/exosim_jaw1.csv");
+  d.unit = JAW_LENGTH_UNIT_M;
+  d.fossae_from_skull = 1;
+  programs(&d);
+  char out[200];
+  snprintf(out, sizeof(out), "%s/exosim", g_dir);
+  jaw_patient_summary s;
+  outcome o[3];
+  build_and_run(&d, out, "exosim-jaw1", &s, o);
+  /* the 0.2 mm of the corpus's README, at a joint, found and moved out of */
+  assert_true(s.max_penetration_mm > 0.1 && s.max_penetration_mm < 0.5);
+  assert_non_null(strstr(s.max_penetration_pair, "tmj"));
+  assert_true(s.mandible_moved_mm > 0.1 && s.mandible_moved_mm < 1.0);
+  assert_true(o[0].opening_mm >= 30 && o[0].opening_mm <= 60);
+}
+
+/* artisynth-dynjaw: mm, teeth part of the bones, an open and inverted maxilla, no fossae
+ * (generated). */
+static void test_artisynth(void **state) {
+  (void)state;
+#ifdef JAW_TEST_SANITIZED
+  print_message("skipped under the sanitizers (the Release build runs it)\n");
+  return;
+#endif
+  if (!have_corpus("artisynth-dynjaw")) return;
+  jaw_patient_def d = jaw_patient_def_default();
+  src_path(d.template_model, sizeof(d.template_model), "examples/jaw_default.yaml");
+  snprintf(d.mandible, sizeof(d.mandible), "%s/real/artisynth-dynjaw/jaw.obj", JAW_SHARED_DIR);
+  snprintf(d.skull, sizeof(d.skull), "%s/real/artisynth-dynjaw/maxilla.obj", JAW_SHARED_DIR);
+  src_path(d.landmarks, sizeof(d.landmarks), "tests/data/patient/artisynth_dynjaw.csv");
+  programs(&d);
+  char out[200];
+  snprintf(out, sizeof(out), "%s/artisynth", g_dir);
+  jaw_patient_summary s;
+  outcome o[3];
+  build_and_run(&d, out, "artisynth-dynjaw", &s, o);
+  assert_true(s.fossa_generated[0] && s.fossa_generated[1]);
+  /* this mandible's condyles sit 10 mm above its occlusal plane (the default anatomy's 40):
+   * it opens less than the 30 mm a typical jaw does (README, "Your own anatomy") */
+  assert_true(o[0].opening_mm >= 20 && o[0].opening_mm <= 60);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_exosim),
+      cmocka_unit_test(test_artisynth),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
