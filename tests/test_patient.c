@@ -233,13 +233,14 @@ static void test_similarity(void **state) {
   assert_true(fabs(s.scale - 1.1) < 1e-9);
   assert_true(s.rotation_deg < 1e-6);
   assert_true(s.residual_max_mm < 1e-6);
-  assert_int_equal(s.landmarks_estimated, 14);
+  /* the lower teeth's bite points: the tops of the teeth mesh's 16 pieces */
+  assert_int_equal(s.teeth_found, 16);
+  assert_int_equal(s.landmarks_estimated, 0);
   assert_int_equal(s.points_refused, 0);
   assert_true(!s.fossa_generated[0] && !s.fossa_generated[1]);
   for (int k = 0; k < w.count; ++k)
     print_message("warning: %s\n", w.msg[k]);
-  assert_int_equal(w.count, 1); /* the estimated teeth landmarks */
-  assert_non_null(strstr(w.msg[0], "estimated"));
+  assert_int_equal(w.count, 0);
   src_path(p, sizeof(p), "examples/jaw_default.yaml");
   jaw_model *t = load_geometry(p);
   snprintf(p, sizeof(p), "%s/model.yaml", out);
@@ -247,12 +248,19 @@ static void test_similarity(void **state) {
   double gap = fibre_gap(t, pm, 1.1);
   print_message("similarity: fibre ends within %.3g mm of 1.1 x the template's\n", gap);
   assert_true(gap <= 1e-6);
+  /* the registered landmarks within 1e-6 mm; the teeth's bite points are the teeth mesh's
+   * tops, which the template gives to 0.001 mm */
   for (int i = 0; i < t->def.num_landmarks; ++i) {
     int j = jaw_model_find_landmark(pm, t->def.landmarks[i].name);
     assert_true(j >= 0);
+    const jaw_anatomical_landmark *an = jaw_anatomical_landmark_find(t->def.landmarks[i].name);
+    int tooth = an && strcmp(an->body, "mandible") == 0 && !an->required &&
+                (strstr(an->name, "incisor") || strstr(an->name, "canine") ||
+                 strstr(an->name, "premolar") || strstr(an->name, "second_molar") ||
+                 strstr(an->name, "third_molar"));
     for (int k = 0; k < 3; ++k)
       assert_true(fabs(pm->def.landmarks[j].point_mm[k] - 1.1 * t->def.landmarks[i].point_mm[k]) <
-                  1e-6);
+                  (tooth ? 1.1e-3 : 1e-6));
   }
   for (int m = 0; m < t->def.num_muscles; ++m) {
     const jaw_hill_params *a = &t->def.muscles[m].hill, *b = &pm->def.muscles[m].hill;

@@ -88,6 +88,9 @@ typedef struct jaw_patient_summary {
   int fossa_from_landmarks[2]; /* 1: that path runs through the eminence and roof landmarks */
   double fossa_slope_deg[2];   /* the path's articular tubercle slope, degrees */
   int num_programs_written;
+  /* lower teeth found as connected components of the teeth mesh (one each; 0: the teeth
+   * regions come from the template's bite points, warped) */
+  int teeth_found;
   double mandible_moved_mm;  /* moved down (-z) out of the rest pose's interpenetration, mm */
   double fossa_raised_mm[2]; /* generated fossae raised (+z) off the condyles, mm */
   double max_penetration_mm; /* the rest pose's deepest interpenetration before, mm */

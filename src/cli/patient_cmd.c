@@ -208,6 +208,10 @@ int jaw_cli_patient(int argc, char **argv) {
     printf("  resolved by                     mandible %.3f mm down, fossae raised %.3f / %.3f "
            "mm\n",
            s.mandible_moved_mm, s.fossa_raised_mm[0], s.fossa_raised_mm[1]);
+  if (s.teeth_found)
+    printf("  lower teeth                     %d found in the teeth mesh (regions and bite "
+           "points from them)\n",
+           s.teeth_found);
   printf("  programs                        %d\n", s.num_programs_written);
   printf("  warnings                        %d\n", w.count + w.dropped);
   for (int k = 0; k < w.count; ++k)

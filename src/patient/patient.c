@@ -41,11 +41,12 @@ typedef enum pt_status {
   PT_PROJECTED,     /* warped, then projected onto its bone */
   PT_REFUSED_FAR,   /* projection longer than max_move_mm: left where the warp put it */
   PT_REFUSED_OTHER, /* nearer the other bone: left where the warp put it */
+  PT_TOOTH,         /* a bite point: the highest point of its tooth in the teeth mesh */
   PT_STATUS_COUNT
 } pt_status;
 
-static const char *const pt_status_names[] = {"given", "warped", "projected", "refused_far",
-                                              "refused_other_bone"};
+static const char *const pt_status_names[] = {
+    "given", "warped", "projected", "refused_far", "refused_other_bone", "tooth"};
 
 typedef struct pt_record {
   char owner[JAW_NAME_LEN]; /* muscle, ligament or landmark */
@@ -64,6 +65,10 @@ typedef struct pt_record {
 /* The warp's non-rigid part fades as exp(-(d / (WARP_FADE_MM x scale))^2) with the distance
  * d to the nearest landmark, mm. */
 #define WARP_FADE_MM 20.0
+
+/* At most this many teeth per side (FDI 1-8); components of fewer triangles are fragments. */
+#define MAX_TEETH_SIDE 8
+#define TOOTH_MIN_TRIANGLES 20
 
 /* A generated fossa's gap over the condyle (mm; the default anatomy's) and triangles. */
 #define FOSSA_CLEARANCE_MM 0.05
@@ -122,7 +127,13 @@ typedef struct pctx {
   double pair_gap0[JAW_MAX_CONTACTS], pair_pen0[JAW_MAX_CONTACTS], pair_at0[JAW_MAX_CONTACTS][3];
   double pair_need[JAW_MAX_CONTACTS]; /* downward move of the mandible that clears the pair */
   double mandible_drop_mm;            /* the mandible moved down (-z) by this, mm */
-  double fossa_raise_mm[2];           /* generated fossae raised (+z) by this, mm */
+  /* lower teeth from the connected components of a separate teeth mesh */
+  int num_teeth;
+  unsigned char teeth_landmark[JAW_MAX_LANDMARKS]; /* 1: the landmark is a found tooth's top */
+  int tooth_fdi[2 * MAX_TEETH_SIDE];
+  double tooth_top[2 * MAX_TEETH_SIDE][3], tooth_centroid[2 * MAX_TEETH_SIDE][3];
+  int tooth_triangles[2 * MAX_TEETH_SIDE];
+  double fossa_raise_mm[2]; /* generated fossae raised (+z) by this, mm */
 } pctx;
 
 static jaw_status fail(jaw_error *err, jaw_status st, const char *file, const char *key,
@@ -679,6 +690,171 @@ static void place(pctx *c, const char *owner, const char *what, const char *body
   memcpy(out, r->final_mm, 3 * sizeof(double));
 }
 
+/* Union-find root with path halving. */
+static int uf_root(int *parent, int v) {
+  while (parent[v] != v) {
+    parent[v] = parent[parent[v]];
+    v = parent[v];
+  }
+  return v;
+}
+
+/* One connected component of the teeth mesh. */
+typedef struct tooth_comp {
+  int root, tris, n;
+  double sum[3], top[3];
+} tooth_comp;
+
+/* The lower teeth from a separate teeth mesh: one tooth per connected component (fragments of
+ * fewer than TOOTH_MIN_TRIANGLES triangles left out), its side from its centroid's y, its FDI
+ * number (3x left, 4x right) from its place in the arch (front to back, by centroid x), its
+ * bite point its highest vertex. Nothing is used when a side has more than 8 components (the
+ * mesh is not one piece per tooth) or the mesh is one piece. */
+static jaw_status find_teeth(pctx *c, jaw_error *err) {
+  c->num_teeth = 0;
+  if (!c->def->lower_teeth[0]) return JAW_STATUS_OK;
+  jaw_mesh *m = NULL;
+  jaw_status st = load_placed(c, c->def->lower_teeth, &m, err);
+  if (st != JAW_STATUS_OK) return st;
+  int nv = m->num_vertices;
+  int *parent = malloc(sizeof(int) * (size_t)(nv > 0 ? nv : 1));
+  int *ntri = calloc((size_t)(nv > 0 ? nv : 1), sizeof(int));
+  if (!parent || !ntri) {
+    free(parent);
+    free(ntri);
+    jaw_mesh_destroy(m);
+    return fail(err, JAW_STATUS_ERR_NOMEM, NULL, NULL, "out of memory");
+  }
+  for (int v = 0; v < nv; ++v)
+    parent[v] = v;
+  for (int t = 0; t < m->num_triangles; ++t) {
+    const int *T = &m->triangles[3 * t];
+    for (int k = 1; k < 3; ++k) {
+      int a = uf_root(parent, T[0]), b = uf_root(parent, T[k]);
+      if (a != b) parent[a < b ? b : a] = a < b ? a : b;
+    }
+  }
+  for (int t = 0; t < m->num_triangles; ++t)
+    ntri[uf_root(parent, m->triangles[3 * t])]++;
+  /* components in order of their smallest vertex index (their root): deterministic */
+  tooth_comp cs[4 * MAX_TEETH_SIDE];
+  int ncomp = 0, too_many = 0, fragments = 0;
+  for (int v = 0; v < nv; ++v) {
+    if (uf_root(parent, v) != v) continue;
+    if (ntri[v] < TOOTH_MIN_TRIANGLES) {
+      fragments += ntri[v] > 0;
+      continue;
+    }
+    if (ncomp == 4 * MAX_TEETH_SIDE) {
+      too_many = 1;
+      break;
+    }
+    tooth_comp *q = &cs[ncomp++];
+    memset(q, 0, sizeof(*q));
+    q->root = v;
+    q->tris = ntri[v];
+    q->top[2] = -INFINITY;
+  }
+  for (int v = 0; v < nv && !too_many; ++v) {
+    int r = uf_root(parent, v);
+    for (int i = 0; i < ncomp; ++i) {
+      if (cs[i].root != r) continue;
+      const double *p = &m->vertices[3 * v];
+      for (int k = 0; k < 3; ++k)
+        cs[i].sum[k] += p[k];
+      cs[i].n++;
+      if (p[2] > cs[i].top[2]) memcpy(cs[i].top, p, sizeof(cs[i].top));
+      break;
+    }
+  }
+  free(parent);
+  free(ntri);
+  jaw_mesh_destroy(m);
+  int side_n[2] = {0, 0};
+  int order[2][4 * MAX_TEETH_SIDE];
+  for (int i = 0; i < ncomp; ++i) {
+    int side = cs[i].sum[1] / cs[i].n > 0 ? 0 : 1; /* 0 left (y > 0), 1 right */
+    order[side][side_n[side]++] = i;
+  }
+  if (too_many || ncomp < 2 || side_n[0] > MAX_TEETH_SIDE || side_n[1] > MAX_TEETH_SIDE) {
+    if (ncomp >= 2)
+      jaw_warnings_add(c->warn,
+                       "%s: %d pieces (%d left, %d right): not one per tooth, so the teeth "
+                       "regions come from the bite points",
+                       c->def->lower_teeth, ncomp, side_n[0], side_n[1]);
+    return JAW_STATUS_OK;
+  }
+  for (int side = 0; side < 2; ++side) {
+    /* front to back: centroid x descending (insertion sort of at most 8) */
+    for (int a = 1; a < side_n[side]; ++a)
+      for (int b = a; b > 0; --b) {
+        const tooth_comp *p = &cs[order[side][b]], *q = &cs[order[side][b - 1]];
+        if (p->sum[0] / p->n <= q->sum[0] / q->n) break;
+        int t = order[side][b];
+        order[side][b] = order[side][b - 1];
+        order[side][b - 1] = t;
+      }
+    for (int k = 0; k < side_n[side]; ++k) {
+      const tooth_comp *q = &cs[order[side][k]];
+      int i = c->num_teeth++;
+      c->tooth_fdi[i] = (side ? 40 : 30) + k + 1;
+      c->tooth_triangles[i] = q->tris;
+      memcpy(c->tooth_top[i], q->top, sizeof(q->top));
+      for (int a = 0; a < 3; ++a)
+        c->tooth_centroid[i][a] = q->sum[a] / q->n;
+    }
+  }
+  c->sum->teeth_found = c->num_teeth;
+  if (fragments)
+    jaw_warnings_add(c->warn, "%s: %d fragments of fewer than %d triangles are no teeth",
+                     c->def->lower_teeth, fragments, TOOTH_MIN_TRIANGLES);
+  return JAW_STATUS_OK;
+}
+
+/* The template's region named by FDI number `fdi`, or -1. */
+static int region_of(const jaw_model_def *d, int fdi) {
+  char name[8];
+  snprintf(name, sizeof(name), "%d", fdi);
+  for (int r = 0; r < d->num_regions; ++r)
+    if (strcmp(d->regions[r].name, name) == 0) return r;
+  return -1;
+}
+
+/* Teeth found: the bite point of each tooth's region (unless the landmark file gives it) is
+ * the tooth's highest point; regions of teeth the mesh lacks go. */
+static void apply_teeth(pctx *c) {
+  if (c->num_teeth == 0) return;
+  jaw_model_def *d = c->pdef;
+  for (int i = 0; i < c->num_teeth; ++i) {
+    int r = region_of(d, c->tooth_fdi[i]);
+    if (r < 0) continue;
+    int l = def_landmark(d, d->regions[r].landmark);
+    if (l < 0 || landmark_of(&c->lms, d->landmarks[l].name)) continue;
+    memcpy(d->landmarks[l].point_mm, c->tooth_top[i], sizeof(d->landmarks[l].point_mm));
+    c->teeth_landmark[l] = 1;
+  }
+  char gone[128] = "";
+  size_t len = 0;
+  for (int r = 0; r < d->num_regions;) {
+    int fdi = atoi(d->regions[r].name), found = 0;
+    for (int i = 0; i < c->num_teeth; ++i)
+      found |= c->tooth_fdi[i] == fdi;
+    if (found || fdi < 31 || fdi > 48) {
+      ++r;
+      continue;
+    }
+    if (len + 8 < sizeof(gone))
+      len += (size_t)snprintf(gone + len, sizeof(gone) - len, "%s%s", len ? ", " : "",
+                              d->regions[r].name);
+    memmove(&d->regions[r], &d->regions[r + 1],
+            sizeof(d->regions[0]) * (size_t)(d->num_regions - r - 1));
+    d->num_regions--;
+  }
+  if (len)
+    jaw_warnings_add(c->warn, "%s: %d teeth found; no tooth for the regions %s, which are left out",
+                     c->def->lower_teeth, c->num_teeth, gone);
+}
+
 static void place_points(pctx *c) {
   jaw_model_def *d = c->pdef;
   const jaw_model_def *t = &c->tm->def; /* the template's points after its own snapping */
@@ -729,6 +905,19 @@ static void place_points(pctx *c) {
       r->other_mm = -1;
       r->status = PT_GIVEN;
       memcpy(l->point_mm, r->final_mm, sizeof(l->point_mm));
+      continue;
+    }
+    if (c->teeth_landmark[i]) { /* a tooth's highest point, from the teeth mesh */
+      pt_record *r = &c->pts[c->num_pts < PT_MAX ? c->num_pts++ : PT_MAX - 1];
+      memset(r, 0, sizeof(*r));
+      snprintf(r->owner, sizeof(r->owner), "%s", l->name);
+      snprintf(r->what, sizeof(r->what), "landmark");
+      snprintf(r->body, sizeof(r->body), "%s", l->body);
+      memcpy(r->template_mm, c->tdef->landmarks[i].point_mm, sizeof(r->template_mm));
+      memcpy(r->warped_mm, l->point_mm, sizeof(r->warped_mm));
+      memcpy(r->final_mm, l->point_mm, sizeof(r->final_mm));
+      r->other_mm = -1;
+      r->status = PT_TOOTH;
       continue;
     }
     double tp[3];
@@ -1135,6 +1324,16 @@ static jaw_status write_report(pctx *c, const char *path, jaw_error *err) {
     jaw_json_object_close(&j);
   }
   jaw_json_object_close(&j);
+  jaw_json_array_open(&j, "lower_teeth");
+  for (int i = 0; i < c->num_teeth; ++i) {
+    jaw_json_object_open(&j, NULL);
+    jaw_json_int(&j, "fdi", c->tooth_fdi[i]);
+    jaw_json_int(&j, "triangles", c->tooth_triangles[i]);
+    json_vec(&j, "centroid_mm", c->tooth_centroid[i], 3);
+    json_vec(&j, "top_mm", c->tooth_top[i], 3);
+    jaw_json_object_close(&j);
+  }
+  jaw_json_array_close(&j);
   jaw_json_object_open(&j, "rest_contact");
   jaw_json_string(&j, "method",
                   "pose query at the rest pose; an interpenetrating pair cleared by the smallest "
@@ -1257,6 +1456,7 @@ jaw_status jaw_patient_build(const jaw_patient_def *def, const char *dir,
   if (st == JAW_STATUS_OK) st = read_landmarks(c, err);
   if (st == JAW_STATUS_OK) st = place_frame(c, err);
   if (st == JAW_STATUS_OK) st = fit_warp(c, err);
+  if (st == JAW_STATUS_OK) st = find_teeth(c, err);
   if (st == JAW_STATUS_OK) st = jaw_model_def_create(&c->pdef, err);
   if (st == JAW_STATUS_OK) {
     *c->pdef = *c->tdef;
@@ -1265,6 +1465,7 @@ jaw_status jaw_patient_build(const jaw_patient_def *def, const char *dir,
     c->pdef->num_channels = 0;
     c->pdef->base_dir[0] = c->pdef->source_file[0] = 0;
     st = build_bodies(c, err);
+    apply_teeth(c);
   }
   if (st == JAW_STATUS_OK) st = jaw_result_dir_begin(&rd, c->final_dir, err);
   /* generated fossae: written into the staging directory, named by their final place */
