@@ -1,6 +1,6 @@
 /* Tests of jaw_model_def_write: every example model written and read back gives the same
- * def, bit for bit; the written file names its meshes relative to itself; a def a model
- * file cannot state is refused. */
+ * def, bit for bit; the written file names its meshes relative to itself; crops and joints
+ * other than the default are written too. */
 #define _XOPEN_SOURCE 700
 #include <limits.h>
 #include <math.h>
@@ -173,18 +173,49 @@ static void test_crop(void **state) {
   jaw_model_def_destroy(b);
 }
 
-static void test_refuses_tmj(void **state) {
+/* Joints other than the default mesh contact are written and read back. */
+static void test_tmj_round_trip(void **state) {
   (void)state;
-  jaw_model_def *d = NULL;
-  assert_int_equal(jaw_model_def_create(&d, NULL), JAW_STATUS_OK);
-  d->tmj[0].mode = JAW_TMJ_MODE_ANALYTIC;
+  char p[512];
+  snprintf(p, sizeof(p), "%s/examples/open_close.yaml", JAW_SOURCE_DIR);
+  jaw_model_def *a = test_load_def(p);
+  jaw_tmj_def *l = &a->tmj[0], *r = &a->tmj[1];
+  l->mode = JAW_TMJ_MODE_ANALYTIC;
+  l->path.name[0] = 0; /* a plain piecewise path */
+  l->path.alpha_deg = 27.7;
+  l->path.x_ats_mm = 9.25;
+  l->path.length_mm = 18;
+  l->medial_wall = 1;
+  l->medial_clearance_mm = 0.4;
+  r->mode = JAW_TMJ_MODE_ANALYTIC;
+  jaw_error err;
+  assert_int_equal(jaw_condylar_path_preset("slope_group", "RG", &r->path, &err), JAW_STATUS_OK);
+  r->path.posterior = JAW_PATH_POSTERIOR_EXTEND;
+  r->law = JAW_TMJ_LAW_EXPONENTIAL;
+  r->force_N = 800;
   char out[400];
   snprintf(out, sizeof(out), "%s/tmj.yaml", g_dir);
-  jaw_error err;
-  assert_int_equal(jaw_model_def_write(d, out, &err), JAW_STATUS_ERR_INVALID);
-  assert_non_null(strstr(err.message, "tmj"));
-  assert_int_equal(access(out, F_OK), -1);
-  jaw_model_def_destroy(d);
+  assert_int_equal(jaw_model_def_write(a, out, &err), JAW_STATUS_OK);
+  jaw_model_def *b = test_load_def(out);
+  for (int s = 0; s < 2; ++s) {
+    const jaw_tmj_def *x = &a->tmj[s], *y = &b->tmj[s];
+    assert_int_equal(x->mode, y->mode);
+    assert_int_equal(x->path.kind, y->path.kind);
+    assert_string_equal(x->path.name, y->path.name);
+    assert_true(x->path.alpha_deg == y->path.alpha_deg && x->path.x_ats_mm == y->path.x_ats_mm &&
+                x->path.x_atc_mm == y->path.x_atc_mm && x->path.x_pp_mm == y->path.x_pp_mm &&
+                x->path.length_mm == y->path.length_mm);
+    assert_int_equal(x->path.posterior, y->path.posterior);
+    assert_int_equal(x->medial_wall, y->medial_wall);
+    assert_true(x->medial_clearance_mm == y->medial_clearance_mm && x->margin_mm == y->margin_mm &&
+                x->area_mm2 == y->area_mm2 && x->force_N == y->force_N &&
+                x->at_depth_mm == y->at_depth_mm && x->shape == y->shape);
+    assert_int_equal(x->law, y->law);
+    assert_int_equal(x->fossa, y->fossa);
+    assert_int_equal(x->fossa_triangles, y->fossa_triangles);
+  }
+  jaw_model_def_destroy(a);
+  jaw_model_def_destroy(b);
 }
 
 int main(void) {
@@ -192,7 +223,7 @@ int main(void) {
       cmocka_unit_test(test_examples_round_trip),
       cmocka_unit_test(test_relative_paths),
       cmocka_unit_test(test_crop),
-      cmocka_unit_test(test_refuses_tmj),
+      cmocka_unit_test(test_tmj_round_trip),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -164,8 +164,8 @@ static void test_exosim(void **state) {
   assert_true(o[0].opening_mm >= 30 && o[0].opening_mm <= 60);
 }
 
-/* artisynth-dynjaw: mm, teeth part of the bones, an open and inverted maxilla, no fossae
- * (generated). */
+/* artisynth-dynjaw: mm, teeth part of the bones, an open and inverted maxilla, a mandible
+ * without its condylar processes. */
 static void test_artisynth(void **state) {
   (void)state;
 #ifdef JAW_TEST_SANITIZED
@@ -184,10 +184,11 @@ static void test_artisynth(void **state) {
   jaw_patient_summary s;
   outcome o[3];
   build_and_run(&d, out, "artisynth-dynjaw", &s, o);
-  assert_true(s.fossa_generated[0] && s.fossa_generated[1]);
-  /* this mandible's condyles sit 10 mm above its occlusal plane (the default anatomy's 40):
-   * it opens less than the 30 mm a typical jaw does (README, "Your own anatomy") */
-  assert_true(o[0].opening_mm >= 20 && o[0].opening_mm <= 60);
+  /* jaw.obj ends below the condyles: both joints are the analytic path constraint, through
+   * the eminence and fossa roof landmarks picked on maxilla.obj */
+  assert_true(s.tmj_analytic[0] && s.tmj_analytic[1]);
+  assert_true(s.fossa_from_landmarks[0] && s.fossa_from_landmarks[1]);
+  assert_true(o[0].opening_mm >= 30 && o[0].opening_mm <= 60);
 }
 
 int main(void) {

@@ -680,9 +680,8 @@ jaw_status jaw_model_def_load(const char *path, jaw_model_def *def, jaw_warnings
  * digits that read back to the same double (lengths mm, as in the def), every file the def
  * names (meshes, CSV and EMG inputs) relative to the written file's directory when it
  * exists, else absolute. A compiled model's def (strength already applied) is written
- * without its `strength`. JAW_STATUS_ERR_INVALID for a def a model file cannot state (a
- * `tmj` section other than the default mesh contact), JAW_STATUS_ERR_IO naming the file
- * when it cannot be written. */
+ * without its `strength`. JAW_STATUS_ERR_INVALID for NULL arguments, JAW_STATUS_ERR_IO
+ * naming the file when it cannot be written. */
 jaw_status jaw_model_def_write(const jaw_model_def *def, const char *path, jaw_error *err);
 
 /* ---- the compiled model ---- */

@@ -86,7 +86,8 @@ typedef struct jaw_patient_summary {
   int fossa_generated[2];
   int fossae_from_skull;       /* 1: the fossae are the skull's underside around each condyle */
   int fossa_from_landmarks[2]; /* 1: that path runs through the eminence and roof landmarks */
-  double fossa_slope_deg[2];   /* the path's articular tubercle slope, degrees */
+  int tmj_analytic[2];       /* 1: no condylar head on the mandible mesh: the analytic constraint */
+  double fossa_slope_deg[2]; /* the path's articular tubercle slope, degrees */
   int num_programs_written;
   /* lower teeth found as connected components of the teeth mesh (one each; 0: the teeth
    * regions come from the template's bite points, warped) */

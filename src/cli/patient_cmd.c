@@ -189,6 +189,14 @@ int jaw_cli_patient(int argc, char **argv) {
          s.length_ratio_min_muscle, s.length_ratio_max, s.length_ratio_max_muscle);
   printf("  mandible mass                   %.4f kg (%s)\n", s.mass_kg,
          s.mass_from_volume ? "from its volume" : "estimated from its size");
+  if (s.tmj_analytic[0] || s.tmj_analytic[1])
+    printf("  joints                          %s: the analytic path constraint (%.1f / %.1f deg, "
+           "%s)\n",
+           s.tmj_analytic[0] && s.tmj_analytic[1] ? "both"
+           : s.tmj_analytic[0]                    ? "left"
+                                                  : "right",
+           s.fossa_slope_deg[0], s.fossa_slope_deg[1],
+           s.fossa_from_landmarks[0] ? "through the eminence landmarks" : "slope group CG");
   if (s.fossa_generated[0])
     printf("  fossae                          generated: each condyle swept along a %.1f / "
            "%.1f deg path (%s)\n",
@@ -197,7 +205,7 @@ int jaw_cli_patient(int argc, char **argv) {
   else if (s.fossae_from_skull)
     printf("  fossae                          the skull's underside around each condyle, made "
            "solids\n");
-  else
+  else if (!s.tmj_analytic[0] || !s.tmj_analytic[1])
     printf("  fossae                          given\n");
   if (s.max_penetration_mm > 0)
     printf("  rest pose interpenetration      %.3f mm (%s): %s\n", s.max_penetration_mm,

@@ -523,13 +523,86 @@ static void write_loads(wctx *w, const jaw_model_def *d) {
   }
 }
 
-/* What a model file cannot say of this def, or NULL. */
-static const char *unwritable(const jaw_model_def *d) {
+static const char *const tmj_modes[] = {"mesh", "analytic"};
+static const char *const tmj_fossae[] = {"file", "generate"};
+static const char *const tmj_laws[] = {"rigid", "exponential"};
+static const char *const posteriors[] = {"mirror", "extend"};
+
+/* A condylar path as the `path` mapping that reads back into it. */
+static void put_path_def(wctx *w, const jaw_condylar_path_def *p) {
+  put(w, "{kind: ");
+  switch (p->kind) {
+  case JAW_CONDYLAR_PATH_KIND_LINE:
+    put(w, "line, ");
+    if (p->name[0]) put(w, "name: "), put_str(w, p->name), put(w, ", ");
+    put(w, "angle_deg: "), put_num(w, p->angle_deg);
+    break;
+  case JAW_CONDYLAR_PATH_KIND_CUBIC:
+    put(w, "cubic, a: "), put_num(w, p->a);
+    put(w, ", b: "), put_num(w, p->b);
+    put(w, ", c: "), put_num(w, p->c);
+    put(w, ", d: "), put_num(w, p->d);
+    break;
+  default: /* PIECEWISE (a slope group when it has the preset's name), PHANTOM */
+    if (p->kind == JAW_CONDYLAR_PATH_KIND_PHANTOM)
+      put(w, "phantom, name: "), put_str(w, p->name);
+    else if (p->name[0])
+      put(w, "slope_group, name: "), put_str(w, p->name);
+    else
+      put(w, "piecewise");
+    put(w, ", alpha_deg: "), put_num(w, p->alpha_deg);
+    put(w, ", x_ats_mm: "), put_num(w, p->x_ats_mm);
+    put(w, ", x_atc_mm: "), put_num(w, p->x_atc_mm);
+    put(w, ", x_pp_mm: "), put_num(w, p->x_pp_mm);
+    break;
+  }
+  if (p->length_mm > 0) put(w, ", length_mm: "), put_num(w, p->length_mm);
+  if (p->kind != JAW_CONDYLAR_PATH_KIND_PHANTOM)
+    put(w, ", posterior: %s", posteriors[p->posterior]);
+  put(w, "}");
+}
+
+/* One joint's keys (all of them: `left` and `right` are written whole). */
+static void put_tmj(wctx *w, const char *side, const jaw_tmj_def *t) {
+  put(w, "  %s: {mode: %s, path: ", side, tmj_modes[t->mode]);
+  put_path_def(w, &t->path);
+  put(w, ",\n    fossa: %s, fossa_triangles: %d, medial_wall: %s, medial_clearance_mm: ",
+      tmj_fossae[t->fossa], t->fossa_triangles, t->medial_wall ? "true" : "false");
+  put_num(w, t->medial_clearance_mm);
+  put(w, ", margin_mm: "), put_num(w, t->margin_mm);
+  put(w, ", law: %s", tmj_laws[t->law]);
+  if (t->law == JAW_TMJ_LAW_RIGID)
+    put(w, ", area_mm2: "), put_num(w, t->area_mm2);
+  else {
+    put(w, ", force_N: "), put_num(w, t->force_N);
+    put(w, ", at_depth_mm: "), put_num(w, t->at_depth_mm);
+    put(w, ", shape: "), put_num(w, t->shape);
+  }
+  put(w, "}\n");
+}
+
+static int same_path(const jaw_condylar_path_def *a, const jaw_condylar_path_def *b) {
+  return a->kind == b->kind && !strcmp(a->name, b->name) && a->angle_deg == b->angle_deg &&
+         a->a == b->a && a->b == b->b && a->c == b->c && a->d == b->d &&
+         a->alpha_deg == b->alpha_deg && a->x_ats_mm == b->x_ats_mm && a->x_atc_mm == b->x_atc_mm &&
+         a->x_pp_mm == b->x_pp_mm && a->length_mm == b->length_mm && a->posterior == b->posterior;
+}
+
+static int same_tmj(const jaw_tmj_def *a, const jaw_tmj_def *b) {
+  return a->mode == b->mode && same_path(&a->path, &b->path) && a->fossa == b->fossa &&
+         a->fossa_triangles == b->fossa_triangles && a->medial_wall == b->medial_wall &&
+         a->medial_clearance_mm == b->medial_clearance_mm && a->margin_mm == b->margin_mm &&
+         a->law == b->law && a->area_mm2 == b->area_mm2 && a->force_N == b->force_N &&
+         a->at_depth_mm == b->at_depth_mm && a->shape == b->shape;
+}
+
+/* The joints, unless both are the defaults (mesh contact with the fossae as loaded). */
+static void write_tmj(wctx *w, const jaw_model_def *d) {
   jaw_tmj_def t = jaw_tmj_def_default();
-  for (int s = 0; s < 2; ++s)
-    if (d->tmj[s].mode != t.mode || d->tmj[s].fossa != t.fossa)
-      return "a tmj section other than the default mesh contact";
-  return NULL;
+  if (same_tmj(&d->tmj[0], &t) && same_tmj(&d->tmj[1], &t)) return;
+  put(w, "tmj:\n");
+  put_tmj(w, "left", &d->tmj[0]);
+  put_tmj(w, "right", &d->tmj[1]);
 }
 
 jaw_status jaw_model_def_write_parts(const jaw_model_def *d, const char *path, const char *rel_dir,
@@ -538,10 +611,6 @@ jaw_status jaw_model_def_write_parts(const jaw_model_def *d, const char *path, c
   if (!d || !path)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
                          "model file: NULL def or path");
-  const char *no = (parts & JAW_WRITE_ANATOMY) ? unwritable(d) : NULL;
-  if (no)
-    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, "tmj", -1,
-                         "model file: jaw_model_def_write cannot write %s", no);
   wctx w = {0};
   w.base_dir = d->base_dir;
   char dir[PATH_MAX];
@@ -582,6 +651,7 @@ jaw_status jaw_model_def_write_parts(const jaw_model_def *d, const char *path, c
     write_groups(&w, d);
     write_ligaments(&w, d);
     write_contact(&w, d);
+    write_tmj(&w, d);
   }
   if (parts & JAW_WRITE_RUN) {
     write_simulation(&w, d);

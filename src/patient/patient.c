@@ -74,6 +74,9 @@ typedef struct pt_record {
 #define FOSSA_CLEARANCE_MM 0.05
 
 #define FOSSA_TRIANGLES 4000
+/* A condylar head has a mesh vertex within this distance of its centre landmark, mm (times
+ * the scale; the default anatomy's head is 4.5 mm in radius). */
+#define HEAD_GAP_MM 8.0
 
 #define PT_MAX                                                                                     \
   (JAW_MAX_MUSCLES * (2 * JAW_MAX_CURVE_POINTS + JAW_MAX_VIA) +                                    \
@@ -118,6 +121,8 @@ typedef struct pctx {
   double lig_len_t[JAW_MAX_LIGAMENTS], lig_len_p[JAW_MAX_LIGAMENTS];
   char stage_fossa[2][PATH_MAX]; /* generated fossae, where they are written */
   int fossa_from_landmarks[2];   /* generated fossae: path through eminence and roof landmarks */
+  int tmj_analytic[2];           /* no condylar head on the mandible mesh: the path constraint */
+  double head_gap_mm[2];         /* the mandible's nearest vertex to each condyle landmark, mm */
   double fossa_slope_deg[2];     /* their slope (articular tubercle inclination), degrees */
   char final_dir[PATH_MAX];
   double mass_kg, com_mm[3], inertia_diag[3];
@@ -457,6 +462,8 @@ static void set_mesh(pctx *c, jaw_mesh_ref_def *r, const char *name, const char 
   }
 }
 
+static jaw_condylar_path_def fossa_path(const pctx *c, int side, int *from_landmarks);
+
 /* The patient's bodies: the template's, their meshes replaced by the patient's by role. */
 static jaw_status build_bodies(pctx *c, jaw_error *err) {
   jaw_model_def *d = c->pdef;
@@ -483,6 +490,8 @@ static jaw_status build_bodies(pctx *c, jaw_error *err) {
     bd->num_meshes = 0;
     for (int r = 0; r < ROLE_COUNT; ++r) {
       if ((r <= ROLE_LOWER_TEETH ? c->t_dyn : c->t_skull) != b) continue;
+      if ((r == ROLE_FOSSA_L || r == ROLE_FOSSA_R) && c->tmj_analytic[r - ROLE_FOSSA_L])
+        continue; /* the joint is the path constraint: no fossa mesh */
       const char *path = given[r];
       char gen[PATH_MAX];
       if (!path[0] && (r == ROLE_FOSSA_L || r == ROLE_FOSSA_R)) {
@@ -503,9 +512,23 @@ static jaw_status build_bodies(pctx *c, jaw_error *err) {
       }
     }
   }
-  /* contact pairs by role */
+  /* contact pairs by role; a joint without a condylar head is the analytic constraint */
   for (int i = 0; i < d->num_contacts; ++i) {
     jaw_contact_def *cd = &d->contacts[i];
+    int side = cd->kind == JAW_CONTACT_KIND_TMJ_LEFT    ? 0
+               : cd->kind == JAW_CONTACT_KIND_TMJ_RIGHT ? 1
+                                                        : -1;
+    if (side >= 0 && c->tmj_analytic[side]) {
+      int from_lm;
+      d->tmj[side].mode = JAW_TMJ_MODE_ANALYTIC;
+      d->tmj[side].path = fossa_path(c, side, &from_lm);
+      c->fossa_from_landmarks[side] = c->sum->fossa_from_landmarks[side] = from_lm;
+      c->fossa_slope_deg[side] = c->sum->fossa_slope_deg[side] = d->tmj[side].path.alpha_deg;
+      memmove(cd, cd + 1, sizeof(*cd) * (size_t)(d->num_contacts - i - 1));
+      d->num_contacts--;
+      --i;
+      continue;
+    }
     if (cd->kind == JAW_CONTACT_KIND_OCCLUSION) {
       snprintf(cd->moving_mesh, sizeof(cd->moving_mesh), "%s",
                pd->lower_teeth[0] ? "lower_teeth" : "mandible");
@@ -541,6 +564,35 @@ static jaw_status load_mandible(const pctx *c, jaw_mesh **out, jaw_error *err) {
   return load_placed(c, c->def->mandible, out, err);
 }
 
+/* Has the mandible mesh a condylar head at each condyle landmark (a vertex within
+ * HEAD_GAP_MM times the scale)? A mesh cut below the condyles (some models keep only the
+ * body and the lower ramus) has none: that joint becomes the analytic path constraint. */
+static jaw_status check_heads(pctx *c, jaw_error *err) {
+  jaw_mesh *m = NULL;
+  jaw_status st = load_mandible(c, &m, err);
+  if (st != JAW_STATUS_OK) return st;
+  for (int s = 0; s < 2; ++s) {
+    const char *name = s ? "condyle_right" : "condyle_left";
+    double cond[3], best = INFINITY;
+    to_model(c, landmark_of(&c->lms, name), cond);
+    for (int v = 0; v < m->num_vertices; ++v) {
+      const double *p = &m->vertices[3 * v];
+      best = fmin(best, (p[0] - cond[0]) * (p[0] - cond[0]) + (p[1] - cond[1]) * (p[1] - cond[1]) +
+                            (p[2] - cond[2]) * (p[2] - cond[2]));
+    }
+    c->head_gap_mm[s] = sqrt(best);
+    if (c->head_gap_mm[s] <= HEAD_GAP_MM * c->S.s) continue;
+    c->tmj_analytic[s] = c->sum->tmj_analytic[s] = 1;
+    jaw_warnings_add(c->warn,
+                     "%s: no condylar head at %s (the mesh's nearest point is %.1f mm away): "
+                     "that joint is the analytic path constraint on the condyle centre, not "
+                     "mesh contact",
+                     c->def->mandible, name, c->head_gap_mm[s]);
+  }
+  jaw_mesh_destroy(m);
+  return JAW_STATUS_OK;
+}
+
 /* The condylar path a generated fossa is swept along: through the patient's eminence and
  * fossa roof landmarks of that side when both are given (the slope from the roof down to the
  * eminence crest, in the model frame), else the default (slope group CG, Jehn 2021). */
@@ -555,12 +607,13 @@ static jaw_condylar_path_def fossa_path(const pctx *c, int side, int *from_landm
   to_model(c, rf, r);
   double d = e[0] - r[0], h = r[2] - e[2];
   if (!(d > 3.0 && h > 0.2)) return p;
-  /* the crest (2 mm) centred on the eminence; the slope ends 1 mm before it */
-  p.x_ats_mm = d - 1.0;
-  p.alpha_deg = atan(h / (d - 0.75)) * 180.0 / M_PI;
+  /* the crest (x_ATC = 2 mm) centred on the eminence, at the roof's height h above it: Jehn
+   * 2021 Eq. 4.1's crest depth T (x_ATS + x_ATC^2 / (2 x_ATS)) = h */
+  p.x_ats_mm = d - 0.5 * p.x_atc_mm;
+  p.alpha_deg = atan(h / (p.x_ats_mm + p.x_atc_mm * p.x_atc_mm / (2 * p.x_ats_mm))) * 180.0 / M_PI;
   if (p.alpha_deg < 5) p.alpha_deg = 5;
   if (p.alpha_deg > 70) p.alpha_deg = 70;
-  snprintf(p.name, sizeof(p.name), "landmarks");
+  p.name[0] = 0; /* its own numbers, no preset */
   *from_landmarks = 1;
   return p;
 }
@@ -1311,16 +1364,23 @@ static jaw_status write_report(pctx *c, const char *path, jaw_error *err) {
   jaw_json_object_open(&j, "tmj");
   for (int s = 0; s < 2; ++s) {
     jaw_json_object_open(&j, s ? "right" : "left");
-    jaw_json_string(&j, "fossa",
-                    c->sum->fossae_from_skull ? "the skull's underside around the condyle, made "
-                                                "a solid (fossa_left.ply, fossa_right.ply)"
-                    : !c->sum->fossa_generated[s] ? "given mesh"
-                    : c->fossa_from_landmarks[s]
-                        ? "generated: the condyle swept along a path through the "
-                          "eminence and fossa roof landmarks"
-                        : "generated: the condyle swept along the default path (slope "
-                          "group CG)");
-    if (c->sum->fossa_generated[s]) jaw_json_number(&j, "slope_deg", c->fossa_slope_deg[s]);
+    jaw_json_number(&j, "head_gap_mm", c->head_gap_mm[s]);
+    if (c->tmj_analytic[s])
+      jaw_json_string(&j, "fossa",
+                      "none: the analytic path constraint (no condylar head on the "
+                      "mandible mesh)");
+    else
+      jaw_json_string(&j, "fossa",
+                      c->sum->fossae_from_skull ? "the skull's underside around the condyle, made "
+                                                  "a solid (fossa_left.ply, fossa_right.ply)"
+                      : !c->sum->fossa_generated[s] ? "given mesh"
+                      : c->fossa_from_landmarks[s]
+                          ? "generated: the condyle swept along a path through the "
+                            "eminence and fossa roof landmarks"
+                          : "generated: the condyle swept along the default path (slope "
+                            "group CG)");
+    if (c->sum->fossa_generated[s] || c->tmj_analytic[s])
+      jaw_json_number(&j, "slope_deg", c->fossa_slope_deg[s]);
     jaw_json_object_close(&j);
   }
   jaw_json_object_close(&j);
@@ -1457,6 +1517,7 @@ jaw_status jaw_patient_build(const jaw_patient_def *def, const char *dir,
   if (st == JAW_STATUS_OK) st = place_frame(c, err);
   if (st == JAW_STATUS_OK) st = fit_warp(c, err);
   if (st == JAW_STATUS_OK) st = find_teeth(c, err);
+  if (st == JAW_STATUS_OK) st = check_heads(c, err);
   if (st == JAW_STATUS_OK) st = jaw_model_def_create(&c->pdef, err);
   if (st == JAW_STATUS_OK) {
     *c->pdef = *c->tdef;
