@@ -125,6 +125,14 @@ void jaw_mesh_bounds(const jaw_mesh *m, double lo[3], double hi[3]);
 /* Apply x' = R x + t (R row-major 3x3, t mm) to every vertex. */
 void jaw_mesh_transform(jaw_mesh *m, const double R[9], const double t[3]);
 
+/* Self-intersections: the pairs of triangles that share no vertex and cross (or touch).
+ * *count gets how many there are; the first max_pairs (>= 0) go to pairs (2 triangle
+ * indices each, the smaller first; may be NULL when max_pairs is 0). Deterministic.
+ * JAW_STATUS_ERR_INVALID for bad arguments or a mesh whose few large triangles among many
+ * small ones would need too many grid cells (err->index names one), JAW_STATUS_ERR_NOMEM. */
+jaw_status jaw_mesh_self_intersections(const jaw_mesh *m, int max_pairs, int *pairs, long *count,
+                                       jaw_error *err);
+
 /* Keep only the triangles with a vertex within radius_mm of center_mm (mm) and the vertices
  * they use (labels follow their triangles); returns the number of triangles kept. */
 int jaw_mesh_crop_sphere(jaw_mesh *m, const double center_mm[3], double radius_mm);

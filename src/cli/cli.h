@@ -10,4 +10,7 @@ void jaw_cli_print_error(const jaw_error *err);
 /* jawsim patient ARGS (argv after the command name); the exit status. */
 int jaw_cli_patient(int argc, char **argv);
 
+/* jawsim mesh-info ARGS; the exit status. */
+int jaw_cli_mesh_info(int argc, char **argv);
+
 #endif
