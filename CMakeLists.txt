@@ -77,6 +77,7 @@ pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(FCL REQUIRED fcl)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 
 # FCL's pkg-config carries -std=c++11 and Eigen's include dirs. The FCL
 # adapter is C++17 (FCL wants C++11 or later), so only FCL's include dirs and
@@ -122,7 +123,7 @@ add_library(jaw_objects OBJECT ${JAW_C_SOURCES} ${JAW_PHYSICS_CXX})
 # Bullet's double-precision define must reach every Bullet translation unit;
 # it comes from bullet-float64.pc and is checked by a static_assert in the adapter.
 target_link_libraries(jaw_objects PRIVATE PkgConfig::BULLET PkgConfig::ASSIMP PkgConfig::YAML
-  PkgConfig::CJSON)
+  PkgConfig::CJSON PkgConfig::NLOPT)
 add_library(jaw_fcl_objects OBJECT ${JAW_COLLIDE_CXX})
 target_link_libraries(jaw_fcl_objects PRIVATE jaw_fcl)
 target_compile_options(jaw_fcl_objects PRIVATE -Wno-deprecated-copy -Wno-unused-parameter)
@@ -152,7 +153,7 @@ function(jaw_add_library target kind)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   set(deps PkgConfig::BULLET PkgConfig::ASSIMP PkgConfig::YAML PkgConfig::CJSON PkgConfig::CCD
-    jaw_fcl)
+    PkgConfig::NLOPT jaw_fcl)
   target_link_libraries(${target} PRIVATE "$<BUILD_INTERFACE:${deps}>" m)
   if(kind STREQUAL "SHARED")
     # 0.x: a minor version may change the ABI. Every symbol must resolve at

@@ -10,7 +10,7 @@ set(JAW_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/jawsim)
 # Bullet and FCL enter by their libraries (Libs.private), not by name
 # (Requires.private), so that their compile flags (Bullet's define and include
 # dir, FCL's -std=c++11 and Eigen paths) never reach a consumer.
-set(JAW_PC_REQUIRES_PRIVATE "assimp yaml-0.1 libcjson ccd")
+set(JAW_PC_REQUIRES_PRIVATE "assimp yaml-0.1 libcjson ccd nlopt")
 set(JAW_PC_LIBS_PRIVATE "")
 foreach(dir ${BULLET_LIBRARY_DIRS} ${FCL_LIBRARY_DIRS})
   if(NOT dir IN_LIST CMAKE_C_IMPLICIT_LINK_DIRECTORIES)

@@ -44,6 +44,7 @@ PUBLIC = {
     "collide.h": "collide",
     "contact.h": "collide",
     "sim.h": "physics",
+    "kinematics.h": "kinematics",
     "output.h": "output",
     "patient.h": "patient",
     "jawsim.h": "cli",

@@ -2,7 +2,7 @@
 # Install jawsim's build and test dependencies from Debian packages.
 # Idempotent: does nothing when everything is installed.
 set -eu
-PKGS="build-essential cmake pkg-config python3 clang-format libbullet-dev libassimp-dev libfcl-dev libccd-dev libyaml-dev libcjson-dev libcmocka-dev"
+PKGS="build-essential cmake pkg-config python3 clang-format libbullet-dev libassimp-dev libfcl-dev libccd-dev libyaml-dev libcjson-dev libnlopt-dev libcmocka-dev"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

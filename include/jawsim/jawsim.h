@@ -8,6 +8,7 @@
 #include "curve.h"
 #include "error.h"
 #include "export.h"
+#include "kinematics.h"
 #include "mesh.h"
 #include "model.h"
 #include "muscle.h"
