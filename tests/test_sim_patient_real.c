@@ -189,6 +189,22 @@ static void test_artisynth(void **state) {
   assert_true(s.tmj_analytic[0] && s.tmj_analytic[1]);
   assert_true(s.fossa_from_landmarks[0] && s.fossa_from_landmarks[1]);
   assert_true(o[0].opening_mm >= 30 && o[0].opening_mm <= 60);
+  /* jawsim check at rest: the dentitions 2.75 mm apart (the corpus's README) */
+  char cmd[800];
+  snprintf(cmd, sizeof(cmd), "'%s' check '%s/model.yaml' --exact", JAW_CLI_PATH, out);
+  FILE *f = popen(cmd, "r");
+  assert_non_null(f);
+  char text[8192];
+  size_t n = fread(text, 1, sizeof(text) - 1, f);
+  text[n] = 0;
+  assert_int_equal(pclose(f), 0);
+  const char *e = strstr(text, "pair occlusion");
+  assert_non_null(e);
+  e = strstr(e, "exact (FCL) ");
+  assert_non_null(e);
+  double gap = atof(e + strlen("exact (FCL) "));
+  print_message("artisynth-dynjaw: jawsim check at rest: dentitions %.4f mm apart\n", gap);
+  assert_true(fabs(gap - 2.75) < 0.02);
 }
 
 int main(void) {

@@ -10,6 +10,9 @@ void jaw_cli_print_error(const jaw_error *err);
 /* jawsim patient ARGS (argv after the command name); the exit status. */
 int jaw_cli_patient(int argc, char **argv);
 
+/* jawsim check ARGS; the exit status. */
+int jaw_cli_check(int argc, char **argv);
+
 /* jawsim mesh-info ARGS; the exit status. */
 int jaw_cli_mesh_info(int argc, char **argv);
 

@@ -24,6 +24,8 @@ static void usage(FILE *f) {
       "  jawsim patient --mandible MESH --skull MESH --landmarks FILE -o DIR [options]\n"
       "                                   a patient's meshes and landmarks to a model directory\n"
       "                                   (jawsim patient --help for the options)\n"
+      "  jawsim check MODEL.yaml [--pose X,Y,Z,ALPHA,BETA,GAMMA] [--exact]\n"
+      "                                   contact at one pose: per pair and tooth, gap and depth\n"
       "  jawsim mesh-info FILE [--unit U] [--json]\n"
       "                                   what a mesh file holds: closed, orientation,\n"
       "                                   self-intersections, volume, size, a unit guess\n"
@@ -457,6 +459,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 2, argv + 2);
   if (!strcmp(cmd, "patient")) return jaw_cli_patient(argc - 2, argv + 2);
   if (!strcmp(cmd, "mesh-info")) return jaw_cli_mesh_info(argc - 2, argv + 2);
+  if (!strcmp(cmd, "check")) return jaw_cli_check(argc - 2, argv + 2);
   fprintf(stderr, "jawsim: unknown command '%s'\n\n", cmd);
   usage(stderr);
   return 2;

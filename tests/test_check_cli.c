@@ -1,0 +1,71 @@
+/* `jawsim check`: contact at one pose, the pose query's gaps against FCL's exact distance. */
+#define _XOPEN_SOURCE 700
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+/* The output of `jawsim check ARGS` (static buffer) and its exit status. */
+static const char *check(const char *args, int *status) {
+  static char text[65536];
+  char cmd[1200];
+  snprintf(cmd, sizeof(cmd), "'%s' check %s 2>&1", JAW_CLI_PATH, args);
+  FILE *f = popen(cmd, "r");
+  assert_non_null(f);
+  size_t n = fread(text, 1, sizeof(text) - 1, f);
+  text[n] = 0;
+  int rc = pclose(f);
+  *status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return text;
+}
+
+/* The number after `key` on the line of pair `pair`. */
+static double field(const char *text, const char *pair, const char *key) {
+  char tag[64];
+  snprintf(tag, sizeof(tag), "pair %s ", pair);
+  const char *l = strstr(text, tag);
+  assert_non_null(l);
+  const char *end = strchr(l, '\n');
+  const char *k = strstr(l, key);
+  if (!k || (end && k > end)) return NAN;
+  return atof(k + strlen(key));
+}
+
+static void test_rest_and_open(void **state) {
+  (void)state;
+  char args[800];
+  int st;
+  snprintf(args, sizeof(args), "'%s/examples/clench.yaml' --exact", JAW_SOURCE_DIR);
+  const char *t = check(args, &st);
+  assert_int_equal(st, 0);
+  /* the default anatomy's teeth and joints are 0.05 mm apart at rest */
+  double g = field(t, "occlusion", "min gap "), e = field(t, "occlusion", "exact (FCL) ");
+  print_message("rest: occlusion gap %.4f mm, exact %.4f mm\n", g, e);
+  assert_true(fabs(e - 0.05) < 1e-3 && fabs(g - e) < 0.01);
+  assert_true(fabs(field(t, "tmj_left", "exact (FCL) ") - 0.047) < 2e-3);
+  assert_non_null(strstr(t, "region 36"));
+  /* opened 10 degrees about the condylar axis: the teeth part */
+  snprintf(args, sizeof(args), "'%s/examples/clench.yaml' --exact --pose 0,0,0,0,10,0",
+           JAW_SOURCE_DIR);
+  t = check(args, &st);
+  assert_int_equal(st, 0);
+  e = field(t, "occlusion", "exact (FCL) ");
+  print_message("opened 10 deg: occlusion exact %.4f mm\n", e);
+  assert_true(e > 5);
+  assert_non_null(strstr(t, "beyond reach"));
+  /* a bad pose is a usage error */
+  snprintf(args, sizeof(args), "'%s/examples/clench.yaml' --pose 1,2", JAW_SOURCE_DIR);
+  check(args, &st);
+  assert_int_equal(st, 2);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_rest_and_open)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
