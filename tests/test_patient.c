@@ -50,7 +50,7 @@ static void test_similarity_recovered(void **state) {
   rot(ax, 71, S.R);
   for (int i = 0; i < 12; ++i) {
     for (int k = 0; k < 3; ++k)
-      x[i][k] = 40 * sin(1.7 * i + 2.3 * k) + 5 * k;
+      x[i][k] = 40 * sin((1.7 + 0.31 * k) * i + 2.3 * k) + 5 * k; /* not coplanar */
     jaw_similarity_apply(&S, x[i], y[i]);
   }
   jaw_similarity F;
@@ -70,9 +70,18 @@ static void test_similarity_recovered(void **state) {
   assert_non_null(strstr(err.message, "collinear"));
   for (int i = 0; i < 12; ++i)
     y[i][0] = -x[i][0], y[i][1] = x[i][1], y[i][2] = x[i][2];
-  jaw_status st = jaw_reg_similarity(12, (const double(*)[3])x, (const double(*)[3])y, &F, &err);
-  /* the best proper rotation of a mirror image fits badly but is a rotation */
-  if (st == JAW_STATUS_OK) assert_true(jaw_mat3_is_rotation(F.R, 1e-9));
+  /* a mirror image gets the best proper rotation (never a reflection), which fits badly */
+  assert_int_equal(jaw_reg_similarity(12, (const double(*)[3])x, (const double(*)[3])y, &F, &err),
+                   JAW_STATUS_OK);
+  assert_true(jaw_mat3_is_rotation(F.R, 1e-9));
+  double worst = 0;
+  for (int i = 0; i < 12; ++i) {
+    double p[3];
+    jaw_similarity_apply(&F, x[i], p);
+    worst =
+        fmax(worst, sqrt(pow(p[0] - y[i][0], 2) + pow(p[1] - y[i][1], 2) + pow(p[2] - y[i][2], 2)));
+  }
+  assert_true(worst > 1.0);
 }
 
 static void test_tps(void **state) {

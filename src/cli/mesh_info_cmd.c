@@ -6,6 +6,10 @@
 
 #include "cli.h"
 
+static const char *unit_name(jaw_length_unit u) {
+  return u == JAW_LENGTH_UNIT_M ? "m" : u == JAW_LENGTH_UNIT_CM ? "cm" : "mm";
+}
+
 /* The unit a file's size suggests for jaw anatomy (5-200 mm across): the largest edge of its
  * box in file units. */
 static const char *unit_guess(double extent, const char **hint) {
@@ -90,9 +94,7 @@ int jaw_cli_mesh_info(int argc, char **argv) {
   if (json) {
     printf("{\n  \"file\": \"");
     json_text(file);
-    printf("\",\n  \"unit\": \"%s\",\n", unit == JAW_LENGTH_UNIT_M    ? "m"
-                                         : unit == JAW_LENGTH_UNIT_CM ? "cm"
-                                                                      : "mm");
+    printf("\",\n  \"unit\": \"%s\",\n", unit_name(unit));
     printf("  \"input_vertices\": %d,\n  \"input_triangles\": %d,\n  \"vertices\": %d,\n"
            "  \"triangles\": %d,\n  \"welded_vertices\": %d,\n  \"degenerate_removed\": %d,\n",
            r.input_vertices, r.input_triangles, m->num_vertices, m->num_triangles,
@@ -135,16 +137,8 @@ int jaw_cli_mesh_info(int argc, char **argv) {
            "diagonal %.4g)\n",
            r.bbox_min[0], r.bbox_min[1], r.bbox_min[2], r.bbox_max[0], r.bbox_max[1], r.bbox_max[2],
            size[0], size[1], size[2], diag);
-    printf("  unit                read as %s; its size suggests %s%s\n",
-           unit == JAW_LENGTH_UNIT_M    ? "m"
-           : unit == JAW_LENGTH_UNIT_CM ? "cm"
-                                        : "mm",
-           guess,
-           strcmp(guess, unit == JAW_LENGTH_UNIT_M    ? "m"
-                         : unit == JAW_LENGTH_UNIT_CM ? "cm"
-                                                      : "mm")
-               ? hint
-               : "");
+    printf("  unit                read as %s; its size suggests %s%s\n", unit_name(unit), guess,
+           strcmp(guess, unit_name(unit)) ? hint : "");
     for (int i = 0; i < w.count; ++i)
       printf("  warning: %s\n", w.msg[i]);
   }

@@ -120,10 +120,7 @@ typedef struct pctx {
   double muscle_len_t[JAW_MAX_MUSCLES], muscle_len_p[JAW_MAX_MUSCLES];
   double lig_len_t[JAW_MAX_LIGAMENTS], lig_len_p[JAW_MAX_LIGAMENTS];
   char stage_fossa[2][PATH_MAX]; /* generated fossae, where they are written */
-  int fossa_from_landmarks[2];   /* generated fossae: path through eminence and roof landmarks */
-  int tmj_analytic[2];           /* no condylar head on the mandible mesh: the path constraint */
   double head_gap_mm[2];         /* the mandible's nearest vertex to each condyle landmark, mm */
-  double fossa_slope_deg[2];     /* their slope (articular tubercle inclination), degrees */
   char final_dir[PATH_MAX];
   double mass_kg, com_mm[3], inertia_diag[3];
   /* the rest pose's contact, before and after the resolution */
@@ -131,14 +128,12 @@ typedef struct pctx {
   char pair_name[JAW_MAX_CONTACTS][JAW_NAME_LEN];
   double pair_gap0[JAW_MAX_CONTACTS], pair_pen0[JAW_MAX_CONTACTS], pair_at0[JAW_MAX_CONTACTS][3];
   double pair_need[JAW_MAX_CONTACTS]; /* downward move of the mandible that clears the pair */
-  double mandible_drop_mm;            /* the mandible moved down (-z) by this, mm */
   /* lower teeth from the connected components of a separate teeth mesh */
   int num_teeth;
   unsigned char teeth_landmark[JAW_MAX_LANDMARKS]; /* 1: the landmark is a found tooth's top */
   int tooth_fdi[2 * MAX_TEETH_SIDE];
   double tooth_top[2 * MAX_TEETH_SIDE][3], tooth_centroid[2 * MAX_TEETH_SIDE][3];
   int tooth_triangles[2 * MAX_TEETH_SIDE];
-  double fossa_raise_mm[2]; /* generated fossae raised (+z) by this, mm */
 } pctx;
 
 static jaw_status fail(jaw_error *err, jaw_status st, const char *file, const char *key,
@@ -151,6 +146,14 @@ static jaw_status fail(jaw_error *err, jaw_status st, const char *file, const ch
   vsnprintf(msg, sizeof(msg), fmt, ap);
   va_end(ap);
   return jaw_error_set(err, st, file, -1, -1, key, -1, "patient: %s", msg);
+}
+
+/* err, whose message a lower layer wrote, said again as the patient's about `file` and
+ * `key`; returns st. */
+static jaw_status rewrap(jaw_error *err, jaw_status st, const char *file, const char *key) {
+  char msg[sizeof(err->message)];
+  snprintf(msg, sizeof(msg), "%s", err->message);
+  return fail(err, st, file, key, "%s", msg);
 }
 
 static const double *landmark_of(const jaw_landmark_set *s, const char *name) {
@@ -298,7 +301,7 @@ static jaw_status read_landmarks(pctx *c, jaw_error *err) {
                 "required landmarks missing: %s (they fix the model frame; see README, "
                 "\"Landmark files\")",
                 missing);
-  for (int i = 0; i < set[0].required * n; ++i)
+  for (int i = 0; i < n; ++i)
     if (set[i].required && def_landmark(c->tdef, set[i].name) < 0)
       return fail(err, JAW_STATUS_ERR_INVALID, c->def->template_model, "landmarks",
                   "the template lacks the landmark '%s'", set[i].name);
@@ -310,9 +313,7 @@ static jaw_status occlusal(const char *who, const double *cl, const double *cr, 
                            jaw_error *err) {
   jaw_status st = jaw_reg_occlusal_frame(cl, cr, inc, ml, mr, R, o, err);
   if (st != JAW_STATUS_OK) {
-    char msg[sizeof(err->message)];
-    snprintf(msg, sizeof(msg), "%s", err->message);
-    return fail(err, st, who, "landmarks", "%s", msg);
+    return rewrap(err, st, who, "landmarks");
   }
   return JAW_STATUS_OK;
 }
@@ -403,9 +404,7 @@ static jaw_status fit_warp(pctx *c, jaw_error *err) {
     jaw_status st = jaw_reg_similarity(c->num_pairs, (const double(*)[3])c->pairs_t,
                                        (const double(*)[3])c->pairs_p, &c->S, err);
     if (st != JAW_STATUS_OK) {
-      char msg[sizeof(err->message)];
-      snprintf(msg, sizeof(msg), "%s", err->message);
-      return fail(err, st, c->def->landmarks, "landmarks", "%s", msg);
+      return rewrap(err, st, c->def->landmarks, "landmarks");
     }
   }
   double centres[JAW_MAX_LANDMARKS][3], disp[JAW_MAX_LANDMARKS][3], ss = 0;
@@ -490,7 +489,7 @@ static jaw_status build_bodies(pctx *c, jaw_error *err) {
     bd->num_meshes = 0;
     for (int r = 0; r < ROLE_COUNT; ++r) {
       if ((r <= ROLE_LOWER_TEETH ? c->t_dyn : c->t_skull) != b) continue;
-      if ((r == ROLE_FOSSA_L || r == ROLE_FOSSA_R) && c->tmj_analytic[r - ROLE_FOSSA_L])
+      if ((r == ROLE_FOSSA_L || r == ROLE_FOSSA_R) && c->sum->tmj_analytic[r - ROLE_FOSSA_L])
         continue; /* the joint is the path constraint: no fossa mesh */
       const char *path = given[r];
       char gen[PATH_MAX];
@@ -518,12 +517,12 @@ static jaw_status build_bodies(pctx *c, jaw_error *err) {
     int side = cd->kind == JAW_CONTACT_KIND_TMJ_LEFT    ? 0
                : cd->kind == JAW_CONTACT_KIND_TMJ_RIGHT ? 1
                                                         : -1;
-    if (side >= 0 && c->tmj_analytic[side]) {
+    if (side >= 0 && c->sum->tmj_analytic[side]) {
       int from_lm;
       d->tmj[side].mode = JAW_TMJ_MODE_ANALYTIC;
       d->tmj[side].path = fossa_path(c, side, &from_lm);
-      c->fossa_from_landmarks[side] = c->sum->fossa_from_landmarks[side] = from_lm;
-      c->fossa_slope_deg[side] = c->sum->fossa_slope_deg[side] = d->tmj[side].path.alpha_deg;
+      c->sum->fossa_from_landmarks[side] = from_lm;
+      c->sum->fossa_slope_deg[side] = d->tmj[side].path.alpha_deg;
       memmove(cd, cd + 1, sizeof(*cd) * (size_t)(d->num_contacts - i - 1));
       d->num_contacts--;
       --i;
@@ -582,7 +581,7 @@ static jaw_status check_heads(pctx *c, jaw_error *err) {
     }
     c->head_gap_mm[s] = sqrt(best);
     if (c->head_gap_mm[s] <= HEAD_GAP_MM * c->S.s) continue;
-    c->tmj_analytic[s] = c->sum->tmj_analytic[s] = 1;
+    c->sum->tmj_analytic[s] = 1;
     jaw_warnings_add(c->warn,
                      "%s: no condylar head at %s (the mesh's nearest point is %.1f mm away): "
                      "that joint is the analytic path constraint on the condyle centre, not "
@@ -628,9 +627,7 @@ static jaw_status skull_fossa(pctx *c, int side, const jaw_mesh *skull, const ch
   jaw_mesh *m = NULL;
   jaw_status st = jaw_fossa_from_skull(skull, cond, c->S.s, FOSSA_TRIANGLES, &m, err);
   if (st != JAW_STATUS_OK) {
-    char msg[sizeof(err->message)];
-    snprintf(msg, sizeof(msg), "%s", err->message);
-    return fail(err, st, c->def->skull, cname, "%s", msg);
+    return rewrap(err, st, c->def->skull, cname);
   }
   jaw_mesh_write_def wd = jaw_mesh_write_def_default();
   wd.double_precision = 1;
@@ -647,21 +644,24 @@ static jaw_status make_fossa(pctx *c, int side, const jaw_mesh *mand, const char
   to_model(c, landmark_of(&c->lms, side ? "condyle_right" : "condyle_left"), cond);
   int from_lm;
   jaw_condylar_path_def cp = fossa_path(c, side, &from_lm);
-  c->fossa_from_landmarks[side] = c->sum->fossa_from_landmarks[side] = from_lm;
-  c->fossa_slope_deg[side] = c->sum->fossa_slope_deg[side] = cp.alpha_deg;
+  c->sum->fossa_from_landmarks[side] = from_lm;
+  c->sum->fossa_slope_deg[side] = cp.alpha_deg;
   jaw_mesh *m = NULL;
   jaw_status st = jaw_fossa_sweep_condyle(mand, cond, c->S.s, &cp, FOSSA_CLEARANCE_MM,
                                           FOSSA_TRIANGLES, &m, err);
   if (st != JAW_STATUS_OK) {
-    char msg[sizeof(err->message)];
-    snprintf(msg, sizeof(msg), "%s", err->message);
-    return fail(err, st, c->def->mandible, side ? "condyle_right" : "condyle_left", "%s", msg);
+    return rewrap(err, st, c->def->mandible, side ? "condyle_right" : "condyle_left");
   }
   jaw_mesh_write_def wd = jaw_mesh_write_def_default();
   wd.double_precision = 1;
   st = jaw_mesh_write_as(m, path, &wd, err);
   jaw_mesh_destroy(m);
   return st;
+}
+
+/* What owns a placed point, for its warnings. */
+static const char *owner_kind(const char *what) {
+  return strcmp(what, "landmark") == 0 ? "landmark" : "muscle or ligament";
 }
 
 /* Place one point: warp, then project onto its bone when the template has it on bone (or
@@ -698,7 +698,7 @@ static void place(pctx *c, const char *owner, const char *what, const char *body
     jaw_warnings_add(c->warn,
                      "%s '%s': %s is on '%s' in the template, but the patient's '%s' has no "
                      "surface there: left where the warp puts it",
-                     what[0] == 'l' ? "landmark" : "muscle or ligament", owner, what, body, body);
+                     owner_kind(what), owner, what, body, body);
   } else if (dp <= ON_SURFACE_MM) {
     r->status = PT_PROJECTED; /* on the surface: left exactly where the warp puts it */
     c->sum->points_projected++;
@@ -716,15 +716,14 @@ static void place(pctx *c, const char *owner, const char *what, const char *body
                        "%s '%s': %s would move %.2f mm onto '%s' (more than %.1f mm): left "
                        "where the warp puts it, (%.2f, %.2f, %.2f) mm; check the landmarks "
                        "near it",
-                       what[0] == 'l' ? "landmark" : "muscle or ligament", owner, what, dp, body,
-                       c->def->max_move_mm, r->warped_mm[0], r->warped_mm[1], r->warped_mm[2]);
+                       owner_kind(what), owner, what, dp, body, c->def->max_move_mm,
+                       r->warped_mm[0], r->warped_mm[1], r->warped_mm[2]);
     } else if (r->other_mm >= 0 && r->other_mm < dp && dp > tol) {
       r->status = PT_REFUSED_OTHER;
       jaw_warnings_add(c->warn,
                        "%s '%s': %s is nearer another bone (%.2f mm) than its own '%s' "
                        "(%.2f mm): not projected; check the landmarks near it",
-                       what[0] == 'l' ? "landmark" : "muscle or ligament", owner, what, r->other_mm,
-                       body, dp);
+                       owner_kind(what), owner, what, r->other_mm, body, dp);
     } else {
       r->status = PT_PROJECTED;
       memcpy(r->final_mm, q, sizeof(r->final_mm));
@@ -1075,7 +1074,7 @@ static jaw_status rescale(pctx *c, jaw_error *err) {
       c->inertia_diag[a] = acc * pow(s, 5);
     }
     warp(c, f->com_mm, c->com_mm);
-    c->com_mm[2] -= c->mandible_drop_mm;
+    c->com_mm[2] -= c->sum->mandible_moved_mm;
     bd->has_inertia = 1;
     bd->mass_mesh[0] = 0;
     bd->mass_kg = c->mass_kg;
@@ -1240,7 +1239,6 @@ static jaw_status check_overlap(pctx *c, jaw_model_def *geo, const double inerti
       snprintf(c->sum->max_penetration_pair, JAW_NAME_LEN, "%s", c->pair_name[p]);
     }
   if (c->def->keep_overlap) return JAW_STATUS_OK;
-  c->mandible_drop_mm = drop_m;
   c->sum->mandible_moved_mm = drop_m;
   if (drop_m > 0) {
     shift_body(geo, c->t_dyn, -drop_m);
@@ -1257,7 +1255,6 @@ static jaw_status check_overlap(pctx *c, jaw_model_def *geo, const double inerti
                                                         : -1;
     if (side < 0 || !c->sum->fossa_generated[side] || c->pair_need[p] <= drop_m) continue;
     double raise = c->pair_need[p] - drop_m;
-    c->fossa_raise_mm[side] = raise;
     c->sum->fossa_raised_mm[side] = raise;
     const char *mesh = role_names[ROLE_FOSSA_L + side];
     jaw_model_def *ds[2] = {geo, c->pdef};
@@ -1365,7 +1362,7 @@ static jaw_status write_report(pctx *c, const char *path, jaw_error *err) {
   for (int s = 0; s < 2; ++s) {
     jaw_json_object_open(&j, s ? "right" : "left");
     jaw_json_number(&j, "head_gap_mm", c->head_gap_mm[s]);
-    if (c->tmj_analytic[s])
+    if (c->sum->tmj_analytic[s])
       jaw_json_string(&j, "fossa",
                       "none: the analytic path constraint (no condylar head on the "
                       "mandible mesh)");
@@ -1374,13 +1371,13 @@ static jaw_status write_report(pctx *c, const char *path, jaw_error *err) {
                       c->sum->fossae_from_skull ? "the skull's underside around the condyle, made "
                                                   "a solid (fossa_left.ply, fossa_right.ply)"
                       : !c->sum->fossa_generated[s] ? "given mesh"
-                      : c->fossa_from_landmarks[s]
+                      : c->sum->fossa_from_landmarks[s]
                           ? "generated: the condyle swept along a path through the "
                             "eminence and fossa roof landmarks"
                           : "generated: the condyle swept along the default path (slope "
                             "group CG)");
-    if (c->sum->fossa_generated[s] || c->tmj_analytic[s])
-      jaw_json_number(&j, "slope_deg", c->fossa_slope_deg[s]);
+    if (c->sum->fossa_generated[s] || c->sum->tmj_analytic[s])
+      jaw_json_number(&j, "slope_deg", c->sum->fossa_slope_deg[s]);
     jaw_json_object_close(&j);
   }
   jaw_json_object_close(&j);
@@ -1399,8 +1396,8 @@ static jaw_status write_report(pctx *c, const char *path, jaw_error *err) {
                   "pose query at the rest pose; an interpenetrating pair cleared by the smallest "
                   "downward move of the mandible (0.001 mm bisection), a generated fossa raised "
                   "instead");
-  jaw_json_number(&j, "mandible_moved_down_mm", c->mandible_drop_mm);
-  json_vec(&j, "fossae_raised_mm", c->fossa_raise_mm, 2);
+  jaw_json_number(&j, "mandible_moved_down_mm", c->sum->mandible_moved_mm);
+  json_vec(&j, "fossae_raised_mm", c->sum->fossa_raised_mm, 2);
   jaw_json_array_open(&j, "pairs");
   for (int p = 0; p < c->num_pairs_checked; ++p) {
     jaw_json_object_open(&j, NULL);
