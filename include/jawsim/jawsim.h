@@ -1,6 +1,7 @@
 /* jawsim: simulation of the human masticatory system. Include this. */
 #ifndef JAWSIM_H
 #define JAWSIM_H
+#include "articulate.h"
 #include "bolus.h"
 #include "collide.h"
 #include "condylar_path.h"

@@ -1,12 +1,14 @@
 /* jawsim: running a model to result files (CSV, JSON summary), strength sweeps, contact
  * pressure maps and plots.
  *
- * Contents: progress reports; runs and their summary; strength sweeps; pressure maps; plots. */
+ * Contents: progress reports; runs and their summary; strength sweeps; articulation runs;
+ * pressure maps; plots. */
 #ifndef JAWSIM_OUTPUT_H
 #define JAWSIM_OUTPUT_H
 
 #include <signal.h>
 
+#include "articulate.h"
 #include "error.h"
 #include "export.h"
 #include "model.h"
@@ -23,6 +25,7 @@ extern "C" {
 typedef enum jaw_progress_unit {
   JAW_PROGRESS_UNIT_SECONDS = 0, /* simulated time of one run, s (jaw_run) */
   JAW_PROGRESS_UNIT_RUNS,        /* finished runs of a sweep (jaw_sweep_strength) */
+  JAW_PROGRESS_UNIT_POSES,       /* poses checked of a motion (jaw_articulate_run) */
   JAW_PROGRESS_UNIT_COUNT
 } jaw_progress_unit;
 
@@ -123,6 +126,56 @@ jaw_sweep_def jaw_sweep_def_default(void);
 /* `summaries` (may be NULL) gets num_factors entries. */
 jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sweep,
                               jaw_run_summary *summaries, jaw_error *err);
+
+/* ---- articulation runs ---- */
+
+/* How jaw_articulate_run checks a motion. */
+typedef struct jaw_articulate_run_def {
+  const char *out_dir;            /* results directory (created if missing; required) */
+  jaw_articulate_def articulate;  /* contact threshold, band, exact per-tooth gaps */
+  int every;                      /* check every every-th pose (>= 1; default 1) */
+  /* the program the motion was made from, written into articulator.json; may be NULL */
+  const jaw_articulator_program *program;
+  jaw_progress_fn progress; /* poses checked (JAW_PROGRESS_UNIT_POSES), about every 1 %; may
+                               be NULL */
+  void *progress_user;
+  const volatile sig_atomic_t *cancel; /* as jaw_run_def.cancel; may be NULL */
+} jaw_articulate_run_def;
+
+/* No output directory, the default articulation, every pose, no program, no progress. */
+jaw_articulate_run_def jaw_articulate_run_def_default(void);
+
+/* What an articulation run found (also in its summary.json). */
+typedef struct jaw_articulate_summary {
+  int poses_checked;
+  double duration_s;     /* the motion's time span, s */
+  double wall_s;         /* time spent checking, s */
+  double realtime_factor; /* duration_s / wall_s */
+  int events;            /* contact events (interferences.csv rows) */
+  int events_by_role[4]; /* indexed by jaw_artic_role */
+  double first_contact_s; /* jaw_articulate_get_first_contact, s (NAN: none) */
+  int first_contact_region; /* its region, or -1 */
+  double min_gap_mm[JAW_MAX_CONTACTS]; /* each pair's smallest gap over the motion, mm */
+  double min_gap_time_s[JAW_MAX_CONTACTS];
+  int excursions; /* excursions measured in articulator.json */
+} jaw_articulate_summary;
+
+/* Move the mandible of `model` along `motion` (no dynamics) and write, committed as one set
+ * (jaw_run's result directory rules):
+ *   poses.csv          the poses and the incisal and condyle points (trace.csv's columns:
+ *                      jaw_motion_read_csv reads it back)
+ *   gaps.csv           per checked pose: the phase, each pair's gap and penetration, each
+ *                      tooth's gap, mm ("inf" beyond the query's reach)
+ *   interferences.csv  one contact event per row: times, lower and upper tooth, side,
+ *                      working or balancing, phase, role (guiding, interfering, ...), depth
+ *   articulator.json   the articulator values of each excursion (jaw_articulator_values)
+ *                      and the program's settings when there is one
+ *   summary.json       this summary, the model and the motion
+ * JAW_STATUS_ERR_INVALID for a bad def, the articulation's and the query's errors,
+ * JAW_STATUS_ERR_IO naming a file, JAW_STATUS_ERR_CANCELLED. On failure nothing is written. */
+jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
+                              const jaw_articulate_run_def *def, jaw_articulate_summary *summary,
+                              jaw_error *err);
 
 /* ---- contact pressure maps ---- */
 

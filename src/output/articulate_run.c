@@ -1,0 +1,301 @@
+/* jaw_articulate_run: a motion checked pose by pose, its result files committed as one set. */
+#define _XOPEN_SOURCE 700
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/clock.h"
+#include "core/mat3.h"
+#include "jawsim/output.h"
+#include "output/json.h"
+#include "output/result_dir.h"
+
+jaw_articulate_run_def jaw_articulate_run_def_default(void) {
+  jaw_articulate_run_def d;
+  memset(&d, 0, sizeof(d));
+  d.articulate = jaw_articulate_def_default();
+  d.every = 1;
+  return d;
+}
+
+typedef struct files {
+  FILE *poses, *gaps, *events, *artic, *summary;
+} files;
+
+static FILE *open_in(const char *dir, const char *name, jaw_status *st, jaw_error *err) {
+  char path[JAW_ATOMIC_PATH_LEN];
+  snprintf(path, sizeof(path), "%s/%s", dir, name);
+  FILE *f = fopen(path, "wb");
+  if (!f && *st == JAW_STATUS_OK)
+    *st = jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1, "cannot create the file");
+  return f;
+}
+
+static void put_gap(FILE *f, double g) {
+  if (isinf(g))
+    fputs(",inf", f);
+  else
+    fprintf(f, ",%.6f", g);
+}
+
+static void write_pose_row(FILE *f, const jaw_kin_def *k, double t, const jaw_pose *p) {
+  const double *pts[3] = {k->incisal_mm, k->condyle_left_mm, k->condyle_right_mm};
+  fprintf(f, "%.6f", t);
+  for (int i = 0; i < 3; ++i) {
+    jaw_v3 x = jaw_v3_add(jaw_mat3_apply(p->R, jaw_v3_load(pts[i])), jaw_v3_load(p->t_mm));
+    fprintf(f, ",%.17g,%.17g,%.17g", x.x, x.y, x.z);
+  }
+  jaw_quat q = jaw_mat3_to_quat(p->R);
+  fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p->t_mm[0], p->t_mm[1], p->t_mm[2],
+          q.w, q.x, q.y, q.z);
+}
+
+static void write_values(jaw_json *j, const jaw_articulator_values *v) {
+  static const char *const lens[3] = {"at_3mm", "at_5mm", "at_10mm"};
+  jaw_json_object_open(j, NULL);
+  jaw_json_string(j, "movement", jaw_articulator_movement_name(v->kind));
+  jaw_json_number(j, "t_start_s", v->t_start_s);
+  jaw_json_number(j, "t_peak_s", v->t_peak_s);
+  jaw_json_number(j, "t_end_s", v->t_end_s);
+  jaw_json_array_open(j, "incisal_excursion_mm");
+  for (int i = 0; i < 3; ++i)
+    jaw_json_number(j, NULL, v->incisal_excursion_mm[i]);
+  jaw_json_array_close(j);
+  static const char *const side[2] = {"condylar_inclination_left_deg",
+                                      "condylar_inclination_right_deg"};
+  for (int s = 0; s < 2; ++s) {
+    jaw_json_object_open(j, side[s]);
+    for (int i = 0; i < 3; ++i)
+      jaw_json_number(j, lens[i], v->condylar_inclination_deg[s][i]);
+    jaw_json_object_close(j);
+  }
+  jaw_json_object_open(j, "bennett_deg");
+  for (int i = 0; i < 3; ++i)
+    jaw_json_number(j, lens[i], v->bennett_deg[i]);
+  jaw_json_object_close(j);
+  jaw_json_number(j, "progressive_bennett_deg", v->progressive_bennett_deg);
+  jaw_json_number(j, "immediate_side_shift_mm", v->side_shift_mm);
+  jaw_json_number(j, "working_condyle_shift_mm", v->working_condyle_shift_mm);
+  jaw_json_number(j, "incisal_guidance_deg", v->incisal_guidance_deg);
+  static const char *const rc[2] = {"rotation_centre_left_mm", "rotation_centre_right_mm"};
+  for (int s = 0; s < 2; ++s) {
+    jaw_json_object_open(j, rc[s]);
+    jaw_json_number(j, "x", v->rotation_centre_mm[s][0]);
+    jaw_json_number(j, "z", v->rotation_centre_mm[s][1]);
+    jaw_json_object_close(j);
+  }
+  jaw_json_number(j, "opening_rotation_deg", v->opening_rotation_deg);
+  jaw_json_object_close(j);
+}
+
+jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
+                              const jaw_articulate_run_def *def, jaw_articulate_summary *summary,
+                              jaw_error *err) {
+  if (!model || !motion || !def || !def->out_dir || !def->out_dir[0])
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "articulate: no model, motion or output directory");
+  if (def->every < 1)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "every", -1,
+                         "articulate: every %d must be >= 1", def->every);
+  jaw_articulate_summary sum;
+  memset(&sum, 0, sizeof(sum));
+  jaw_articulate *a = NULL;
+  jaw_status st = jaw_articulate_create(model, &def->articulate, &a, err);
+  if (st != JAW_STATUS_OK) return st;
+  const jaw_kin_def *k = jaw_articulate_get_kin(a);
+  jaw_result_dir rd;
+  memset(&rd, 0, sizeof(rd));
+  if ((st = jaw_result_dir_begin(&rd, def->out_dir, err)) != JAW_STATUS_OK) {
+    jaw_articulate_destroy(a);
+    return st;
+  }
+  files fs = {0};
+  fs.poses = open_in(rd.stage, "poses.csv", &st, err);
+  fs.gaps = open_in(rd.stage, "gaps.csv", &st, err);
+  fs.events = open_in(rd.stage, "interferences.csv", &st, err);
+  fs.artic = open_in(rd.stage, "articulator.json", &st, err);
+  fs.summary = open_in(rd.stage, "summary.json", &st, err);
+  const jaw_model_def *md = &model->def;
+  const int npairs = md->num_contacts < JAW_MAX_CONTACTS ? md->num_contacts : JAW_MAX_CONTACTS;
+  if (st == JAW_STATUS_OK) {
+    fputs("time_s,incisal_x_mm,incisal_y_mm,incisal_z_mm,condyle_left_x_mm,condyle_left_y_mm,"
+          "condyle_left_z_mm,condyle_right_x_mm,condyle_right_y_mm,condyle_right_z_mm,"
+          "mandible_x_mm,mandible_y_mm,mandible_z_mm,mandible_qw,mandible_qx,mandible_qy,"
+          "mandible_qz\n",
+          fs.poses);
+    fputs("time_s,phase", fs.gaps);
+    for (int p = 0; p < npairs; ++p)
+      fprintf(fs.gaps, ",%s_gap_mm,%s_penetration_mm", md->contacts[p].name, md->contacts[p].name);
+    for (int r = 0; r < md->num_regions; ++r)
+      fprintf(fs.gaps, ",tooth_%s_gap_mm", md->regions[r].name);
+    fputc('\n', fs.gaps);
+  }
+  for (int p = 0; p < JAW_MAX_CONTACTS; ++p)
+    sum.min_gap_mm[p] = INFINITY, sum.min_gap_time_s[p] = NAN;
+  double t0 = jaw_clock_s(), next_report = 0;
+  jaw_query_pair pairs[JAW_MAX_CONTACTS];
+  jaw_artic_region regs[JAW_MAX_REGIONS];
+  for (int i = 0; i < motion->count && st == JAW_STATUS_OK; ++i) {
+    if (def->cancel && *def->cancel) {
+      st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
+                         "articulate: cancelled at pose %d of %d", i, motion->count);
+      break;
+    }
+    write_pose_row(fs.poses, k, motion->time_s[i], &motion->pose[i]);
+    if (i % def->every != 0 && i != motion->count - 1) continue;
+    st = jaw_articulate_pose(a, motion->time_s[i], &motion->pose[i], err);
+    if (st != JAW_STATUS_OK) {
+      if (err) err->index = i;
+      break;
+    }
+    sum.poses_checked++;
+    jaw_query_get_pairs(jaw_articulate_get_query(a), pairs, JAW_MAX_CONTACTS);
+    int nr = jaw_articulate_get_regions(a, regs, JAW_MAX_REGIONS);
+    fprintf(fs.gaps, "%.6f,%s", motion->time_s[i],
+            jaw_artic_phase_name(jaw_articulate_get_phase(a)));
+    for (int p = 0; p < npairs; ++p) {
+      put_gap(fs.gaps, pairs[p].min_gap_mm);
+      fprintf(fs.gaps, ",%.6f", pairs[p].max_penetration_mm);
+      if (pairs[p].min_gap_mm < sum.min_gap_mm[p]) {
+        sum.min_gap_mm[p] = pairs[p].min_gap_mm;
+        sum.min_gap_time_s[p] = motion->time_s[i];
+      }
+    }
+    for (int r = 0; r < nr && r < JAW_MAX_REGIONS; ++r)
+      put_gap(fs.gaps, regs[r].gap_mm);
+    fputc('\n', fs.gaps);
+    if (def->progress && (double)i >= next_report) {
+      def->progress(def->progress_user, i, motion->count, JAW_PROGRESS_UNIT_POSES,
+                    jaw_clock_s() - t0);
+      next_report = i + 0.01 * motion->count;
+    }
+  }
+  jaw_articulate_finish(a);
+  sum.wall_s = jaw_clock_s() - t0;
+  sum.duration_s = motion->time_s[motion->count - 1] - motion->time_s[0];
+  sum.realtime_factor = sum.wall_s > 0 ? sum.duration_s / sum.wall_s : INFINITY;
+  if (st == JAW_STATUS_OK && def->progress)
+    def->progress(def->progress_user, motion->count, motion->count, JAW_PROGRESS_UNIT_POSES,
+                  sum.wall_s);
+  if (st == JAW_STATUS_OK) {
+    /* interference report */
+    jaw_artic_event *ev = malloc(sizeof(*ev) * JAW_ARTIC_MAX_EVENTS);
+    int ne = ev ? jaw_articulate_get_events(a, ev, JAW_ARTIC_MAX_EVENTS) : 0;
+    if (!ev)
+      st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                         "articulate: out of memory");
+    if (ne > JAW_ARTIC_MAX_EVENTS) ne = JAW_ARTIC_MAX_EVENTS;
+    sum.events = ne;
+    fputs("t_start_s,t_end_s,t_deepest_s,lower_tooth,upper_tooth,side,phase,working_side,role,"
+          "min_gap_mm,depth_mm,x_mm,y_mm,z_mm\n",
+          fs.events);
+    for (int e = 0; e < ne; ++e) {
+      const jaw_artic_event *v = &ev[e];
+      sum.events_by_role[v->role]++;
+      fprintf(fs.events, "%.6f,%.6f,%.6f,%s,%s,%s,%s,%s,%s,%.6f,%.6f,%.4f,%.4f,%.4f\n",
+              v->t_start_s, v->t_end_s, v->t_deepest_s, md->regions[v->region].name,
+              v->antagonist[0] ? v->antagonist : "", v->side ? "right" : "left",
+              jaw_artic_phase_name(v->phase),
+              v->working < 0 ? "" : (v->working ? "working" : "balancing"),
+              jaw_artic_role_name(v->role), v->min_gap_mm, fmax(0.0, -v->min_gap_mm),
+              v->point_mm[0], v->point_mm[1], v->point_mm[2]);
+    }
+    sum.first_contact_s = jaw_articulate_get_first_contact(a, &sum.first_contact_region);
+    /* articulator values */
+    jaw_articulator_values vals[JAW_ARTIC_MAX_SEGMENTS];
+    int nv = jaw_articulator_values_measure(k, motion, vals, JAW_ARTIC_MAX_SEGMENTS);
+    sum.excursions = nv < JAW_ARTIC_MAX_SEGMENTS ? nv : JAW_ARTIC_MAX_SEGMENTS;
+    jaw_json j;
+    jaw_json_begin(&j, fs.artic);
+    jaw_json_object_open(&j, NULL);
+    jaw_json_string(&j, "motion", motion->source);
+    if (def->program) {
+      const jaw_articulator_def *ad = &def->program->articulator;
+      jaw_json_object_open(&j, "articulator_settings");
+      jaw_json_number(&j, "condylar_inclination_deg", ad->condylar_inclination_deg);
+      jaw_json_number(&j, "bennett_deg", ad->bennett_deg);
+      jaw_json_number(&j, "side_shift_mm", ad->side_shift_mm);
+      jaw_json_number(&j, "side_shift_travel_mm", ad->side_shift_travel_mm);
+      jaw_json_number(&j, "incisal_guidance_deg", ad->incisal_guidance_deg);
+      jaw_json_number(&j, "lateral_guidance_deg", ad->lateral_guidance_deg);
+      jaw_json_object_close(&j);
+    }
+    jaw_json_int(&j, "excursions_found", nv);
+    jaw_json_array_open(&j, "excursions");
+    for (int v = 0; v < sum.excursions; ++v)
+      write_values(&j, &vals[v]);
+    jaw_json_array_close(&j);
+    jaw_json_object_close(&j);
+    jaw_json_end(&j);
+    /* summary */
+    jaw_json_begin(&j, fs.summary);
+    jaw_json_object_open(&j, NULL);
+    jaw_json_string(&j, "model", md->source_file);
+    jaw_json_string(&j, "motion", motion->source);
+    jaw_json_int(&j, "poses", motion->count);
+    jaw_json_int(&j, "poses_checked", sum.poses_checked);
+    jaw_json_number(&j, "duration_s", sum.duration_s);
+    jaw_json_number(&j, "wall_s", sum.wall_s);
+    jaw_json_number(&j, "realtime_factor", sum.realtime_factor);
+    if (!strcmp(motion->source, "incisal_path"))
+      jaw_json_number(&j, "max_ik_miss_mm", motion->max_ik_miss_mm);
+    jaw_json_number(&j, "contact_mm", def->articulate.contact_mm);
+    jaw_json_int(&j, "exact_tooth_gaps", def->articulate.exact_regions);
+    jaw_json_object_open(&j, "pairs");
+    for (int p = 0; p < npairs; ++p) {
+      jaw_json_object_open(&j, md->contacts[p].name);
+      jaw_json_number(&j, "min_gap_mm", sum.min_gap_mm[p]);
+      jaw_json_number(&j, "at_s", sum.min_gap_time_s[p]);
+      jaw_json_object_close(&j);
+    }
+    jaw_json_object_close(&j);
+    jaw_json_object_open(&j, "first_contact");
+    jaw_json_number(&j, "time_s", sum.first_contact_s);
+    jaw_json_string(&j, "tooth",
+                    sum.first_contact_region >= 0 ? md->regions[sum.first_contact_region].name
+                                                  : "");
+    jaw_json_object_close(&j);
+    jaw_json_object_open(&j, "events");
+    jaw_json_int(&j, "total", sum.events);
+    for (int r = 0; r < 4; ++r)
+      jaw_json_int(&j, jaw_artic_role_name((jaw_artic_role)r), sum.events_by_role[r]);
+    jaw_json_object_close(&j);
+    jaw_json_array_open(&j, "interferences");
+    for (int e = 0; e < ne; ++e) {
+      if (ev[e].role != JAW_ARTIC_ROLE_INTERFERING) continue;
+      jaw_json_object_open(&j, NULL);
+      jaw_json_string(&j, "lower_tooth", md->regions[ev[e].region].name);
+      jaw_json_string(&j, "upper_tooth", ev[e].antagonist);
+      jaw_json_string(&j, "phase", jaw_artic_phase_name(ev[e].phase));
+      jaw_json_number(&j, "t_deepest_s", ev[e].t_deepest_s);
+      jaw_json_number(&j, "depth_mm", fmax(0.0, -ev[e].min_gap_mm));
+      jaw_json_number(&j, "min_gap_mm", ev[e].min_gap_mm);
+      jaw_json_object_close(&j);
+    }
+    jaw_json_array_close(&j);
+    jaw_json_int(&j, "excursions", sum.excursions);
+    jaw_json_object_close(&j);
+    jaw_json_end(&j);
+    free(ev);
+  }
+  FILE **all[5] = {&fs.poses, &fs.gaps, &fs.events, &fs.artic, &fs.summary};
+  static const char *const names[5] = {"poses.csv", "gaps.csv", "interferences.csv",
+                                       "articulator.json", "summary.json"};
+  for (int i = 0; i < 5; ++i) {
+    if (!*all[i]) continue;
+    int bad = ferror(*all[i]);
+    if (fclose(*all[i]) != 0 || bad)
+      if (st == JAW_STATUS_OK)
+        st = jaw_error_set(err, JAW_STATUS_ERR_IO, def->out_dir, -1, -1, names[i], -1,
+                           "articulate: writing %s failed", names[i]);
+  }
+  jaw_articulate_destroy(a);
+  if (st == JAW_STATUS_OK) st = jaw_result_dir_commit(&rd, err);
+  if (st != JAW_STATUS_OK) {
+    jaw_result_dir_abort(&rd);
+    return st;
+  }
+  if (summary) *summary = sum;
+  return JAW_STATUS_OK;
+}
