@@ -59,6 +59,26 @@ static void test_rest_and_open(void **state) {
   print_message("opened 10 deg: occlusion exact %.4f mm\n", e);
   assert_true(e > 5);
   assert_non_null(strstr(t, "beyond reach"));
+  /* beyond the query's reach each tooth still has its exact gap; the smallest is the pair's,
+   * and the incisors, furthest from the hinge, part the most */
+  double smallest = INFINITY, incisor = NAN, molar = NAN;
+  int teeth = 0;
+  for (const char *l = strstr(t, "  region "); l; l = strstr(l + 1, "  region ")) {
+    char name[16];
+    assert_int_equal(sscanf(l, "  region %15s", name), 1);
+    const char *x = strstr(l, "exact (FCL) "), *end = strchr(l, '\n');
+    assert_true(x && (!end || x < end));
+    double g = atof(x + strlen("exact (FCL) "));
+    smallest = fmin(smallest, g);
+    if (!strcmp(name, "31")) incisor = g;
+    if (!strcmp(name, "36")) molar = g;
+    teeth++;
+  }
+  print_message("opened 10 deg: %d teeth, smallest %.4f mm, 31 %.4f mm, 36 %.4f mm\n", teeth,
+                smallest, incisor, molar);
+  assert_int_equal(teeth, 16);
+  assert_true(fabs(smallest - e) < 1e-3);
+  assert_true(incisor > molar && molar > e);
   /* a bad pose is a usage error */
   snprintf(args, sizeof(args), "'%s/examples/clench.yaml' --pose 1,2", JAW_SOURCE_DIR);
   check(args, &st);

@@ -205,6 +205,28 @@ static void test_artisynth(void **state) {
   double gap = atof(e + strlen("exact (FCL) "));
   print_message("artisynth-dynjaw: jawsim check at rest: dentitions %.4f mm apart\n", gap);
   assert_true(fabs(gap - 2.75) < 0.02);
+  /* opened 10 degrees about the condylar axis: every tooth's exact gap, all wider than at
+   * rest */
+  snprintf(cmd, sizeof(cmd), "'%s' check '%s/model.yaml' --exact --pose 0,0,0,0,10,0", JAW_CLI_PATH,
+           out);
+  f = popen(cmd, "r");
+  assert_non_null(f);
+  n = fread(text, 1, sizeof(text) - 1, f);
+  text[n] = 0;
+  assert_int_equal(pclose(f), 0);
+  int teeth = 0;
+  double lo = INFINITY, hi = 0;
+  for (const char *l = strstr(text, "  region "); l; l = strstr(l + 1, "  region ")) {
+    const char *x = strstr(l, "exact (FCL) ");
+    assert_non_null(x);
+    double g = atof(x + strlen("exact (FCL) "));
+    lo = fmin(lo, g);
+    hi = fmax(hi, g);
+    teeth++;
+  }
+  print_message("artisynth-dynjaw: opened 10 deg: %d teeth, gaps %.3f .. %.3f mm\n", teeth, lo, hi);
+  assert_true(teeth >= 8);
+  assert_true(lo > gap && hi < 40);
 }
 
 int main(void) {

@@ -12,7 +12,8 @@ static void usage(FILE *f) {
              "  --pose    the kinematic pose (jawsim/kinematics.h): translation of the condylar\n"
              "            midpoint, mm, and rotations about x, y (opening), z, degrees\n"
              "            (default: rest)\n"
-             "  --exact   also FCL's exact distance between the meshes of every pair\n");
+             "  --exact   also FCL's exact distance between the meshes of every pair, and\n"
+             "            between each region's (tooth's) triangles and its antagonist\n");
 }
 
 int jaw_cli_check(int argc, char **argv) {
@@ -107,14 +108,34 @@ int jaw_cli_check(int argc, char **argv) {
   }
   jaw_query_region regions[JAW_MAX_REGIONS];
   int nr = jaw_query_get_regions(qu, regions, JAW_MAX_REGIONS);
+  /* --exact: each region's triangles against the antagonist by FCL, at any distance */
+  jaw_artic_region exact_regions[JAW_MAX_REGIONS];
+  int have_exact = 0;
+  if (exact && nr > 0) {
+    jaw_articulate_def ad = jaw_articulate_def_default();
+    ad.exact_regions = 1;
+    jaw_articulate *a = NULL;
+    if (jaw_articulate_create(m, &ad, &a, &err) == JAW_STATUS_OK &&
+        jaw_articulate_pose(a, 0, &pose, &err) == JAW_STATUS_OK) {
+      jaw_articulate_get_regions(a, exact_regions, JAW_MAX_REGIONS);
+      have_exact = 1;
+    } else {
+      printf("  regions: exact distances failed\n");
+      jaw_cli_print_error(&err);
+      rc = 1;
+    }
+    jaw_articulate_destroy(a);
+  }
   for (int r = 0; r < nr && r < m->def.num_regions; ++r) {
     printf("  region %-6s min gap ", m->def.regions[r].name);
     if (isinf(regions[r].min_gap_mm))
       printf("beyond reach");
     else
       printf("%.3f mm", regions[r].min_gap_mm);
-    printf(", penetration %.3f mm, %d contact points\n", regions[r].max_penetration_mm,
+    printf(", penetration %.3f mm, %d contact points", regions[r].max_penetration_mm,
            regions[r].num_points);
+    if (have_exact) printf("; exact (FCL) %.4f mm", exact_regions[r].gap_mm);
+    printf("\n");
   }
   jaw_query_destroy(qu);
   jaw_model_destroy(m);
