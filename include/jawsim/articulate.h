@@ -210,9 +210,9 @@ typedef struct jaw_articulator_values {
 #define JAW_ARTIC_SIDE_SHIFT_FIT_FROM_MM 1.0
 
 /* Split `motion` into excursions (the incisal point further than 0.1 mm from its pose at
- * motion->pose[0], taken as rest) and measure each, for the landmarks of k. Up to cap
- * excursions are written; returns how many there are (0 for a motion that never leaves
- * rest). */
+ * motion->pose[0], taken as rest, reaching at least 0.5 mm) and measure each, for the
+ * landmarks of k. Up to cap excursions are written; returns how many there are (0 for a
+ * motion that never leaves rest). */
 int jaw_articulator_values_measure(const jaw_kin_def *k, const jaw_motion *motion,
                                    jaw_articulator_values *out, int cap);
 

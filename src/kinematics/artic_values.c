@@ -179,11 +179,16 @@ int jaw_articulator_values_measure(const jaw_kin_def *k, const jaw_motion *motio
            jaw_v3_dist(at(&motion->pose[i1 + 1], k->incisal_mm), ip0) > 0.1)
       ++i1;
     if (i1 + 1 < motion->count) ++i1; /* the pose back within 0.1 mm */
-    if (out && count < cap) {
-      memset(&out[count], 0, sizeof(out[count]));
-      measure(k, motion, i0, i1, &out[count]);
+    double peak = 0;
+    for (int j = i0; j <= i1; ++j)
+      peak = fmax(peak, jaw_v3_dist(at(&motion->pose[j], k->incisal_mm), ip0));
+    if (peak >= 0.5) { /* smaller ones are a settling jaw, not a movement */
+      if (out && count < cap) {
+        memset(&out[count], 0, sizeof(out[count]));
+        measure(k, motion, i0, i1, &out[count]);
+      }
+      ++count;
     }
-    ++count;
     i = i1 + 1;
   }
   return count;

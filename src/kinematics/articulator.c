@@ -114,6 +114,45 @@ static void condyles(const jaw_articulator_def *a, const jaw_kin_def *k,
   *cr = left_balancing ? w : b;
 }
 
+/* The root of a function f on [lo, hi] where f(lo) and f(hi) differ in sign (else the end
+ * nearer zero): regula falsi with the Illinois step, to 1e-12 of the bracket. */
+static double illinois(double (*f)(void *, double), void *ctx, double lo, double hi) {
+  double flo = f(ctx, lo), fhi = f(ctx, hi);
+  if (flo == 0) return lo;
+  if (fhi == 0) return hi;
+  if ((flo > 0) == (fhi > 0)) return fabs(flo) < fabs(fhi) ? lo : hi;
+  int side = 0;
+  for (int it = 0; it < 100 && hi - lo > 1e-12; ++it) {
+    double x = (lo * fhi - hi * flo) / (fhi - flo);
+    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+    double fx = f(ctx, x);
+    if (fx == 0) return x;
+    if ((fx > 0) == (flo > 0)) {
+      lo = x, flo = fx;
+      if (side == -1) fhi *= 0.5;
+      side = -1;
+    } else {
+      hi = x, fhi = fx;
+      if (side == 1) flo *= 0.5;
+      side = 1;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+typedef struct guide_ctx {
+  const jaw_articulator_def *a;
+  const jaw_kin_def *k;
+  jaw_v3 cl, cr;
+  jaw_pose *pose;
+} guide_ctx;
+
+static double guide_at(void *ctx, double theta) {
+  guide_ctx *c = ctx;
+  pose_from_condyles(c->k, c->cl, c->cr, theta, c->pose);
+  return guidance(c->a, c->k, apply(c->pose, c->k->incisal_mm));
+}
+
 /* The pose at travel u with the incisal point on the guidance table (opening: turned by u
  * degrees). */
 static void pose_at(const jaw_articulator_def *a, const jaw_kin_def *k,
@@ -124,17 +163,9 @@ static void pose_at(const jaw_articulator_def *a, const jaw_kin_def *k,
     pose_from_condyles(k, cl, cr, u, out);
     return;
   }
-  /* guidance(theta) falls as theta opens: bisection on [-40, 40] degrees */
-  double lo = -40, hi = 40;
-  for (int it = 0; it < 60; ++it) {
-    double mid = 0.5 * (lo + hi);
-    pose_from_condyles(k, cl, cr, mid, out);
-    if (guidance(a, k, apply(out, k->incisal_mm)) > 0)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  pose_from_condyles(k, cl, cr, 0.5 * (lo + hi), out);
+  /* guidance(theta) falls as theta opens: its root on [-40, 40] degrees */
+  guide_ctx c = {a, k, cl, cr, out};
+  pose_from_condyles(k, cl, cr, illinois(guide_at, &c, -40, 40), out);
 }
 
 /* The excursion of a pose as the move measures it. */
@@ -148,6 +179,21 @@ static double excursion(const jaw_kin_def *k, jaw_articulator_movement kind, con
   case JAW_ARTIC_OPENING: return jaw_v3_norm(d);
   default: return u;
   }
+}
+
+typedef struct travel_ctx {
+  const jaw_articulator_def *a;
+  const jaw_kin_def *k;
+  jaw_articulator_movement kind;
+  double distance_mm;
+  jaw_pose *pose;
+} travel_ctx;
+
+/* The excursion at travel u less the one wanted. */
+static double travel_at(void *ctx, double u) {
+  travel_ctx *c = ctx;
+  pose_at(c->a, c->k, c->kind, u, c->pose);
+  return excursion(c->k, c->kind, c->pose, u) - c->distance_mm;
 }
 
 static int settings_bad(const jaw_articulator_def *a, jaw_error *err) {
@@ -190,15 +236,8 @@ jaw_status jaw_articulator_pose(const jaw_articulator_def *a, const jaw_kin_def 
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "distance_mm", -1,
                          "articulator: no %s reaches %g mm on these settings",
                          jaw_articulator_movement_name(kind), distance_mm);
-  for (int it = 0; it < 60; ++it) {
-    double mid = 0.5 * (lo + hi);
-    pose_at(a, k, kind, mid, out);
-    if (excursion(k, kind, out, mid) < distance_mm)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  pose_at(a, k, kind, 0.5 * (lo + hi), out);
+  travel_ctx c = {a, k, kind, distance_mm, out};
+  pose_at(a, k, kind, illinois(travel_at, &c, lo, hi), out);
   return JAW_STATUS_OK;
 }
 
