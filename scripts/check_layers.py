@@ -45,6 +45,7 @@ PUBLIC = {
     "contact.h": "collide",
     "sim.h": "physics",
     "kinematics.h": "kinematics",
+    "envelope.h": "kinematics",
     "articulate.h": "kinematics",
     "output.h": "output",
     "patient.h": "patient",

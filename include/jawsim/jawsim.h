@@ -7,6 +7,7 @@
 #include "condylar_path.h"
 #include "contact.h"
 #include "curve.h"
+#include "envelope.h"
 #include "error.h"
 #include "export.h"
 #include "kinematics.h"

@@ -16,6 +16,9 @@ int jaw_cli_check(int argc, char **argv);
 /* jawsim articulate ARGS; the exit status. */
 int jaw_cli_articulate(int argc, char **argv);
 
+/* jawsim envelope ARGS; the exit status. */
+int jaw_cli_envelope(int argc, char **argv);
+
 /* jawsim mesh-info ARGS; the exit status. */
 int jaw_cli_mesh_info(int argc, char **argv);
 

@@ -29,6 +29,8 @@ static void usage(FILE *f) {
       "  jawsim articulate MODEL.yaml MOTION -o DIR [options]\n"
       "                                   the mandible along a motion or articulator program:\n"
       "                                   gaps per tooth, interferences, articulator values\n"
+      "  jawsim envelope MODEL.yaml -o DIR [--no-teeth] [--step-deg D] [--step-mm M]\n"
+      "                                   the Posselt envelope of border movements (SVG, CSV)\n"
       "  jawsim mesh-info FILE [--unit U] [--json]\n"
       "                                   what a mesh file holds: closed, orientation,\n"
       "                                   self-intersections, volume, size, a unit guess\n"
@@ -463,6 +465,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "patient")) return jaw_cli_patient(argc - 2, argv + 2);
   if (!strcmp(cmd, "mesh-info")) return jaw_cli_mesh_info(argc - 2, argv + 2);
   if (!strcmp(cmd, "check")) return jaw_cli_check(argc - 2, argv + 2);
+  if (!strcmp(cmd, "envelope")) return jaw_cli_envelope(argc - 2, argv + 2);
   if (!strcmp(cmd, "articulate")) return jaw_cli_articulate(argc - 2, argv + 2);
   fprintf(stderr, "jawsim: unknown command '%s'\n\n", cmd);
   usage(stderr);
