@@ -195,7 +195,7 @@ typedef struct jaw_articulator_values {
   double working_condyle_shift_mm;
   /* Incisal guidance: the angle below the horizontal of the incisal point's chord from rest
    * at the peak, in the sagittal plane (protrusion, retrusion) or the frontal plane
-   * (laterotrusion), degrees */
+   * (laterotrusion), degrees; NAN for an opening */
   double incisal_guidance_deg;
   /* Opening: the initial rotation centre of each joint (Becker Villamil and Garcia Sec. 2.2), from
    * the rest pose and the pose where the incisal point is first 10 mm from rest (or the peak): the
@@ -225,9 +225,11 @@ typedef struct jaw_articulate_def {
   double contact_mm;
   /* the pose query's band: contact points are kept below this gap, mm (default 0.2) */
   double band_mm;
-  /* 1: each region's gap is also the exact (FCL) distance between the region's triangles
-   * and the antagonist mesh, at any distance (slower: one FCL query per region and pose);
-   * 0 (default): the pose query's sampled gaps, +INFINITY beyond its reach */
+  /* 1: each region's gap is the exact (FCL) distance between the region's triangles and
+   * the antagonist mesh, at any distance, and each pair's minimum gap is refined to the exact
+   * triangle distance (jaw_query_def.exact_gap; slower: one FCL query per region and pose);
+   * 0 (default): the pose query's sampled gaps (the distance grids' values at the patches'
+   * samples), +INFINITY beyond its reach */
   int exact_regions;
 } jaw_articulate_def;
 
@@ -303,6 +305,9 @@ void jaw_articulate_finish(jaw_articulate *a);
 
 /* The pose query of the articulation (its pairs, regions and points at the last pose). */
 const jaw_query *jaw_articulate_get_query(const jaw_articulate *a);
+/* The pose query's contact points at the last pose (within the band; *count gets their
+ * number, at most 16384 are kept); valid until the next pose. */
+const jaw_query_point *jaw_articulate_get_points(const jaw_articulate *a, int *count);
 /* Copy up to cap regions at the last pose; returns how many there are. */
 int jaw_articulate_get_regions(const jaw_articulate *a, jaw_artic_region *out, int cap);
 /* The phase at the last pose. */

@@ -131,9 +131,10 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *swe
 
 /* How jaw_articulate_run checks a motion. */
 typedef struct jaw_articulate_run_def {
-  const char *out_dir;            /* results directory (created if missing; required) */
-  jaw_articulate_def articulate;  /* contact threshold, band, exact per-tooth gaps */
-  int every;                      /* check every every-th pose (>= 1; default 1) */
+  const char *out_dir;           /* results directory (created if missing; required) */
+  jaw_articulate_def articulate; /* contact threshold, band, exact per-tooth gaps */
+  int every;                     /* check every every-th pose (>= 1; default 1) */
+  int points; /* 1: also contact_points.csv, every contact point of every checked pose */
   /* the program the motion was made from, written into articulator.json; may be NULL */
   const jaw_articulator_program *program;
   jaw_progress_fn progress; /* poses checked (JAW_PROGRESS_UNIT_POSES), about every 1 %; may
@@ -148,13 +149,13 @@ jaw_articulate_run_def jaw_articulate_run_def_default(void);
 /* What an articulation run found (also in its summary.json). */
 typedef struct jaw_articulate_summary {
   int poses_checked;
-  double duration_s;     /* the motion's time span, s */
-  double wall_s;         /* time spent checking, s */
-  double realtime_factor; /* duration_s / wall_s */
-  int events;            /* contact events (interferences.csv rows) */
-  int events_by_role[4]; /* indexed by jaw_artic_role */
-  double first_contact_s; /* jaw_articulate_get_first_contact, s (NAN: none) */
-  int first_contact_region; /* its region, or -1 */
+  double duration_s;                   /* the motion's time span, s */
+  double wall_s;                       /* time spent checking, s */
+  double realtime_factor;              /* duration_s / wall_s */
+  int events;                          /* contact events (interferences.csv rows) */
+  int events_by_role[4];               /* indexed by jaw_artic_role */
+  double first_contact_s;              /* jaw_articulate_get_first_contact, s (NAN: none) */
+  int first_contact_region;            /* its region, or -1 */
   double min_gap_mm[JAW_MAX_CONTACTS]; /* each pair's smallest gap over the motion, mm */
   double min_gap_time_s[JAW_MAX_CONTACTS];
   int excursions; /* excursions measured in articulator.json */
@@ -166,6 +167,8 @@ typedef struct jaw_articulate_summary {
  *                      jaw_motion_read_csv reads it back)
  *   gaps.csv           per checked pose: the phase, each pair's gap and penetration, each
  *                      tooth's gap, mm ("inf" beyond the query's reach)
+ *   contact_points.csv (def.points) per checked pose every contact point: pair, tooth,
+ *                      point on the mandible, normal, gap, area
  *   interferences.csv  one contact event per row: times, lower and upper tooth, side,
  *                      working or balancing, phase, role (guiding, interfering, ...), depth
  *   articulator.json   the articulator values of each excursion (jaw_articulator_values)

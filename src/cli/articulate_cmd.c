@@ -30,6 +30,7 @@ static void usage(FILE *f) {
          "  --band MM                 contact points are kept below this gap (default 0.2)\n"
          "  --exact                   each tooth's gap is FCL's exact distance, at any distance\n"
          "  --every N                 check every N-th pose (default 1)\n"
+         "  --points                  also contact_points.csv: every contact point of every pose\n"
          "articulator settings (movements):\n"
          "  --inclination DEG         sagittal condylar inclination (default 30)\n"
          "  --bennett DEG             Bennett angle (default 15)\n"
@@ -82,6 +83,8 @@ int jaw_cli_articulate(int argc, char **argv) {
       frame = v, ++i;
     else if (!strcmp(a, "--exact"))
       rd.articulate.exact_regions = 1;
+    else if (!strcmp(a, "--points"))
+      rd.points = 1;
     else if (!strcmp(a, "--contact"))
       target = &rd.articulate.contact_mm;
     else if (!strcmp(a, "--band"))

@@ -159,8 +159,10 @@ static void measure(const jaw_kin_def *k, const jaw_motion *m, int i0, int i1,
       v->side_shift_mm = (sy - b * sx) / n;
     }
     v->incisal_guidance_deg = atan2(-d.z, fabs(d.y)) / DEG;
-  } else {
+  } else if (v->kind != JAW_ARTIC_OPENING) {
     v->incisal_guidance_deg = atan2(-d.z, fabs(d.x)) / DEG;
+  } else {
+    v->incisal_guidance_deg = NAN;
   }
 }
 

@@ -30,6 +30,7 @@ struct jaw_articulate {
   jaw_collide_mesh *fixed[JAW_MAX_CONTACTS]; /* exact_regions: each pair's fixed mesh */
   jaw_artic_region region[JAW_MAX_REGIONS];
   jaw_query_point *points;
+  int num_points;
   jaw_artic_phase phase;
   /* events */
   jaw_artic_event *events;
@@ -148,7 +149,7 @@ jaw_status jaw_articulate_create(const jaw_model *m, const jaw_articulate_def *d
   jaw_query_def qd = jaw_query_def_default();
   qd.band_mm = d.band_mm;
   qd.coherent = 1;
-  qd.exact_gap = 0;
+  qd.exact_gap = d.exact_regions;
   if (st == JAW_STATUS_OK) st = jaw_query_create(m, &qd, &a->query, err);
   if (st == JAW_STATUS_OK) {
     a->points = malloc(sizeof(jaw_query_point) * MAX_POINTS);
@@ -279,6 +280,7 @@ jaw_status jaw_articulate_pose(jaw_articulate *a, double t_s, const jaw_pose *po
   jaw_query_get_regions(a->query, qr, JAW_MAX_REGIONS);
   int np = jaw_query_get_points(a->query, a->points, MAX_POINTS);
   if (np > MAX_POINTS) np = MAX_POINTS;
+  a->num_points = np;
   int any = 0, deepest = -1;
   for (int r = 0; r < a->num_regions; ++r) {
     jaw_artic_region *g = &a->region[r];
@@ -363,6 +365,11 @@ void jaw_articulate_finish(jaw_articulate *a) {
   if (!a) return;
   for (int r = 0; r < a->num_regions; ++r)
     close_event(a, r);
+}
+
+const jaw_query_point *jaw_articulate_get_points(const jaw_articulate *a, int *count) {
+  if (count) *count = a ? a->num_points : 0;
+  return a ? a->points : NULL;
 }
 
 int jaw_articulate_get_regions(const jaw_articulate *a, jaw_artic_region *out, int cap) {

@@ -20,7 +20,7 @@ jaw_articulate_run_def jaw_articulate_run_def_default(void) {
 }
 
 typedef struct files {
-  FILE *poses, *gaps, *events, *artic, *summary;
+  FILE *poses, *gaps, *events, *artic, *summary, *points;
 } files;
 
 static FILE *open_in(const char *dir, const char *name, jaw_status *st, jaw_error *err) {
@@ -116,6 +116,7 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
   fs.events = open_in(rd.stage, "interferences.csv", &st, err);
   fs.artic = open_in(rd.stage, "articulator.json", &st, err);
   fs.summary = open_in(rd.stage, "summary.json", &st, err);
+  if (def->points) fs.points = open_in(rd.stage, "contact_points.csv", &st, err);
   const jaw_model_def *md = &model->def;
   const int npairs = md->num_contacts < JAW_MAX_CONTACTS ? md->num_contacts : JAW_MAX_CONTACTS;
   if (st == JAW_STATUS_OK) {
@@ -130,6 +131,7 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
     for (int r = 0; r < md->num_regions; ++r)
       fprintf(fs.gaps, ",tooth_%s_gap_mm", md->regions[r].name);
     fputc('\n', fs.gaps);
+    if (fs.points) fputs("time_s,pair,tooth,x_mm,y_mm,z_mm,nx,ny,nz,gap_mm,area_mm2\n", fs.points);
   }
   for (int p = 0; p < JAW_MAX_CONTACTS; ++p)
     sum.min_gap_mm[p] = INFINITY, sum.min_gap_time_s[p] = NAN;
@@ -165,6 +167,16 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
     for (int r = 0; r < nr && r < JAW_MAX_REGIONS; ++r)
       put_gap(fs.gaps, regs[r].gap_mm);
     fputc('\n', fs.gaps);
+    if (fs.points) {
+      int np = 0;
+      const jaw_query_point *pt = jaw_articulate_get_points(a, &np);
+      for (int q = 0; q < np; ++q)
+        fprintf(fs.points, "%.6f,%s,%s,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
+                motion->time_s[i], md->contacts[pt[q].pair].name,
+                pt[q].region >= 0 ? md->regions[pt[q].region].name : "", pt[q].point_mm[0],
+                pt[q].point_mm[1], pt[q].point_mm[2], pt[q].normal[0], pt[q].normal[1],
+                pt[q].normal[2], pt[q].gap_mm, pt[q].area_mm2);
+    }
     if (def->progress && (double)i >= next_report) {
       def->progress(def->progress_user, i, motion->count, JAW_PROGRESS_UNIT_POSES,
                     jaw_clock_s() - t0);
@@ -279,10 +291,10 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
     jaw_json_end(&j);
     free(ev);
   }
-  FILE **all[5] = {&fs.poses, &fs.gaps, &fs.events, &fs.artic, &fs.summary};
-  static const char *const names[5] = {"poses.csv", "gaps.csv", "interferences.csv",
-                                       "articulator.json", "summary.json"};
-  for (int i = 0; i < 5; ++i) {
+  FILE **all[6] = {&fs.poses, &fs.gaps, &fs.events, &fs.artic, &fs.summary, &fs.points};
+  static const char *const names[6] = {"poses.csv",        "gaps.csv",     "interferences.csv",
+                                       "articulator.json", "summary.json", "contact_points.csv"};
+  for (int i = 0; i < 6; ++i) {
     if (!*all[i]) continue;
     int bad = ferror(*all[i]);
     if (fclose(*all[i]) != 0 || bad)
