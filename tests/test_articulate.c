@@ -449,6 +449,30 @@ static void test_run_files(void **state) {
   text[n] = 0;
   fclose(f);
   assert_non_null(strstr(text, "\"laterotrusion_left\""));
+  /* proximity maps: the minimum over the motion and one pose, PLYs that load back */
+  snprintf(out, sizeof(out), "%s/maps", g_dir);
+  rd.out_dir = out;
+  rd.maps = 1;
+  rd.map_every = 5;
+  rd.num_map_times = 1;
+  rd.map_times_s[0] = 0.25;
+  assert_int_equal(jaw_articulate_run(g_model, m, &rd, &s, &err), JAW_STATUS_OK);
+  assert_true(exists(out, "proximity_legend.svg") && exists(out, "proximity_upper_min.ply") &&
+              exists(out, "proximity_upper_0.250s.ply"));
+  int mi = jaw_model_find_mesh(g_model, "lower_teeth");
+  snprintf(p, sizeof(p), "%s/proximity_lower_min.ply", out);
+  jaw_mesh *ply = NULL;
+  jaw_mesh_load_def ld = jaw_mesh_load_def_default();
+  ld.repair = 0;
+  assert_int_equal(jaw_mesh_load(p, &ld, &ply, NULL, NULL, &err), JAW_STATUS_OK);
+  assert_int_equal(ply->num_triangles, g_model->meshes[mi].mesh->num_triangles);
+  jaw_mesh_destroy(ply);
+  print_message("maps: lower within 1 mm %d vertices, closest %.4f mm over %ld poses\n",
+                s.map[0].within_band, s.map[0].min_distance_mm, s.map[0].poses);
+  assert_true(s.map[0].within_band > 0 && s.map[0].min_distance_mm > 0.04 &&
+              s.map[0].min_distance_mm < 0.06); /* the 0.05 mm clearance at rest */
+  assert_true(s.map[0].poses >= m->count / 5);
+  rd.maps = 0;
   /* a bad def leaves no directory */
   snprintf(out, sizeof(out), "%s/never", g_dir);
   rd.out_dir = out;

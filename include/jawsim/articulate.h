@@ -264,9 +264,13 @@ const char *jaw_artic_phase_name(jaw_artic_phase p);
 /* The role of a contact for the movement. */
 typedef enum jaw_artic_role {
   JAW_ARTIC_ROLE_INTERCUSPAL = 0, /* at rest */
-  JAW_ARTIC_ROLE_GUIDING,         /* working side in laterotrusion, anterior teeth in protrusion */
-  JAW_ARTIC_ROLE_INTERFERING,     /* balancing side in laterotrusion, posterior in protrusion */
-  JAW_ARTIC_ROLE_CONTACT          /* a movement without a guidance rule (opening, retrusion) */
+  /* laterotrusion: the working side, and incisors and canines of either side; protrusion:
+   * incisors and canines */
+  JAW_ARTIC_ROLE_GUIDING,
+  /* laterotrusion: premolars and molars of the balancing side; protrusion: premolars and
+   * molars */
+  JAW_ARTIC_ROLE_INTERFERING,
+  JAW_ARTIC_ROLE_CONTACT /* a movement without a guidance rule (opening, retrusion) */
 } jaw_artic_role;
 
 const char *jaw_artic_role_name(jaw_artic_role r);

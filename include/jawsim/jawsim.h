@@ -16,6 +16,7 @@
 #include "muscle.h"
 #include "output.h"
 #include "patient.h"
+#include "proximity.h"
 #include "sim.h"
 #include "tmj.h"
 #define JAWSIM_VERSION "0.1.0"

@@ -12,6 +12,7 @@
 #include "error.h"
 #include "export.h"
 #include "model.h"
+#include "proximity.h"
 #include "sim.h"
 
 JAW_API_BEGIN
@@ -129,12 +130,23 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *swe
 
 /* ---- articulation runs ---- */
 
+#define JAW_ARTIC_MAX_MAP_TIMES 8
+
 /* How jaw_articulate_run checks a motion. */
 typedef struct jaw_articulate_run_def {
   const char *out_dir;           /* results directory (created if missing; required) */
   jaw_articulate_def articulate; /* contact threshold, band, exact per-tooth gaps */
   int every;                     /* check every every-th pose (>= 1; default 1) */
   int points; /* 1: also contact_points.csv, every contact point of every checked pose */
+  /* 1: proximity maps of the occlusion pair's two meshes (jawsim/proximity.h): each vertex's
+   * distance to the antagonist within map_band_mm (default 1), its minimum over the motion
+   * taken at every map_every-th checked pose (>= 1; default 10) and the maps at the first
+   * checked pose at or after each of map_times_s */
+  int maps;
+  double map_band_mm;
+  int map_every;
+  int num_map_times; /* 0..JAW_ARTIC_MAX_MAP_TIMES */
+  double map_times_s[JAW_ARTIC_MAX_MAP_TIMES];
   /* the program the motion was made from, written into articulator.json; may be NULL */
   const jaw_articulator_program *program;
   jaw_progress_fn progress; /* poses checked (JAW_PROGRESS_UNIT_POSES), about every 1 %; may
@@ -143,7 +155,8 @@ typedef struct jaw_articulate_run_def {
   const volatile sig_atomic_t *cancel; /* as jaw_run_def.cancel; may be NULL */
 } jaw_articulate_run_def;
 
-/* No output directory, the default articulation, every pose, no program, no progress. */
+/* No output directory, the default articulation, every pose, no program, no contact points,
+ * no maps (band 1 mm, every 10th pose, no map times), no progress. */
 jaw_articulate_run_def jaw_articulate_run_def_default(void);
 
 /* What an articulation run found (also in its summary.json). */
@@ -158,7 +171,8 @@ typedef struct jaw_articulate_summary {
   int first_contact_region;            /* its region, or -1 */
   double min_gap_mm[JAW_MAX_CONTACTS]; /* each pair's smallest gap over the motion, mm */
   double min_gap_time_s[JAW_MAX_CONTACTS];
-  int excursions; /* excursions measured in articulator.json */
+  int excursions;               /* excursions measured in articulator.json */
+  jaw_proximity_summary map[2]; /* def.maps: the lower [0] and upper [1] minimum maps */
 } jaw_articulate_summary;
 
 /* Move the mandible of `model` along `motion` (no dynamics) and write, committed as one set
@@ -169,6 +183,10 @@ typedef struct jaw_articulate_summary {
  *                      tooth's gap, mm ("inf" beyond the query's reach)
  *   contact_points.csv (def.points) per checked pose every contact point: pair, tooth,
  *                      point on the mandible, normal, gap, area
+ *   proximity_lower_min.ply, proximity_upper_min.ply (def.maps) each dentition at rest
+ *                      coloured by its vertices' smallest distance to the other over the
+ *                      motion; proximity_lower_<t>s.ply, proximity_upper_<t>s.ply posed at
+ *                      each map time t; proximity_legend.svg, the colour scale
  *   interferences.csv  one contact event per row: times, lower and upper tooth, side,
  *                      working or balancing, phase, role (guiding, interfering, ...), depth
  *   articulator.json   the articulator values of each excursion (jaw_articulator_values)

@@ -31,6 +31,11 @@ static void usage(FILE *f) {
          "  --exact                   each tooth's gap is FCL's exact distance, at any distance\n"
          "  --every N                 check every N-th pose (default 1)\n"
          "  --points                  also contact_points.csv: every contact point of every pose\n"
+         "  --maps                    proximity maps of both dentitions (PLY, coloured): the\n"
+         "                            minimum over the motion, proximity_{lower,upper}_min.ply\n"
+         "  --map-band MM             the maps' band (default 1)\n"
+         "  --map-every N             the minimum map takes every N-th checked pose (default 10)\n"
+         "  --map-at T                also the maps at the pose at time T, s (repeatable, 8)\n"
          "articulator settings (movements):\n"
          "  --inclination DEG         sagittal condylar inclination (default 30)\n"
          "  --bennett DEG             Bennett angle (default 15)\n"
@@ -70,7 +75,7 @@ int jaw_cli_articulate(int argc, char **argv) {
   const char *model_path = NULL, *motion_arg = NULL, *out = NULL, *frame = "model";
   jaw_articulate_run_def rd = jaw_articulate_run_def_default();
   jaw_articulator_program prog = jaw_articulator_program_default();
-  double distance = NAN, duration = 1, every = 1;
+  double distance = NAN, duration = 1, every = 1, map_every = 10;
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     double *target = NULL;
@@ -85,7 +90,20 @@ int jaw_cli_articulate(int argc, char **argv) {
       rd.articulate.exact_regions = 1;
     else if (!strcmp(a, "--points"))
       rd.points = 1;
-    else if (!strcmp(a, "--contact"))
+    else if (!strcmp(a, "--maps"))
+      rd.maps = 1;
+    else if (!strcmp(a, "--map-band"))
+      target = &rd.map_band_mm, rd.maps = 1;
+    else if (!strcmp(a, "--map-every"))
+      target = &map_every, rd.maps = 1;
+    else if (!strcmp(a, "--map-at")) {
+      if (rd.num_map_times >= JAW_ARTIC_MAX_MAP_TIMES) {
+        fprintf(stderr, "jawsim articulate: at most %d --map-at times\n", JAW_ARTIC_MAX_MAP_TIMES);
+        return 2;
+      }
+      target = &rd.map_times_s[rd.num_map_times++];
+      rd.maps = 1;
+    } else if (!strcmp(a, "--contact"))
       target = &rd.articulate.contact_mm;
     else if (!strcmp(a, "--band"))
       target = &rd.articulate.band_mm;
@@ -133,6 +151,11 @@ int jaw_cli_articulate(int argc, char **argv) {
     return 2;
   }
   rd.every = (int)every;
+  if (!(map_every >= 1 && map_every <= 1e6 && map_every == floor(map_every))) {
+    fprintf(stderr, "jawsim articulate: --map-every wants a whole number >= 1\n");
+    return 2;
+  }
+  rd.map_every = (int)map_every;
   int fr = jaw_motion_frame_from_name(frame);
   if (fr < 0) {
     fprintf(stderr, "jawsim articulate: --frame '%s': model, condylar or occlusal\n", frame);
@@ -211,6 +234,11 @@ int jaw_cli_articulate(int argc, char **argv) {
            s.first_contact_region >= 0 ? model->def.regions[s.first_contact_region].name : "?");
   printf("  %d excursions measured: %s/articulator.json; interferences: %s/interferences.csv\n",
          s.excursions, out, out);
+  if (rd.maps)
+    printf(
+        "  proximity maps: lower teeth within %g mm of the upper: %d vertices (closest %.3f mm); "
+        "%s/proximity_lower_min.ply\n",
+        rd.map_band_mm, s.map[0].within_band, s.map[0].min_distance_mm, out);
   jaw_motion_destroy(motion);
   jaw_model_destroy(model);
   return 0;

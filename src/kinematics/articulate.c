@@ -258,8 +258,10 @@ static void close_event(jaw_articulate *a, int r) {
   case JAW_ARTIC_PHASE_REST: ev->role = JAW_ARTIC_ROLE_INTERCUSPAL; break;
   case JAW_ARTIC_PHASE_LATERAL_LEFT:
   case JAW_ARTIC_PHASE_LATERAL_RIGHT:
+    /* an incisor or canine crossing the midline guides too; a balancing-side premolar or
+     * molar interferes */
     ev->working = (ev->phase == JAW_ARTIC_PHASE_LATERAL_LEFT) == (ri->side == 0);
-    ev->role = ev->working ? JAW_ARTIC_ROLE_GUIDING : JAW_ARTIC_ROLE_INTERFERING;
+    ev->role = ev->working || ri->anterior ? JAW_ARTIC_ROLE_GUIDING : JAW_ARTIC_ROLE_INTERFERING;
     break;
   case JAW_ARTIC_PHASE_PROTRUSIVE:
     ev->role = ri->anterior ? JAW_ARTIC_ROLE_GUIDING : JAW_ARTIC_ROLE_INTERFERING;

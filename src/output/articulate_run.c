@@ -16,6 +16,8 @@ jaw_articulate_run_def jaw_articulate_run_def_default(void) {
   memset(&d, 0, sizeof(d));
   d.articulate = jaw_articulate_def_default();
   d.every = 1;
+  d.map_band_mm = 1.0;
+  d.map_every = 10;
   return d;
 }
 
@@ -98,6 +100,11 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
   if (def->every < 1)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "every", -1,
                          "articulate: every %d must be >= 1", def->every);
+  if (def->maps && (def->map_every < 1 || def->num_map_times < 0 ||
+                    def->num_map_times > JAW_ARTIC_MAX_MAP_TIMES))
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "map_every", -1,
+                         "articulate: maps need map_every >= 1 and 0..%d map times",
+                         JAW_ARTIC_MAX_MAP_TIMES);
   jaw_articulate_summary sum;
   memset(&sum, 0, sizeof(sum));
   jaw_articulate *a = NULL;
@@ -118,6 +125,27 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
   fs.summary = open_in(rd.stage, "summary.json", &st, err);
   if (def->points) fs.points = open_in(rd.stage, "contact_points.csv", &st, err);
   const jaw_model_def *md = &model->def;
+  /* proximity maps of the occlusion pair */
+  jaw_proximity *prox = NULL;
+  int map_pair = -1, map_done[JAW_ARTIC_MAX_MAP_TIMES] = {0};
+  if (st == JAW_STATUS_OK && def->maps) {
+    for (int p = 0; p < md->num_contacts && map_pair < 0; ++p)
+      if (md->contacts[p].kind == JAW_CONTACT_KIND_OCCLUSION) map_pair = p;
+    int mi = map_pair >= 0 ? jaw_model_find_mesh(model, md->contacts[map_pair].moving_mesh) : -1;
+    int fi = map_pair >= 0 ? jaw_model_find_mesh(model, md->contacts[map_pair].fixed_mesh) : -1;
+    if (mi < 0 || fi < 0)
+      st = jaw_error_set(err, JAW_STATUS_ERR_INVALID, md->source_file, -1, -1, "contact", -1,
+                         "articulate: maps need an occlusion pair with its two meshes");
+    jaw_proximity_def pd = jaw_proximity_def_default();
+    pd.band_mm = def->map_band_mm;
+    if (st == JAW_STATUS_OK)
+      st = jaw_proximity_create(model->meshes[mi].mesh, model->meshes[fi].mesh, &pd, &prox, err);
+    if (st == JAW_STATUS_OK) {
+      char path[JAW_ATOMIC_PATH_LEN];
+      snprintf(path, sizeof(path), "%s/proximity_legend.svg", rd.stage);
+      st = jaw_proximity_write_legend_svg(&pd, path, err);
+    }
+  }
   const int npairs = md->num_contacts < JAW_MAX_CONTACTS ? md->num_contacts : JAW_MAX_CONTACTS;
   if (st == JAW_STATUS_OK) {
     fputs("time_s,incisal_x_mm,incisal_y_mm,incisal_z_mm,condyle_left_x_mm,condyle_left_y_mm,"
@@ -150,6 +178,27 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
     if (st != JAW_STATUS_OK) {
       if (err) err->index = i;
       break;
+    }
+    if (prox) {
+      /* the running minimum every map_every-th checked pose; the maps at their times */
+      int at_time = -1;
+      for (int t = 0; t < def->num_map_times; ++t)
+        if (!map_done[t] && motion->time_s[i] >= def->map_times_s[t]) at_time = t;
+      if (sum.poses_checked % def->map_every == 0 || at_time >= 0 || i == motion->count - 1)
+        st = jaw_proximity_pose(prox, &motion->pose[i], NULL, err);
+      for (int t = 0; t < def->num_map_times && st == JAW_STATUS_OK; ++t) {
+        if (map_done[t] || motion->time_s[i] < def->map_times_s[t]) continue;
+        map_done[t] = 1;
+        static const char *const who[2] = {"lower", "upper"};
+        for (int side = 0; side < 2 && st == JAW_STATUS_OK; ++side) {
+          char path[JAW_ATOMIC_PATH_LEN];
+          snprintf(path, sizeof(path), "%s/proximity_%s_%.3fs.ply", rd.stage, who[side],
+                   def->map_times_s[t]);
+          st = jaw_proximity_write_ply(prox, (jaw_proximity_side)side, JAW_PROXIMITY_VALUE_CURRENT,
+                                       side == 0 ? &motion->pose[i] : NULL, path, err);
+        }
+      }
+      if (st != JAW_STATUS_OK) break;
     }
     sum.poses_checked++;
     jaw_query_get_pairs(jaw_articulate_get_query(a), pairs, JAW_MAX_CONTACTS);
@@ -190,6 +239,18 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
   if (st == JAW_STATUS_OK && def->progress)
     def->progress(def->progress_user, motion->count, motion->count, JAW_PROGRESS_UNIT_POSES,
                   sum.wall_s);
+  if (st == JAW_STATUS_OK && prox) {
+    static const char *const who[2] = {"lower", "upper"};
+    for (int side = 0; side < 2 && st == JAW_STATUS_OK; ++side) {
+      char path[JAW_ATOMIC_PATH_LEN];
+      snprintf(path, sizeof(path), "%s/proximity_%s_min.ply", rd.stage, who[side]);
+      st = jaw_proximity_write_ply(prox, (jaw_proximity_side)side, JAW_PROXIMITY_VALUE_MIN, NULL,
+                                   path, err);
+      if (st == JAW_STATUS_OK)
+        st = jaw_proximity_get_summary(prox, (jaw_proximity_side)side, JAW_PROXIMITY_VALUE_MIN,
+                                       &sum.map[side], err);
+    }
+  }
   if (st == JAW_STATUS_OK) {
     /* interference report */
     jaw_artic_event *ev = malloc(sizeof(*ev) * JAW_ARTIC_MAX_EVENTS);
@@ -287,6 +348,22 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
     }
     jaw_json_array_close(&j);
     jaw_json_int(&j, "excursions", sum.excursions);
+    if (prox) {
+      static const char *const who[2] = {"lower", "upper"};
+      jaw_json_object_open(&j, "proximity_maps");
+      jaw_json_number(&j, "band_mm", def->map_band_mm);
+      jaw_json_int(&j, "map_every", def->map_every);
+      for (int side = 0; side < 2; ++side) {
+        jaw_json_object_open(&j, who[side]);
+        jaw_json_int(&j, "poses", sum.map[side].poses);
+        jaw_json_number(&j, "min_distance_mm", sum.map[side].min_distance_mm);
+        jaw_json_int(&j, "vertices_within_band", sum.map[side].within_band);
+        jaw_json_int(&j, "vertices_penetrating", sum.map[side].penetrating);
+        jaw_json_number(&j, "area_within_band_mm2", sum.map[side].area_within_mm2);
+        jaw_json_object_close(&j);
+      }
+      jaw_json_object_close(&j);
+    }
     jaw_json_object_close(&j);
     jaw_json_end(&j);
     free(ev);
@@ -303,6 +380,7 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
                            "articulate: writing %s failed", names[i]);
   }
   jaw_articulate_destroy(a);
+  jaw_proximity_destroy(prox);
   if (st == JAW_STATUS_OK) st = jaw_result_dir_commit(&rd, err);
   if (st != JAW_STATUS_OK) {
     jaw_result_dir_abort(&rd);
