@@ -166,6 +166,9 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
   double t0 = jaw_clock_s(), next_report = 0;
   jaw_query_pair pairs[JAW_MAX_CONTACTS];
   jaw_artic_region regs[JAW_MAX_REGIONS];
+  double tooth_min[JAW_MAX_REGIONS], tooth_at[JAW_MAX_REGIONS];
+  for (int r = 0; r < JAW_MAX_REGIONS; ++r)
+    tooth_min[r] = INFINITY, tooth_at[r] = NAN;
   for (int i = 0; i < motion->count && st == JAW_STATUS_OK; ++i) {
     if (def->cancel && *def->cancel) {
       st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
@@ -213,8 +216,11 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
         sum.min_gap_time_s[p] = motion->time_s[i];
       }
     }
-    for (int r = 0; r < nr && r < JAW_MAX_REGIONS; ++r)
+    for (int r = 0; r < nr && r < JAW_MAX_REGIONS; ++r) {
       put_gap(fs.gaps, regs[r].gap_mm);
+      if (regs[r].gap_mm < tooth_min[r])
+        tooth_min[r] = regs[r].gap_mm, tooth_at[r] = motion->time_s[i];
+    }
     fputc('\n', fs.gaps);
     if (fs.points) {
       int np = 0;
@@ -320,6 +326,15 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
       jaw_json_object_open(&j, md->contacts[p].name);
       jaw_json_number(&j, "min_gap_mm", sum.min_gap_mm[p]);
       jaw_json_number(&j, "at_s", sum.min_gap_time_s[p]);
+      jaw_json_object_close(&j);
+    }
+    jaw_json_object_close(&j);
+    jaw_json_object_open(&j, "teeth");
+    for (int r = 0; r < md->num_regions && r < JAW_MAX_REGIONS; ++r) {
+      jaw_json_object_open(&j, md->regions[r].name);
+      jaw_json_number(&j, "min_gap_mm", tooth_min[r]);
+      jaw_json_number(&j, "at_s", tooth_at[r]);
+      jaw_json_number(&j, "max_penetration_mm", fmax(0.0, -tooth_min[r]));
       jaw_json_object_close(&j);
     }
     jaw_json_object_close(&j);
