@@ -8,21 +8,26 @@
 #include "cli.h"
 
 static void usage(FILE *f) {
-  fprintf(f, "usage: jawsim check MODEL.yaml [--pose X,Y,Z,ALPHA,BETA,GAMMA] [--exact]\n"
-             "  --pose    the kinematic pose (jawsim/kinematics.h): translation of the condylar\n"
-             "            midpoint, mm, and rotations about x, y (opening), z, degrees\n"
-             "            (default: rest)\n"
-             "  --exact   also FCL's exact distance between the meshes of every pair, and\n"
-             "            between each region's (tooth's) triangles and its antagonist\n");
+  fprintf(f,
+          "usage: jawsim check MODEL.yaml [--pose X,Y,Z,ALPHA,BETA,GAMMA] [--on-paths] [--exact]\n"
+          "  --pose    the kinematic pose (jawsim/kinematics.h): translation of the condylar\n"
+          "            midpoint, mm, and rotations about x, y (opening), z, degrees\n"
+          "            (default: rest)\n"
+          "  --on-paths  Z and ALPHA solved so that both condyles are on their condylar\n"
+          "            paths (forward kinematics of X, Y, BETA, GAMMA)\n"
+          "  --exact   also FCL's exact distance between the meshes of every pair, and\n"
+          "            between each region's (tooth's) triangles and its antagonist\n");
 }
 
 int jaw_cli_check(int argc, char **argv) {
   const char *path = NULL;
-  int exact = 0;
+  int exact = 0, on_paths = 0;
   jaw_kin_pose q = {0, 0, 0, 0, 0, 0};
   for (int i = 0; i < argc; ++i) {
     if (!strcmp(argv[i], "--exact"))
       exact = 1;
+    else if (!strcmp(argv[i], "--on-paths"))
+      on_paths = 1;
     else if (!strcmp(argv[i], "--pose") && i + 1 < argc) {
       double v[6];
       char tail;
@@ -50,6 +55,15 @@ int jaw_cli_check(int argc, char **argv) {
   if (jaw_model_load(path, &m, &err) != JAW_STATUS_OK) {
     jaw_cli_print_error(&err);
     return 1;
+  }
+  if (on_paths) {
+    jaw_kin_def k;
+    if (jaw_kin_def_from_model(m, &k, &err) != JAW_STATUS_OK ||
+        jaw_kin_forward(&k, &q, NULL, &err) != JAW_STATUS_OK) {
+      jaw_cli_print_error(&err);
+      jaw_model_destroy(m);
+      return 1;
+    }
   }
   /* the pose about the condylar midpoint o: x = o + t + R (p - o) */
   double R[9], t[3], o[3] = {0, 0, 0};
