@@ -4,8 +4,8 @@
  * Usage: bench_articulate [MODEL.yaml] [MOTION.csv] [--reps R]
  * Output: the CPU model, the real-time factor (motion time / wall time) of the best of R runs
  * and the time per pose, the same for a stateless query per pose (the pose query without its
- * temporal culling) side by side, and a GATE line: the articulation at least 100x faster than
- * real time. Exits 1 when the gate fails. */
+ * temporal culling, the same band and sampled gaps) side by side, and a GATE line: the articulation
+ * at least 100x faster than real time. Exits 1 when the gate fails. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -83,6 +83,7 @@ int main(int argc, char **argv) {
   /* the same poses through a stateless query, for comparison */
   jaw_query_def qd = jaw_query_def_default();
   qd.band_mm = jaw_articulate_def_default().band_mm;
+  qd.exact_gap = 0; /* as the articulation without --exact */
   jaw_query *q = NULL;
   double stateless = INFINITY;
   if (jaw_query_create(m, &qd, &q, &err) == JAW_STATUS_OK) {

@@ -1,44 +1,115 @@
-/* The pose query: contact detection (contact.c) at a given pose, each patch's smallest sampled
- * gap, and each pair's minimum gap refined on the triangles.
+/* The pose query: each pair's and each region's smallest sampled gap, the contact points
+ * within the band, and each pair's minimum gap refined on the triangles.
  *
- * The refinement is a branch and bound, nearest bound first. The distance to the fixed mesh is
- * 1-Lipschitz and the grid's nodes hold it exactly, so at any point it is at least a corner's
- * value less the corner's distance (grid_lower_bound); a moving triangle is at least its
- * vertices' smallest bound less its longest edge / sqrt(3) away. With s the sample spacing, e
- * the longest moving edge and c the grid cell, every moving surface point lies within
- * sqrt(3) s + e of a sample of some patch (thinning keeps one sample per cube of edge s) and
- * trilinear values are within sqrt(3) c of the distance, which bounds which patches' triangles
- * can hold a nearer point. The triangles that remain are compared exactly with the fixed
- * triangles near them, until the bounds pass the best exact gap. */
+ * Sampled gaps. Each pair's patches are grouped into a tree per contact region, each node a
+ * sphere and a principal-axes box holding its sample points. A node is examined only when a
+ * lower bound on every sampled value inside it can still matter: below the reach, and not
+ * above the region's best so far or below the band of the contact points. The bounds: the
+ * trilinear distance is sqrt(3)-Lipschitz (the grid's neighbouring nodes differ by at most a
+ * cell), so the value at the centre less sqrt(3) times the radius; the smallest node value of
+ * the blocks of a pyramid over 2^l cells that the node's box meets (a trilinear value is a
+ * convex combination of its cell's nodes), which rejects whole teeth or joints far from the
+ * fixed mesh at once; and the value at the centre plus the least the field can change over
+ * the box, from the ranges of its partial derivatives in those blocks (tight where the
+ * surfaces are nearly parallel). Small nodes have their patches taken one by one. A patch
+ * that is examined has every sample evaluated as the simulation's detection does (contact.c),
+ * so the values are the same bits. The region's minimum, its patch (the lowest index on ties)
+ * and the contact points (in patch order) do not depend on the order of the search.
+ *
+ * Exact gaps. The pair's region triangles and its fixed mesh each have an oriented-box
+ * hierarchy (tri_bvh.h); a depth-first search from the sampled minimum's bound (the sampled
+ * value plus the grid's interpolation error sqrt(3) cell, which a triangle of the nearest
+ * sample's vertex is within) finds the smallest (distance, moving triangle, fixed triangle)
+ * triangle pair: the same pair whatever the search order.
+ *
+ * Coherent sequences. Between calls every bound may only fall by what the motion allows: a
+ * pair's travel sums, call by call, a bound on the displacement of every point of its moving
+ * region (from the change of rotation and translation over a sphere holding the region).
+ * Tree nodes keep their last bound plus sqrt(3) times the travel then, and are skipped while
+ * that key less sqrt(3) times the travel now still rules them out (a node well inside the band
+ * that has barely moved is opened without a new bound); the previous best patch of each
+ * region is examined first. The exact search keeps its frontier of pruned subtree pairs
+ * (tri_bvh.h) and only reopens those whose bound, less the travel since, falls to the best
+ * gap, seeded with the previous nearest triangle pair. All of this prunes with valid bounds
+ * and breaks ties by index, so the answers are those of a stateless call. */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "collide/contact.h"
 #include "collide/pose.h"
-#include "collide/tri_grid.h"
-#include "core/geom.h"
+#include "collide/tri_bvh.h"
 #include "core/mat3.h"
 #include "jawsim/contact.h"
 
-/* Cell of the triangle indexes, mm: about two to four triangle edges of the default meshes. */
-#define JAW_QUERY_TRI_CELL_MM 1.0
+/* Lipschitz constant of trilinear interpolation of node values that differ by at most a cell
+ * between neighbours, with headroom for the float node values. */
+#define QUERY_LIP (1.7320508075688772 * (1.0 + 1e-6))
+/* Absolute headroom of the sampled-value bounds, mm (float node values of a few mm). */
+#define QUERY_SLACK_MM 1e-6
+/* Most levels of a grid's minimum pyramid. */
+#define QUERY_PYR_MAX 24
+/* Frontier of a pair's coherent exact search: most entries, and the travel after which it is
+ * rebuilt from the roots (its keys have decayed so far that reopening them costs more), mm. */
+#define QUERY_FRONT_CAP (1 << 18)
+#define QUERY_FRONT_REBUILD_MM 0.5
 
-/* A moving triangle and the lower bound of its gap, for visiting the nearest first. */
-typedef struct ranked {
-  double gap;
-  int index;
-} ranked;
+/* A node of a patch tree: a sphere holding its sample points (the dynamic body's principal
+ * frame, as the samples are posed), its children, or the patch of a leaf. */
+typedef struct pnode {
+  double c[3]; /* mm */
+  double r;    /* mm */
+  double u[9]; /* axes of a box about c holding the samples (rows; principal axes) */
+  double e[3]; /* its half extents, mm */
+  int right;   /* second child (the first follows the node); -1: a leaf */
+  int patch;   /* leaf: patch index of the pair */
+  int end;     /* one past the last node of its subtree */
+  int samples; /* sample points of its patches */
+} pnode;
+
+/* A node of at most this many samples has its patches taken one by one (each ruled out by
+ * its own centre's bound, or evaluated): bounding the subtrees below costs more than it saves. */
+#define QUERY_DIRECT_SAMPLES 128
+/* Coherent: how far inside the band a node's last bound must be, and how little it may have
+ * moved since, to be opened without a new bound, mm. */
+#define QUERY_OPEN_MARGIN_MM 0.05
+
+/* Over blocks of 2^l x 2^l x 2^l cells (level l = 1 .. levels): the minimum of the nodes of
+ * their cells, which bounds every trilinear value in them, and the range of each partial
+ * derivative of the trilinear interpolant in them (in a cell it is an average of the node
+ * differences along that axis over a cell, so between the smallest and the largest). */
+typedef struct pyramid {
+  int levels;
+  int first; /* the finest level kept (level 1 is only a step of the build) */
+  int nb[QUERY_PYR_MAX + 1][3];
+  float *v[QUERY_PYR_MAX + 1];
+  float *g[QUERY_PYR_MAX + 1]; /* per block: low and high end of each partial derivative (6) */
+} pyramid;
 
 typedef struct query_pair {
-  const jaw_mesh *moving, *fixed; /* model frame at rest / world */
-  jaw_tri_grid mgrid, fgrid;      /* moving triangles of the pair's region; fixed triangles */
-  double *fsphere; /* per fixed triangle: centroid (3), bounding radius, unit normal (3), plane
-                      offset (normal . first vertex), mm */
-  double delta;    /* patch bound slack (see top), mm */
-  double eps;      /* grid interpolation bound sqrt(3) cell, mm */
-  double look;     /* search radius around a patch centre beyond its radius, mm */
+  int active; /* has patches */
+  const jaw_mesh *moving, *fixed;
+  /* sampled gaps */
+  pnode *nodes;
+  int num_nodes;
+  int num_roots;                   /* one tree per contact region of the pair's patches */
+  int root[JAW_MAX_REGIONS + 1];   /* root node of each */
+  int region[JAW_MAX_REGIONS + 1]; /* its region (model def index, or -1) */
+  int *leaf;                       /* per patch: its leaf node */
+  pyramid pyr;
+  /* coherent culling */
+  double ref_c[3], ref_r; /* sphere (model frame at rest) holding the samples and triangles, mm */
+  double travel;          /* displacement bound of those points summed over the calls, mm */
+  double *key;            /* per node: bound + QUERY_LIP travel when last computed (-INF: never) */
+  double *last;           /* per node: that bound, mm (+INF: never) */
+  int last_best[JAW_MAX_REGIONS + 1]; /* per root: leaf of its best patch at the last call, or -1 */
+  /* exact gaps */
+  double eps; /* grid interpolation error sqrt(3) cell, mm */
+  jaw_tri_bvh mbvh, fbvh;
+  jaw_tri_bvh_work work;
+  jaw_tri_bvh_front front;
+  int front_valid;
+  int prev_ta, prev_tb; /* coherent: the last nearest triangle pair, or -1 */
 } query_pair;
 
 struct jaw_query {
@@ -47,18 +118,22 @@ struct jaw_query {
   double reach;
   int num_pairs;
   query_pair pairs[JAW_MAX_CONTACTS];
-  jaw_contact_cull cull;
-  jaw_contact *contact;
+  int patch_base[JAW_MAX_CONTACTS + 1]; /* first patch of each pair in the per-patch arrays */
+  /* per call */
+  int stamp;            /* call counter */
+  int *patch_stamp;     /* per patch: the call that evaluated it */
+  double *patch_min;    /* per patch: its smallest sampled value at that call, mm */
+  int *patch_contact;   /* per patch: its contact in `contact` at that call, or -1 */
+  jaw_contact *contact; /* deepest samples of the evaluated patches, then sorted by patch */
   int num_contacts, cap;
-  jaw_contact *spec; /* pose_moving: the speculative contacts */
-  int num_spec;
-  double *patch_min; /* per patch (cull order) */
-  ranked *tcand;     /* scratch: candidate moving triangles of one pair and their bounds */
-  int *mstamp, *fstamp, *vstamp; /* visit marks of moving triangles, fixed ones, vertices */
-  int mt_n, ft_n, mv_n;          /* their lengths */
-  int mcur, fcur, vcur;
-  double *vpos, *vdist; /* posed moving vertices and their sampled gaps */
-  int use_spec;
+  jaw_contact *gather; /* scratch: one pair's contacts in patch order */
+  jaw_contact *spec;   /* pose_moving: the speculative contacts */
+  int num_spec, use_spec;
+  int *stack; /* patch-tree search: nodes, with their bounds */
+  double *stack_lb;
+  int stack_cap;
+  int have_prev; /* coherent: the last call's pose */
+  jaw_pose prev;
   jaw_query_pair res_pair[JAW_MAX_CONTACTS];
   jaw_query_region res_region[JAW_MAX_REGIONS];
 };
@@ -71,23 +146,36 @@ jaw_query_def jaw_query_def_default(void) {
   return d;
 }
 
+static void pyramid_free(pyramid *p) {
+  for (int l = 1; l <= p->levels; ++l) { /* free(NULL) for a dropped level */
+    free(p->v[l]);
+    free(p->g[l]);
+  }
+  memset(p, 0, sizeof(*p));
+}
+
 void jaw_query_destroy(jaw_query *q) {
   if (!q) return;
   for (int i = 0; i < q->num_pairs; ++i) {
-    jaw_tri_grid_free(&q->pairs[i].mgrid);
-    jaw_tri_grid_free(&q->pairs[i].fgrid);
-    free(q->pairs[i].fsphere);
+    query_pair *qp = &q->pairs[i];
+    free(qp->nodes);
+    free(qp->leaf);
+    free(qp->key);
+    free(qp->last);
+    pyramid_free(&qp->pyr);
+    jaw_tri_bvh_work_free(&qp->work);
+    jaw_tri_bvh_front_free(&qp->front);
+    jaw_tri_bvh_free(&qp->mbvh);
+    jaw_tri_bvh_free(&qp->fbvh);
   }
-  jaw_contact_cull_free(&q->cull);
+  free(q->patch_stamp);
+  free(q->patch_min);
+  free(q->patch_contact);
   free(q->contact);
   free(q->spec);
-  free(q->patch_min);
-  free(q->tcand);
-  free(q->mstamp);
-  free(q->fstamp);
-  free(q->vstamp);
-  free(q->vpos);
-  free(q->vdist);
+  free(q->gather);
+  free(q->stack);
+  free(q->stack_lb);
   free(q);
 }
 
@@ -111,25 +199,340 @@ static unsigned char *region_triangles(const jaw_model *m, const jaw_contact_def
   return use;
 }
 
-/* Bounding sphere (centroid, radius) and plane (unit normal, offset) of every fixed triangle. */
-static jaw_status fixed_spheres(query_pair *qp) {
-  const jaw_mesh *fm = qp->fixed;
-  qp->fsphere = malloc(sizeof(double) * 8 * (size_t)(fm->num_triangles ? fm->num_triangles : 1));
-  if (!qp->fsphere) return JAW_STATUS_ERR_NOMEM;
-  for (int f = 0; f < fm->num_triangles; ++f) {
-    jaw_v3 B[3];
-    for (int v = 0; v < 3; ++v)
-      B[v] = jaw_v3_load(&fm->vertices[3 * fm->triangles[3 * f + v]]);
-    jaw_v3 c = jaw_v3_scale(jaw_v3_add(jaw_v3_add(B[0], B[1]), B[2]), 1.0 / 3.0);
-    double *sp = &qp->fsphere[8 * f];
-    jaw_v3_store(c, sp);
-    sp[3] =
-        fmax(fmax(jaw_v3_dist(c, B[0]), jaw_v3_dist(c, B[1])), jaw_v3_dist(c, B[2])) * (1 + 1e-12);
-    jaw_v3 n = jaw_v3_normalize(jaw_v3_cross(jaw_v3_sub(B[1], B[0]), jaw_v3_sub(B[2], B[0])));
-    jaw_v3_store(n, sp + 4);
-    sp[7] = jaw_v3_dot(n, B[0]);
+/* ---- the minimum pyramid of a grid ---- */
+
+/* The float at or above x. */
+static float round_up_f(double x) {
+  float f = (float)x;
+  return (double)f < x ? nextafterf(f, INFINITY) : f;
+}
+
+/* The float at or below x. */
+static float round_down_f(double x) {
+  float f = (float)x;
+  return (double)f > x ? nextafterf(f, -INFINITY) : f;
+}
+
+static int pyramid_build(const jaw_sdf *s, pyramid *p) {
+  memset(p, 0, sizeof(*p));
+  const int n[3] = {s->nx, s->ny, s->nz};
+  int prev[3] = {n[0] - 1, n[1] - 1, n[2] - 1}; /* cells */
+  for (int l = 1; l <= QUERY_PYR_MAX; ++l) {
+    int nb[3];
+    for (int a = 0; a < 3; ++a)
+      nb[a] = prev[a] > 1 ? (prev[a] + 1) / 2 : 1;
+    size_t count = (size_t)nb[0] * nb[1] * nb[2];
+    float *v = malloc(sizeof(float) * count), *g = malloc(sizeof(float) * 6 * count);
+    p->levels = l;
+    p->v[l] = v;
+    p->g[l] = g;
+    if (!v || !g) return -1;
+    memcpy(p->nb[l], nb, sizeof(nb));
+    for (int k = 0; k < nb[2]; ++k)
+      for (int j = 0; j < nb[1]; ++j)
+        for (int i = 0; i < nb[0]; ++i) {
+          float m = INFINITY;
+          float *gr = &g[6 * (i + (long)nb[0] * (j + (long)nb[1] * k))];
+          if (l == 1) { /* cells 2b, 2b + 1 of every axis: nodes 2b .. 2b + 2 */
+            /* the largest node difference along each axis over the block's edges bounds
+             * that partial derivative in all its cells */
+            double glo[3] = {INFINITY, INFINITY, INFINITY},
+                   ghi[3] = {-INFINITY, -INFINITY, -INFINITY};
+            int x1 = 2 * i + 2 < n[0] ? 2 * i + 2 : n[0] - 1;
+            int y1 = 2 * j + 2 < n[1] ? 2 * j + 2 : n[1] - 1;
+            int z1 = 2 * k + 2 < n[2] ? 2 * k + 2 : n[2] - 1;
+            const long step[3] = {1, n[0], (long)n[0] * n[1]};
+            for (int z = 2 * k; z <= z1; ++z)
+              for (int y = 2 * j; y <= y1; ++y) {
+                const float *row = s->d + (long)n[0] * (y + (long)n[1] * z);
+                for (int x = 2 * i; x <= x1; ++x) {
+                  float d = row[x];
+                  if (d < m) m = d;
+                  const int more[3] = {x < x1, y < y1, z < z1};
+                  for (int a = 0; a < 3; ++a) {
+                    if (!more[a]) continue;
+                    double e = (double)row[x + step[a]] - d;
+                    if (e < glo[a]) glo[a] = e;
+                    if (e > ghi[a]) ghi[a] = e;
+                  }
+                }
+              }
+            for (int a = 0; a < 3; ++a) {
+              if (!(glo[a] <= ghi[a])) glo[a] = ghi[a] = 0; /* a flat block: no edges */
+              gr[2 * a] = round_down_f(glo[a] / s->cell);
+              gr[2 * a + 1] = round_up_f(ghi[a] / s->cell);
+            }
+          } else { /* children 2b, 2b + 1 of the level below */
+            const float *u = p->v[l - 1], *ug = p->g[l - 1];
+            const int *cb = p->nb[l - 1];
+            for (int a = 0; a < 3; ++a) {
+              gr[2 * a] = INFINITY;
+              gr[2 * a + 1] = -INFINITY;
+            }
+            for (int z = 2 * k; z <= 2 * k + 1 && z < cb[2]; ++z)
+              for (int y = 2 * j; y <= 2 * j + 1 && y < cb[1]; ++y)
+                for (int x = 2 * i; x <= 2 * i + 1 && x < cb[0]; ++x) {
+                  long c = x + (long)cb[0] * (y + (long)cb[1] * z);
+                  if (u[c] < m) m = u[c];
+                  for (int a = 0; a < 3; ++a) {
+                    if (ug[6 * c + 2 * a] < gr[2 * a]) gr[2 * a] = ug[6 * c + 2 * a];
+                    if (ug[6 * c + 2 * a + 1] > gr[2 * a + 1])
+                      gr[2 * a + 1] = ug[6 * c + 2 * a + 1];
+                  }
+                }
+          }
+          v[i + (long)nb[0] * (j + (long)nb[1] * k)] = m;
+        }
+    if (nb[0] == 1 && nb[1] == 1 && nb[2] == 1) break;
+    memcpy(prev, nb, sizeof(prev));
   }
+  /* level 1 (blocks of 2 cells) is finer than any node's box needs: it is dropped */
+  p->first = 1;
+  if (p->levels >= 2) {
+    free(p->v[1]);
+    free(p->g[1]);
+    p->v[1] = p->g[1] = NULL;
+    p->first = 2;
+  }
+  return 0;
+}
+
+/* Over the cells the box c +- h (world axes) meets: the smallest node value (points outside
+ * the grid sample at least the band); and, when the box lies inside the grid (returns 1 in
+ * *inside), the ranges of the partial derivatives there, g = (lo_x, hi_x, lo_y, ...). */
+static double pyramid_bound(const pyramid *p, const jaw_sdf *s, const double c[3],
+                            const double h[3], double g[6], int *inside) {
+  const int n[3] = {s->nx, s->ny, s->nz};
+  int il[3], ih[3];
+  *inside = 1;
+  for (int a = 0; a < 3; ++a) {
+    double lo = (c[a] - h[a] - s->origin[a]) / s->cell, hi = (c[a] + h[a] - s->origin[a]) / s->cell;
+    int nc = n[a] - 1;
+    if (!(hi >= 0) || !(lo < nc)) {
+      *inside = 0;
+      return s->band;
+    }
+    *inside &= lo >= 0 && hi < nc;
+    il[a] = lo < 0 ? 0 : (int)lo;
+    ih[a] = hi >= nc ? nc - 1 : (int)hi;
+  }
+  int l = p->first;
+  while (l < p->levels && ((ih[0] >> l) - (il[0] >> l) > 1 || (ih[1] >> l) - (il[1] >> l) > 1 ||
+                           (ih[2] >> l) - (il[2] >> l) > 1))
+    ++l;
+  const int *nb = p->nb[l];
+  const float *v = p->v[l], *gr = p->g[l];
+  double m = s->band;
+  for (int a = 0; a < 3; ++a) {
+    g[2 * a] = INFINITY;
+    g[2 * a + 1] = -INFINITY;
+  }
+  for (int k = il[2] >> l; k <= (ih[2] >> l) && k < nb[2]; ++k)
+    for (int j = il[1] >> l; j <= (ih[1] >> l) && j < nb[1]; ++j)
+      for (int i = il[0] >> l; i <= (ih[0] >> l) && i < nb[0]; ++i) {
+        long b = i + (long)nb[0] * (j + (long)nb[1] * k);
+        if (v[b] < m) m = v[b];
+        for (int a = 0; a < 3; ++a) {
+          if (gr[6 * b + 2 * a] < g[2 * a]) g[2 * a] = gr[6 * b + 2 * a];
+          if (gr[6 * b + 2 * a + 1] > g[2 * a + 1]) g[2 * a + 1] = gr[6 * b + 2 * a + 1];
+        }
+      }
+  return m;
+}
+
+/* ---- patch trees ---- */
+
+/* A patch while the trees are built: its split key, or its region for the grouping. */
+typedef struct tree_item {
+  double key;
+  int patch;
+} tree_item;
+
+typedef struct tree_builder {
+  const jaw_contact_pair_data *pd;
+  pnode *nodes;
+  int n;
+  int *leaf;
+} tree_builder;
+
+static void patch_bounds(const tree_builder *tb, const tree_item *it, int count, pnode *nd) {
+  const jaw_contact_pair_data *pd = tb->pd;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  double mean[3] = {0, 0, 0}, C[9] = {0};
+  int n = 0;
+  for (int k = 0; k < count; ++k)
+    for (int i = pd->patch_start[it[k].patch]; i < pd->patch_start[it[k].patch + 1]; ++i, ++n)
+      for (int a = 0; a < 3; ++a) {
+        double x = pd->local_mm[3 * i + a];
+        if (x < lo[a]) lo[a] = x;
+        if (x > hi[a]) hi[a] = x;
+        mean[a] += x;
+      }
+  double *c = nd->c;
+  for (int a = 0; a < 3; ++a) {
+    c[a] = 0.5 * (lo[a] + hi[a]);
+    mean[a] /= n;
+  }
+  for (int k = 0; k < count; ++k)
+    for (int i = pd->patch_start[it[k].patch]; i < pd->patch_start[it[k].patch + 1]; ++i) {
+      const double *x = &pd->local_mm[3 * i];
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q)
+          C[3 * r + q] += (x[r] - mean[r]) * (x[q] - mean[q]);
+    }
+  double w[3], V[9];
+  jaw_mat3_sym_eigen(C, w, V);
+  for (int i = 0; i < 3; ++i) /* eigenvectors are V's columns */
+    for (int a = 0; a < 3; ++a)
+      nd->u[3 * i + a] = V[3 * a + i];
+  double r2 = 0, e[3] = {0, 0, 0};
+  for (int k = 0; k < count; ++k)
+    for (int i = pd->patch_start[it[k].patch]; i < pd->patch_start[it[k].patch + 1]; ++i) {
+      const double *x = &pd->local_mm[3 * i];
+      double d[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+      double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (d2 > r2) r2 = d2;
+      for (int a = 0; a < 3; ++a) {
+        double s = fabs(nd->u[3 * a] * d[0] + nd->u[3 * a + 1] * d[1] + nd->u[3 * a + 2] * d[2]);
+        if (s > e[a]) e[a] = s;
+      }
+    }
+  /* headroom: rounding, and poses that are rigid only within JAW_POSE_TOLERANCE */
+  double sum = e[0] + e[1] + e[2];
+  nd->r = sqrt(r2) * (1 + 1e-5) + 1e-9;
+  for (int a = 0; a < 3; ++a)
+    nd->e[a] = e[a] * (1 + 1e-5) + 1e-6 * sum + 1e-9;
+}
+
+/* By key, then patch (deterministic). */
+static int cmp_item(const void *a, const void *b) {
+  const tree_item *x = a, *y = b;
+  if (x->key != y->key) return x->key < y->key ? -1 : 1;
+  return x->patch < y->patch ? -1 : x->patch > y->patch;
+}
+
+/* Tree over it[0 .. count): median split of the patch centres along the widest axis. */
+static int tree_build(tree_builder *tb, tree_item *it, int count) {
+  int id = tb->n++;
+  pnode *nd = &tb->nodes[id];
+  patch_bounds(tb, it, count, nd);
+  nd->samples = 0;
+  for (int k = 0; k < count; ++k)
+    nd->samples += tb->pd->patch_start[it[k].patch + 1] - tb->pd->patch_start[it[k].patch];
+  if (count == 1) {
+    nd->right = -1;
+    nd->patch = it[0].patch;
+    nd->end = id + 1;
+    tb->leaf[it[0].patch] = id;
+    return id;
+  }
+  const double *pc = tb->pd->patch_centre_local_mm;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int k = 0; k < count; ++k)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = fmin(lo[a], pc[3 * it[k].patch + a]);
+      hi[a] = fmax(hi[a], pc[3 * it[k].patch + a]);
+    }
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+  for (int k = 0; k < count; ++k)
+    it[k].key = pc[3 * it[k].patch + axis];
+  qsort(it, (size_t)count, sizeof(tree_item), cmp_item);
+  int half = count / 2;
+  nd->patch = -1;
+  tree_build(tb, it, half);
+  int right = tree_build(tb, it + half, count - half);
+  tb->nodes[id].right = right;
+  tb->nodes[id].end = tb->n;
+  return id;
+}
+
+/* The pair's patch trees, one per region of its patches (in region order). */
+static jaw_status pair_trees(const jaw_contact_pair_data *pd, query_pair *qp) {
+  int np = pd->num_patches;
+  qp->nodes = malloc(sizeof(pnode) * (size_t)(2 * np));
+  qp->leaf = malloc(sizeof(int) * (size_t)np);
+  qp->key = malloc(sizeof(double) * (size_t)(2 * np));
+  qp->last = malloc(sizeof(double) * (size_t)(2 * np));
+  tree_item *it = malloc(sizeof(tree_item) * (size_t)np);
+  if (!qp->nodes || !qp->leaf || !qp->key || !qp->last || !it) {
+    free(it);
+    return JAW_STATUS_ERR_NOMEM;
+  }
+  for (int b = 0; b < np; ++b) {
+    it[b].key = pd->patch_region ? pd->patch_region[b] : -1;
+    it[b].patch = b;
+  }
+  qsort(it, (size_t)np, sizeof(tree_item), cmp_item);
+  tree_builder tb = {pd, qp->nodes, 0, qp->leaf};
+  qp->num_roots = 0;
+  for (int s = 0; s < np;) {
+    int e = s;
+    while (e < np && it[e].key == it[s].key)
+      ++e;
+    qp->region[qp->num_roots] = (int)it[s].key;
+    qp->root[qp->num_roots++] = tree_build(&tb, it + s, e - s);
+    s = e;
+  }
+  qp->num_nodes = tb.n;
+  free(it);
+  for (int n = 0; n < qp->num_nodes; ++n) {
+    qp->key[n] = -INFINITY;
+    qp->last[n] = INFINITY;
+  }
+  for (int r = 0; r < qp->num_roots; ++r)
+    qp->last_best[r] = -1;
   return JAW_STATUS_OK;
+}
+
+/* Sphere (model frame at rest) holding the pair's sample points and its region triangles. */
+static void pair_reference(const jaw_contact_pair_data *pd, query_pair *qp) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  const jaw_mesh *mm = qp->moving;
+  for (int pass = 0; pass < 2; ++pass) {
+    double r2 = 0;
+    for (int i = 0; i < pd->num_points; ++i) {
+      const double *x = &pd->points_mm[3 * i];
+      for (int a = 0; a < 3; ++a) {
+        if (pass == 0) {
+          lo[a] = fmin(lo[a], x[a]);
+          hi[a] = fmax(hi[a], x[a]);
+        }
+      }
+      if (pass == 1) {
+        double d2 = 0;
+        for (int a = 0; a < 3; ++a)
+          d2 += (x[a] - qp->ref_c[a]) * (x[a] - qp->ref_c[a]);
+        r2 = fmax(r2, d2);
+      }
+    }
+    for (int t = 0; t < qp->mbvh.num_tris; ++t)
+      for (int k = 0; k < 3; ++k) {
+        const double *x = &mm->vertices[3 * mm->triangles[3 * qp->mbvh.tris[t] + k]];
+        if (pass == 0) {
+          for (int a = 0; a < 3; ++a) {
+            lo[a] = fmin(lo[a], x[a]);
+            hi[a] = fmax(hi[a], x[a]);
+          }
+        } else {
+          double d2 = 0;
+          for (int a = 0; a < 3; ++a)
+            d2 += (x[a] - qp->ref_c[a]) * (x[a] - qp->ref_c[a]);
+          r2 = fmax(r2, d2);
+        }
+      }
+    if (pass == 0)
+      for (int a = 0; a < 3; ++a)
+        qp->ref_c[a] = 0.5 * (lo[a] + hi[a]);
+    else
+      qp->ref_r = sqrt(r2) * (1 + 1e-9) + 1e-9;
+  }
+}
+
+static jaw_status nomem(jaw_query *q, jaw_error *err) {
+  jaw_query_destroy(q);
+  return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "query: out of memory");
 }
 
 jaw_status jaw_query_create(const jaw_model *model, const jaw_query_def *def, jaw_query **out,
@@ -153,252 +556,316 @@ jaw_status jaw_query_create(const jaw_model *model, const jaw_query_def *def, ja
   const jaw_contact_data *cd = model->contact_data;
   q->num_pairs = cd->num_pairs;
   q->reach = INFINITY;
-  int max_mt = 1, max_ft = 1, max_mv = 1;
   for (int i = 0; i < cd->num_pairs; ++i) {
     const jaw_contact_pair_data *pd = &cd->pairs[i];
-    if (pd->num_patches == 0) continue;
-    q->reach = fmin(q->reach, pd->sdf->band - 2.0 * pd->sdf->cell);
-    const jaw_contact_def *c = &model->def.contacts[i];
-    query_pair *qp = &q->pairs[i];
-    qp->moving = model->meshes[jaw_model_find_mesh(model, c->moving_mesh)].mesh;
-    qp->fixed = model->meshes[jaw_model_find_mesh(model, c->fixed_mesh)].mesh;
-    unsigned char *use = region_triangles(model, c, qp->moving);
-    jaw_status st = use ? JAW_STATUS_OK : JAW_STATUS_ERR_NOMEM;
-    if (st == JAW_STATUS_OK)
-      st = jaw_tri_grid_build(qp->moving, use, JAW_QUERY_TRI_CELL_MM, &qp->mgrid, err);
-    free(use);
-    if (st == JAW_STATUS_OK)
-      st = jaw_tri_grid_build(qp->fixed, NULL, JAW_QUERY_TRI_CELL_MM, &qp->fgrid, err);
-    if (st == JAW_STATUS_OK) st = fixed_spheres(qp);
-    if (st != JAW_STATUS_OK) {
-      jaw_query_destroy(q);
-      return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
-                           "query: out of memory");
-    }
-    double s = model->def.contact.sample_spacing_mm > 0 ? model->def.contact.sample_spacing_mm : 0;
-    qp->eps = sqrt(3.0) * pd->sdf->cell;
-    qp->look = sqrt(3.0) * s + qp->mgrid.max_edge_mm;
-    qp->delta = qp->look + qp->eps;
-    if (qp->moving->num_triangles > max_mt) max_mt = qp->moving->num_triangles;
-    if (qp->fixed->num_triangles > max_ft) max_ft = qp->fixed->num_triangles;
-    if (qp->moving->num_vertices > max_mv) max_mv = qp->moving->num_vertices;
+    q->patch_base[i + 1] = q->patch_base[i] + pd->num_patches;
+    if (pd->num_patches > 0) q->reach = fmin(q->reach, pd->sdf->band - 2.0 * pd->sdf->cell);
   }
   if (!isfinite(q->reach)) q->reach = 0;
-  if (jaw_contact_cull_init(&q->cull, cd) != 0) {
-    jaw_query_destroy(q);
-    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "query: out of memory");
+  int max_nodes = 1;
+  for (int i = 0; i < cd->num_pairs; ++i) {
+    const jaw_contact_pair_data *pd = &cd->pairs[i];
+    query_pair *qp = &q->pairs[i];
+    qp->prev_ta = qp->prev_tb = -1;
+    if (pd->num_patches == 0) continue;
+    qp->active = 1;
+    const jaw_contact_def *c = &model->def.contacts[i];
+    qp->moving = model->meshes[jaw_model_find_mesh(model, c->moving_mesh)].mesh;
+    qp->fixed = model->meshes[jaw_model_find_mesh(model, c->fixed_mesh)].mesh;
+    qp->eps = sqrt(3.0) * pd->sdf->cell;
+    if (pair_trees(pd, qp) != JAW_STATUS_OK || pyramid_build(pd->sdf, &qp->pyr) != 0)
+      return nomem(q, err);
+    if (qp->num_nodes > max_nodes) max_nodes = qp->num_nodes;
+    unsigned char *use = region_triangles(model, c, qp->moving);
+    if (!use) return nomem(q, err);
+    jaw_status st = jaw_tri_bvh_build(qp->moving, use, &qp->mbvh, err);
+    free(use);
+    if (st == JAW_STATUS_OK) st = jaw_tri_bvh_build(qp->fixed, NULL, &qp->fbvh, err);
+    if (st == JAW_STATUS_OK) st = jaw_tri_bvh_work_init(&qp->work, &qp->mbvh, qp->fbvh.depth, err);
+    if (st == JAW_STATUS_OK && d.coherent)
+      st = jaw_tri_bvh_front_init(&qp->front, QUERY_FRONT_CAP, err);
+    if (st != JAW_STATUS_OK) return nomem(q, err);
+    pair_reference(pd, qp);
   }
-  int np = q->cull.num_patches ? q->cull.num_patches : 1;
+  int np = q->patch_base[cd->num_pairs] > 0 ? q->patch_base[cd->num_pairs] : 1;
   q->cap = np;
   q->contact = malloc(sizeof(jaw_contact) * (size_t)np);
   q->spec = malloc(sizeof(jaw_contact) * (size_t)np);
+  q->gather = malloc(sizeof(jaw_contact) * (size_t)np);
+  q->patch_stamp = calloc((size_t)np, sizeof(int));
   q->patch_min = malloc(sizeof(double) * (size_t)np);
-  q->tcand = malloc(sizeof(*q->tcand) * (size_t)max_mt);
-  q->mt_n = max_mt;
-  q->ft_n = max_ft;
-  q->mv_n = max_mv;
-  q->mstamp = calloc((size_t)max_mt, sizeof(int));
-  q->fstamp = calloc((size_t)max_ft, sizeof(int));
-  q->vstamp = calloc((size_t)max_mv, sizeof(int));
-  q->vpos = malloc(sizeof(double) * 3 * (size_t)max_mv);
-  q->vdist = malloc(sizeof(double) * (size_t)max_mv);
-  if (!q->contact || !q->spec || !q->patch_min || !q->tcand || !q->mstamp || !q->fstamp ||
-      !q->vstamp || !q->vpos || !q->vdist) {
-    jaw_query_destroy(q);
-    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "query: out of memory");
-  }
+  q->patch_contact = malloc(sizeof(int) * (size_t)np);
+  q->stack_cap = max_nodes + 8;
+  q->stack = malloc(sizeof(int) * (size_t)q->stack_cap);
+  q->stack_lb = malloc(sizeof(double) * (size_t)q->stack_cap);
+  if (!q->contact || !q->spec || !q->gather || !q->patch_stamp || !q->patch_min ||
+      !q->patch_contact || !q->stack || !q->stack_lb)
+    return nomem(q, err);
   *out = q;
   return JAW_STATUS_OK;
 }
 
 double jaw_query_get_reach_mm(const jaw_query *q) { return q ? q->reach : 0; }
 
-/* Next value of a stamp counter (restarting the marks when it wraps). */
-static int next_stamp(int *cur, int *marks, int n) {
-  if (++*cur == 0x7fffffff) {
-    memset(marks, 0, sizeof(int) * (size_t)n);
-    *cur = 1;
+/* ---- sampled gaps ---- */
+
+/* Stand-in distance of a point outside the grid (as contact.c's culling uses it): the grid's
+ * two outer node layers hold +band, and this decays at the Lipschitz rate exactly to it. */
+static double outside_value(const jaw_sdf *s, const double p[3]) {
+  const int nodes[3] = {s->nx, s->ny, s->nz};
+  double e2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    double lo = s->origin[k], hi = s->origin[k] + s->cell * (nodes[k] - 1);
+    double e = p[k] < lo ? lo - p[k] : (p[k] > hi ? p[k] - hi : 0.0);
+    e2 += e * e;
   }
-  return *cur;
+  return s->band + sqrt(3.0) * sqrt(e2) * (1.0 - 1e-9);
 }
 
-/* A lower bound on the exact signed distance at p from the grid's node values, which are
- * exact distances (stored as floats): the distance is 1-Lipschitz, so every corner of p's cell
- * gives its value less its distance from p; the largest of them, less the float rounding.
- * Corners clamped inside (at -band) bound nothing and are skipped; -INFINITY when p is outside
- * the grid or no corner bounds it. */
-static double grid_lower_bound(const jaw_sdf *s, const double p[3]) {
-  double g[3];
-  int ix[3];
-  const int n[3] = {s->nx, s->ny, s->nz};
-  for (int k = 0; k < 3; ++k) {
-    g[k] = (p[k] - s->origin[k]) / s->cell;
-    if (!(g[k] >= 0)) return -INFINITY;
-    ix[k] = (int)g[k];
-    if (ix[k] >= n[k] - 1) return -INFINITY;
+/* x_world = R x + o (contact.c's posing of the samples, the same operations) */
+static inline jaw_v3 to_world(const jaw_body_pose *bp, const double *x) {
+  return jaw_v3_add(jaw_mat3_apply(bp->R, jaw_v3_load(x)), jaw_v3_load(bp->o));
+}
+
+/* Lower bound on every sampled value within node n at the pose; `stop` is the value above
+ * which the node would be ruled out. */
+static double node_bound(const query_pair *qp, const jaw_sdf *s, const jaw_body_pose *bp, int n,
+                         double stop) {
+  const pnode *nd = &qp->nodes[n];
+  double c[3], v;
+  jaw_v3_store(to_world(bp, nd->c), c);
+  if (!jaw_sdf_sample(s, c, &v, NULL)) v = outside_value(s, c);
+  double lb = v - QUERY_LIP * nd->r - QUERY_SLACK_MM;
+  /* the finer bounds only when they can decide: the node is ruled out by this one already,
+   * or its centre's own value is not above the cut (it is searched whatever they give) */
+  if (lb > stop || v <= stop) return lb;
+  /* the posed box: axes and its half extents along the world axes */
+  double U[3][3], h[3] = {0, 0, 0}, g[6];
+  for (int i = 0; i < 3; ++i) {
+    jaw_v3 ui = jaw_mat3_apply(bp->R, jaw_v3_load(&nd->u[3 * i]));
+    jaw_v3_store(jaw_v3_scale(ui, nd->e[i]), U[i]);
+    for (int a = 0; a < 3; ++a)
+      h[a] += fabs(U[i][a]);
   }
-  double lb = -INFINITY;
-  for (int c = 0; c < 8; ++c) {
-    int i = ix[0] + (c & 1), j = ix[1] + ((c >> 1) & 1), k = ix[2] + ((c >> 2) & 1);
-    double v = s->d[i + (long)s->nx * (j + (long)s->ny * k)];
-    if (!(v > -s->band)) continue;
-    double dx = g[0] - i, dy = g[1] - j, dz = g[2] - k;
-    double far = s->cell * sqrt(dx * dx + dy * dy + dz * dz);
-    lb = fmax(lb, v - far - 1e-6 * (1.0 + fabs(v)));
+  int inside;
+  double pb = pyramid_bound(&qp->pyr, s, c, h, g, &inside);
+  if (pb > lb) lb = pb;
+  if (inside) {
+    /* v(x) = v(c) + the integral of grad v . (x - c) along the segment, each partial between
+     * its range: the smallest such sum over the box's corners (it is concave in x - c) */
+    double best = INFINITY;
+    for (int k = 0; k < 8; ++k) {
+      double sum = 0;
+      for (int a = 0; a < 3; ++a) {
+        double d = ((k & 1) ? U[0][a] : -U[0][a]) + ((k & 2) ? U[1][a] : -U[1][a]) +
+                   ((k & 4) ? U[2][a] : -U[2][a]);
+        sum += d * (d > 0 ? g[2 * a] : g[2 * a + 1]);
+      }
+      if (sum < best) best = sum;
+    }
+    double ld = v + best - 1e-6 * fabs(best) - QUERY_SLACK_MM;
+    if (ld > lb) lb = ld;
   }
   return lb;
 }
 
-/* Moving vertex v at the pose: world position and the lower bound of its exact gap (cached for
- * this pose). */
-static const double *posed_vertex(jaw_query *q, const query_pair *qp, const jaw_sdf *sdf,
-                                  const jaw_pose *pose, int v, double *bound) {
-  double *p = &q->vpos[3 * v];
-  if (q->vstamp[v] != q->vcur) {
-    jaw_v3 x = jaw_v3_add(jaw_mat3_apply(pose->R, jaw_v3_load(&qp->moving->vertices[3 * v])),
-                          jaw_v3_load(pose->t_mm));
-    jaw_v3_store(x, p);
-    q->vdist[v] = grid_lower_bound(sdf, p);
-    q->vstamp[v] = q->vcur;
+/* Evaluate patch b of pair pi as the detection does: every sample's value, the smallest, and
+ * the deepest sample below the margin as a contact (when the grid's gradient there is not 0). */
+static double eval_patch(jaw_query *q, int pi, int b, const jaw_body_pose *bp) {
+  int g = q->patch_base[pi] + b;
+  if (q->patch_stamp[g] == q->stamp) return q->patch_min[g];
+  const jaw_contact_pair_data *pd = &q->model->contact_data->pairs[pi];
+  const jaw_sdf *sdf = pd->sdf;
+  int best = -1;
+  double best_d = q->reach, dmin = sdf->band;
+  jaw_v3 best_p = {0, 0, 0};
+  for (int i = pd->patch_start[b]; i < pd->patch_start[b + 1]; ++i) {
+    jaw_v3 p = to_world(bp, &pd->local_mm[3 * i]);
+    double pw[3], d;
+    jaw_v3_store(p, pw);
+    if (!jaw_sdf_sample(sdf, pw, &d, NULL)) d = outside_value(sdf, pw);
+    if (d < dmin) dmin = d;
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+      best_p = p;
+    }
   }
-  *bound = q->vdist[v];
-  return p;
+  q->patch_stamp[g] = q->stamp;
+  q->patch_min[g] = dmin;
+  q->patch_contact[g] = -1;
+  if (best < 0) return dmin;
+  double gr[3] = {0, 0, 0}, pw[3];
+  jaw_v3_store(best_p, pw);
+  jaw_sdf_sample(sdf, pw, &best_d, gr);
+  double gn = sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
+  if (!(gn > 1e-9) || q->num_contacts >= q->cap) return dmin;
+  jaw_v3 normal = {gr[0] / gn, gr[1] / gn, gr[2] / gn}; /* out of the fixed solid */
+  q->patch_contact[g] = q->num_contacts;
+  jaw_contact *c = &q->contact[q->num_contacts++];
+  memset(c, 0, sizeof(*c));
+  c->pair = pi;
+  c->patch = b;
+  jaw_v3_store(best_p, c->point);
+  memcpy(c->local, &pd->local_mm[3 * best], sizeof(c->local));
+  jaw_v3_store(jaw_v3_sub(best_p, jaw_v3_load(bp->o)), c->lever);
+  jaw_v3_store(normal, c->normal);
+  jaw_v3_store(jaw_v3_sub(best_p, jaw_v3_scale(normal, best_d)), c->fixed);
+  c->depth = -best_d;
+  c->area = pd->patch_area_mm2[b];
+  return dmin;
 }
 
-typedef struct exact_gap {
-  double gap;  /* mm */
-  jaw_v3 a, b; /* on the moving and the fixed mesh */
-} exact_gap;
-
-/* Posed vertices of moving triangle t and a lower bound on its exact gap: the smallest of its
- * vertices' bounds less the farthest a point of it can be from its nearest vertex (longest
- * edge / sqrt(3)). */
-static double triangle_bound(jaw_query *q, const query_pair *qp, const jaw_sdf *sdf,
-                             const jaw_pose *pose, int t, jaw_v3 A[3]) {
-  const int *tv = &qp->moving->triangles[3 * t];
-  double dmin = INFINITY, edge = 0;
-  for (int k = 0; k < 3; ++k) {
-    double g;
-    A[k] = jaw_v3_load(posed_vertex(q, qp, sdf, pose, tv[k], &g));
-    dmin = fmin(dmin, g);
-  }
-  for (int k = 0; k < 3; ++k)
-    edge = fmax(edge, jaw_v3_dist(A[k], A[(k + 1) % 3]));
-  return dmin - edge / sqrt(3.0);
+/* A node with lower bound lb can matter: below the reach, and not above the best so far or
+ * below the points' band. */
+static inline int can_matter(double lb, double reach, double best, double band) {
+  return lb < reach && (lb <= best || lb < band);
 }
 
-/* Exact distance from the posed moving triangle A to the fixed mesh, if below best->gap: the
- * fixed triangles in its box grown by the best gap, less those whose bounding spheres are
- * already farther. */
-static void triangle_gap(jaw_query *q, const query_pair *qp, const jaw_v3 A[3], exact_gap *best) {
-  double lo[3], hi[3], P[3][3];
-  double reach = best->gap + 1e-9;
-  for (int k = 0; k < 3; ++k)
-    jaw_v3_store(A[k], P[k]);
-  for (int k = 0; k < 3; ++k) {
-    lo[k] = fmin(fmin(P[0][k], P[1][k]), P[2][k]) - reach;
-    hi[k] = fmax(fmax(P[0][k], P[1][k]), P[2][k]) + reach;
+/* The value above which a node is ruled out (can_matter's boundary). */
+static inline double cut(double reach, double best, double band) {
+  double c = best > band ? best : band;
+  return c < reach ? c : reach;
+}
+
+/* Region tree ri of pair pi: its smallest sampled value below the reach (*best = reach when
+ * none) and the lowest patch holding it; every patch below the band is evaluated. */
+static void search_region(jaw_query *q, int pi, int ri, const jaw_body_pose *bp, double *best,
+                          int *best_patch) {
+  query_pair *qp = &q->pairs[pi];
+  const jaw_sdf *s = q->model->contact_data->pairs[pi].sdf;
+  const double reach = q->reach, band = q->def.band_mm;
+  const int coherent = q->def.coherent;
+  const double decay = QUERY_LIP * qp->travel + 1e-9 * (1 + qp->travel);
+  *best = reach;
+  *best_patch = -1;
+  /* coherent: the previous best patch first, for a tight best early */
+  if (coherent && qp->last_best[ri] >= 0) {
+    int n = qp->last_best[ri], b = qp->nodes[n].patch;
+    double v = eval_patch(q, pi, b, bp);
+    qp->key[n] = v + QUERY_LIP * qp->travel;
+    if (v < *best) {
+      *best = v;
+      *best_patch = b;
+    }
   }
-  jaw_v3 cm = jaw_v3_scale(jaw_v3_add(jaw_v3_add(A[0], A[1]), A[2]), 1.0 / 3.0);
-  double rm = fmax(fmax(jaw_v3_dist(cm, A[0]), jaw_v3_dist(cm, A[1])), jaw_v3_dist(cm, A[2]));
-  int l[3], h[3];
-  if (!jaw_tri_grid_range(&qp->fgrid, lo, hi, l, h)) return;
-  int stamp = next_stamp(&q->fcur, q->fstamp, q->ft_n);
-  const jaw_mesh *fm = qp->fixed;
-  for (int k = l[2]; k <= h[2]; ++k)
-    for (int j = l[1]; j <= h[1]; ++j)
-      for (int i = l[0]; i <= h[0]; ++i) {
-        /* the cell's triangles lie in its box: skip a box farther than the best */
-        const int cidx[3] = {i, j, k};
-        double e2 = 0;
-        for (int a = 0; a < 3; ++a) {
-          double lo_a = qp->fgrid.origin[a] + qp->fgrid.cell * cidx[a];
-          double x = a == 0 ? cm.x : (a == 1 ? cm.y : cm.z);
-          double e =
-              x < lo_a ? lo_a - x : (x > lo_a + qp->fgrid.cell ? x - lo_a - qp->fgrid.cell : 0);
-          e2 += e * e;
-        }
-        if (sqrt(e2) - rm >= best->gap) continue;
-        int n;
-        const int *items = jaw_tri_grid_cell(&qp->fgrid, i, j, k, &n);
-        for (int c = 0; c < n; ++c) {
-          int f = items[c];
-          if (q->fstamp[f] == stamp) continue;
-          q->fstamp[f] = stamp;
-          const double *sp = &qp->fsphere[8 * f];
-          if (jaw_v3_dist(cm, jaw_v3_load(sp)) - rm - sp[3] >= best->gap) continue;
-          /* a moving triangle wholly beyond the best gap on one side of the fixed triangle's
-           * plane is at least that far from it */
-          jaw_v3 nf = jaw_v3_load(sp + 4);
-          double h0 = jaw_v3_dot(nf, A[0]) - sp[7], h1 = jaw_v3_dot(nf, A[1]) - sp[7],
-                 h2 = jaw_v3_dot(nf, A[2]) - sp[7];
-          double gb = best->gap * (1 - 1e-12);
-          if ((h0 >= gb && h1 >= gb && h2 >= gb) || (h0 <= -gb && h1 <= -gb && h2 <= -gb)) continue;
-          jaw_v3 B[3];
-          for (int v = 0; v < 3; ++v)
-            B[v] = jaw_v3_load(&fm->vertices[3 * fm->triangles[3 * f + v]]);
-          jaw_v3 ca, cb;
-          double g = jaw_triangle_distance(A, B, &ca, &cb);
-          if (g < best->gap) {
-            best->gap = g;
-            best->a = ca;
-            best->b = cb;
+  int root = qp->root[ri];
+  double lr = coherent ? qp->key[root] - decay : -INFINITY;
+  if (!can_matter(lr, reach, *best, band)) goto done;
+  lr = node_bound(qp, s, bp, root, cut(reach, *best, band));
+  if (coherent) {
+    qp->key[root] = lr + QUERY_LIP * qp->travel;
+    qp->last[root] = lr;
+  }
+  int top = 0;
+  q->stack[top] = root;
+  q->stack_lb[top++] = lr;
+  while (top > 0) {
+    --top;
+    int n = q->stack[top];
+    if (!can_matter(q->stack_lb[top], reach, *best, band)) continue;
+    const pnode *nd = &qp->nodes[n];
+    if (nd->right < 0 || nd->samples <= QUERY_DIRECT_SAMPLES) {
+      for (int l = n; l < nd->end; ++l) {
+        const pnode *lf = &qp->nodes[l];
+        if (lf->right >= 0) continue;
+        if (coherent && !can_matter(qp->key[l] - decay, reach, *best, band)) continue;
+        if (l != n) { /* the patch's own centre bound first: one sample instead of all */
+          double c[3], vc;
+          jaw_v3_store(to_world(bp, lf->c), c);
+          if (!jaw_sdf_sample(s, c, &vc, NULL)) vc = outside_value(s, c);
+          double lc = vc - QUERY_LIP * lf->r - QUERY_SLACK_MM;
+          if (!can_matter(lc, reach, *best, band)) {
+            if (coherent) {
+              qp->key[l] = lc + QUERY_LIP * qp->travel;
+              qp->last[l] = lc;
+            }
+            continue;
           }
+        }
+        double v = eval_patch(q, pi, lf->patch, bp);
+        if (coherent) qp->key[l] = v + QUERY_LIP * qp->travel;
+        if (v < *best || (v == *best && *best_patch >= 0 && lf->patch < *best_patch)) {
+          *best = v;
+          *best_patch = lf->patch;
         }
       }
+      continue;
+    }
+    int ch[2] = {n + 1, nd->right};
+    double lb[2];
+    for (int k = 0; k < 2; ++k) {
+      double kd = coherent ? qp->key[ch[k]] - decay : -INFINITY;
+      if (!can_matter(kd, reach, *best, band)) {
+        lb[k] = INFINITY;
+        continue;
+      }
+      /* coherent: a node that was well inside the band at its last bound, and has barely
+       * moved since, is opened without a new bound (it would be opened anyway) */
+      double moved = coherent ? qp->travel - (qp->key[ch[k]] - qp->last[ch[k]]) / QUERY_LIP : 0;
+      if (coherent && qp->last[ch[k]] < band - QUERY_OPEN_MARGIN_MM &&
+          QUERY_LIP * moved < QUERY_OPEN_MARGIN_MM) {
+        lb[k] = kd;
+        continue;
+      }
+      lb[k] = node_bound(qp, s, bp, ch[k], cut(reach, *best, band));
+      if (coherent) {
+        qp->key[ch[k]] = lb[k] + QUERY_LIP * qp->travel;
+        qp->last[ch[k]] = lb[k];
+      }
+      if (kd > lb[k]) lb[k] = kd;
+    }
+    /* the nearer child is pushed last (searched first) */
+    int first = lb[0] <= lb[1] ? 0 : 1;
+    for (int k = 0; k < 2; ++k) {
+      int c = k == 0 ? 1 - first : first;
+      if (can_matter(lb[c], reach, *best, band)) {
+        q->stack[top] = ch[c];
+        q->stack_lb[top++] = lb[c];
+      }
+    }
+  }
+done:
+  if (coherent) qp->last_best[ri] = *best_patch >= 0 ? qp->leaf[*best_patch] : -1;
 }
 
-static int cmp_key(const void *a, const void *b) {
-  const ranked *x = a, *y = b;
-  return x->gap < y->gap ? -1 : (x->gap > y->gap ? 1 : x->index - y->index);
+/* ---- exact gaps ---- */
+
+/* The pair's nearest triangle pair within the bound g0 + eps of its sampled minimum g0 > 0;
+ * hit->ta < 0 when there is none. */
+static void pair_exact_gap(jaw_query *q, int pi, const jaw_pose *pose, double g0,
+                           jaw_tri_bvh_hit *hit) {
+  query_pair *qp = &q->pairs[pi];
+  memset(hit, 0, sizeof(*hit));
+  hit->gap = g0 + qp->eps * (1 + 1e-9) + 1e-9;
+  hit->ta = hit->tb = -1;
+  jaw_tri_bvh_work_pose(&qp->work, pose);
+  if (!q->def.coherent) {
+    jaw_tri_bvh_distance(&qp->work, 0, &qp->fbvh, 0, hit, NULL, 0);
+    return;
+  }
+  /* coherent: seeded with the last nearest pair, from the frontier of the last search */
+  if (qp->prev_ta >= 0) {
+    jaw_tri_bvh_hit seed = *hit;
+    jaw_tri_bvh_pair(&qp->work, qp->prev_ta, &qp->fbvh, qp->prev_tb, &seed);
+    if (seed.ta >= 0) *hit = seed;
+  }
+  jaw_tri_bvh_front *f = &qp->front;
+  if (!qp->front_valid || f->overflow || qp->travel - f->built_travel > QUERY_FRONT_REBUILD_MM ||
+      f->n > f->cap / 2 || qp->work.stamp == 1) {
+    jaw_tri_bvh_front_build(&qp->work, &qp->fbvh, f, qp->travel, hit);
+  } else {
+    jaw_tri_bvh_front_refine(&qp->work, &qp->fbvh, f, qp->travel, hit);
+    if (f->overflow) { /* the frontier ran out of room mid-search: answer from the roots */
+      jaw_tri_bvh_distance(&qp->work, 0, &qp->fbvh, 0, hit, NULL, 0);
+    }
+  }
+  qp->front_valid = !f->overflow;
+  qp->prev_ta = hit->ta;
+  qp->prev_tb = hit->tb;
 }
 
-/* The pair's minimum gap refined on the triangles, from its sampled minimum g0 > 0: every
- * moving triangle near a patch that can hold a nearer point, nearest bound first, until the
- * bounds pass the best exact gap. */
-static exact_gap pair_exact_gap(jaw_query *q, int pi, const jaw_pose *pose, double g0) {
-  const jaw_contact_pair_data *pd = &q->model->contact_data->pairs[pi];
-  const query_pair *qp = &q->pairs[pi];
-  const double *pmin = &q->patch_min[q->cull.patch_base[pi]];
-  /* the sampled nearest vertex is within the grid's error of its exact gap */
-  exact_gap best = {g0 + qp->eps, {0, 0, 0}, {0, 0, 0}};
-  int found = 0;
-  next_stamp(&q->vcur, q->vstamp, q->mv_n); /* vertex gaps are of this pair's grid */
-  int mstamp = next_stamp(&q->mcur, q->mstamp, q->mt_n), nt = 0;
-  for (int b = 0; b < pd->num_patches; ++b) {
-    if (!(pmin[b] - qp->delta < best.gap)) continue;
-    const double *pc = &pd->patch_centre_mm[3 * b];
-    double r = pd->patch_radius_mm[b] + qp->look;
-    double lo[3] = {pc[0] - r, pc[1] - r, pc[2] - r}, hi[3] = {pc[0] + r, pc[1] + r, pc[2] + r};
-    int l[3], h[3];
-    if (!jaw_tri_grid_range(&qp->mgrid, lo, hi, l, h)) continue;
-    for (int k = l[2]; k <= h[2]; ++k)
-      for (int j = l[1]; j <= h[1]; ++j)
-        for (int i = l[0]; i <= h[0]; ++i) {
-          int cnt;
-          const int *items = jaw_tri_grid_cell(&qp->mgrid, i, j, k, &cnt);
-          for (int e = 0; e < cnt; ++e) {
-            int t = items[e];
-            if (q->mstamp[t] == mstamp) continue;
-            q->mstamp[t] = mstamp;
-            jaw_v3 A[3];
-            double lb = triangle_bound(q, qp, pd->sdf, pose, t, A);
-            if (lb < best.gap) q->tcand[nt++] = (ranked){lb, t};
-          }
-        }
-  }
-  qsort(q->tcand, (size_t)nt, sizeof(ranked), cmp_key);
-  for (int c = 0; c < nt && best.gap > 0; ++c) {
-    if (q->tcand[c].gap >= best.gap) break; /* no later triangle can be nearer */
-    jaw_v3 A[3];
-    triangle_bound(q, qp, pd->sdf, pose, q->tcand[c].index, A);
-    double before = best.gap;
-    triangle_gap(q, qp, A, &best);
-    found |= best.gap < before;
-  }
-  if (!found) best.gap = INFINITY; /* nothing exact found: keep the sampled value */
-  return best;
-}
+/* ---- the call ---- */
 
 /* Principal-frame pose of the mandible at model-frame pose `pose` with velocity. */
 static void body_pose_of(const jaw_model *m, const jaw_pose *pose, const double *v,
@@ -414,6 +881,39 @@ static void body_pose_of(const jaw_model *m, const jaw_pose *pose, const double 
   }
 }
 
+/* Coherent: add to every pair's travel a bound on its points' displacement since the last
+ * call, |(R - R0) c + t - t0| + |R - R0| r over its reference sphere (c, r), with |R - R0| the
+ * largest singular value. */
+static void advance_travel(jaw_query *q, const jaw_pose *pose) {
+  if (!q->have_prev) {
+    q->prev = *pose;
+    q->have_prev = 1;
+    return;
+  }
+  double M[9], MtM[9], w[3], V[9];
+  for (int i = 0; i < 9; ++i)
+    M[i] = pose->R[i] - q->prev.R[i];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      MtM[3 * i + j] = M[i] * M[j] + M[3 + i] * M[3 + j] + M[6 + i] * M[6 + j];
+  jaw_mat3_sym_eigen(MtM, w, V);
+  double sigma = sqrt(fmax(0.0, fmax(w[0], fmax(w[1], w[2])))) * (1 + 1e-6) + 1e-15;
+  for (int i = 0; i < q->num_pairs; ++i) {
+    query_pair *qp = &q->pairs[i];
+    if (!qp->active) continue;
+    jaw_v3 dc = jaw_v3_add(jaw_mat3_apply(M, jaw_v3_load(qp->ref_c)),
+                           jaw_v3_sub(jaw_v3_load(pose->t_mm), jaw_v3_load(q->prev.t_mm)));
+    double step = jaw_v3_norm(dc) + sigma * qp->ref_r;
+    qp->travel += step * (1 + 1e-9) + 1e-12;
+  }
+  q->prev = *pose;
+}
+
+static int cmp_contact(const void *a, const void *b) {
+  const jaw_contact *x = a, *y = b;
+  return x->patch < y->patch ? -1 : x->patch > y->patch;
+}
+
 /* Detection at the pose, then the per-pair and per-region answers. */
 static jaw_status run(jaw_query *q, const jaw_pose *pose, const double *v, const double *w_deg,
                       double dt, jaw_error *err) {
@@ -426,64 +926,80 @@ static jaw_status run(jaw_query *q, const jaw_pose *pose, const double *v, const
   const jaw_contact_data *cd = m->contact_data;
   jaw_body_pose bp;
   body_pose_of(m, pose, v, w_deg, &bp);
-  /* every patch within reach: the smallest gap of each, and its deepest sample */
-  jaw_contact_band band = {q->reach, dt};
-  q->num_contacts = 0;
-  jaw_contact_detect(cd, &bp, &band, q->def.coherent ? &q->cull : NULL, q->contact,
-                     &q->num_contacts, q->cap, NULL, q->patch_min);
+  if (++q->stamp == 0x7fffffff) {
+    memset(q->patch_stamp, 0, sizeof(int) * (size_t)q->cap);
+    q->stamp = 1;
+  }
+  if (q->def.coherent) advance_travel(q, pose);
   q->use_spec = v != NULL;
   if (q->use_spec) { /* the simulation's speculative margins, stateless */
     jaw_contact_band sb = {-1.0, dt};
     q->num_spec = 0;
     jaw_contact_detect(cd, &bp, &sb, NULL, q->spec, &q->num_spec, q->cap, NULL, NULL);
   }
+  for (int k = 0; k < cd->num_regions; ++k)
+    q->res_region[k] = (jaw_query_region){INFINITY, 0, 0};
+  q->num_contacts = 0;
   for (int i = 0; i < q->num_pairs; ++i) {
     jaw_query_pair *r = &q->res_pair[i];
     memset(r, 0, sizeof(*r));
     r->min_gap_mm = INFINITY;
-    const jaw_contact_pair_data *pd = &cd->pairs[i];
-    const double *pmin = &q->patch_min[q->cull.patch_base[i]];
-    int best = -1;
-    for (int b = 0; b < pd->num_patches; ++b)
-      if (pmin[b] < r->min_gap_mm) {
-        r->min_gap_mm = pmin[b];
-        best = b;
+    query_pair *qp = &q->pairs[i];
+    if (!qp->active) continue;
+    int first_contact = q->num_contacts;
+    double pmin = INFINITY;
+    int pbest = -1;
+    for (int ri = 0; ri < qp->num_roots; ++ri) {
+      double g;
+      int b;
+      search_region(q, i, ri, &bp, &g, &b);
+      if (b < 0) continue;
+      if (g < pmin || (g == pmin && b < pbest)) {
+        pmin = g;
+        pbest = b;
       }
-    if (best < 0 || !(r->min_gap_mm < q->reach)) {
-      r->min_gap_mm = INFINITY;
-      continue;
+      int k = qp->region[ri];
+      if (k >= 0) {
+        q->res_region[k].min_gap_mm = g;
+        q->res_region[k].max_penetration_mm = g < 0 ? -g : 0;
+      }
     }
-    for (int c = 0; c < q->num_contacts; ++c) /* the sample and its projection */
-      if (q->contact[c].pair == i && q->contact[c].patch == best) {
+    if (pbest >= 0) { /* the sample and its projection */
+      int c = q->patch_contact[q->patch_base[i] + pbest];
+      if (c >= 0) {
         memcpy(r->point_mandible_mm, q->contact[c].point, sizeof(r->point_mandible_mm));
         memcpy(r->point_fixed_mm, q->contact[c].fixed, sizeof(r->point_fixed_mm));
       }
-    if (r->min_gap_mm <= 0) {
-      r->max_penetration_mm = -r->min_gap_mm;
+    }
+    /* contact points in patch order: sorted when few, else gathered patch by patch */
+    int nc = q->num_contacts - first_contact;
+    const jaw_contact_pair_data *pd = &cd->pairs[i];
+    if (nc > 1 && 16 * nc < pd->num_patches) {
+      qsort(q->contact + first_contact, (size_t)nc, sizeof(jaw_contact), cmp_contact);
+    } else if (nc > 1) {
+      int k = 0;
+      for (int b = 0; b < pd->num_patches; ++b) {
+        int g = q->patch_base[i] + b;
+        if (q->patch_stamp[g] == q->stamp && q->patch_contact[g] >= 0)
+          q->gather[k++] = q->contact[q->patch_contact[g]];
+      }
+      memcpy(q->contact + first_contact, q->gather, sizeof(jaw_contact) * (size_t)k);
+    }
+    if (pbest < 0) continue;
+    r->min_gap_mm = pmin;
+    if (pmin <= 0) {
+      r->max_penetration_mm = -pmin;
       r->penetrating = 1;
     } else if (q->def.exact_gap) {
-      exact_gap e = pair_exact_gap(q, i, pose, r->min_gap_mm);
-      if (isfinite(e.gap)) {
+      jaw_tri_bvh_hit e;
+      pair_exact_gap(q, i, pose, pmin, &e);
+      if (e.ta >= 0) {
         r->min_gap_mm = e.gap;
         r->exact = 1;
         r->penetrating = e.gap <= 0;
-        jaw_v3_store(e.a, r->point_mandible_mm);
-        jaw_v3_store(e.b, r->point_fixed_mm);
+        memcpy(r->point_mandible_mm, e.pa, sizeof(r->point_mandible_mm));
+        memcpy(r->point_fixed_mm, e.pb, sizeof(r->point_fixed_mm));
       }
-    }
-  }
-  for (int k = 0; k < cd->num_regions; ++k) {
-    q->res_region[k] = (jaw_query_region){INFINITY, 0, 0};
-  }
-  for (int i = 0; i < q->num_pairs; ++i) {
-    const jaw_contact_pair_data *pd = &cd->pairs[i];
-    const double *pmin = &q->patch_min[q->cull.patch_base[i]];
-    for (int b = 0; b < pd->num_patches && pd->patch_region; ++b) {
-      int k = pd->patch_region[b];
-      if (k < 0 || !(pmin[b] < q->reach)) continue;
-      jaw_query_region *r = &q->res_region[k];
-      r->min_gap_mm = fmin(r->min_gap_mm, pmin[b]);
-      r->max_penetration_mm = fmax(r->max_penetration_mm, -pmin[b]);
     }
   }
   /* points within the band (or the speculative ones) */
