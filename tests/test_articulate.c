@@ -104,7 +104,7 @@ static void test_program_shapes(void **state) {
     /* the chord angle at 3 mm holds the side shift too: larger than the progressive angle */
     assert_true(v[0].bennett_deg[0] > 12.5);
     assert_true(isnan(v[0].condylar_inclination_deg[1 - bal][0]));
-    assert_true(fabs(v[0].incisal_guidance_deg - 20) > 0); /* defined */
+    assert_false(isnan(v[0].incisal_guidance_deg));
     assert_true(fabs(fabs(v[0].incisal_excursion_mm[1]) - 6) < 1e-6);
     assert_true(v[0].working_condyle_shift_mm > 0.6);
     jaw_motion_destroy(m);

@@ -49,7 +49,7 @@ void jaw_contact_cull_reset(jaw_contact_cull *c) {
  * the mesh box by more than band + cell, so its two outer node layers hold +band; a point
  * at distance e outside the grid box must travel e before it sees values below band, and
  * band + sqrt(3) e decays at the sqrt(3)-Lipschitz rate exactly to band there. */
-static double outside_value(const jaw_sdf *s, const double p[3]) {
+double jaw_contact_outside_value(const jaw_sdf *s, const double p[3]) {
   const int nodes[3] = {s->nx, s->ny, s->nz};
   double e2 = 0;
   for (int k = 0; k < 3; ++k) {
@@ -63,7 +63,7 @@ static double outside_value(const jaw_sdf *s, const double p[3]) {
 /* Signed distance of p to the pair's fixed mesh, or the outside stand-in (>= band). */
 static inline double grid_distance(const jaw_sdf *s, const double p[3]) {
   double d;
-  if (!jaw_sdf_sample(s, p, &d, NULL)) d = outside_value(s, p);
+  if (!jaw_sdf_sample(s, p, &d, NULL)) d = jaw_contact_outside_value(s, p);
   return d;
 }
 
@@ -143,7 +143,7 @@ void jaw_contact_detect(const jaw_contact_data *cd, const jaw_body_pose *bp,
       double cpw[3], dc, gc[3];
       jaw_v3_store(cw, cpw);
       int inside = jaw_sdf_sample(sdf, cpw, &dc, gc);
-      if (!inside) dc = outside_value(sdf, cpw);
+      if (!inside) dc = jaw_contact_outside_value(sdf, cpw);
       double reach_b = pd->patch_radius_mm[b] + sdf->cell; /* patch points within this of dc */
       /* This patch's own margin: its approach speed along the surface normal at its centre
        * (plus the patch's spin and a quarter of its speed for normals that turn within it),

@@ -15,6 +15,10 @@
 /* Narrowest speculative contact margin, mm: resting contacts sit within it. */
 #define JAW_CONTACT_MARGIN_FLOOR_MM 0.02
 
+/* Stand-in distance of a point p outside grid s, for culling bounds only (>= s->band, decaying
+ * at the grid's sqrt(3)-Lipschitz rate exactly to band at the grid's box), mm. */
+double jaw_contact_outside_value(const jaw_sdf *s, const double p[3]);
+
 /* Pose and velocity of the moving body's principal frame. */
 typedef struct jaw_body_pose {
   double R[9]; /* body to world rotation, row-major */

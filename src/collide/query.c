@@ -201,18 +201,6 @@ static unsigned char *region_triangles(const jaw_model *m, const jaw_contact_def
 
 /* ---- the minimum pyramid of a grid ---- */
 
-/* The float at or above x. */
-static float round_up_f(double x) {
-  float f = (float)x;
-  return (double)f < x ? nextafterf(f, INFINITY) : f;
-}
-
-/* The float at or below x. */
-static float round_down_f(double x) {
-  float f = (float)x;
-  return (double)f > x ? nextafterf(f, -INFINITY) : f;
-}
-
 static int pyramid_build(const jaw_sdf *s, pyramid *p) {
   memset(p, 0, sizeof(*p));
   const int n[3] = {s->nx, s->ny, s->nz};
@@ -259,8 +247,8 @@ static int pyramid_build(const jaw_sdf *s, pyramid *p) {
               }
             for (int a = 0; a < 3; ++a) {
               if (!(glo[a] <= ghi[a])) glo[a] = ghi[a] = 0; /* a flat block: no edges */
-              gr[2 * a] = round_down_f(glo[a] / s->cell);
-              gr[2 * a + 1] = round_up_f(ghi[a] / s->cell);
+              gr[2 * a] = jaw_float_down(glo[a] / s->cell);
+              gr[2 * a + 1] = jaw_float_up(ghi[a] / s->cell);
             }
           } else { /* children 2b, 2b + 1 of the level below */
             const float *u = p->v[l - 1], *ug = p->g[l - 1];
@@ -609,19 +597,6 @@ double jaw_query_get_reach_mm(const jaw_query *q) { return q ? q->reach : 0; }
 
 /* ---- sampled gaps ---- */
 
-/* Stand-in distance of a point outside the grid (as contact.c's culling uses it): the grid's
- * two outer node layers hold +band, and this decays at the Lipschitz rate exactly to it. */
-static double outside_value(const jaw_sdf *s, const double p[3]) {
-  const int nodes[3] = {s->nx, s->ny, s->nz};
-  double e2 = 0;
-  for (int k = 0; k < 3; ++k) {
-    double lo = s->origin[k], hi = s->origin[k] + s->cell * (nodes[k] - 1);
-    double e = p[k] < lo ? lo - p[k] : (p[k] > hi ? p[k] - hi : 0.0);
-    e2 += e * e;
-  }
-  return s->band + sqrt(3.0) * sqrt(e2) * (1.0 - 1e-9);
-}
-
 /* x_world = R x + o (contact.c's posing of the samples, the same operations) */
 static inline jaw_v3 to_world(const jaw_body_pose *bp, const double *x) {
   return jaw_v3_add(jaw_mat3_apply(bp->R, jaw_v3_load(x)), jaw_v3_load(bp->o));
@@ -634,7 +609,7 @@ static double node_bound(const query_pair *qp, const jaw_sdf *s, const jaw_body_
   const pnode *nd = &qp->nodes[n];
   double c[3], v;
   jaw_v3_store(to_world(bp, nd->c), c);
-  if (!jaw_sdf_sample(s, c, &v, NULL)) v = outside_value(s, c);
+  if (!jaw_sdf_sample(s, c, &v, NULL)) v = jaw_contact_outside_value(s, c);
   double lb = v - QUERY_LIP * nd->r - QUERY_SLACK_MM;
   /* the finer bounds only when they can decide: the node is ruled out by this one already,
    * or its centre's own value is not above the cut (it is searched whatever they give) */
@@ -683,7 +658,7 @@ static double eval_patch(jaw_query *q, int pi, int b, const jaw_body_pose *bp) {
     jaw_v3 p = to_world(bp, &pd->local_mm[3 * i]);
     double pw[3], d;
     jaw_v3_store(p, pw);
-    if (!jaw_sdf_sample(sdf, pw, &d, NULL)) d = outside_value(sdf, pw);
+    if (!jaw_sdf_sample(sdf, pw, &d, NULL)) d = jaw_contact_outside_value(sdf, pw);
     if (d < dmin) dmin = d;
     if (d < best_d) {
       best_d = d;
@@ -773,7 +748,7 @@ static void search_region(jaw_query *q, int pi, int ri, const jaw_body_pose *bp,
         if (l != n) { /* the patch's own centre bound first: one sample instead of all */
           double c[3], vc;
           jaw_v3_store(to_world(bp, lf->c), c);
-          if (!jaw_sdf_sample(s, c, &vc, NULL)) vc = outside_value(s, c);
+          if (!jaw_sdf_sample(s, c, &vc, NULL)) vc = jaw_contact_outside_value(s, c);
           double lc = vc - QUERY_LIP * lf->r - QUERY_SLACK_MM;
           if (!can_matter(lc, reach, *best, band)) {
             if (coherent) {

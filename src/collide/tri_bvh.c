@@ -27,18 +27,6 @@ typedef struct builder {
   int depth;
 } builder;
 
-/* The float at or above x. */
-static float round_up(double x) {
-  float f = (float)x;
-  return (double)f < x ? nextafterf(f, INFINITY) : f;
-}
-
-/* The float at or below x. */
-static float round_down(double x) {
-  float f = (float)x;
-  return (double)f > x ? nextafterf(f, -INFINITY) : f;
-}
-
 static const double *vert(const jaw_mesh *m, int t, int k) {
   return &m->vertices[3 * m->triangles[3 * t + k]];
 }
@@ -109,8 +97,8 @@ static void fit_box(const builder *b, int lo, int hi, jaw_obb *box) {
    * the axes to within 1e-6 of the extents' sum, which each extent takes on */
   double sum = e[0] + e[1] + e[2];
   for (int i = 0; i < 3; ++i)
-    box->e[i] =
-        round_up(e[i] * (1 + BOX_SLACK_REL) + 1e-6 * sum + BOX_SLACK_REL * scale + BOX_SLACK_ABS);
+    box->e[i] = jaw_float_up(e[i] * (1 + BOX_SLACK_REL) + 1e-6 * sum + BOX_SLACK_REL * scale +
+                             BOX_SLACK_ABS);
 }
 
 /* Solve the 4 x 4 system M x = r in place (partial pivoting); 0 when singular. */
@@ -192,8 +180,8 @@ static void fit_shell(const builder *b, int lo, int hi, const jaw_tri_bvh_node *
     out = fmax(out, fmax(jaw_v3_dist(c, A), fmax(jaw_v3_dist(c, B), jaw_v3_dist(c, C))));
   }
   double slack = 1e-9 + 1e-12 * (fabs(c.x) + fabs(c.y) + fabs(c.z) + out);
-  sh[3] = round_down(fmax(0, in - slack));
-  sh[4] = round_up(out + slack);
+  sh[3] = jaw_float_down(fmax(0, in - slack));
+  sh[4] = jaw_float_up(out + slack);
 }
 
 static int item_before(const build_item *x, const build_item *y) {

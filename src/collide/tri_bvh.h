@@ -10,9 +10,21 @@
 #ifndef JAW_COLLIDE_TRI_BVH_H
 #define JAW_COLLIDE_TRI_BVH_H
 
+#include <math.h>
+
 #include "jawsim/collide.h"
 #include "jawsim/error.h"
 #include "jawsim/mesh.h"
+
+/* The float at or above x, and at or below it: bounds stored in floats stay bounds. */
+static inline float jaw_float_up(double x) {
+  float f = (float)x;
+  return (double)f < x ? nextafterf(f, INFINITY) : f;
+}
+static inline float jaw_float_down(double x) {
+  float f = (float)x;
+  return (double)f > x ? nextafterf(f, -INFINITY) : f;
+}
 
 /* Most triangles of a leaf. */
 #define JAW_TRI_BVH_LEAF 1

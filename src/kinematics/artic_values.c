@@ -5,14 +5,11 @@
 #include <math.h>
 #include <string.h>
 
+#include "collide/pose.h"
 #include "core/mat3.h"
 #include "jawsim/articulate.h"
 
 #define DEG (M_PI / 180.0)
-
-static jaw_v3 at(const jaw_pose *p, const double x[3]) {
-  return jaw_v3_add(jaw_mat3_apply(p->R, jaw_v3_load(x)), jaw_v3_load(p->t_mm));
-}
 
 /* The rotation angle of A B^T, degrees. */
 static double rotation_between(const double A[9], const double B[9]) {
@@ -23,14 +20,19 @@ static double rotation_between(const double A[9], const double B[9]) {
   return acos(fmax(-1.0, fmin(1.0, c))) / DEG;
 }
 
+/* The incisal point's distance at pose i of m from ip0, mm. */
+static double incisal_from(const jaw_kin_def *k, const jaw_motion *m, int i, jaw_v3 ip0) {
+  return jaw_v3_dist(jaw_pose_apply(&m->pose[i], k->incisal_mm), ip0);
+}
+
 /* The point where a condyle's path length from the segment's start first reaches L (linear
  * between poses); 0 when it never does. */
 static int at_length(const jaw_motion *m, const double x[3], int i0, int i1, double L,
                      jaw_v3 *out) {
   double s = 0;
-  jaw_v3 prev = at(&m->pose[i0], x);
+  jaw_v3 prev = jaw_pose_apply(&m->pose[i0], x);
   for (int i = i0 + 1; i <= i1; ++i) {
-    jaw_v3 p = at(&m->pose[i], x);
+    jaw_v3 p = jaw_pose_apply(&m->pose[i], x);
     double d = jaw_v3_dist(p, prev);
     if (s + d >= L && d > 0) {
       *out = jaw_v3_lerp(prev, p, (L - s) / d);
@@ -72,14 +74,14 @@ static void measure(const jaw_kin_def *k, const jaw_motion *m, int i0, int i1,
                     jaw_articulator_values *v) {
   const double *cond[2] = {k->condyle_left_mm, k->condyle_right_mm};
   const jaw_pose *rest = &m->pose[0];
-  jaw_v3 ip0 = at(rest, k->incisal_mm);
+  jaw_v3 ip0 = jaw_pose_apply(rest, k->incisal_mm);
   int peak = i0;
   double best = -1;
   for (int i = i0; i <= i1; ++i) {
-    double d = jaw_v3_dist(at(&m->pose[i], k->incisal_mm), ip0);
+    double d = incisal_from(k, m, i, ip0);
     if (d > best) best = d, peak = i;
   }
-  jaw_v3 d = jaw_v3_sub(at(&m->pose[peak], k->incisal_mm), ip0);
+  jaw_v3 d = jaw_v3_sub(jaw_pose_apply(&m->pose[peak], k->incisal_mm), ip0);
   v->t_start_s = m->time_s[i0];
   v->t_peak_s = m->time_s[peak];
   v->t_end_s = m->time_s[i1];
@@ -106,7 +108,7 @@ static void measure(const jaw_kin_def *k, const jaw_motion *m, int i0, int i1,
   const int balancing = v->kind == JAW_ARTIC_LATEROTRUSION_RIGHT ? 0 : 1;
   for (int s = 0; s < 2; ++s) {
     if (lateral && s != balancing) continue;
-    jaw_v3 c0 = at(rest, cond[s]);
+    jaw_v3 c0 = jaw_pose_apply(rest, cond[s]);
     for (int j = 0; j < 3; ++j) {
       jaw_v3 p;
       if (!at_length(m, cond[s], i0, peak, lengths[j], &p)) continue;
@@ -122,14 +124,14 @@ static void measure(const jaw_kin_def *k, const jaw_motion *m, int i0, int i1,
     /* the rotation centre from rest and the first pose 10 mm open (or the peak) */
     int j = peak;
     for (int i = i0; i <= peak; ++i)
-      if (jaw_v3_dist(at(&m->pose[i], k->incisal_mm), ip0) >= 10) {
+      if (incisal_from(k, m, i, ip0) >= 10) {
         j = i;
         break;
       }
     for (int s = 0; s < 2; ++s) {
       double c[2];
-      if (bisector_centre(at(rest, cond[s]), at(&m->pose[j], cond[s]), ip0,
-                          at(&m->pose[j], k->incisal_mm), c)) {
+      if (bisector_centre(jaw_pose_apply(rest, cond[s]), jaw_pose_apply(&m->pose[j], cond[s]), ip0,
+                          jaw_pose_apply(&m->pose[j], k->incisal_mm), c)) {
         v->rotation_centre_mm[s][0] = c[0];
         v->rotation_centre_mm[s][1] = c[1];
       }
@@ -138,15 +140,15 @@ static void measure(const jaw_kin_def *k, const jaw_motion *m, int i0, int i1,
   }
   if (lateral) {
     /* medial on forward travel of the balancing condyle, beyond the fit's start */
-    jaw_v3 c0 = at(rest, cond[balancing]);
+    jaw_v3 c0 = jaw_pose_apply(rest, cond[balancing]);
     const int w = 1 - balancing;
-    jaw_v3 w0 = at(rest, cond[w]);
+    jaw_v3 w0 = jaw_pose_apply(rest, cond[w]);
     double sx = 0, sy = 0, sxx = 0, sxy = 0, shift = 0;
     int n = 0;
     for (int i = i0; i <= peak; ++i) {
-      jaw_v3 dc = jaw_v3_sub(at(&m->pose[i], cond[balancing]), c0);
+      jaw_v3 dc = jaw_v3_sub(jaw_pose_apply(&m->pose[i], cond[balancing]), c0);
       double medial = balancing == 0 ? -dc.y : dc.y;
-      double ws = fabs(at(&m->pose[i], cond[w]).y - w0.y);
+      double ws = fabs(jaw_pose_apply(&m->pose[i], cond[w]).y - w0.y);
       if (ws > shift) shift = ws;
       if (dc.x < JAW_ARTIC_SIDE_SHIFT_FIT_FROM_MM) continue;
       sx += dc.x, sy += medial, sxx += dc.x * dc.x, sxy += dc.x * medial, n++;
@@ -169,21 +171,20 @@ static void measure(const jaw_kin_def *k, const jaw_motion *m, int i0, int i1,
 int jaw_articulator_values_measure(const jaw_kin_def *k, const jaw_motion *motion,
                                    jaw_articulator_values *out, int cap) {
   if (!k || !motion || motion->count < 2) return 0;
-  jaw_v3 ip0 = at(&motion->pose[0], k->incisal_mm);
+  jaw_v3 ip0 = jaw_pose_apply(&motion->pose[0], k->incisal_mm);
   int count = 0;
   for (int i = 1; i < motion->count;) {
-    if (jaw_v3_dist(at(&motion->pose[i], k->incisal_mm), ip0) <= 0.1) {
+    if (incisal_from(k, motion, i, ip0) <= 0.1) {
       ++i;
       continue;
     }
     int i0 = i - 1, i1 = i;
-    while (i1 + 1 < motion->count &&
-           jaw_v3_dist(at(&motion->pose[i1 + 1], k->incisal_mm), ip0) > 0.1)
+    while (i1 + 1 < motion->count && incisal_from(k, motion, i1 + 1, ip0) > 0.1)
       ++i1;
     if (i1 + 1 < motion->count) ++i1; /* the pose back within 0.1 mm */
     double peak = 0;
     for (int j = i0; j <= i1; ++j)
-      peak = fmax(peak, jaw_v3_dist(at(&motion->pose[j], k->incisal_mm), ip0));
+      peak = fmax(peak, incisal_from(k, motion, j, ip0));
     if (peak >= 0.5) { /* smaller ones are a settling jaw, not a movement */
       if (out && count < cap) {
         memset(&out[count], 0, sizeof(out[count]));

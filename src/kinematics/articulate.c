@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "collide/pose.h"
 #include "core/mat3.h"
 #include "jawsim/articulate.h"
 
@@ -215,9 +216,7 @@ jaw_artic_phase jaw_articulate_get_phase(const jaw_articulate *a) {
 }
 
 static jaw_artic_phase phase_of(const jaw_articulate *a, const jaw_pose *p) {
-  jaw_v3 ip0 = jaw_v3_load(a->kin.incisal_mm);
-  jaw_v3 ip = jaw_v3_add(jaw_mat3_apply(p->R, ip0), jaw_v3_load(p->t_mm));
-  jaw_v3 d = jaw_v3_sub(ip, ip0);
+  jaw_v3 d = jaw_v3_sub(jaw_pose_apply(p, a->kin.incisal_mm), jaw_v3_load(a->kin.incisal_mm));
   if (jaw_v3_norm(d) < 0.5) return JAW_ARTIC_PHASE_REST;
   double c = 0.5 * (p->R[0] + p->R[4] + p->R[8] - 1);
   double rot = acos(fmax(-1.0, fmin(1.0, c))) / DEG;

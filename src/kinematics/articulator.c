@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "collide/pose.h"
 #include "core/mat3.h"
 #include "jawsim/articulate.h"
 
@@ -71,10 +72,6 @@ static void pose_from_condyles(const jaw_kin_def *k, jaw_v3 cl, jaw_v3 cr, doubl
   jaw_mat3_axis_angle(axis, theta_deg, Rt);
   jaw_mat3_mul(Rt, Ra, out->R);
   jaw_v3_store(jaw_v3_sub(mid, jaw_mat3_apply(out->R, mid0)), out->t_mm);
-}
-
-static jaw_v3 apply(const jaw_pose *p, const double x[3]) {
-  return jaw_v3_add(jaw_mat3_apply(p->R, jaw_v3_load(x)), jaw_v3_load(p->t_mm));
 }
 
 /* The guidance table's signed height at the incisal point: > 0 above the table. */
@@ -150,7 +147,7 @@ typedef struct guide_ctx {
 static double guide_at(void *ctx, double theta) {
   guide_ctx *c = ctx;
   pose_from_condyles(c->k, c->cl, c->cr, theta, c->pose);
-  return guidance(c->a, c->k, apply(c->pose, c->k->incisal_mm));
+  return guidance(c->a, c->k, jaw_pose_apply(c->pose, c->k->incisal_mm));
 }
 
 /* The pose at travel u with the incisal point on the guidance table (opening: turned by u
@@ -171,7 +168,7 @@ static void pose_at(const jaw_articulator_def *a, const jaw_kin_def *k,
 /* The excursion of a pose as the move measures it. */
 static double excursion(const jaw_kin_def *k, jaw_articulator_movement kind, const jaw_pose *p,
                         double u) {
-  jaw_v3 d = jaw_v3_sub(apply(p, k->incisal_mm), jaw_v3_load(k->incisal_mm));
+  jaw_v3 d = jaw_v3_sub(jaw_pose_apply(p, k->incisal_mm), jaw_v3_load(k->incisal_mm));
   switch (kind) {
   case JAW_ARTIC_PROTRUSION: return d.x;
   case JAW_ARTIC_LATEROTRUSION_LEFT: return d.y;

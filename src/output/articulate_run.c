@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "collide/pose.h"
 #include "core/clock.h"
 #include "core/mat3.h"
 #include "jawsim/output.h"
@@ -45,7 +46,7 @@ static void write_pose_row(FILE *f, const jaw_kin_def *k, double t, const jaw_po
   const double *pts[3] = {k->incisal_mm, k->condyle_left_mm, k->condyle_right_mm};
   fprintf(f, "%.6f", t);
   for (int i = 0; i < 3; ++i) {
-    jaw_v3 x = jaw_v3_add(jaw_mat3_apply(p->R, jaw_v3_load(pts[i])), jaw_v3_load(p->t_mm));
+    jaw_v3 x = jaw_pose_apply(p, pts[i]);
     fprintf(f, ",%.17g,%.17g,%.17g", x.x, x.y, x.z);
   }
   jaw_quat q = jaw_mat3_to_quat(p->R);

@@ -9,6 +9,7 @@
 #include "jawsim/envelope.h"
 #include "output/json.h"
 #include "output/result_dir.h"
+#include "output/svg.h"
 
 enum { ENV_FILES = 4 };
 
@@ -185,22 +186,11 @@ static const char *const k_seg_label[JAW_ENVELOPE_SEGMENT_COUNT] = {
     "opening at full laterotrusion",
     "maximal opening, to the midline"};
 
-static void put_text(FILE *f, const char *s) {
-  for (; s && *s; ++s)
-    switch (*s) {
-    case '<': fputs("&lt;", f); break;
-    case '>': fputs("&gt;", f); break;
-    case '&': fputs("&amp;", f); break;
-    case '"': fputs("&quot;", f); break;
-    default: fputc(*s, f);
-    }
-}
-
 static void label(FILE *f, double x, double y, const char *anchor, int size, const char *weight,
                   const char *s) {
   fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"%s\" font-size=\"%d\"%s%s%s>", x, y, anchor,
           size, weight ? " font-weight=\"" : "", weight ? weight : "", weight ? "\"" : "");
-  put_text(f, s);
+  jaw_svg_put_text(f, s);
   fputs("</text>\n", f);
 }
 
@@ -276,7 +266,7 @@ static void axes(FILE *f, const env_panel *p, const char *title, const char *xla
           "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"13\" "
           "transform=\"rotate(-90 %.1f %.1f)\">",
           p->L - 42, p->T + 0.5 * p->H, p->L - 42, p->T + 0.5 * p->H);
-  put_text(f, ylabel);
+  jaw_svg_put_text(f, ylabel);
   fputs("</text>\n", f);
   label(f, p->L + 0.5 * p->W, p->T - 10, "middle", 14, "bold", title);
   fputs("</g>\n", f);

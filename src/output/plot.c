@@ -10,6 +10,7 @@
 #include "core/csv.h"
 #include "core/vec.h"
 #include "jawsim/output.h"
+#include "output/svg.h"
 
 /* Polylines with more points than this are decimated in pixel space. */
 #define PLOT_MAX_POINTS 2000
@@ -46,18 +47,6 @@ static void put_px(FILE *f, double v) {
   fputs(b, f);
 }
 
-/* Write text with XML special characters escaped. */
-static void put_text(FILE *f, const char *s) {
-  for (; *s; ++s)
-    switch (*s) {
-    case '<': fputs("&lt;", f); break;
-    case '>': fputs("&gt;", f); break;
-    case '&': fputs("&amp;", f); break;
-    case '"': fputs("&quot;", f); break;
-    default: fputc(*s, f);
-    }
-}
-
 /* Approximate rendered width of UTF-8 text in px at a font size. */
 static double text_width(const char *s, double size) {
   int n = 0;
@@ -83,7 +72,7 @@ static void put_label(FILE *f, double x, double y, const char *anchor, double si
     fputs(")\"", f);
   }
   fputc('>', f);
-  put_text(f, s);
+  jaw_svg_put_text(f, s);
   fputs("</text>\n", f);
 }
 
@@ -479,7 +468,7 @@ static jaw_status svg_write(FILE *f, double width, double height, const char *ti
           "viewBox=\"0 0 %d %d\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n",
           (int)width, (int)height, (int)width, (int)height);
   fputs("<title>", f);
-  put_text(f, title);
+  jaw_svg_put_text(f, title);
   fprintf(f, "</title>\n<rect width=\"%d\" height=\"%d\" fill=\"#fff\"/>\n", (int)width,
           (int)height);
   put_label(f, 0.5 * width, 28, "middle", 18, 1, 0, title);
