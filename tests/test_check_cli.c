@@ -11,6 +11,8 @@
 
 #include <cmocka.h>
 
+#include "sim_util.h"
+
 /* The output of `jawsim check ARGS` (static buffer) and its exit status. */
 static const char *check(const char *args, int *status) {
   static char text[65536];
@@ -50,10 +52,15 @@ static void test_rest_and_open(void **state) {
   assert_true(fabs(e - 0.05) < 1e-3 && fabs(g - e) < 0.01);
   assert_true(fabs(field(t, "tmj_left", "exact (FCL) ") - 0.047) < 2e-3);
   assert_non_null(strstr(t, "region 36"));
-  /* opened 10 degrees about the condylar axis: the teeth part */
-  snprintf(args, sizeof(args), "'%s/examples/clench.yaml' --exact --pose 0,0,0,0,10,0",
-           JAW_SOURCE_DIR);
+  /* opened 10 degrees about the condylar axis: the teeth part. FCL's exact gaps do not depend
+   * on the distance grids, nor does the query's reach (the grids' band, 3 mm either way): the
+   * model gets coarser grids (1 mm cells), which compile at once */
+  char dir[64], path[600];
+  assert_int_equal(write_example_model(dir, path, "clench.yaml", "contact: {grid_cell_mm: 1}\n"),
+                   0);
+  snprintf(args, sizeof(args), "'%s' --exact --pose 0,0,0,0,10,0", path);
   t = check(args, &st);
+  rm_rf(dir);
   assert_int_equal(st, 0);
   e = field(t, "occlusion", "exact (FCL) ");
   print_message("opened 10 deg: occlusion exact %.4f mm\n", e);

@@ -8,6 +8,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -263,43 +264,69 @@ static void test_bad_runs(void **state) {
 
 /* open_close.yaml with its straight PECK muscles batched and the same model evaluated fibre
  * by fibre (the simulation's general path): the same motion and muscle forces up to the
- * order of the sums. */
+ * order of the sums. One compiled model: the batched run first, then the general one with
+ * the model's batch ranges cleared (and put back). Its distance grids are coarser than the
+ * example's (1 mm cells): the two paths must agree on any, and it compiles at once. */
+enum { BATCH_STEPS = 400 };
+typedef struct batch_rec {
+  double incisal_mm[BATCH_STEPS][3];
+  jaw_muscle_probe mp[BATCH_STEPS][JAW_MAX_MUSCLES];
+} batch_rec;
+
+static void record_run(const jaw_model *m, int steps, batch_rec *r) {
+  jaw_error err;
+  jaw_sim *sim = NULL;
+  assert_int_equal(jaw_sim_create(m, NULL, &sim, &err), JAW_STATUS_OK);
+  for (int i = 0; i < steps; ++i) {
+    assert_int_equal(jaw_sim_step(sim, &err), JAW_STATUS_OK);
+    jaw_sim_state x;
+    jaw_sim_get_state(sim, &x);
+    memcpy(r->incisal_mm[i], x.incisal_mm, sizeof(x.incisal_mm));
+    assert_int_equal(jaw_sim_get_muscles(sim, r->mp[i], JAW_MAX_MUSCLES), m->def.num_muscles);
+  }
+  jaw_sim_destroy(sim);
+}
+
 static void test_sim_batch_equals_general_path(void **state) {
   (void)state;
   jaw_error err;
-  jaw_model *mb = NULL, *mg = NULL;
-  const char *path = JAW_SOURCE_DIR "/examples/open_close.yaml";
-  assert_int_equal(jaw_model_load(path, &mb, &err), JAW_STATUS_OK);
-  assert_int_equal(jaw_model_load(path, &mg, &err), JAW_STATUS_OK);
-  assert_true(mb->dynamics->batch.num_runs > 0);
-  jaw_model_dynamics *dg = (jaw_model_dynamics *)mg->dynamics; /* the test's own copy */
-  for (int m = 0; m < mg->def.num_muscles; ++m) {
-    assert_true(dg->batch_start[m] >= 0); /* every muscle of the example is batched */
-    dg->batch_start[m] = dg->batch_end[m] = -1;
+  jaw_model *m = NULL;
+  jaw_model_def *def = NULL;
+  assert_int_equal(jaw_model_def_create(&def, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_model_def_load(JAW_SOURCE_DIR "/examples/open_close.yaml", def, NULL, &err),
+                   JAW_STATUS_OK);
+  def->contact.grid_cell_mm = 1.0;
+  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
+  jaw_model_def_destroy(def);
+  assert_true(m->dynamics->batch.num_runs > 0);
+  int nm = m->def.num_muscles, steps = (int)(0.4 / m->def.sim.step_s + 0.5);
+  assert_true(steps <= BATCH_STEPS);
+  batch_rec *rb = malloc(sizeof(*rb)), *rg = malloc(sizeof(*rg));
+  assert_non_null(rb);
+  assert_non_null(rg);
+  record_run(m, steps, rb);
+  jaw_model_dynamics *d = (jaw_model_dynamics *)m->dynamics; /* the test's own model */
+  int start[JAW_MAX_MUSCLES], end[JAW_MAX_MUSCLES];
+  for (int k = 0; k < nm; ++k) {
+    assert_true(d->batch_start[k] >= 0); /* every muscle of the example is batched */
+    start[k] = d->batch_start[k], end[k] = d->batch_end[k];
+    d->batch_start[k] = d->batch_end[k] = -1;
   }
-  jaw_sim *sb = NULL, *sg = NULL;
-  assert_int_equal(jaw_sim_create(mb, NULL, &sb, &err), JAW_STATUS_OK);
-  assert_int_equal(jaw_sim_create(mg, NULL, &sg, &err), JAW_STATUS_OK);
-  int nm = mb->def.num_muscles, steps = (int)(0.4 / mb->def.sim.step_s + 0.5);
-  jaw_muscle_probe pb[JAW_MAX_MUSCLES], pg[JAW_MAX_MUSCLES];
+  record_run(m, steps, rg);
+  for (int k = 0; k < nm; ++k)
+    d->batch_start[k] = start[k], d->batch_end[k] = end[k];
   double worst_mm = 0, worst_N = 0, peak_N = 0;
   for (int i = 0; i < steps; ++i) {
-    assert_int_equal(jaw_sim_step(sb, &err), JAW_STATUS_OK);
-    assert_int_equal(jaw_sim_step(sg, &err), JAW_STATUS_OK);
-    jaw_sim_state xb, xg;
-    jaw_sim_get_state(sb, &xb);
-    jaw_sim_get_state(sg, &xg);
     for (int k = 0; k < 3; ++k) {
-      double d = fabs(xb.incisal_mm[k] - xg.incisal_mm[k]);
-      if (d > worst_mm) worst_mm = d;
+      double dd = fabs(rb->incisal_mm[i][k] - rg->incisal_mm[i][k]);
+      if (dd > worst_mm) worst_mm = dd;
     }
-    assert_int_equal(jaw_sim_get_muscles(sb, pb, JAW_MAX_MUSCLES), nm);
-    assert_int_equal(jaw_sim_get_muscles(sg, pg, JAW_MAX_MUSCLES), nm);
-    for (int m = 0; m < nm; ++m) {
-      double d = fabs(pb[m].force_N - pg[m].force_N);
-      if (d > worst_N) worst_N = d;
-      if (fabs(pb[m].force_N) > peak_N) peak_N = fabs(pb[m].force_N);
-      assert_true(fabs(pb[m].length_mm - pg[m].length_mm) < 1e-9);
+    for (int k = 0; k < nm; ++k) {
+      const jaw_muscle_probe *pb = &rb->mp[i][k], *pg = &rg->mp[i][k];
+      double dd = fabs(pb->force_N - pg->force_N);
+      if (dd > worst_N) worst_N = dd;
+      if (fabs(pb->force_N) > peak_N) peak_N = fabs(pb->force_N);
+      assert_true(fabs(pb->length_mm - pg->length_mm) < 1e-9);
     }
   }
   print_message("batch vs fibre by fibre over %d steps: incisal %.3g mm, muscle force %.3g N "
@@ -308,10 +335,9 @@ static void test_sim_batch_equals_general_path(void **state) {
   assert_true(peak_N > 1.0); /* the openers pulled */
   assert_true(worst_mm < 1e-9);
   assert_true(worst_N < 1e-9 * peak_N);
-  jaw_sim_destroy(sb);
-  jaw_sim_destroy(sg);
-  jaw_model_destroy(mb);
-  jaw_model_destroy(mg);
+  free(rb);
+  free(rg);
+  jaw_model_destroy(m);
 }
 
 /* The fixed-step update gives jaw_activation_step's bits. */

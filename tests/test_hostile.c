@@ -378,6 +378,25 @@ static void test_silent_readings(void **state) {
 
 static int hidden_files(const char *sub) { return run_leftovers(g_dir, sub); }
 
+/* g_dir/name: a model of two boxes (g_dir/jaw.obj dynamic, g_dir/skull.obj static; no
+ * contact, no gravity) simulated for duration_s, which compiles in milliseconds: runs that
+ * are about their files and signals, not the anatomy. */
+static const char *box_model(const char *name, double duration_s) {
+  assert_int_equal(write_box_obj(at("jaw.obj"), 0, 0, 0, 10), 0);
+  assert_int_equal(write_box_obj(at("skull.obj"), 0, 0, 40, 10), 0);
+  char text[600];
+  snprintf(text, sizeof(text),
+           "name: box\n"
+           "simulation: {gravity_mm_s2: [0, 0, 0], step_s: 0.001, substeps: 2, duration_s: %g}\n"
+           "bodies:\n"
+           "  - {name: skull, type: static, meshes: [{name: s, file: skull.obj}]}\n"
+           "  - {name: jaw, type: dynamic, meshes: [{name: j, file: jaw.obj}], mass: {mass_kg: "
+           "0.1}}\n",
+           duration_s);
+  write_bytes(at(name), text, strlen(text));
+  return at(name);
+}
+
 /* `jawsim run MODEL -o OUT` in a child process, its output discarded; returns its pid. */
 static pid_t spawn_run(const char *model, const char *out) {
   pid_t pid = fork();
@@ -392,14 +411,17 @@ static pid_t spawn_run(const char *model, const char *out) {
 }
 
 /* SIGINT and SIGTERM during `jawsim run` stop it cleanly: exit status 128 + the signal, no
- * temporary file left, the previous complete result untouched. */
+ * temporary file left, the previous complete result untouched. The runs are of the box
+ * model: a complete one of 0.1 s, then runs of 1000 s (seconds of wall time at least) that
+ * are signalled as soon as they have opened their files. */
 static void test_run_interrupted(void **state) {
   (void)state;
-  char model[600];
-  snprintf(model, sizeof(model), "%s/examples/chew.yaml", JAW_SOURCE_DIR);
+  char model[600], complete[600];
+  snprintf(complete, sizeof(complete), "%s", box_model("box_short.yaml", 0.1));
+  snprintf(model, sizeof(model), "%s", box_model("box_long.yaml", 1000.0));
   const char *out = at("out");
   /* the previous result */
-  pid_t pid = spawn_run(model, out);
+  pid_t pid = spawn_run(complete, out);
   int status = 0;
   assert_int_equal(waitpid(pid, &status, 0), pid);
   assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
@@ -457,12 +479,18 @@ static void raise_lower_teeth(jaw_model_def *def, double dz_mm, const char *name
 }
 
 /* A mandible placed 0.5 mm up into the maxilla: the overlap at t = 0 is measured, warned
- * about and counted as the run's deepest penetration; the model as shipped has none. */
+ * about and counted as the run's deepest penetration; the model as shipped has none (the
+ * sanitizer build measures the raised one alone, the same code; the Release build both). */
 static void test_initial_overlap(void **state) {
   (void)state;
   jaw_error err;
   jaw_model_def *def = clench_def();
-  for (int up = 0; up < 2; ++up) {
+#ifdef JAW_TEST_SANITIZED
+  const int first = 1;
+#else
+  const int first = 0;
+#endif
+  for (int up = first; up < 2; ++up) {
     if (up) raise_lower_teeth(def, 0.5, "lower_up.ply");
     jaw_model *mo = NULL;
     jaw_error_clear(&err);
@@ -520,10 +548,8 @@ static void test_stale_temporaries(void **state) {
   write_bytes(live_tmp, "busy", 4);
   write_bytes(other, "mine", 4);
   jaw_error err;
-  jaw_model_def *def = clench_def();
-  def->sim.duration_s = 0.01;
   jaw_model *m = NULL;
-  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_model_load(box_model("box_stale.yaml", 0.01), &m, &err), JAW_STATUS_OK);
   jaw_run_def rd = jaw_run_def_default();
   rd.out_dir = out;
   jaw_run_summary *sum = malloc(sizeof(*sum));
@@ -541,7 +567,6 @@ static void test_stale_temporaries(void **state) {
   waitpid(live, &status, 0);
   free(sum);
   jaw_model_destroy(m);
-  jaw_model_def_destroy(def);
 }
 
 /* Every numeric field has a range the engine can represent: values beyond it stop at their
@@ -623,6 +648,9 @@ static void test_implausible_warnings(void **state) {
   jaw_error err;
   jaw_model_def *def = clench_def();
   def->contact.sample_spacing_mm = 10.0;
+  /* what is checked here does not depend on the distance grids: coarse ones (4 mm cells for
+   * the compile's warnings, 1 mm for the run) compile at once */
+  def->contact.grid_cell_mm = 4.0;
   def->sim.duration_s = 0.3;
   def->num_strength = 1;
   def->strength[0] = jaw_strength_def_default();
@@ -639,6 +667,7 @@ static void test_implausible_warnings(void **state) {
   assert_int_equal(strength, 1);
   jaw_model_destroy(m);
   def->contact.sample_spacing_mm = 0.35;
+  def->contact.grid_cell_mm = 1.0;
   assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
   jaw_run_def rd = jaw_run_def_default();
   rd.write_files = 0;
@@ -790,7 +819,7 @@ static void test_mesh_bodies(void **state) {
   assert_non_null(strstr(err.message, "contact.max_grid_nodes"));
   /* a millimetre mesh declared in metres: the grid error leads with the unit */
   def->contact.max_grid_nodes = JAW_SDF_DEFAULT_MAX_NODES;
-  def->bodies[0].meshes[1].unit = JAW_LENGTH_UNIT_M; /* upper_teeth, a contact pair's */
+  def->bodies[0].meshes[2].unit = JAW_LENGTH_UNIT_M; /* fossa_left, the first pair's */
   jaw_error_clear(&err);
   assert_int_equal(jaw_model_compile(def, &mo, &err), JAW_STATUS_ERR_INVALID);
   printf("unit: %s\n", err.message);

@@ -2,8 +2,9 @@
  * failed rename, a full disk, a signal, a kill or a vanished directory, the output directory
  * holds either its previous complete content or the complete new result, never a mix, and
  * no staging or temporary file is left. Real runs of the shipped clench model write the
- * results; renames fail through the commit's fault hook, the disk fills through a file-size
- * limit (ulimit -f). */
+ * results (with coarser distance grids, 1 mm cells: what is checked here is the files, and
+ * such a model compiles at once); renames fail through the commit's fault hook, the disk
+ * fills through a file-size limit (ulimit -f). */
 #include <dirent.h>
 #include <errno.h>
 #include <setjmp.h>
@@ -28,6 +29,7 @@
 
 static char g_dir[256];
 static jaw_model *g_short, *g_long; /* clench for 0.01 s and for 0.02 s of simulated time */
+static jaw_model *g_longer;         /* clench for 30 s, no pressure map (compiled on first use) */
 
 static jaw_model *compile_clench(double duration_s, int maps) {
   char path[600];
@@ -38,6 +40,7 @@ static jaw_model *compile_clench(double duration_s, int maps) {
   if (jaw_model_def_create(&def, &err) != JAW_STATUS_OK) return NULL;
   if (jaw_model_def_load(path, def, NULL, &err) == JAW_STATUS_OK) {
     def->sim.duration_s = duration_s;
+    def->contact.grid_cell_mm = 1.0;
     def->contact.num_pressure_times = maps; /* a pressure map and contact points in the set */
     def->contact.pressure_times_s[0] = 0.005;
     if (jaw_model_compile(def, &m, &err) != JAW_STATUS_OK) m = NULL;
@@ -59,8 +62,16 @@ static int teardown(void **state) {
   (void)state;
   jaw_model_destroy(g_short);
   jaw_model_destroy(g_long);
+  jaw_model_destroy(g_longer);
   rm_rf(g_dir);
   return 0;
+}
+
+/* The 30 s clench of the runs that are stopped long before their end. */
+static const jaw_model *longer_clench(void) {
+  if (!g_longer) g_longer = compile_clench(30.0, 0);
+  assert_non_null(g_longer);
+  return g_longer;
 }
 
 static const char *at(const char *name) {
@@ -245,8 +256,7 @@ static void test_full_disk(void **state) {
   assert_int_equal(run_into(g_short, out, &err), JAW_STATUS_OK);
   snapshot before, after;
   snap(out, &before);
-  jaw_model *longer = compile_clench(30.0, 0);
-  assert_non_null(longer);
+  const jaw_model *longer = longer_clench();
   pid_t pid = fork();
   assert_true(pid >= 0);
   if (pid == 0) {
@@ -273,7 +283,6 @@ static void test_full_disk(void **state) {
   assert_int_equal(leftovers("full"), 0);
   snap_free(&before);
   snap_free(&after);
-  jaw_model_destroy(longer);
 }
 
 /* A run killed outright (SIGKILL) leaves its staging directory; the previous result is
@@ -285,17 +294,7 @@ static void test_killed_run(void **state) {
   assert_int_equal(run_into(g_short, out, &err), JAW_STATUS_OK);
   snapshot before, after;
   snap(out, &before);
-  jaw_model *longer = NULL;
-  {
-    char path[600];
-    snprintf(path, sizeof(path), "%s/examples/clench.yaml", JAW_SOURCE_DIR);
-    jaw_model_def *def = NULL;
-    assert_int_equal(jaw_model_def_create(&def, &err), JAW_STATUS_OK);
-    assert_int_equal(jaw_model_def_load(path, def, NULL, &err), JAW_STATUS_OK);
-    def->sim.duration_s = 30.0;
-    assert_int_equal(jaw_model_compile(def, &longer, &err), JAW_STATUS_OK);
-    jaw_model_def_destroy(def);
-  }
+  const jaw_model *longer = longer_clench();
   pid_t pid = fork();
   assert_true(pid >= 0);
   if (pid == 0) {
@@ -326,7 +325,6 @@ static void test_killed_run(void **state) {
   assert_int_equal(leftovers("killed"), 0);
   free(sum);
   snap_free(&before);
-  jaw_model_destroy(longer);
 }
 
 /* A process that died inside a commit is repaired by the next begin: between the two

@@ -964,7 +964,12 @@ static void test_budget(void **state) {
     double r = part(&g_ph, i)->num_triangles / (400.0 * share[i]);
     if (r < 0.75 || r > 1.25) fail_msg("%s: %g x its share", jaw_phantom_part_name(i), r);
   }
+  /* a small and a large budget (the sanitizer build's large one is smaller: the same code) */
+#ifdef JAW_TEST_SANITIZED
+  const int req[2] = {10000, 80000};
+#else
   const int req[2] = {10000, 200000};
+#endif
   for (int k = 0; k < 2; ++k) {
     jaw_phantom_def d = jaw_phantom_def_default();
     d.triangles = req[k];

@@ -1,6 +1,7 @@
 /* The public C API alone: generate the phantom, build a model in code (no
  * YAML), simulate it and read results; excitation overrides that add to,
- * replace and release the activation program. Includes only <jawsim/jawsim.h>. */
+ * replace and release the activation program. Includes only <jawsim/jawsim.h>. One model,
+ * compiled once for the file, serves both cases (the first runs it without its program). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -39,17 +40,20 @@ static int setup_phantom(void **state) {
   return st == JAW_STATUS_OK ? 0 : -1;
 }
 
+static jaw_model *g_model; /* compile_api_model(), on first use */
+
 static int teardown_phantom(void **state) {
   (void)state;
+  jaw_model_destroy(g_model);
   char cmd[128];
   snprintf(cmd, sizeof(cmd), "rm -rf %s", g_dir);
   return system(cmd) == 0 ? 0 : -1;
 }
 
 /* Skull and mandible of the phantom, the three landmarks, a pair of anterior temporales and
- * the two TMJ and the occlusal contact pairs, built in code. With `program`, the right
- * temporalis (muscle 0) has a constant excitation 0.3 from the activation program. */
-static jaw_model *compile_api_model(int program) {
+ * the two TMJ and the occlusal contact pairs, built in code; the right temporalis (muscle 0)
+ * has a constant excitation 0.3 from the activation program. */
+static jaw_model *compile_api_model(void) {
   jaw_error err;
   jaw_error_clear(&err);
   jaw_model_def *def = NULL;
@@ -116,15 +120,13 @@ static jaw_model *compile_api_model(int program) {
     c->region_radius_mm = region[i][0] ? 12 : 0;
   }
   def->sim.duration_s = 0.3;
-  if (program) {
-    jaw_channel_def *ch = &def->channels[def->num_channels++];
-    *ch = jaw_channel_def_default();
-    snprintf(ch->target, sizeof(ch->target), "right_anterior_temporalis");
-    ch->kind = JAW_CHANNEL_KIND_KEYFRAMES;
-    ch->num_points = 2;
-    ch->points[0][0] = 0, ch->points[0][1] = 0.3;
-    ch->points[1][0] = 10, ch->points[1][1] = 0.3;
-  }
+  jaw_channel_def *ch = &def->channels[def->num_channels++];
+  *ch = jaw_channel_def_default();
+  snprintf(ch->target, sizeof(ch->target), "right_anterior_temporalis");
+  ch->kind = JAW_CHANNEL_KIND_KEYFRAMES;
+  ch->num_points = 2;
+  ch->points[0][0] = 0, ch->points[0][1] = 0.3;
+  ch->points[1][0] = 10, ch->points[1][1] = 0.3;
 
   jaw_model *model = NULL;
   jaw_status st = jaw_model_compile(def, &model, &err);
@@ -134,15 +136,22 @@ static jaw_model *compile_api_model(int program) {
   return model;
 }
 
+/* The model of both cases: compile_api_model(), compiled on first use. */
+static const jaw_model *api_model(void) {
+  if (!g_model) g_model = compile_api_model();
+  return g_model;
+}
+
 static void test_build_and_step(void **state) {
   (void)state;
   jaw_error err;
-  jaw_model *model = compile_api_model(0);
+  const jaw_model *model = api_model();
   jaw_status st;
   assert_int_equal(model->num_fibres, 4);
   assert_true(model->bodies[model->dynamic_body].mass.mass_kg > 0.099);
 
   jaw_sim_def sd = jaw_sim_def_default();
+  sd.use_program = 0; /* the overrides below alone */
   jaw_sim *sim = NULL;
   assert_int_equal(jaw_sim_create(model, &sd, &sim, &err), JAW_STATUS_OK);
   /* clench with the temporales: the teeth meet and carry the load */
@@ -203,7 +212,6 @@ static void test_build_and_step(void **state) {
   /* the skull takes the muscles' reaction: downward pull on the origins */
   assert_true(s.skull_reaction_N[2] < 0);
   jaw_sim_destroy(sim);
-  jaw_model_destroy(model);
 }
 
 /* Excitations of both muscles after one more output step. */
@@ -221,7 +229,7 @@ static void step_excitations(jaw_sim *sim, double e[2]) {
  * restore keep overrides, reset releases them; bad arguments change nothing. */
 static void test_excitation_override(void **state) {
   (void)state;
-  jaw_model *model = compile_api_model(1);
+  const jaw_model *model = api_model();
   jaw_sim *sim = NULL;
   jaw_error err;
   assert_int_equal(jaw_sim_create(model, NULL, &sim, &err), JAW_STATUS_OK);
@@ -304,7 +312,6 @@ static void test_excitation_override(void **state) {
   assert_true(e[0] == 0.4 && e[1] == 0.0);
   jaw_sim_destroy(bare);
   jaw_sim_destroy(sim);
-  jaw_model_destroy(model);
 }
 
 int main(void) {

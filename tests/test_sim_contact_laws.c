@@ -1,7 +1,9 @@
 /* Contact laws and solvers on the default clench: the rigid law penetrates micrometres, an
  * elastic foundation compresses in inverse proportion to its stiffness while carrying the
  * same load, both balance the forces, Bullet's solver gives the same clench, and friction
- * with the (frictionless) implicit solver is refused. */
+ * with the (frictionless) implicit solver is refused. Bullet's clench runs the rigid law's
+ * model with the solver chosen by the simulation's options; the sanitizer build runs one
+ * foundation stiffness (the Release build compares two, the same code). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -17,11 +19,42 @@ typedef struct clench_result {
   double occlusal_N, tmj_N, occlusal_pen_mm, balance;
 } clench_result;
 
+/* Run the clench model m to its end (solver: the model's when use_model_solver, else
+ * `solver`); out gets the hold-phase numbers. */
+static void run_clench(const jaw_model *m, int use_model_solver, jaw_contact_solver solver,
+                       clench_result *out, jaw_error *err) {
+  jaw_sim_def sd = jaw_sim_def_default();
+  sd.use_model_solver = use_model_solver;
+  sd.solver = solver;
+  jaw_sim *sim = NULL;
+  assert_int_equal(jaw_sim_create(m, &sd, &sim, err), JAW_STATUS_OK);
+  jaw_sim_state s;
+  memset(out, 0, sizeof(*out));
+  int steps = (int)floor(m->def.sim.duration_s / m->def.sim.step_s + 0.5);
+  for (int i = 0; i < steps; ++i) {
+    jaw_status ss = jaw_sim_step(sim, err);
+    if (ss != JAW_STATUS_OK) print_message("step %d: %s\n", i, err->message);
+    assert_int_equal(ss, JAW_STATUS_OK);
+    jaw_sim_get_state(sim, &s);
+    if (s.contact[JAW_CONTACT_KIND_OCCLUSION].max_penetration_mm > out->occlusal_pen_mm)
+      out->occlusal_pen_mm = s.contact[JAW_CONTACT_KIND_OCCLUSION].max_penetration_mm;
+  }
+  out->occlusal_N = fabs(s.contact[JAW_CONTACT_KIND_OCCLUSION].force_N[2]);
+  out->tmj_N = fabs(s.contact[JAW_CONTACT_KIND_TMJ_LEFT].force_N[2]) +
+               fabs(s.contact[JAW_CONTACT_KIND_TMJ_RIGHT].force_N[2]);
+  double r = sqrt(s.force_residual_N[0] * s.force_residual_N[0] +
+                  s.force_residual_N[1] * s.force_residual_N[1] +
+                  s.force_residual_N[2] * s.force_residual_N[2]);
+  out->balance = r / s.largest_force_N;
+  jaw_sim_destroy(sim);
+}
+
 /* The clench with `extra` YAML appended (settings override) and, if law >= 0, the occlusion
- * pair's law, stiffness and friction set in the def before compiling; returns the hold-phase
- * numbers. */
-static jaw_status clench(const char *extra, int law, double stiffness, double friction,
-                         clench_result *out, jaw_error *err) {
+ * pair's law, stiffness and friction set in the def before compiling; the compiled model in
+ * *out (NULL on failure). */
+static jaw_status compile_clench(const char *extra, int law, double stiffness, double friction,
+                                 jaw_model **out, jaw_error *err) {
+  *out = NULL;
   char dir[64], path[600];
   assert_int_equal(write_example_model(dir, path, "clench.yaml", extra), 0);
   jaw_model_def *d = NULL;
@@ -47,31 +80,18 @@ static jaw_status clench(const char *extra, int law, double stiffness, double fr
       cd->friction = friction;
     }
   }
-  jaw_model *m = NULL;
-  st = jaw_model_compile(d, &m, err);
+  st = jaw_model_compile(d, out, err);
   jaw_model_def_destroy(d);
+  return st;
+}
+
+/* The clench compiled as compile_clench does it and run under the model's solver. */
+static jaw_status clench(const char *extra, int law, double stiffness, double friction,
+                         clench_result *out, jaw_error *err) {
+  jaw_model *m = NULL;
+  jaw_status st = compile_clench(extra, law, stiffness, friction, &m, err);
   if (st != JAW_STATUS_OK) return st;
-  jaw_sim *sim = NULL;
-  assert_int_equal(jaw_sim_create(m, NULL, &sim, err), JAW_STATUS_OK);
-  jaw_sim_state s;
-  memset(out, 0, sizeof(*out));
-  int steps = (int)floor(m->def.sim.duration_s / m->def.sim.step_s + 0.5);
-  for (int i = 0; i < steps; ++i) {
-    jaw_status ss = jaw_sim_step(sim, err);
-    if (ss != JAW_STATUS_OK) print_message("step %d: %s\n", i, err->message);
-    assert_int_equal(ss, JAW_STATUS_OK);
-    jaw_sim_get_state(sim, &s);
-    if (s.contact[JAW_CONTACT_KIND_OCCLUSION].max_penetration_mm > out->occlusal_pen_mm)
-      out->occlusal_pen_mm = s.contact[JAW_CONTACT_KIND_OCCLUSION].max_penetration_mm;
-  }
-  out->occlusal_N = fabs(s.contact[JAW_CONTACT_KIND_OCCLUSION].force_N[2]);
-  out->tmj_N = fabs(s.contact[JAW_CONTACT_KIND_TMJ_LEFT].force_N[2]) +
-               fabs(s.contact[JAW_CONTACT_KIND_TMJ_RIGHT].force_N[2]);
-  double r = sqrt(s.force_residual_N[0] * s.force_residual_N[0] +
-                  s.force_residual_N[1] * s.force_residual_N[1] +
-                  s.force_residual_N[2] * s.force_residual_N[2]);
-  out->balance = r / s.largest_force_N;
-  jaw_sim_destroy(sim);
+  run_clench(m, 1, JAW_CONTACT_SOLVER_IMPLICIT, out, err);
   jaw_model_destroy(m);
   return JAW_STATUS_OK;
 }
@@ -80,14 +100,24 @@ static void test_laws(void **state) {
   (void)state;
   jaw_error err;
   clench_result rigid, soft, softer, bullet, expo;
-  assert_int_equal(clench("", -1, 0, 0, &rigid, &err), JAW_STATUS_OK);
+  jaw_model *m = NULL;
+  assert_int_equal(compile_clench("", -1, 0, 0, &m, &err), JAW_STATUS_OK);
+  assert_int_equal(m->def.contact.solver, JAW_CONTACT_SOLVER_IMPLICIT);
+  run_clench(m, 1, JAW_CONTACT_SOLVER_IMPLICIT, &rigid, &err);
+  run_clench(m, 0, JAW_CONTACT_SOLVER_BULLET, &bullet, &err);
+  jaw_model_destroy(m);
   assert_int_equal(clench("", JAW_CONTACT_LAW_FOUNDATION, 40, 0, &soft, &err), JAW_STATUS_OK);
+#ifdef JAW_TEST_SANITIZED
+  softer = soft;
+  const int n = 4; /* "foundation 20" is not run */
+#else
   assert_int_equal(clench("", JAW_CONTACT_LAW_FOUNDATION, 20, 0, &softer, &err), JAW_STATUS_OK);
-  assert_int_equal(clench("contact: {solver: bullet}\n", -1, 0, 0, &bullet, &err), JAW_STATUS_OK);
+  const int n = 5;
+#endif
   assert_int_equal(clench("", JAW_CONTACT_LAW_EXPONENTIAL, 0, 0, &expo, &err), JAW_STATUS_OK);
-  const clench_result *all[5] = {&rigid, &soft, &softer, &bullet, &expo};
-  const char *names[5] = {"rigid", "foundation 40", "foundation 20", "bullet", "exponential"};
-  for (int i = 0; i < 5; ++i) {
+  const clench_result *all[5] = {&rigid, &soft, &bullet, &expo, &softer};
+  const char *names[5] = {"rigid", "foundation 40", "bullet", "exponential", "foundation 20"};
+  for (int i = 0; i < n; ++i) {
     print_message("%-14s occlusal %.1f N, TMJ %.1f N, occlusal penetration %.4f mm, balance "
                   "%.4f %%\n",
                   names[i], all[i]->occlusal_N, all[i]->tmj_N, all[i]->occlusal_pen_mm,
@@ -97,20 +127,24 @@ static void test_laws(void **state) {
   }
   assert_true(rigid.occlusal_pen_mm < 0.05);
   /* a softer layer sinks deeper, about in inverse proportion (the contact area grows a little) */
+  assert_true(soft.occlusal_pen_mm > 5 * rigid.occlusal_pen_mm);
+#ifndef JAW_TEST_SANITIZED
   double ratio = softer.occlusal_pen_mm / soft.occlusal_pen_mm;
   print_message("penetration ratio (20 vs 40 N/mm^3): %.3f\n", ratio);
-  assert_true(soft.occlusal_pen_mm > 5 * rigid.occlusal_pen_mm);
   assert_true(ratio > 1.3 && ratio < 2.2);
+#endif
   /* the same muscles: the same total load on teeth and joints (within 5 %); a softer
    * dentition shifts some of it from the joints to the teeth */
   /* The pig mastication model's laws (2000 N at 0.25 mm over 100 mm^2 of teeth): the clench load
    * compresses less than the law's reference depth, more than the rigid law */
   assert_true(expo.occlusal_pen_mm > rigid.occlusal_pen_mm && expo.occlusal_pen_mm < 0.25);
-  for (int i = 1; i < 5; ++i) {
+  for (int i = 1; i < n; ++i) {
     double tot = all[i]->occlusal_N + all[i]->tmj_N, tot0 = rigid.occlusal_N + rigid.tmj_N;
     assert_true(fabs(tot - tot0) < 0.05 * tot0);
   }
+#ifndef JAW_TEST_SANITIZED
   assert_true(softer.occlusal_N > rigid.occlusal_N);
+#endif
 }
 
 static void test_refused(void **state) {
@@ -124,9 +158,14 @@ static void test_refused(void **state) {
   assert_non_null(strstr(err.message, "needs stiffness_N_mm3 > 0"));
   assert_int_equal(clench("contact: {solver: pgs}\n", -1, 0, 0, &r, &err), JAW_STATUS_ERR_INVALID);
   assert_non_null(strstr(err.message, "implicit"));
-  /* friction with Bullet's solver is fine */
-  assert_int_equal(clench("contact: {solver: bullet}\n", JAW_CONTACT_LAW_RIGID, 0, 0.2, &r, &err),
+  /* friction with Bullet's solver is fine: the model compiles and its clench runs (on coarser
+   * distance grids, 1 mm cells, which compile at once) */
+  assert_int_equal(clench("contact: {solver: bullet, grid_cell_mm: 1}\n", JAW_CONTACT_LAW_RIGID, 0,
+                          0.2, &r, &err),
                    JAW_STATUS_OK);
+  print_message("bullet, friction 0.2: occlusal %.1f N, balance %.4f %%\n", r.occlusal_N,
+                100 * r.balance);
+  assert_true(r.occlusal_N > 300.0);
 }
 
 int main(void) {

@@ -54,8 +54,9 @@ static void test_bit_identical(void **state) {
   rm_rf(b);
 }
 
-/* A model whose closers are absurdly strong slams the teeth together: the
- * run stops with a numerical diagnosis and writes nothing. */
+/* A model whose openers are absurdly strong throws the jaw open: the run stops with a
+ * numerical diagnosis and writes nothing. Its distance grids are coarse (1 mm cells): the
+ * blow-up does not depend on them, and the model compiles at once. */
 static void test_blowup_writes_nothing(void **state) {
   (void)state;
   char dir[] = "/tmp/jawsim-blow-XXXXXX";
@@ -68,6 +69,7 @@ static void test_blowup_writes_nothing(void **state) {
           "include: %s/examples/jaw_default.yaml\n"
           "name: blowup\n"
           "simulation: {step_s: 0.004, substeps: 1, duration_s: 0.5, max_speed_mm_s: 2000}\n"
+          "contact: {grid_cell_mm: 1}\n"
           "program:\n"
           "  - {target: digastrics, keyframes: [[0, 1], [0.5, 1]]}\n"
           "  - {target: lateral_pterygoids, keyframes: [[0, 1], [0.5, 1]]}\n",

@@ -16,11 +16,27 @@
 #include "jawsim/jawsim.h"
 #include "sim_util.h"
 
+/* examples/clench.yaml, compiled once for the file (on first use). */
+static jaw_model *g_clench;
+
+static const jaw_model *clench(void) {
+  jaw_error err;
+  if (!g_clench)
+    assert_int_equal(jaw_model_load(JAW_SOURCE_DIR "/examples/clench.yaml", &g_clench, &err),
+                     JAW_STATUS_OK);
+  return g_clench;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  jaw_model_destroy(g_clench);
+  return 0;
+}
+
 static void test_clench_balance(void **state) {
   (void)state;
-  jaw_model *m = NULL;
+  const jaw_model *m = clench();
   jaw_error err;
-  assert_int_equal(jaw_model_load(JAW_SOURCE_DIR "/examples/clench.yaml", &m, &err), JAW_STATUS_OK);
   const double mass = m->bodies[m->dynamic_body].mass.mass_kg;
   const double *g = m->def.sim.gravity_mm_s2;
   jaw_sim *sim = NULL;
@@ -62,7 +78,6 @@ static void test_clench_balance(void **state) {
   assert_true(worst <= 0.02);
   assert_true(max_pen <= 0.3);
   jaw_sim_destroy(sim);
-  jaw_model_destroy(m);
 }
 
 /* The CLI summary reports the residual of the last substep next to the penetration. */
@@ -70,9 +85,8 @@ static void test_clench_summary(void **state) {
   (void)state;
   char dir[] = "/tmp/jawsim-fb-XXXXXX";
   assert_non_null(mkdtemp(dir));
-  jaw_model *m = NULL;
+  const jaw_model *m = clench();
   jaw_error err;
-  assert_int_equal(jaw_model_load(JAW_SOURCE_DIR "/examples/clench.yaml", &m, &err), JAW_STATUS_OK);
   jaw_run_def rd = jaw_run_def_default();
   rd.out_dir = dir;
   rd.write_files = 1;
@@ -89,7 +103,6 @@ static void test_clench_summary(void **state) {
   assert_true(pen >= 0 && pen <= 0.3);
   assert_float_equal(rel, sum.final_force_balance, 1e-6);
   free(json);
-  jaw_model_destroy(m);
   rm_rf(dir);
 }
 
@@ -98,5 +111,5 @@ int main(void) {
       cmocka_unit_test(test_clench_balance),
       cmocka_unit_test(test_clench_summary),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  return cmocka_run_group_tests(tests, NULL, teardown);
 }

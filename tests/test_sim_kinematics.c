@@ -1,6 +1,7 @@
 /* Inverse kinematics along simulated motion (Jehn 2021 Sec. 6.1): every 5th incisal point of
  * the default model's open_close and chew runs, reached by the 4-DOF model warm-started
- * pose to pose, within 1e-4 mm. */
+ * pose to pose, within 1e-4 mm. examples/open_close.yaml is compiled once; the chew run is
+ * its model under chew.yaml's program (program_util.h). */
 #define _XOPEN_SOURCE 700
 #include <math.h>
 #include <setjmp.h>
@@ -15,6 +16,7 @@
 
 #include "jawsim/jawsim.h"
 #include "model_util.h"
+#include "program_util.h"
 
 /* Every STRIDE-th output step is a target (the sanitizer build, 3-4 times slower, takes fewer). */
 #ifdef JAW_TEST_SANITIZED
@@ -23,10 +25,27 @@
 #define STRIDE 5
 #endif
 
+/* examples/open_close.yaml, compiled on first use. */
+static jaw_model *g_model;
+
+static int teardown(void **state) {
+  (void)state;
+  jaw_model_destroy(g_model);
+  return 0;
+}
+
+/* Follow the run of examples/<example>.yaml: the open_close model under that file's program. */
 static void follow(const char *example) {
   char p[600];
+  if (!g_model) {
+    snprintf(p, sizeof(p), "%s/examples/open_close.yaml", JAW_SOURCE_DIR);
+    g_model = test_load_model(p);
+    test_program_check_bits(g_model, 50); /* program_util.h's runs are the simulation's */
+  }
+  const jaw_model *m = g_model;
   snprintf(p, sizeof(p), "%s/examples/%s.yaml", JAW_SOURCE_DIR, example);
-  jaw_model *m = test_load_model(p);
+  test_program prog;
+  test_program_load(p, m, &prog);
   jaw_kin_def k;
   jaw_error err;
   assert_int_equal(jaw_kin_def_from_model(m, &k, &err), JAW_STATUS_OK);
@@ -35,14 +54,15 @@ static void follow(const char *example) {
    * mm for the same reason) */
   k.lo.X = -0.5;
   jaw_sim_def sd = jaw_sim_def_default();
+  sd.use_program = 0;
   jaw_sim *sim = NULL;
   assert_int_equal(jaw_sim_create(m, &sd, &sim, &err), JAW_STATUS_OK);
-  int steps = (int)lround(m->def.sim.duration_s / m->def.sim.step_s);
+  int steps = (int)lround(prog.duration_s / m->def.sim.step_s);
   jaw_kin_pose q = {0};
   double worst = 0, beta_max = 0, x_max = 0;
   int n = 0;
   for (int i = 0; i < steps; ++i) {
-    assert_int_equal(jaw_sim_step(sim, &err), JAW_STATUS_OK);
+    assert_int_equal(test_program_step(sim, m, prog.program, &err), JAW_STATUS_OK);
     if (i % STRIDE) continue;
     jaw_sim_state s;
     jaw_sim_get_state(sim, &s);
@@ -59,7 +79,7 @@ static void follow(const char *example) {
                 example, n, worst, beta_max, x_max);
   assert_true(worst <= 1e-4);
   jaw_sim_destroy(sim);
-  jaw_model_destroy(m);
+  test_program_destroy(&prog);
 }
 
 static void test_open_close(void **state) {
@@ -77,5 +97,5 @@ int main(void) {
       cmocka_unit_test(test_open_close),
       cmocka_unit_test(test_chew),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  return cmocka_run_group_tests(tests, NULL, teardown);
 }

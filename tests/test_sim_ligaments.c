@@ -1,7 +1,10 @@
 /* Ligaments of the default anatomy (examples/jaw_default.yaml) in the real
  * Bullet simulation: slack in the rest pose; protrusion by both lateral
  * pterygoids and the wide opening of examples/opening.yaml travel less with
- * them than with the ligaments removed, and they carry tension there. */
+ * them than with the ligaments removed, and they carry tension there. Two models are
+ * compiled once for the file: examples/opening.yaml (the default anatomy with its
+ * ligaments) and the same with the ligaments removed; the rest and protrusion runs drive
+ * their muscles by excitation overrides instead of the opening program. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -22,33 +25,76 @@ typedef struct outcome {
   char max_name[JAW_NAME_LEN];
 } outcome;
 
-/* Load an example's def (relative to the source tree). */
-static jaw_model_def *load_def(const char *rel) {
-  char path[1024];
-  snprintf(path, sizeof(path), "%s/%s", JAW_SOURCE_DIR, rel);
-  return test_load_def(path);
+/* The models of the file, compiled on first use: [0] examples/opening.yaml, [1] the same
+ * without ligaments; def: its def. */
+static struct {
+  jaw_model_def *def;
+  jaw_model *m[2];
+} g;
+
+static jaw_model_def *opening_def(void) {
+  if (!g.def) {
+    char path[1024];
+    snprintf(path, sizeof(path), "%s/examples/opening.yaml", JAW_SOURCE_DIR);
+    g.def = test_load_def(path);
+  }
+  return g.def;
 }
 
-/* Compile `def` and run it for its duration (program on unless use_program = 0). */
-static outcome run(const jaw_model_def *def, int use_program) {
-  jaw_model *m = NULL;
+/* The opening model with its ligaments (with = 1) or without them (0). */
+static const jaw_model *model(int with) {
+  jaw_model **m = &g.m[with ? 0 : 1];
+  if (!*m) {
+    jaw_model_def *def = opening_def();
+    int n = def->num_ligaments;
+    if (!with) def->num_ligaments = 0;
+    jaw_error err;
+    jaw_status st = jaw_model_compile(def, m, &err);
+    def->num_ligaments = n;
+    if (st != JAW_STATUS_OK) print_error("%s\n", err.message);
+    assert_int_equal(st, JAW_STATUS_OK);
+    assert_int_equal((*m)->warnings.count, 0);
+  }
+  return *m;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  jaw_model_destroy(g.m[0]);
+  jaw_model_destroy(g.m[1]);
+  jaw_model_def_destroy(g.def);
+  return 0;
+}
+
+/* How a run drives the muscles: the model's activation program, nothing, or both lateral
+ * pterygoids fully excited (ramped from 0 at 0.1 s to 1 at 0.3 s, then held). */
+typedef enum drive { DRIVE_PROGRAM, DRIVE_NONE, DRIVE_PROTRUSION } drive;
+
+/* Run m for duration_s, driven by `how`. */
+static outcome run(const jaw_model *m, double duration_s, drive how) {
   jaw_error err;
-  jaw_status st = jaw_model_compile(def, &m, &err);
-  if (st != JAW_STATUS_OK) print_error("%s\n", err.message);
-  assert_int_equal(st, JAW_STATUS_OK);
-  assert_int_equal(m->warnings.count, 0);
   jaw_sim_def sd = jaw_sim_def_default();
-  sd.use_program = use_program;
+  sd.use_program = how == DRIVE_PROGRAM;
   jaw_sim *s = NULL;
   assert_int_equal(jaw_sim_create(m, &sd, &s, &err), JAW_STATUS_OK);
+  int lp_group = jaw_model_find_group(m, "lateral_pterygoids");
+  assert_true(lp_group >= 0);
   outcome o;
   memset(&o, 0, sizeof(o));
   jaw_sim_state s0, st1;
   jaw_sim_get_state(s, &s0);
   jaw_ligament_probe lp[JAW_MAX_LIGAMENTS];
-  long steps = (long)floor(def->sim.duration_s / def->sim.step_s + 0.5);
+  double h = m->def.sim.step_s;
+  long steps = (long)floor(duration_s / h + 0.5);
   for (long i = 0; i < steps; ++i) {
-    st = jaw_sim_step(s, &err);
+    if (how == DRIVE_PROTRUSION) { /* the ramp at the middle of the coming step */
+      double t = (i + 0.5) * h, e = t <= 0.1 ? 0 : (t >= 0.3 ? 1 : (t - 0.1) / 0.2);
+      for (int k = 0; k < m->def.num_muscles; ++k)
+        if (m->group_muscles[lp_group][k])
+          assert_int_equal(jaw_sim_set_excitation(s, k, JAW_EXCITATION_MODE_REPLACE, e, &err),
+                           JAW_STATUS_OK);
+    }
+    jaw_status st = jaw_sim_step(s, &err);
     if (st != JAW_STATUS_OK) print_error("%s\n", err.message);
     assert_int_equal(st, JAW_STATUS_OK);
     jaw_sim_get_state(s, &st1);
@@ -61,16 +107,15 @@ static outcome run(const jaw_model_def *def, int use_program) {
     for (int k = 0; k < 3; ++k)
       d2 += pow(st1.incisal_mm[k] - s0.incisal_mm[k], 2);
     o.opening_mm = fmax(o.opening_mm, sqrt(d2));
-    for (int k = 0; k < def->num_ligaments; ++k) {
+    for (int k = 0; k < m->def.num_ligaments; ++k) {
       assert_true(lp[k].tension_N >= 0.0);
       if (lp[k].tension_N > o.max_tension_N) {
         o.max_tension_N = lp[k].tension_N;
-        snprintf(o.max_name, sizeof(o.max_name), "%s", def->ligaments[k].name);
+        snprintf(o.max_name, sizeof(o.max_name), "%s", m->def.ligaments[k].name);
       }
     }
   }
   jaw_sim_destroy(s);
-  jaw_model_destroy(m);
   return o;
 }
 
@@ -85,7 +130,7 @@ static void report(const char *what, const outcome *o) {
  * ligament stays slack (tension exactly 0 at every step). */
 static void test_rest_slack(void **state) {
   (void)state;
-  jaw_model_def *def = load_def("examples/open_close.yaml");
+  const jaw_model_def *def = opening_def();
   assert_int_equal(def->num_ligaments, 10);
   int kinds[6] = {0};
   for (int k = 0; k < def->num_ligaments; ++k)
@@ -94,43 +139,24 @@ static void test_rest_slack(void **state) {
   assert_int_equal(kinds[JAW_LIGAMENT_KIND_TEMPOROMANDIBULAR], 2);
   assert_int_equal(kinds[JAW_LIGAMENT_KIND_STYLOMANDIBULAR], 2);
   assert_int_equal(kinds[JAW_LIGAMENT_KIND_POSTERIOR_ATTACHMENT], 2);
-  def->sim.duration_s = 1.0;
-  outcome o = run(def, 0);
+  outcome o = run(model(1), 1.0, DRIVE_NONE);
   report("rest", &o);
   assert_true(o.max_tension_N == 0.0);
   assert_true(o.opening_mm < 8.0);
-  jaw_model_def_destroy(def);
 }
 
-/* Both lateral pterygoids fully excited (from 0.1 s to 0.3 s, then held). */
-static void add_protrusion(jaw_model_def *def) {
-  def->num_channels = 0;
-  jaw_channel_def *ch = &def->channels[def->num_channels++];
-  *ch = jaw_channel_def_default();
-  snprintf(ch->target, sizeof(ch->target), "lateral_pterygoids");
-  ch->kind = JAW_CHANNEL_KIND_KEYFRAMES;
-  const double key[3][2] = {{0.1, 0.0}, {0.3, 1.0}, {0.6, 1.0}};
-  ch->num_points = 3;
-  memcpy(ch->points, key, sizeof(key));
-  def->sim.duration_s = 0.6;
-}
-
-/* Protrusion: less condylar and incisal travel with the ligaments, which are
- * then under tension. */
+/* Protrusion (both lateral pterygoids, 0.6 s): less condylar and incisal travel with the
+ * ligaments, which are then under tension. */
 static void test_protrusion_limited(void **state) {
   (void)state;
-  jaw_model_def *def = load_def("examples/jaw_default.yaml");
-  add_protrusion(def);
-  outcome with = run(def, 1);
+  outcome with = run(model(1), 0.6, DRIVE_PROTRUSION);
   report("protrusion with ligaments", &with);
-  def->num_ligaments = 0;
-  outcome without = run(def, 1);
+  outcome without = run(model(0), 0.6, DRIVE_PROTRUSION);
   report("protrusion without ligaments", &without);
   assert_true(with.max_tension_N > 1.0);
   assert_true(without.max_tension_N == 0.0);
   assert_true(with.condyle_fwd_mm < without.condyle_fwd_mm - 3.0);
   assert_true(with.incisal_fwd_mm < without.incisal_fwd_mm - 3.0);
-  jaw_model_def_destroy(def);
 }
 
 /* Wide opening (examples/opening.yaml): without ligaments the condyles run
@@ -138,28 +164,24 @@ static void test_protrusion_limited(void **state) {
  * opening stays in the healthy 35-55 mm band. */
 static void test_opening_travel(void **state) {
   (void)state;
-  jaw_model_def *def = load_def("examples/opening.yaml");
-  outcome with = run(def, 1);
+  double duration = opening_def()->sim.duration_s;
+  outcome with = run(model(1), duration, DRIVE_PROGRAM);
   report("opening with ligaments", &with);
-  def->num_ligaments = 0;
-  outcome without = run(def, 1);
+  outcome without = run(model(0), duration, DRIVE_PROGRAM);
   report("opening without ligaments", &without);
   assert_true(without.condyle_fwd_mm > 18.0);
   assert_true(with.condyle_fwd_mm >= 14.0 && with.condyle_fwd_mm <= 17.0);
   assert_true(with.opening_mm >= 35.0 && with.opening_mm <= 55.0);
   assert_true(with.max_tension_N > 1.0);
-  jaw_model_def_destroy(def);
 }
 
-/* jaw_run writes ligaments.csv (length, strain, tension per ligament) and
- * the peak tension of each ligament in summary.json. */
+/* jaw_run of the opening (0.8 s) writes ligaments.csv (length, strain, tension per
+ * ligament, a row per output step) and the peak tension of each ligament in summary.json. */
 static void test_run_outputs(void **state) {
   (void)state;
-  jaw_model_def *def = load_def("examples/opening.yaml");
-  def->sim.duration_s = 0.35;
-  jaw_model *m = NULL;
+  const jaw_model *m = model(1);
+  assert_true(m->def.sim.duration_s == 0.8 && m->def.sim.step_s == 0.001);
   jaw_error err;
-  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
   char dir[] = "/tmp/jawsim-ligrun-XXXXXX";
   assert_non_null(mkdtemp(dir));
   jaw_run_def rd = jaw_run_def_default();
@@ -192,13 +214,11 @@ static void test_run_outputs(void **state) {
   double js = json_number(json, "left_posterior_attachment");
   print_message("%d rows; left_posterior_attachment peak %.4f N (csv), %.4f N (summary)\n", rows,
                 peak, js);
-  assert_int_equal(rows, 351);
+  assert_int_equal(rows, 801);
   assert_true(peak > 1.0);
   assert_float_equal(js, peak, 1e-6 * peak);
   free(json);
   rm_rf(dir);
-  jaw_model_destroy(m);
-  jaw_model_def_destroy(def);
 }
 
 int main(void) {
@@ -208,5 +228,5 @@ int main(void) {
       cmocka_unit_test(test_opening_travel),
       cmocka_unit_test(test_run_outputs),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  return cmocka_run_group_tests(tests, NULL, teardown);
 }

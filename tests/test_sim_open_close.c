@@ -1,6 +1,6 @@
 /* examples/open_close.yaml on the default anatomy: rest, opening, closing
  * outcomes; and the rest pose with no activation. Real Bullet world, real
- * meshes from meshes/. */
+ * meshes from meshes/. The model is compiled once for the file. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -25,10 +25,24 @@ static jaw_model *load(const char *rel) {
   return m;
 }
 
+/* examples/open_close.yaml, compiled on first use. */
+static jaw_model *g_model;
+
+static const jaw_model *open_close(void) {
+  if (!g_model) g_model = load("examples/open_close.yaml");
+  return g_model;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  jaw_model_destroy(g_model);
+  return 0;
+}
+
 /* No activation: the jaw settles with the condyles seated, nothing penetrates. */
 static void test_rest(void **state) {
   (void)state;
-  jaw_model *m = load("examples/open_close.yaml");
+  const jaw_model *m = open_close();
   jaw_sim_def sd = jaw_sim_def_default();
   sd.use_program = 0;
   jaw_sim *sim = NULL;
@@ -68,13 +82,12 @@ static void test_rest(void **state) {
   assert_true(v < 5.0);
   assert_true(max_pen <= 0.2);
   jaw_sim_destroy(sim);
-  jaw_model_destroy(m);
 }
 
 /* Openers to a plateau, then closers. */
 static void test_open_close(void **state) {
   (void)state;
-  jaw_model *m = load("examples/open_close.yaml");
+  const jaw_model *m = open_close();
   char dir[] = "/tmp/jawsim-oc-XXXXXX";
   assert_non_null(mkdtemp(dir));
   jaw_run_def rd = jaw_run_def_default();
@@ -129,7 +142,6 @@ static void test_open_close(void **state) {
   assert_non_null(strstr(trace, "time_s,incisal_x_mm,incisal_y_mm,incisal_z_mm"));
   free(trace);
   rm_rf(dir);
-  jaw_model_destroy(m);
 }
 
 int main(void) {
@@ -137,5 +149,5 @@ int main(void) {
       cmocka_unit_test(test_rest),
       cmocka_unit_test(test_open_close),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  return cmocka_run_group_tests(tests, NULL, teardown);
 }

@@ -34,16 +34,29 @@ static int setup(void **state) {
   return mkdtemp(g_dir) ? 0 : -1;
 }
 
+/* examples/open_close.yaml, the reference of both cases, compiled on first use. */
+static jaw_model *g_default;
+
+static const jaw_model *default_open_close(void) {
+  if (!g_default) {
+    char p[600];
+    src_path(p, sizeof(p), "examples/open_close.yaml");
+    g_default = test_load_model(p);
+  }
+  return g_default;
+}
+
 static int teardown(void **state) {
   (void)state;
+  jaw_model_destroy(g_default);
   rm_rf(g_dir);
   return 0;
 }
 
-/* Run `path` for `duration_s`; the largest incisal displacement from rest (mm). Every
- * state is appended to `states` when it is not NULL (room for `cap`). */
-static double run(const char *path, double duration_s, jaw_sim_state *states, int cap, int *count) {
-  jaw_model *m = test_load_model(path);
+/* Run m for `duration_s`; the largest incisal displacement from rest (mm). Every state is
+ * appended to `states` when it is not NULL (room for `cap`). */
+static double run_model(const jaw_model *m, double duration_s, jaw_sim_state *states, int cap,
+                        int *count) {
   jaw_sim_def sd = jaw_sim_def_default();
   jaw_sim *sim = NULL;
   jaw_error err;
@@ -65,6 +78,13 @@ static double run(const char *path, double duration_s, jaw_sim_state *states, in
   }
   if (count) *count = steps < cap ? steps : cap;
   jaw_sim_destroy(sim);
+  return open;
+}
+
+/* run_model of the model file `path`. */
+static double run(const char *path, double duration_s, jaw_sim_state *states, int cap, int *count) {
+  jaw_model *m = test_load_model(path);
+  double open = run_model(m, duration_s, states, cap, count);
   jaw_model_destroy(m);
   return open;
 }
@@ -90,8 +110,7 @@ static void test_identity_run(void **state) {
   assert_non_null(a);
   assert_non_null(b);
   int na = 0, nb = 0;
-  src_path(p, sizeof(p), "examples/open_close.yaml");
-  double oa = run(p, IDENTITY_S, a, CAP, &na);
+  double oa = run_model(default_open_close(), IDENTITY_S, a, CAP, &na);
   snprintf(p, sizeof(p), "%s/open_close.yaml", out);
   double ob = run(p, IDENTITY_S, b, CAP, &nb);
   assert_int_equal(na, nb);
@@ -118,8 +137,7 @@ static void test_similarity_opening(void **state) {
   jaw_patient_def d = export_def(exp);
   assert_int_equal(build(&d, out), JAW_STATUS_OK);
   /* the opening plateau ends at 0.7 s */
-  src_path(p, sizeof(p), "examples/open_close.yaml");
-  double oa = run(p, 0.8, NULL, 0, NULL);
+  double oa = run_model(default_open_close(), 0.8, NULL, 0, NULL);
   snprintf(p, sizeof(p), "%s/open_close.yaml", out);
   double ob = run(p, 0.8, NULL, 0, NULL);
   print_message("similarity: opening %.3f mm against the default model's %.3f mm: x%.4f\n", ob, oa,

@@ -2,7 +2,9 @@
  * is absent), with the landmark files of tests/data/patient/ (README there): each model
  * builds, the rest pose's interpenetration of exosim-jaw1 is found and resolved, and the
  * open_close, chew and clench programs run with little penetration, per-tooth forces in the
- * clench and the mandible's forces in balance. */
+ * clench and the mandible's forces in balance. The three program files differ in their
+ * program alone: the clench model is compiled once and runs the other two programs too
+ * (program_util.h). */
 #define _XOPEN_SOURCE 700
 #include <math.h>
 #include <setjmp.h>
@@ -19,6 +21,7 @@
 #include "jawsim/jawsim.h"
 #include "model_util.h"
 #include "patient_util.h"
+#include "program_util.h"
 
 static char g_dir[64];
 
@@ -45,20 +48,21 @@ typedef struct outcome {
   double occlusal_N;     /* occlusal force at the end */
 } outcome;
 
-static outcome run(const char *path) {
+/* Run m for duration_s under program p (NULL: its own). */
+static outcome run(const jaw_model *m, const jaw_program *p, double duration_s, const char *what) {
   outcome o = {0};
-  jaw_model *m = test_load_model(path);
   jaw_sim_def sd = jaw_sim_def_default();
+  sd.use_program = p == NULL;
   jaw_sim *sim = NULL;
   jaw_error err;
   assert_int_equal(jaw_sim_create(m, &sd, &sim, &err), JAW_STATUS_OK);
   jaw_sim_state s0, s, prev;
   jaw_sim_get_state(sim, &s0);
   prev = s0;
-  int steps = (int)lround(m->def.sim.duration_s / m->def.sim.step_s);
+  int steps = (int)lround(duration_s / m->def.sim.step_s);
   for (int i = 0; i < steps; ++i) {
-    jaw_status st = jaw_sim_step(sim, &err);
-    if (st != JAW_STATUS_OK) print_error("%s: %s\n", path, err.message);
+    jaw_status st = p ? test_program_step(sim, m, p, &err) : jaw_sim_step(sim, &err);
+    if (st != JAW_STATUS_OK) print_error("%s: %s\n", what, err.message);
     assert_int_equal(st, JAW_STATUS_OK);
     if (i > 0) prev = s;
     jaw_sim_get_state(sim, &s);
@@ -83,7 +87,6 @@ static outcome run(const char *path) {
   const double *f = s.contact[JAW_CONTACT_KIND_OCCLUSION].force_N;
   o.occlusal_N = hypot(hypot(f[0], f[1]), f[2]);
   jaw_sim_destroy(sim);
-  jaw_model_destroy(m);
   return o;
 }
 
@@ -109,16 +112,27 @@ static void build_and_run(const jaw_patient_def *d, const char *out, const char 
                 s->max_penetration_pair, s->mandible_moved_mm, s->fossa_raised_mm[0],
                 s->fossa_raised_mm[1], w.count + w.dropped);
   static const char *const progs[3] = {"open_close", "chew", "clench"};
+  char p[600];
+  snprintf(p, sizeof(p), "%s/clench.yaml", out);
+  jaw_model *m = test_load_model(p);
+  test_program_check_bits(m, 50);
   for (int k = 0; k < 3; ++k) {
-    char p[600];
     snprintf(p, sizeof(p), "%s/%s.yaml", out, progs[k]);
-    o[k] = run(p);
+    if (k == 2) {
+      o[k] = run(m, NULL, m->def.sim.duration_s, p);
+    } else {
+      test_program tp;
+      test_program_load(p, m, &tp);
+      o[k] = run(m, tp.program, tp.duration_s, p);
+      test_program_destroy(&tp);
+    }
     print_message("%s %s: opening %.2f mm, penetration %.3f mm, balance %.2g (static %.2g), "
                   "%d regions loaded, occlusal %.1f N\n",
                   what, progs[k], o[k].opening_mm, o[k].penetration_mm, o[k].balance, o[k].residual,
                   o[k].regions_loaded, o[k].occlusal_N);
     assert_true(o[k].penetration_mm <= 0.3);
   }
+  jaw_model_destroy(m);
   /* the clench holds: per-tooth forces and the balance of the mandible */
   assert_true(o[2].regions_loaded >= 2);
   assert_true(o[2].occlusal_N > 50);
@@ -189,9 +203,16 @@ static void test_artisynth(void **state) {
   assert_true(s.tmj_analytic[0] && s.tmj_analytic[1]);
   assert_true(s.fossa_from_landmarks[0] && s.fossa_from_landmarks[1]);
   assert_true(o[0].opening_mm >= 30 && o[0].opening_mm <= 60);
-  /* jawsim check at rest: the dentitions 2.75 mm apart (the corpus's README) */
-  char cmd[800];
-  snprintf(cmd, sizeof(cmd), "'%s' check '%s/model.yaml' --exact", JAW_CLI_PATH, out);
+  /* jawsim check at rest: the dentitions 2.75 mm apart (the corpus's README). The checks read
+   * FCL's exact gaps alone, which do not depend on the distance grids: they check the model
+   * with coarser grids (1 mm cells, check.yaml), which compiles in a fraction of the time */
+  char cmd[800], check[300];
+  snprintf(check, sizeof(check), "%s/check.yaml", g_dir);
+  FILE *cf = fopen(check, "w");
+  assert_non_null(cf);
+  fprintf(cf, "include: %s/model.yaml\ncontact: {grid_cell_mm: 1}\n", out);
+  assert_int_equal(fclose(cf), 0);
+  snprintf(cmd, sizeof(cmd), "'%s' check '%s' --exact", JAW_CLI_PATH, check);
   FILE *f = popen(cmd, "r");
   assert_non_null(f);
   char text[8192];
@@ -207,8 +228,7 @@ static void test_artisynth(void **state) {
   assert_true(fabs(gap - 2.75) < 0.02);
   /* opened 10 degrees about the condylar axis: every tooth's exact gap, all wider than at
    * rest */
-  snprintf(cmd, sizeof(cmd), "'%s' check '%s/model.yaml' --exact --pose 0,0,0,0,10,0", JAW_CLI_PATH,
-           out);
+  snprintf(cmd, sizeof(cmd), "'%s' check '%s' --exact --pose 0,0,0,0,10,0", JAW_CLI_PATH, check);
   f = popen(cmd, "r");
   assert_non_null(f);
   n = fread(text, 1, sizeof(text) - 1, f);

@@ -38,7 +38,10 @@
 #define MANDIBLE_KG 0.15
 
 /* Both contact solvers; the sanitizer build runs the default (implicit) one only: Bullet's
- * runs on these meshes take most of the time there, and the Release build checks them. */
+ * runs on these meshes take most of the time there, and the Release build checks them. The
+ * sanitizer build leaves the full clench to the Release build too: its model's compile (the
+ * maxilla's distance grid again) is most of the file's time there, and the 500 N case runs
+ * the same code on the same meshes. */
 #ifdef JAW_TEST_SANITIZED
 #define LAST_SOLVER JAW_CONTACT_SOLVER_IMPLICIT
 #else
@@ -518,6 +521,10 @@ static const struct {
  * mm, FCL 0.154 mm, residual 0.15 %). */
 static void test_teeth_clench(void **state) {
   (void)state;
+#ifdef JAW_TEST_SANITIZED
+  print_message("skipped under the sanitizers (the Release build runs it)\n");
+  return;
+#endif
   REQUIRE_MESHES();
   if (!g.have_pose) { /* run on its own: find the seated pose first */
     run_result r0;

@@ -1,6 +1,9 @@
 /* Contact regions (per-tooth occlusal forces): YAML parsing and its errors, the partition of
  * the occlusion patches of the default anatomy, and, on a real clench, per-tooth forces that
- * add up to the occlusal total. */
+ * add up to the occlusal total. Every model has coarser distance grids than the example's:
+ * what is checked here (errors, the partition of the patches, per-tooth sums) does not depend
+ * on them, and such models compile at once. examples/clench.yaml (1 mm cells) is compiled
+ * once for the partition and the clench; the YAML cases that compile get 4 mm cells. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -48,26 +51,41 @@ static void test_yaml_errors(void **state) {
                    JAW_STATUS_ERR_INVALID);
   assert_non_null(strstr(err.message, "needs a 'landmark'"));
   /* an unknown pair is found at compile time */
-  assert_int_equal(load_with("contact:\n  regions:\n"
+  assert_int_equal(load_with("contact:\n  grid_cell_mm: 4\n  regions:\n"
                              "    - {name: a, pair: nopair, landmark: canine_left}\n",
                              &m, &err),
                    JAW_STATUS_ERR_INVALID);
   assert_non_null(strstr(err.message, "unknown contact pair 'nopair'"));
   /* a later list replaces the included one */
-  assert_int_equal(load_with("contact:\n  regions:\n"
+  assert_int_equal(load_with("contact:\n  grid_cell_mm: 4\n  regions:\n"
                              "    - {name: lc, pair: occlusion, landmark: canine_left}\n",
                              &m, &err),
                    JAW_STATUS_OK);
   assert_int_equal(m->def.num_regions, 1);
+  assert_true(m->def.contact.grid_cell_mm == 4.0);
   jaw_model_destroy(m);
+}
+
+/* examples/clench.yaml with 1 mm grid cells, compiled on first use. */
+static jaw_model *g_clench;
+
+static const jaw_model *clench(void) {
+  jaw_error err;
+  if (!g_clench)
+    assert_int_equal(load_with("contact: {grid_cell_mm: 1}\n", &g_clench, &err), JAW_STATUS_OK);
+  return g_clench;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  jaw_model_destroy(g_clench);
+  return 0;
 }
 
 /* Default anatomy: 16 lower teeth, every occlusion patch in exactly one, the nearest seed. */
 static void test_partition(void **state) {
   (void)state;
-  jaw_model *m = NULL;
-  jaw_error err;
-  assert_int_equal(jaw_model_load(JAW_SOURCE_DIR "/examples/clench.yaml", &m, &err), JAW_STATUS_OK);
+  const jaw_model *m = clench();
   assert_int_equal(m->def.num_regions, 16);
   const jaw_contact_data *cd = m->contact_data;
   int occ = -1;
@@ -105,15 +123,13 @@ static void test_partition(void **state) {
     if (i != occ)
       for (int b = 0; b < cd->pairs[i].num_patches; ++b)
         assert_int_equal(cd->pairs[i].patch_region[b], -1);
-  jaw_model_destroy(m);
 }
 
 /* Clench: the per-tooth forces sum to the occlusal force (same patches, same impulses). */
 static void test_clench_teeth(void **state) {
   (void)state;
-  jaw_model *m = NULL;
+  const jaw_model *m = clench();
   jaw_error err;
-  assert_int_equal(jaw_model_load(JAW_SOURCE_DIR "/examples/clench.yaml", &m, &err), JAW_STATUS_OK);
   jaw_sim *sim = NULL;
   assert_int_equal(jaw_sim_create(m, NULL, &sim, &err), JAW_STATUS_OK);
   jaw_sim_state s;
@@ -140,7 +156,6 @@ static void test_clench_teeth(void **state) {
   for (int i = 0; i < 3; ++i) /* patches outside every tooth carry (almost) nothing here */
     assert_float_equal(sum[i], occ[i], 0.01 * tot);
   jaw_sim_destroy(sim);
-  jaw_model_destroy(m);
 }
 
 int main(void) {
@@ -149,5 +164,5 @@ int main(void) {
       cmocka_unit_test(test_partition),
       cmocka_unit_test(test_clench_teeth),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  return cmocka_run_group_tests(tests, NULL, teardown);
 }

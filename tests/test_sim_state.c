@@ -1,7 +1,11 @@
 /* Simulation state: a run saved at 0.5 s and restored continues bit-identically (the same
  * readout rows, printed to the last bit), under both contact solvers; a state moves to a
  * second simulation of the same model; reset gives a fresh run; a state of another model
- * or with other options is refused. */
+ * or with other options is refused. The open-close model is compiled once for the file and
+ * serves every case but the bolus one (its solver chosen by the simulation's options). The
+ * models have coarser distance grids than the examples (1 mm cells, COARSE): what is checked
+ * here is bit identity and bookkeeping, which hold for any grid, and such models compile at
+ * once (the teeth still meet and load their contact points). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -72,6 +76,9 @@ static void put_rows(jaw_sim *sim, const jaw_model *m, int steps, rows *r) {
   }
 }
 
+/* The contact block every model of the file adds to its example. */
+#define COARSE "contact: {grid_cell_mm: 1}\n"
+
 static jaw_model *load(const char *example, const char *extra) {
   char dir[64], path[600];
   assert_int_equal(write_example_model(dir, path, example, extra), 0);
@@ -83,15 +90,29 @@ static jaw_model *load(const char *example, const char *extra) {
   return m;
 }
 
+/* examples/open_close.yaml with COARSE, compiled on first use. */
+static jaw_model *g_open_close;
+
+static const jaw_model *open_close(void) {
+  if (!g_open_close) g_open_close = load("open_close.yaml", COARSE);
+  return g_open_close;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  jaw_model_destroy(g_open_close);
+  return 0;
+}
+
 /* Run 0.5 s, save, run 0.5 s (rows a); restore, run 0.5 s (rows b); restore into a second
- * simulation and run 0.5 s (rows c): a, b and c are the same bytes. */
-static void check_save_restore(const char *example, const char *extra) {
-  jaw_model *m = load(example, extra);
+ * simulation and run 0.5 s (rows c): a, b and c are the same bytes. sd: the simulations'
+ * options (NULL: the defaults). */
+static void check_save_restore(const jaw_model *m, const jaw_sim_def *sd) {
   int half = (int)(0.5 / m->def.sim.step_s + 0.5);
   jaw_sim *sim = NULL, *other = NULL;
   jaw_error err;
-  assert_int_equal(jaw_sim_create(m, NULL, &sim, &err), JAW_STATUS_OK);
-  assert_int_equal(jaw_sim_create(m, NULL, &other, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_sim_create(m, sd, &sim, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_sim_create(m, sd, &other, &err), JAW_STATUS_OK);
   rows warm = {0}, a = {0}, b = {0}, c = {0};
   put_rows(sim, m, half, &warm);
   size_t size = jaw_sim_save_size(sim);
@@ -107,6 +128,12 @@ static void check_save_restore(const char *example, const char *extra) {
   assert_int_equal(jaw_sim_restore(other, buf, size, &err), JAW_STATUS_OK);
   put_rows(other, m, half, &c);
   assert_true(a.len > 10000);
+  int loaded = 0; /* rows of loaded contact points in a */
+  for (const char *c = a.text; (c = strstr(c, "\nc")) != NULL; ++c)
+    ++loaded;
+  print_message("%zu bytes of rows after the save, %d of them loaded contact points\n", a.len,
+                loaded);
+  assert_true(loaded > 100);
   assert_int_equal(a.len, b.len);
   assert_memory_equal(a.text, b.text, a.len);
   assert_int_equal(a.len, c.len);
@@ -129,25 +156,31 @@ static void check_save_restore(const char *example, const char *extra) {
   free(buf);
   jaw_sim_destroy(sim);
   jaw_sim_destroy(other);
-  jaw_model_destroy(m);
 }
 
 static void test_save_restore_implicit(void **state) {
   (void)state;
-  check_save_restore("chew_bolus.yaml", "");
+  jaw_model *m = load("chew_bolus.yaml", COARSE);
+  assert_int_equal(m->def.contact.solver, JAW_CONTACT_SOLVER_IMPLICIT);
+  check_save_restore(m, NULL);
+  jaw_model_destroy(m);
 }
 
 static void test_save_restore_bullet(void **state) {
   (void)state;
-  check_save_restore("open_close.yaml", "contact: {solver: bullet}\n");
+  jaw_sim_def sd = jaw_sim_def_default();
+  sd.use_model_solver = 0;
+  sd.solver = JAW_CONTACT_SOLVER_BULLET;
+  check_save_restore(open_close(), &sd);
 }
 
-/* A state of another model, or of other options, is refused and changes nothing. */
+/* A state of another model (the same with a bolus), or of other options, is refused and
+ * changes nothing. */
 static void test_restore_refused(void **state) {
   (void)state;
-  jaw_model *m = load("clench.yaml", "simulation: {duration_s: 0.05}\n");
-  jaw_model *m2 = load("clench.yaml", "simulation: {duration_s: 0.05}\nboluses:\n  - {name: b, "
-                                      "bite_point: first_molar_right}\n");
+  const jaw_model *m = open_close();
+  jaw_model *m2 =
+      load("open_close.yaml", "boluses:\n  - {name: b, bite_point: first_molar_right}\n" COARSE);
   jaw_error err;
   jaw_sim *s1 = NULL, *s2 = NULL, *s3 = NULL;
   jaw_sim_def sub = jaw_sim_def_default();
@@ -170,7 +203,6 @@ static void test_restore_refused(void **state) {
   jaw_sim_destroy(s1);
   jaw_sim_destroy(s2);
   jaw_sim_destroy(s3);
-  jaw_model_destroy(m);
   jaw_model_destroy(m2);
 }
 
@@ -178,7 +210,7 @@ static void test_restore_refused(void **state) {
  * opening (symplectic Euler: x(t + h) - x(t) = h v(t + h) for the centre of mass). */
 static void test_velocity_readouts(void **state) {
   (void)state;
-  jaw_model *m = load("open_close.yaml", "simulation: {duration_s: 0.3}\n");
+  const jaw_model *m = open_close();
   jaw_sim *sim = NULL;
   jaw_error err;
   assert_int_equal(jaw_sim_create(m, NULL, &sim, &err), JAW_STATUS_OK);
@@ -212,7 +244,6 @@ static void test_velocity_readouts(void **state) {
   assert_true(sqrt(e_o) < 0.01 * sqrt(n_o)); /* origin velocity is the origin's */
   assert_true(sqrt(e_c) < 1e-6 * sqrt(n_o)); /* centre-of-mass velocity is exact */
   jaw_sim_destroy(sim);
-  jaw_model_destroy(m);
 }
 
 int main(void) {
@@ -222,5 +253,5 @@ int main(void) {
       cmocka_unit_test(test_restore_refused),
       cmocka_unit_test(test_velocity_readouts),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  return cmocka_run_group_tests(tests, NULL, teardown);
 }

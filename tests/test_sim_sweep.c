@@ -1,6 +1,9 @@
 /* Strength sweeps and force probes on the default anatomy: the bite force
  * scales with closer strength, sweep.csv has a row per run, and a probe that
- * covers a whole pair reads exactly the pair's force. */
+ * covers a whole pair reads exactly the pair's force. The probe and progress cases share one
+ * compiled model (its program holds the closers at 0.5 from 0.15 s on; the run is 0.05 s)
+ * with coarser distance grids than the example's (1 mm cells): a probe is its pair's force
+ * and a run reports its progress on any grid, and the model compiles at once. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -32,15 +35,35 @@ static jaw_model_def *clench_def(const char *dir, double duration) {
   return test_load_def(path);
 }
 
+/* The clench of clench_def(0.2) run for 0.05 s, compiled on first use. */
+static jaw_model *g_clench;
+
+static const jaw_model *short_clench(void) {
+  if (!g_clench) {
+    char dir[] = "/tmp/jawsim-probe-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    jaw_model_def *def = clench_def(dir, 0.2);
+    def->sim.duration_s = 0.05;
+    def->contact.grid_cell_mm = 1.0;
+    jaw_error err;
+    assert_int_equal(jaw_model_compile(def, &g_clench, &err), JAW_STATUS_OK);
+    jaw_model_def_destroy(def);
+    rm_rf(dir);
+  }
+  return g_clench;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  jaw_model_destroy(g_clench);
+  return 0;
+}
+
+/* 0.3 s of stepping (past the model's duration: the program holds its last keyframe). */
 static void test_probe_matches_pair(void **state) {
   (void)state;
-  char dir[] = "/tmp/jawsim-probe-XXXXXX";
-  assert_non_null(mkdtemp(dir));
-  jaw_model_def *def = clench_def(dir, 0.3);
-  jaw_model *m = NULL;
+  const jaw_model *m = short_clench();
   jaw_error err;
-  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
-  jaw_model_def_destroy(def);
   jaw_sim *sim = NULL;
   assert_int_equal(jaw_sim_create(m, NULL, &sim, &err), JAW_STATUS_OK);
   jaw_sim_state s;
@@ -60,8 +83,6 @@ static void test_probe_matches_pair(void **state) {
   assert_true(peak > 50);
   assert_true(worst < 1e-6 * peak);
   jaw_sim_destroy(sim);
-  jaw_model_destroy(m);
-  rm_rf(dir);
 }
 
 /* Progress reports of a sweep: runs done of all runs, with the wall time. */
@@ -100,14 +121,8 @@ static void log_seconds(void *user, double done, double total, jaw_progress_unit
 
 static void test_run_progress(void **state) {
   (void)state;
-  char dir[] = "/tmp/jawsim-progress-XXXXXX";
-  assert_non_null(mkdtemp(dir));
-  jaw_model_def *def = clench_def(dir, 0.2);
-  def->sim.duration_s = 0.05;
-  jaw_model *m = NULL;
+  const jaw_model *m = short_clench();
   jaw_error err;
-  assert_int_equal(jaw_model_compile(def, &m, &err), JAW_STATUS_OK);
-  jaw_model_def_destroy(def);
   seconds_log slog = {0};
   jaw_run_def rd = jaw_run_def_default();
   rd.write_files = 0;
@@ -120,8 +135,6 @@ static void test_run_progress(void **state) {
   assert_int_equal(slog.backwards, 0);
   assert_float_equal(slog.last_done, 0.05, 1e-9);
   assert_true(slog.last_total == 0.05);
-  jaw_model_destroy(m);
-  rm_rf(dir);
 }
 
 static void test_bite_force_sweep(void **state) {
@@ -181,5 +194,5 @@ int main(void) {
       cmocka_unit_test(test_run_progress),
       cmocka_unit_test(test_bite_force_sweep),
   };
-  return cmocka_run_group_tests(tests, NULL, NULL);
+  return cmocka_run_group_tests(tests, NULL, teardown);
 }

@@ -98,12 +98,13 @@ static void test_clench_exponential(void **state) {
 
 /* Pressure maps and contact points (contact.pressure_maps_s) of a run with analytic joints:
  * the occlusion's map is written, the joints' switched-off pairs have none, and
- * contact_points.csv lists only mesh contacts. */
+ * contact_points.csv lists only mesh contacts. Which files and rows there are does not depend
+ * on the distance grids: the model has coarse ones (1 mm cells), which compile at once. */
 static void test_pressure_maps(void **state) {
   (void)state;
   jaw_model *m = load_variant("maps", "clench.yaml",
                               "simulation: {duration_s: 0.3}\n"
-                              "contact: {pressure_maps_s: [0.3]}\n"
+                              "contact: {pressure_maps_s: [0.3], grid_cell_mm: 1}\n"
                               "tmj: {mode: analytic, path: {kind: phantom, name: CG}}");
   char out[512], p[700];
   snprintf(out, sizeof(out), "%s/maps_out", g_dir);

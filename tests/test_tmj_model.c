@@ -213,9 +213,12 @@ static void test_law(void **state) {
  * analytic joint needs its condyle landmark. */
 static void test_compile(void **state) {
   (void)state;
+  /* coarse distance grids (1 mm cells): the generated fossa and the pairs' sample points do
+   * not depend on them, and the model compiles at once */
   const char *text = "tmj:\n"
                      "  left: {mode: mesh, fossa: generate, path: {kind: line}}\n"
-                     "  right: {mode: analytic, path: {kind: cubic, name: wen}}\n";
+                     "  right: {mode: analytic, path: {kind: cubic, name: wen}}\n"
+                     "contact: {grid_cell_mm: 1}\n";
   jaw_model *m = NULL;
   jaw_error e;
   if (jaw_model_load(write_model("gen.yaml", text), &m, &e) != JAW_STATUS_OK)

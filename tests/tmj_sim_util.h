@@ -155,15 +155,25 @@ static void check_task(const char *name, const char *base, const char *path_yaml
   jaw_model_destroy(m);
 }
 
+/* The solver line `solver` with coarse distance grids (1 mm cells) in the same contact block,
+ * for the runs in which the teeth part at once (lift-off, the medial wall): the grids are
+ * the occlusion's alone there (the joints are analytic), and they compile at once. */
+static const char *coarse_grids(const char *solver, char *buf, size_t n) {
+  const char *close = strrchr(solver, '}');
+  assert_non_null(close);
+  snprintf(buf, n, "%.*s, grid_cell_mm: 1}", (int)(close - solver), solver);
+  return buf;
+}
+
 /* No muscle activity and 3 g pulling the mandible down: the condyles drop
  * below the path and the joints carry no force (a bilateral constraint would
  * hold them on it). */
 static void check_lift_off(const char *solver) {
-  char extra[512];
+  char extra[512], line[128];
   snprintf(extra, sizeof(extra),
            "simulation: {duration_s: 0.06, gravity_mm_s2: [0, 0, -29430]}\n"
            "tmj: {mode: analytic, path: {kind: line, angle_deg: 30}}\n%s",
-           solver);
+           coarse_grids(solver, line, sizeof(line)));
   jaw_model *m = load_variant("lift", "jaw_default.yaml", extra);
   assert_int_equal(m->def.contact.solver, solver_of(solver));
   run_stats r;
@@ -177,11 +187,11 @@ static void check_lift_off(const char *solver) {
 /* 1 g to the right (and 3 g down so the teeth part): the left condyle's
  * largest medial (-y) motion and the largest wall force on it, N. */
 static void run_wall(int wall, const char *solver, double *left_dy, double *wall_force_y) {
-  char extra[512];
+  char extra[512], line[128];
   snprintf(extra, sizeof(extra),
            "simulation: {duration_s: 0.04, gravity_mm_s2: [0, -9810, -29430]}\n"
            "tmj: {mode: analytic, path: {kind: line, angle_deg: 30}, medial_wall: %s}\n%s",
-           wall ? "true" : "false", solver);
+           wall ? "true" : "false", coarse_grids(solver, line, sizeof(line)));
   jaw_model *m = load_variant(wall ? "wall" : "nowall", "jaw_default.yaml", extra);
   jaw_sim *s = NULL;
   jaw_error err;
