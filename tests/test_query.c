@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "collide_util.h"
+#include "core/vec.h"
 #include "jawsim/jawsim.h"
 
 #define NPOSES 20
@@ -234,6 +235,91 @@ static void test_query_regions_band_coherent(void **state) {
   jaw_query_destroy(s);
 }
 
+/* A dense motion near occlusion: opened about the condylar axis (the model frame's y axis) by
+ * 0 .. 1.2 degrees and back, sliding sideways by up to 0.6 mm, forward by up to 0.3 mm and
+ * up and down by 0.1 mm, a few micrometres between poses. */
+static jaw_pose glide_pose(int k, int n) {
+  double s = (double)k / (n - 1);
+  double th = 1.2 * sin(JAW_PI * s) * JAW_PI / 180.0;
+  jaw_pose p = jaw_pose_identity();
+  p.R[0] = cos(th);
+  p.R[2] = sin(th);
+  p.R[6] = -sin(th);
+  p.R[8] = cos(th);
+  p.t_mm[0] = 0.3 * s;
+  p.t_mm[1] = 0.6 * sin(2 * JAW_PI * s);
+  p.t_mm[2] = 0.1 * cos(2 * JAW_PI * s);
+  return p;
+}
+
+/* Without contact points the minima are those with points, coherent or not, bit for bit, and
+ * each region's point is where its minimum is. */
+static void test_query_without_points(void **state) {
+  (void)state;
+  const jaw_model *m = g_model;
+  jaw_error err;
+  jaw_query_def d = jaw_query_def_default();
+  d.exact_gap = 0;
+  jaw_query *full = NULL, *lean = NULL, *coh = NULL;
+  assert_int_equal(jaw_query_create(m, &d, &full, &err), JAW_STATUS_OK);
+  d.points = 0;
+  assert_int_equal(jaw_query_create(m, &d, &lean, &err), JAW_STATUS_OK);
+  d.coherent = 1;
+  assert_int_equal(jaw_query_create(m, &d, &coh, &err), JAW_STATUS_OK);
+#ifdef JAW_TEST_SANITIZED
+  const int n = 150; /* the Release build checks 600 */
+#else
+  const int n = 600;
+#endif
+  int touching = 0, near = 0;
+  for (int k = 0; k < n; ++k) {
+    jaw_pose p = glide_pose(k, n);
+    assert_int_equal(jaw_query_pose(full, &p, &err), JAW_STATUS_OK);
+    assert_int_equal(jaw_query_pose(lean, &p, &err), JAW_STATUS_OK);
+    assert_int_equal(jaw_query_pose(coh, &p, &err), JAW_STATUS_OK);
+    assert_int_equal(jaw_query_get_points(lean, NULL, 0), 0);
+    assert_int_equal(jaw_query_get_points(coh, NULL, 0), 0);
+    jaw_query_pair pf[JAW_MAX_CONTACTS], pl[JAW_MAX_CONTACTS], pc[JAW_MAX_CONTACTS];
+    int np = jaw_query_get_pairs(full, pf, JAW_MAX_CONTACTS);
+    jaw_query_get_pairs(lean, pl, JAW_MAX_CONTACTS);
+    jaw_query_get_pairs(coh, pc, JAW_MAX_CONTACTS);
+    for (int i = 0; i < np; ++i) {
+      assert_int_equal(pl[i].num_points, 0);
+      pf[i].num_points = 0;
+      assert_memory_equal(&pf[i], &pl[i], sizeof(jaw_query_pair));
+      assert_memory_equal(&pl[i], &pc[i], sizeof(jaw_query_pair));
+    }
+    jaw_query_region rf[JAW_MAX_REGIONS], rl[JAW_MAX_REGIONS], rc[JAW_MAX_REGIONS];
+    int nr = jaw_query_get_regions(full, rf, JAW_MAX_REGIONS);
+    jaw_query_get_regions(lean, rl, JAW_MAX_REGIONS);
+    jaw_query_get_regions(coh, rc, JAW_MAX_REGIONS);
+    for (int r = 0; r < nr; ++r) {
+      rf[r].num_points = 0;
+      assert_memory_equal(&rf[r], &rl[r], sizeof(jaw_query_region));
+      assert_memory_equal(&rl[r], &rc[r], sizeof(jaw_query_region));
+      double g = rl[r].min_gap_mm;
+      if (!isfinite(g)) {
+        assert_true(isnan(rl[r].point_mm[0]));
+        continue;
+      }
+      /* the point is the deepest sample, its projection |gap| away along the normal */
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a)
+        d2 += (rl[r].point_mm[a] - rl[r].point_fixed_mm[a]) *
+              (rl[r].point_mm[a] - rl[r].point_fixed_mm[a]);
+      assert_true(fabs(sqrt(d2) - fabs(g)) < 1e-9);
+      touching += g <= 0;
+      near += g > 0 && g < 0.5;
+    }
+  }
+  print_message("%d touching, %d near region minima\n", touching, near);
+  /* the motion touches and separates */
+  assert_true(touching > 0 && near > 0);
+  jaw_query_destroy(full);
+  jaw_query_destroy(lean);
+  jaw_query_destroy(coh);
+}
+
 static void test_query_errors(void **state) {
   (void)state;
   jaw_error err;
@@ -271,6 +357,7 @@ int main(void) {
       cmocka_unit_test(test_query_matches_simulation),
       cmocka_unit_test(test_query_gaps_match_fcl),
       cmocka_unit_test(test_query_regions_band_coherent),
+      cmocka_unit_test(test_query_without_points),
       cmocka_unit_test(test_query_errors),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

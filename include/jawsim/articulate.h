@@ -231,9 +231,13 @@ typedef struct jaw_articulate_def {
    * 0 (default): the pose query's sampled gaps (the distance grids' values at the patches'
    * samples), +INFINITY beyond its reach */
   int exact_regions;
+  /* 1: the pose query's contact points below the band are kept at each pose
+   * (jaw_articulate_get_points); 0 (default): none, only each region's and pair's minimum,
+   * which is faster */
+  int points;
 } jaw_articulate_def;
 
-/* contact 0.1 mm, band 0.2 mm, no exact regions. */
+/* contact 0.1 mm, band 0.2 mm, no exact regions, no contact points. */
 jaw_articulate_def jaw_articulate_def_default(void);
 
 typedef struct jaw_articulate jaw_articulate;
@@ -310,7 +314,8 @@ void jaw_articulate_finish(jaw_articulate *a);
 /* The pose query of the articulation (its pairs, regions and points at the last pose). */
 const jaw_query *jaw_articulate_get_query(const jaw_articulate *a);
 /* The pose query's contact points at the last pose (within the band; *count gets their
- * number, at most 16384 are kept); valid until the next pose. */
+ * number, at most 16384 are kept; none unless jaw_articulate_def.points); valid until the next
+ * pose. */
 const jaw_query_point *jaw_articulate_get_points(const jaw_articulate *a, int *count);
 /* Copy up to cap regions at the last pose; returns how many there are. */
 int jaw_articulate_get_regions(const jaw_articulate *a, jaw_artic_region *out, int cap);

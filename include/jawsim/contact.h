@@ -35,9 +35,13 @@ typedef struct jaw_query_def {
   /* 1 (default): each pair's minimum gap is refined to the exact distance between the
    * meshes' triangles; 0: the sampled value of the distance grid */
   int exact_gap;
+  /* 1 (default): the contact points below the band are reported; 0: none (the band is not
+   * searched, jaw_query_get_points returns 0), only the pairs' and regions' minima and where
+   * they are: faster, for callers that need no more */
+  int points;
 } jaw_query_def;
 
-/* band_mm 0.1, not coherent, exact gaps. */
+/* band_mm 0.1, not coherent, exact gaps, contact points. */
 jaw_query_def jaw_query_def_default(void);
 
 /* A query on `model`'s contact pairs (triangle indexes of its meshes are built here; the
@@ -87,6 +91,10 @@ typedef struct jaw_query_region {
   double min_gap_mm;         /* smallest sampled gap, mm (+INFINITY beyond reach) */
   double max_penetration_mm; /* deepest sample penetration, mm (>= 0) */
   int num_points;            /* contact points of the region (within the band) */
+  /* where min_gap_mm is: the sample point on the mandible and its projection on the fixed
+   * mesh along the grid's gradient, world, mm (NAN beyond reach) */
+  double point_mm[3];
+  double point_fixed_mm[3];
 } jaw_query_region;
 
 /* One contact point: the deepest sample point of a patch of the moving mesh. */

@@ -70,9 +70,12 @@ typedef struct pnode {
 /* A node of at most this many samples has its patches taken one by one (each ruled out by
  * its own centre's bound, or evaluated): bounding the subtrees below costs more than it saves. */
 #define QUERY_DIRECT_SAMPLES 128
-/* Coherent: how far inside the band a node's last bound must be, and how little it may have
- * moved since, to be opened without a new bound, mm. */
-#define QUERY_OPEN_MARGIN_MM 0.05
+/* Coherent: the travel after which an inner node's own bound is taken again (until then its
+ * key, from its children's, decides), mm. */
+#define QUERY_REBOUND_MM 0.2
+/* Coherent: most active patches of a region, and how far above its minimum they may be, mm. */
+#define QUERY_ACTIVE 8
+#define QUERY_ACTIVE_MM 0.05
 
 /* Over blocks of 2^l x 2^l x 2^l cells (level l = 1 .. levels): the minimum of the nodes of
  * their cells, which bounds every trilinear value in them, and the range of each partial
@@ -100,9 +103,17 @@ typedef struct query_pair {
   /* coherent culling */
   double ref_c[3], ref_r; /* sphere (model frame at rest) holding the samples and triangles, mm */
   double travel;          /* displacement bound of those points summed over the calls, mm */
-  double *key;            /* per node: bound + QUERY_LIP travel when last computed (-INF: never) */
-  double *last;           /* per node: that bound, mm (+INF: never) */
-  int last_best[JAW_MAX_REGIONS + 1]; /* per root: leaf of its best patch at the last call, or -1 */
+  /* the same per region tree, over a sphere holding its samples (keys of its nodes), mm */
+  double rref_c[JAW_MAX_REGIONS + 1][3], rref_r[JAW_MAX_REGIONS + 1];
+  double rtravel[JAW_MAX_REGIONS + 1];
+  double *key; /* per node: lower bound on its patches' values + QUERY_LIP travel then */
+  /* per inner node: the travel when its own bound was last taken (-INF: never); per leaf: the
+   * travel when its patch was last evaluated, -INF when its key is a centre bound */
+  double *bound_at;
+  /* per root: its active leaves (coherent_region) and a key of all its other patches */
+  int active_leaf[JAW_MAX_REGIONS + 1][QUERY_ACTIVE];
+  int num_active[JAW_MAX_REGIONS + 1];
+  double rest_key[JAW_MAX_REGIONS + 1];
   /* exact gaps */
   double eps; /* grid interpolation error sqrt(3) cell, mm */
   jaw_tri_bvh mbvh, fbvh;
@@ -116,6 +127,7 @@ struct jaw_query {
   const jaw_model *model;
   jaw_query_def def;
   double reach;
+  double band; /* contact points below this gap, mm (-INFINITY without points) */
   int num_pairs;
   query_pair pairs[JAW_MAX_CONTACTS];
   int patch_base[JAW_MAX_CONTACTS + 1]; /* first patch of each pair in the per-patch arrays */
@@ -129,6 +141,8 @@ struct jaw_query {
   jaw_contact *gather; /* scratch: one pair's contacts in patch order */
   jaw_contact *spec;   /* pose_moving: the speculative contacts */
   int num_spec, use_spec;
+  int *evald; /* coherent: leaves evaluated by the current region's search */
+  int num_evald;
   int *stack; /* patch-tree search: nodes, with their bounds */
   double *stack_lb;
   int stack_cap;
@@ -143,6 +157,7 @@ jaw_query_def jaw_query_def_default(void) {
   memset(&d, 0, sizeof(d));
   d.band_mm = 0.1;
   d.exact_gap = 1;
+  d.points = 1;
   return d;
 }
 
@@ -161,7 +176,7 @@ void jaw_query_destroy(jaw_query *q) {
     free(qp->nodes);
     free(qp->leaf);
     free(qp->key);
-    free(qp->last);
+    free(qp->bound_at);
     pyramid_free(&qp->pyr);
     jaw_tri_bvh_work_free(&qp->work);
     jaw_tri_bvh_front_free(&qp->front);
@@ -171,6 +186,7 @@ void jaw_query_destroy(jaw_query *q) {
   free(q->patch_stamp);
   free(q->patch_min);
   free(q->patch_contact);
+  free(q->evald);
   free(q->contact);
   free(q->spec);
   free(q->gather);
@@ -442,9 +458,9 @@ static jaw_status pair_trees(const jaw_contact_pair_data *pd, query_pair *qp) {
   qp->nodes = malloc(sizeof(pnode) * (size_t)(2 * np));
   qp->leaf = malloc(sizeof(int) * (size_t)np);
   qp->key = malloc(sizeof(double) * (size_t)(2 * np));
-  qp->last = malloc(sizeof(double) * (size_t)(2 * np));
+  qp->bound_at = malloc(sizeof(double) * (size_t)(2 * np));
   tree_item *it = malloc(sizeof(tree_item) * (size_t)np);
-  if (!qp->nodes || !qp->leaf || !qp->key || !qp->last || !it) {
+  if (!qp->nodes || !qp->leaf || !qp->key || !qp->bound_at || !it) {
     free(it);
     return JAW_STATUS_ERR_NOMEM;
   }
@@ -467,10 +483,8 @@ static jaw_status pair_trees(const jaw_contact_pair_data *pd, query_pair *qp) {
   free(it);
   for (int n = 0; n < qp->num_nodes; ++n) {
     qp->key[n] = -INFINITY;
-    qp->last[n] = INFINITY;
+    qp->bound_at[n] = -INFINITY;
   }
-  for (int r = 0; r < qp->num_roots; ++r)
-    qp->last_best[r] = -1;
   return JAW_STATUS_OK;
 }
 
@@ -516,6 +530,33 @@ static void pair_reference(const jaw_contact_pair_data *pd, query_pair *qp) {
     else
       qp->ref_r = sqrt(r2) * (1 + 1e-9) + 1e-9;
   }
+  /* each region tree's samples: the leaves below its root */
+  for (int r = 0; r < qp->num_roots; ++r) {
+    double rl[3] = {INFINITY, INFINITY, INFINITY}, rh[3] = {-INFINITY, -INFINITY, -INFINITY};
+    int root = qp->root[r], end = qp->nodes[root].end;
+    for (int pass = 0; pass < 2; ++pass) {
+      double r2 = 0;
+      for (int n = root; n < end; ++n) {
+        if (qp->nodes[n].right >= 0) continue;
+        int b = qp->nodes[n].patch;
+        for (int i = pd->patch_start[b]; i < pd->patch_start[b + 1]; ++i) {
+          const double *x = &pd->points_mm[3 * i];
+          double d2 = 0;
+          for (int a = 0; a < 3; ++a) {
+            rl[a] = fmin(rl[a], x[a]);
+            rh[a] = fmax(rh[a], x[a]);
+            d2 += (x[a] - qp->rref_c[r][a]) * (x[a] - qp->rref_c[r][a]);
+          }
+          r2 = fmax(r2, d2);
+        }
+      }
+      if (pass == 0)
+        for (int a = 0; a < 3; ++a)
+          qp->rref_c[r][a] = 0.5 * (rl[a] + rh[a]);
+      else
+        qp->rref_r[r] = sqrt(r2) * (1 + 1e-9) + 1e-9;
+    }
+  }
 }
 
 static jaw_status nomem(jaw_query *q, jaw_error *err) {
@@ -541,6 +582,7 @@ jaw_status jaw_query_create(const jaw_model *model, const jaw_query_def *def, ja
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "query: out of memory");
   q->model = model;
   q->def = d;
+  q->band = d.points ? d.band_mm : -INFINITY;
   const jaw_contact_data *cd = model->contact_data;
   q->num_pairs = cd->num_pairs;
   q->reach = INFINITY;
@@ -583,11 +625,12 @@ jaw_status jaw_query_create(const jaw_model *model, const jaw_query_def *def, ja
   q->patch_stamp = calloc((size_t)np, sizeof(int));
   q->patch_min = malloc(sizeof(double) * (size_t)np);
   q->patch_contact = malloc(sizeof(int) * (size_t)np);
+  q->evald = malloc(sizeof(int) * (size_t)np);
   q->stack_cap = max_nodes + 8;
   q->stack = malloc(sizeof(int) * (size_t)q->stack_cap);
   q->stack_lb = malloc(sizeof(double) * (size_t)q->stack_cap);
   if (!q->contact || !q->spec || !q->gather || !q->patch_stamp || !q->patch_min ||
-      !q->patch_contact || !q->stack || !q->stack_lb)
+      !q->patch_contact || !q->evald || !q->stack || !q->stack_lb)
     return nomem(q, err);
   *out = q;
   return JAW_STATUS_OK;
@@ -703,35 +746,34 @@ static inline double cut(double reach, double best, double band) {
   return c < reach ? c : reach;
 }
 
-/* Region tree ri of pair pi: its smallest sampled value below the reach (*best = reach when
- * none) and the lowest patch holding it; every patch below the band is evaluated. */
+/* Take patch b's value v into the region's minimum (the lowest patch on ties). */
+static inline void take_min(double v, int b, double *best, int *best_patch) {
+  if (v < *best || (v == *best && *best_patch >= 0 && b < *best_patch)) {
+    *best = v;
+    *best_patch = b;
+  }
+}
+
+/* The sampled value at node l's centre less sqrt(3) times its radius: a bound on its
+ * samples from one sample (node_bound's first). */
+static double centre_bound(const query_pair *qp, const jaw_sdf *s, const jaw_body_pose *bp, int l) {
+  double c[3], v;
+  jaw_v3_store(to_world(bp, qp->nodes[l].c), c);
+  if (!jaw_sdf_sample(s, c, &v, NULL)) v = jaw_contact_outside_value(s, c);
+  return v - QUERY_LIP * qp->nodes[l].r - QUERY_SLACK_MM;
+}
+
+/* Region tree ri of pair pi, stateless: its smallest sampled value below the reach (*best =
+ * reach when none) and the lowest patch holding it; every patch below the band is evaluated. */
 static void search_region(jaw_query *q, int pi, int ri, const jaw_body_pose *bp, double *best,
                           int *best_patch) {
   query_pair *qp = &q->pairs[pi];
   const jaw_sdf *s = q->model->contact_data->pairs[pi].sdf;
-  const double reach = q->reach, band = q->def.band_mm;
-  const int coherent = q->def.coherent;
-  const double decay = QUERY_LIP * qp->travel + 1e-9 * (1 + qp->travel);
+  const double reach = q->reach, band = q->band;
   *best = reach;
   *best_patch = -1;
-  /* coherent: the previous best patch first, for a tight best early */
-  if (coherent && qp->last_best[ri] >= 0) {
-    int n = qp->last_best[ri], b = qp->nodes[n].patch;
-    double v = eval_patch(q, pi, b, bp);
-    qp->key[n] = v + QUERY_LIP * qp->travel;
-    if (v < *best) {
-      *best = v;
-      *best_patch = b;
-    }
-  }
   int root = qp->root[ri];
-  double lr = coherent ? qp->key[root] - decay : -INFINITY;
-  if (!can_matter(lr, reach, *best, band)) goto done;
-  lr = node_bound(qp, s, bp, root, cut(reach, *best, band));
-  if (coherent) {
-    qp->key[root] = lr + QUERY_LIP * qp->travel;
-    qp->last[root] = lr;
-  }
+  double lr = node_bound(qp, s, bp, root, cut(reach, *best, band));
   int top = 0;
   q->stack[top] = root;
   q->stack_lb[top++] = lr;
@@ -744,52 +786,15 @@ static void search_region(jaw_query *q, int pi, int ri, const jaw_body_pose *bp,
       for (int l = n; l < nd->end; ++l) {
         const pnode *lf = &qp->nodes[l];
         if (lf->right >= 0) continue;
-        if (coherent && !can_matter(qp->key[l] - decay, reach, *best, band)) continue;
-        if (l != n) { /* the patch's own centre bound first: one sample instead of all */
-          double c[3], vc;
-          jaw_v3_store(to_world(bp, lf->c), c);
-          if (!jaw_sdf_sample(s, c, &vc, NULL)) vc = jaw_contact_outside_value(s, c);
-          double lc = vc - QUERY_LIP * lf->r - QUERY_SLACK_MM;
-          if (!can_matter(lc, reach, *best, band)) {
-            if (coherent) {
-              qp->key[l] = lc + QUERY_LIP * qp->travel;
-              qp->last[l] = lc;
-            }
-            continue;
-          }
-        }
-        double v = eval_patch(q, pi, lf->patch, bp);
-        if (coherent) qp->key[l] = v + QUERY_LIP * qp->travel;
-        if (v < *best || (v == *best && *best_patch >= 0 && lf->patch < *best_patch)) {
-          *best = v;
-          *best_patch = lf->patch;
-        }
+        if (l != n && !can_matter(centre_bound(qp, s, bp, l), reach, *best, band)) continue;
+        take_min(eval_patch(q, pi, lf->patch, bp), lf->patch, best, best_patch);
       }
       continue;
     }
     int ch[2] = {n + 1, nd->right};
     double lb[2];
-    for (int k = 0; k < 2; ++k) {
-      double kd = coherent ? qp->key[ch[k]] - decay : -INFINITY;
-      if (!can_matter(kd, reach, *best, band)) {
-        lb[k] = INFINITY;
-        continue;
-      }
-      /* coherent: a node that was well inside the band at its last bound, and has barely
-       * moved since, is opened without a new bound (it would be opened anyway) */
-      double moved = coherent ? qp->travel - (qp->key[ch[k]] - qp->last[ch[k]]) / QUERY_LIP : 0;
-      if (coherent && qp->last[ch[k]] < band - QUERY_OPEN_MARGIN_MM &&
-          QUERY_LIP * moved < QUERY_OPEN_MARGIN_MM) {
-        lb[k] = kd;
-        continue;
-      }
+    for (int k = 0; k < 2; ++k)
       lb[k] = node_bound(qp, s, bp, ch[k], cut(reach, *best, band));
-      if (coherent) {
-        qp->key[ch[k]] = lb[k] + QUERY_LIP * qp->travel;
-        qp->last[ch[k]] = lb[k];
-      }
-      if (kd > lb[k]) lb[k] = kd;
-    }
     /* the nearer child is pushed last (searched first) */
     int first = lb[0] <= lb[1] ? 0 : 1;
     for (int k = 0; k < 2; ++k) {
@@ -800,8 +805,131 @@ static void search_region(jaw_query *q, int pi, int ri, const jaw_body_pose *bp,
       }
     }
   }
-done:
-  if (coherent) qp->last_best[ri] = *best_patch >= 0 ? qp->leaf[*best_patch] : -1;
+}
+
+/* Coherent search of node n of pair pi, whose key does not rule it out: every patch below it
+ * that can matter is evaluated. Returns the node's new key. A node's key less QUERY_LIP times
+ * the pair's travel now bounds its patches' values from below: a leaf's is its patch's value
+ * (or its centre bound) plus QUERY_LIP times the travel when it was taken; an inner node's the
+ * largest of its last key, its own bound (node_bound, taken again after QUERY_REBOUND_MM of
+ * travel) and the smaller of its children's keys. So a pose opens the tree only along the
+ * paths to patches that may matter, and a node over patches that have not come nearer is
+ * passed over on its key alone. */
+static double coherent_visit(jaw_query *q, int pi, int ri, int n, const jaw_body_pose *bp,
+                             double *best, int *best_patch) {
+  query_pair *qp = &q->pairs[pi];
+  const jaw_sdf *s = q->model->contact_data->pairs[pi].sdf;
+  const double travel = qp->rtravel[ri];
+  const double reach = q->reach, band = q->band, lt = QUERY_LIP * travel;
+  const double decay = lt + 1e-9 * (1 + travel);
+  const pnode *nd = &qp->nodes[n];
+  if (nd->right < 0) {
+    /* a patch whose key is its value (it was evaluated when last looked at) is near enough to
+     * be evaluated again at once; the others have their centre bound first */
+    int g = q->patch_base[pi] + nd->patch;
+    if (q->patch_stamp[g] != q->stamp && qp->bound_at[n] == -INFINITY) {
+      double lc = centre_bound(qp, s, bp, n);
+      if (!can_matter(lc, reach, *best, band)) {
+        qp->bound_at[n] = -INFINITY;
+        return qp->key[n] = lc + lt;
+      }
+    }
+    double v = eval_patch(q, pi, nd->patch, bp);
+    take_min(v, nd->patch, best, best_patch);
+    if (q->num_evald < q->cap) q->evald[q->num_evald++] = n;
+    qp->bound_at[n] = travel;
+    return qp->key[n] = v + lt;
+  }
+  double key = qp->key[n];
+  /* the node holding the best patch so far is opened whatever its bound */
+  int holds_best =
+      *best_patch >= 0 && qp->leaf[*best_patch] >= n && qp->leaf[*best_patch] < nd->end;
+  if (!holds_best && !(travel - qp->bound_at[n] <= QUERY_REBOUND_MM)) {
+    /* the full bound the first time (its pyramid rules out far parts at once), then the
+     * centre's alone: the key keeps what the full one gave, and it costs one sample */
+    double lb = qp->bound_at[n] == -INFINITY ? node_bound(qp, s, bp, n, cut(reach, *best, band))
+                                             : centre_bound(qp, s, bp, n);
+    qp->bound_at[n] = travel;
+    if (lb + lt > key) key = lb + lt;
+    if (!can_matter(lb, reach, *best, band)) return qp->key[n] = key;
+  }
+  int ch[2] = {n + 1, nd->right};
+  int first = qp->key[ch[0]] <= qp->key[ch[1]] ? 0 : 1;
+  for (int k = 0; k < 2; ++k) {
+    int c = ch[k == 0 ? first : 1 - first];
+    if (can_matter(qp->key[c] - decay, reach, *best, band))
+      coherent_visit(q, pi, ri, c, bp, best, best_patch);
+  }
+  double kc = fmin(qp->key[ch[0]], qp->key[ch[1]]);
+  return qp->key[n] = kc > key ? kc : key;
+}
+
+/* The smallest key over region tree node n's patches outside the leaves s[0 .. ns). */
+static double rest_key_of(const query_pair *qp, int n, const int *s, int ns) {
+  const pnode *nd = &qp->nodes[n];
+  int holds = 0;
+  for (int k = 0; k < ns && !holds; ++k)
+    holds = s[k] >= n && s[k] < nd->end;
+  if (!holds) return qp->key[n];
+  if (nd->right < 0) return INFINITY;
+  double a = rest_key_of(qp, n + 1, s, ns), b = rest_key_of(qp, nd->right, s, ns);
+  return a < b ? a : b;
+}
+
+/* Region tree ri of pair pi, coherent: the same answers as search_region, from the keys of the
+ * last calls. The region's active patches (the few nearest at the last search) are evaluated
+ * first; when the key of all its other patches still rules them out, they are the answer, else
+ * the tree is searched and the active patches chosen again. */
+static void coherent_region(jaw_query *q, int pi, int ri, const jaw_body_pose *bp, double *best,
+                            int *best_patch) {
+  query_pair *qp = &q->pairs[pi];
+  const double travel = qp->rtravel[ri], decay = QUERY_LIP * travel + 1e-9 * (1 + travel);
+  *best = q->reach;
+  *best_patch = -1;
+  int root = qp->root[ri], *act = qp->active_leaf[ri];
+  if (qp->num_active[ri] > 0) {
+    for (int k = 0; k < qp->num_active[ri]; ++k) {
+      int n = act[k], b = qp->nodes[n].patch;
+      double v = eval_patch(q, pi, b, bp);
+      qp->key[n] = v + QUERY_LIP * travel;
+      qp->bound_at[n] = travel;
+      take_min(v, b, best, best_patch);
+    }
+    if (!can_matter(qp->rest_key[ri] - decay, q->reach, *best, q->band)) return;
+  }
+  q->num_evald = 0;
+  if (can_matter(qp->key[root] - decay, q->reach, *best, q->band))
+    coherent_visit(q, pi, ri, root, bp, best, best_patch);
+  /* the active patches: the nearest evaluated now, within QUERY_ACTIVE_MM of the best */
+  int na = 0;
+  double av[QUERY_ACTIVE];
+  for (int k = 0; k < qp->num_active[ri]; ++k) /* evaluated before the search */
+    if (q->num_evald < q->cap) q->evald[q->num_evald++] = act[k];
+  for (int e = 0; e < q->num_evald; ++e) {
+    int n = q->evald[e];
+    double v = q->patch_min[q->patch_base[pi] + qp->nodes[n].patch];
+    if (!(v <= *best + QUERY_ACTIVE_MM)) continue;
+    int dup = 0;
+    for (int k = 0; k < na && !dup; ++k)
+      dup = act[k] == n;
+    if (dup) continue;
+    /* kept sorted by value (then leaf), the largest dropped when full */
+    int at;
+    if (na < QUERY_ACTIVE)
+      at = na++;
+    else if (v < av[na - 1] || (v == av[na - 1] && n < act[na - 1]))
+      at = na - 1;
+    else
+      continue;
+    for (; at > 0 && (v < av[at - 1] || (v == av[at - 1] && n < act[at - 1])); --at) {
+      av[at] = av[at - 1];
+      act[at] = act[at - 1];
+    }
+    av[at] = v;
+    act[at] = n;
+  }
+  qp->num_active[ri] = na;
+  qp->rest_key[ri] = rest_key_of(qp, root, act, na);
 }
 
 /* ---- exact gaps ---- */
@@ -880,6 +1008,11 @@ static void advance_travel(jaw_query *q, const jaw_pose *pose) {
                            jaw_v3_sub(jaw_v3_load(pose->t_mm), jaw_v3_load(q->prev.t_mm)));
     double step = jaw_v3_norm(dc) + sigma * qp->ref_r;
     qp->travel += step * (1 + 1e-9) + 1e-12;
+    for (int r = 0; r < qp->num_roots; ++r) {
+      jaw_v3 dr = jaw_v3_add(jaw_mat3_apply(M, jaw_v3_load(qp->rref_c[r])),
+                             jaw_v3_sub(jaw_v3_load(pose->t_mm), jaw_v3_load(q->prev.t_mm)));
+      qp->rtravel[r] += (jaw_v3_norm(dr) + sigma * qp->rref_r[r]) * (1 + 1e-9) + 1e-12;
+    }
   }
   q->prev = *pose;
 }
@@ -907,13 +1040,13 @@ static jaw_status run(jaw_query *q, const jaw_pose *pose, const double *v, const
   }
   if (q->def.coherent) advance_travel(q, pose);
   q->use_spec = v != NULL;
-  if (q->use_spec) { /* the simulation's speculative margins, stateless */
+  q->num_spec = 0;
+  if (q->use_spec && q->def.points) { /* the simulation's speculative margins, stateless */
     jaw_contact_band sb = {-1.0, dt};
-    q->num_spec = 0;
     jaw_contact_detect(cd, &bp, &sb, NULL, q->spec, &q->num_spec, q->cap, NULL, NULL);
   }
   for (int k = 0; k < cd->num_regions; ++k)
-    q->res_region[k] = (jaw_query_region){INFINITY, 0, 0};
+    q->res_region[k] = (jaw_query_region){INFINITY, 0, 0, {NAN, NAN, NAN}, {NAN, NAN, NAN}};
   q->num_contacts = 0;
   for (int i = 0; i < q->num_pairs; ++i) {
     jaw_query_pair *r = &q->res_pair[i];
@@ -927,7 +1060,10 @@ static jaw_status run(jaw_query *q, const jaw_pose *pose, const double *v, const
     for (int ri = 0; ri < qp->num_roots; ++ri) {
       double g;
       int b;
-      search_region(q, i, ri, &bp, &g, &b);
+      if (q->def.coherent)
+        coherent_region(q, i, ri, &bp, &g, &b);
+      else
+        search_region(q, i, ri, &bp, &g, &b);
       if (b < 0) continue;
       if (g < pmin || (g == pmin && b < pbest)) {
         pmin = g;
@@ -935,8 +1071,14 @@ static jaw_status run(jaw_query *q, const jaw_pose *pose, const double *v, const
       }
       int k = qp->region[ri];
       if (k >= 0) {
-        q->res_region[k].min_gap_mm = g;
-        q->res_region[k].max_penetration_mm = g < 0 ? -g : 0;
+        jaw_query_region *rr = &q->res_region[k];
+        rr->min_gap_mm = g;
+        rr->max_penetration_mm = g < 0 ? -g : 0;
+        int c = q->patch_contact[q->patch_base[i] + b];
+        if (c >= 0) {
+          memcpy(rr->point_mm, q->contact[c].point, sizeof(rr->point_mm));
+          memcpy(rr->point_fixed_mm, q->contact[c].fixed, sizeof(rr->point_fixed_mm));
+        }
       }
     }
     if (pbest >= 0) { /* the sample and its projection */
@@ -982,7 +1124,7 @@ static jaw_status run(jaw_query *q, const jaw_pose *pose, const double *v, const
   int npts = q->use_spec ? q->num_spec : q->num_contacts;
   for (int c = 0; c < npts; ++c) {
     const jaw_contact *k = &pts[c];
-    if (!q->use_spec && !(-k->depth < q->def.band_mm)) continue;
+    if (!q->use_spec && !(-k->depth < q->band)) continue;
     q->res_pair[k->pair].num_points++;
     int region = cd->pairs[k->pair].patch_region ? cd->pairs[k->pair].patch_region[k->patch] : -1;
     if (region >= 0) q->res_region[region].num_points++;
@@ -1023,7 +1165,7 @@ int jaw_query_get_points(const jaw_query *q, jaw_query_point *out, int cap) {
   int npts = q->use_spec ? q->num_spec : q->num_contacts, n = 0;
   for (int c = 0; c < npts; ++c) {
     const jaw_contact *k = &pts[c];
-    if (!q->use_spec && !(-k->depth < q->def.band_mm)) continue;
+    if (!q->use_spec && !(-k->depth < q->band)) continue;
     if (out && n < cap) {
       jaw_query_point *p = &out[n];
       p->pair = k->pair;

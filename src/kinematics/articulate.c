@@ -48,6 +48,7 @@ jaw_articulate_def jaw_articulate_def_default(void) {
   d.contact_mm = 0.1;
   d.band_mm = 0.2;
   d.exact_regions = 0;
+  d.points = 0;
   return d;
 }
 
@@ -151,6 +152,7 @@ jaw_status jaw_articulate_create(const jaw_model *m, const jaw_articulate_def *d
   qd.band_mm = d.band_mm;
   qd.coherent = 1;
   qd.exact_gap = d.exact_regions;
+  qd.points = d.points != 0;
   if (st == JAW_STATUS_OK) st = jaw_query_create(m, &qd, &a->query, err);
   if (st == JAW_STATUS_OK) {
     a->points = malloc(sizeof(jaw_query_point) * MAX_POINTS);
@@ -279,7 +281,7 @@ jaw_status jaw_articulate_pose(jaw_articulate *a, double t_s, const jaw_pose *po
   a->phase = phase_of(a, pose);
   jaw_query_region qr[JAW_MAX_REGIONS];
   jaw_query_get_regions(a->query, qr, JAW_MAX_REGIONS);
-  int np = jaw_query_get_points(a->query, a->points, MAX_POINTS);
+  int np = a->def.points ? jaw_query_get_points(a->query, a->points, MAX_POINTS) : 0;
   if (np > MAX_POINTS) np = MAX_POINTS;
   a->num_points = np;
   int any = 0, deepest = -1;
@@ -300,18 +302,10 @@ jaw_status jaw_articulate_pose(jaw_articulate *a, double t_s, const jaw_pose *po
     g->in_contact = g->gap_mm <= a->def.contact_mm;
     g->antagonist[0] = 0;
     if (g->in_contact) {
-      int best = -1;
-      for (int i = 0; i < np; ++i)
-        if (a->points[i].region == r && (best < 0 || a->points[i].gap_mm < a->points[best].gap_mm))
-          best = i;
-      if (best >= 0) {
-        const jaw_query_point *qp = &a->points[best];
-        double fixed[3];
-        for (int i = 0; i < 3; ++i) {
-          g->point_mm[i] = qp->point_mm[i];
-          fixed[i] = qp->point_mm[i] - qp->gap_mm * qp->normal[i];
-        }
-        antagonist(a, a->info[r].pair, fixed, g->antagonist);
+      /* the region's deepest sample and its projection on the antagonist */
+      if (!isnan(qr[r].point_mm[0])) {
+        memcpy(g->point_mm, qr[r].point_mm, sizeof(g->point_mm));
+        antagonist(a, a->info[r].pair, qr[r].point_fixed_mm, g->antagonist);
       }
       any = 1;
       if (deepest < 0 || g->gap_mm < a->region[deepest].gap_mm) deepest = r;

@@ -7,6 +7,7 @@
 
 #include "collide/pose.h"
 #include "core/clock.h"
+#include "core/fmt.h"
 #include "core/mat3.h"
 #include "jawsim/output.h"
 #include "output/json.h"
@@ -35,23 +36,89 @@ static FILE *open_in(const char *dir, const char *name, jaw_status *st, jaw_erro
   return f;
 }
 
-static void put_gap(FILE *f, double g) {
+/* Rows of the per-pose CSV files, put together in memory and written with one fwrite: the
+ * numbers come from core/fmt.h, the bytes fprintf's "%.*f" and "%.17g" wrote, several times
+ * faster (printf was most of a row's cost). A longer text goes out in pieces. */
+typedef struct csv_row {
+  FILE *f;
+  size_t n; /* bytes in b */
+  char b[2048];
+} csv_row;
+
+static void row_begin(csv_row *r, FILE *f) {
+  r->f = f;
+  r->n = 0;
+}
+
+static void row_flush(csv_row *r) {
+  if (r->n) fwrite(r->b, 1, r->n, r->f);
+  r->n = 0;
+}
+
+/* Where `need` more bytes fit. */
+static char *row_room(csv_row *r, size_t need) {
+  if (r->n + need > sizeof(r->b)) row_flush(r);
+  return r->b + r->n;
+}
+
+static void row_char(csv_row *r, char c) {
+  *row_room(r, 1) = c;
+  r->n++;
+}
+
+static void row_str(csv_row *r, const char *s) {
+  size_t len = strlen(s);
+  if (len > sizeof(r->b)) {
+    row_flush(r);
+    fputs(s, r->f);
+    return;
+  }
+  memcpy(row_room(r, len), s, len);
+  r->n += len;
+}
+
+/* "%.*f" of x (decimals 0..9). */
+static void row_fixed(csv_row *r, double x, int decimals) {
+  r->n += (size_t)jaw_fmt_fixed(row_room(r, JAW_FMT_MAX), x, decimals);
+}
+
+/* ",%.*f" of x. */
+static void row_comma_fixed(csv_row *r, double x, int decimals) {
+  row_char(r, ',');
+  row_fixed(r, x, decimals);
+}
+
+/* ",%.17g" of x. */
+static void row_comma_g17(csv_row *r, double x) {
+  row_char(r, ',');
+  r->n += (size_t)jaw_fmt_g17(row_room(r, JAW_FMT_MAX), x);
+}
+
+/* ",%.6f" of a gap, mm; ",inf" for one beyond reach. */
+static void put_gap(csv_row *r, double g) {
   if (isinf(g))
-    fputs(",inf", f);
+    row_str(r, ",inf");
   else
-    fprintf(f, ",%.6f", g);
+    row_comma_fixed(r, g, 6);
 }
 
 static void write_pose_row(FILE *f, const jaw_kin_def *k, double t, const jaw_pose *p) {
   const double *pts[3] = {k->incisal_mm, k->condyle_left_mm, k->condyle_right_mm};
-  fprintf(f, "%.6f", t);
+  csv_row r;
+  row_begin(&r, f);
+  row_fixed(&r, t, 6);
   for (int i = 0; i < 3; ++i) {
     jaw_v3 x = jaw_pose_apply(p, pts[i]);
-    fprintf(f, ",%.17g,%.17g,%.17g", x.x, x.y, x.z);
+    row_comma_g17(&r, x.x);
+    row_comma_g17(&r, x.y);
+    row_comma_g17(&r, x.z);
   }
   jaw_quat q = jaw_mat3_to_quat(p->R);
-  fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p->t_mm[0], p->t_mm[1], p->t_mm[2],
-          q.w, q.x, q.y, q.z);
+  const double v[7] = {p->t_mm[0], p->t_mm[1], p->t_mm[2], q.w, q.x, q.y, q.z};
+  for (int i = 0; i < 7; ++i)
+    row_comma_g17(&r, v[i]);
+  row_char(&r, '\n');
+  row_flush(&r);
 }
 
 static void write_values(jaw_json *j, const jaw_articulator_values *v) {
@@ -109,7 +176,9 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
   jaw_articulate_summary sum;
   memset(&sum, 0, sizeof(sum));
   jaw_articulate *a = NULL;
-  jaw_status st = jaw_articulate_create(model, &def->articulate, &a, err);
+  jaw_articulate_def ad = def->articulate;
+  if (def->points) ad.points = 1; /* contact_points.csv needs them */
+  jaw_status st = jaw_articulate_create(model, &ad, &a, err);
   if (st != JAW_STATUS_OK) return st;
   const jaw_kin_def *k = jaw_articulate_get_kin(a);
   jaw_result_dir rd;
@@ -207,31 +276,48 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
     sum.poses_checked++;
     jaw_query_get_pairs(jaw_articulate_get_query(a), pairs, JAW_MAX_CONTACTS);
     int nr = jaw_articulate_get_regions(a, regs, JAW_MAX_REGIONS);
-    fprintf(fs.gaps, "%.6f,%s", motion->time_s[i],
-            jaw_artic_phase_name(jaw_articulate_get_phase(a)));
+    csv_row row;
+    row_begin(&row, fs.gaps);
+    row_fixed(&row, motion->time_s[i], 6);
+    row_char(&row, ',');
+    row_str(&row, jaw_artic_phase_name(jaw_articulate_get_phase(a)));
     for (int p = 0; p < npairs; ++p) {
-      put_gap(fs.gaps, pairs[p].min_gap_mm);
-      fprintf(fs.gaps, ",%.6f", pairs[p].max_penetration_mm);
+      put_gap(&row, pairs[p].min_gap_mm);
+      row_comma_fixed(&row, pairs[p].max_penetration_mm, 6);
       if (pairs[p].min_gap_mm < sum.min_gap_mm[p]) {
         sum.min_gap_mm[p] = pairs[p].min_gap_mm;
         sum.min_gap_time_s[p] = motion->time_s[i];
       }
     }
     for (int r = 0; r < nr && r < JAW_MAX_REGIONS; ++r) {
-      put_gap(fs.gaps, regs[r].gap_mm);
+      put_gap(&row, regs[r].gap_mm);
       if (regs[r].gap_mm < tooth_min[r])
         tooth_min[r] = regs[r].gap_mm, tooth_at[r] = motion->time_s[i];
     }
-    fputc('\n', fs.gaps);
+    row_char(&row, '\n');
+    row_flush(&row);
     if (fs.points) {
+      /* "%.6f,%s,%s,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.6f" a point */
       int np = 0;
       const jaw_query_point *pt = jaw_articulate_get_points(a, &np);
-      for (int q = 0; q < np; ++q)
-        fprintf(fs.points, "%.6f,%s,%s,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
-                motion->time_s[i], md->contacts[pt[q].pair].name,
-                pt[q].region >= 0 ? md->regions[pt[q].region].name : "", pt[q].point_mm[0],
-                pt[q].point_mm[1], pt[q].point_mm[2], pt[q].normal[0], pt[q].normal[1],
-                pt[q].normal[2], pt[q].gap_mm, pt[q].area_mm2);
+      char time_text[JAW_FMT_MAX];
+      jaw_fmt_fixed(time_text, motion->time_s[i], 6);
+      row_begin(&row, fs.points);
+      for (int q = 0; q < np; ++q) {
+        row_str(&row, time_text);
+        row_char(&row, ',');
+        row_str(&row, md->contacts[pt[q].pair].name);
+        row_char(&row, ',');
+        row_str(&row, pt[q].region >= 0 ? md->regions[pt[q].region].name : "");
+        for (int c = 0; c < 3; ++c)
+          row_comma_fixed(&row, pt[q].point_mm[c], 5);
+        for (int c = 0; c < 3; ++c)
+          row_comma_fixed(&row, pt[q].normal[c], 6);
+        row_comma_fixed(&row, pt[q].gap_mm, 6);
+        row_comma_fixed(&row, pt[q].area_mm2, 6);
+        row_char(&row, '\n');
+      }
+      row_flush(&row);
     }
     if (def->progress && (double)i >= next_report) {
       def->progress(def->progress_user, i, motion->count, JAW_PROGRESS_UNIT_POSES,
