@@ -145,6 +145,8 @@ list(REMOVE_DUPLICATES JAW_CXX_RUNTIME)
 # private: a consumer gets the public include dir, and with the static
 # library the libraries to link (from pkg-config once installed, see
 # cmake/jawsimConfig.cmake.in).
+# POSIX threads: jawsim articulate measures its poses on one thread per processor.
+find_package(Threads REQUIRED)
 function(jaw_add_library target kind)
   add_library(${target} ${kind} $<TARGET_OBJECTS:jaw_geometry_objects>
     $<TARGET_OBJECTS:jaw_objects> $<TARGET_OBJECTS:jaw_fcl_objects>)
@@ -153,7 +155,7 @@ function(jaw_add_library target kind)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   set(deps PkgConfig::BULLET PkgConfig::ASSIMP PkgConfig::YAML PkgConfig::CJSON PkgConfig::CCD
-    PkgConfig::NLOPT jaw_fcl)
+    PkgConfig::NLOPT jaw_fcl Threads::Threads)
   target_link_libraries(${target} PRIVATE "$<BUILD_INTERFACE:${deps}>" m)
   if(kind STREQUAL "SHARED")
     # 0.x: a minor version may change the ABI. Every symbol must resolve at

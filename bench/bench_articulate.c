@@ -68,18 +68,23 @@ int main(int argc, char **argv) {
   char cpu[256];
   bench_cpu_model(cpu, sizeof(cpu));
   printf("cpu: %s\n", cpu);
-  /* the command's run: coherent query, files written */
-  double best = INFINITY;
+  /* the command's run: coherent query, files written; on one thread and on the default
+   * (one per processor) */
+  double best = INFINITY, best1 = INFINITY;
   jaw_articulate_summary s;
-  for (int r = 0; r < reps; ++r) {
-    jaw_articulate_run_def rd = jaw_articulate_run_def_default();
-    rd.out_dir = out;
-    if (jaw_articulate_run(m, mo, &rd, &s, &err) != JAW_STATUS_OK) {
-      fprintf(stderr, "bench_articulate: %s\n", err.message);
-      return 2;
+  for (int r = 0; r < reps; ++r)
+    for (int one = 0; one < 2; ++one) {
+      jaw_articulate_run_def rd = jaw_articulate_run_def_default();
+      rd.out_dir = out;
+      if (one) rd.articulate.threads = 1;
+      if (jaw_articulate_run(m, mo, &rd, &s, &err) != JAW_STATUS_OK) {
+        fprintf(stderr, "bench_articulate: %s\n", err.message);
+        return 2;
+      }
+      double *b = one ? &best1 : &best;
+      if (s.wall_s < *b) *b = s.wall_s;
     }
-    if (s.wall_s < best) best = s.wall_s;
-  }
+  long cpus = sysconf(_SC_NPROCESSORS_ONLN);
   /* the same poses through a stateless query, for comparison */
   jaw_query_def qd = jaw_query_def_default();
   qd.band_mm = jaw_articulate_def_default().band_mm;
@@ -97,8 +102,10 @@ int main(int argc, char **argv) {
   }
   jaw_query_destroy(q);
   double factor = duration / best;
-  printf("  articulate (coherent, files)  %9.3f s  %8.2f us/pose  %8.1fx real time\n", best,
-         1e6 * best / mo->count, factor);
+  printf("  articulate (%ld threads)       %9.3f s  %8.2f us/pose  %8.1fx real time\n",
+         cpus > 8 ? 8 : cpus, best, 1e6 * best / mo->count, factor);
+  printf("  articulate (1 thread)         %9.3f s  %8.2f us/pose  %8.1fx real time\n", best1,
+         1e6 * best1 / mo->count, duration / best1);
   printf("  stateless query per pose      %9.3f s  %8.2f us/pose  %8.1fx real time\n", stateless,
          1e6 * stateless / mo->count, duration / stateless);
   printf("  ratio stateless / articulate: x%.2f\n", stateless / best);

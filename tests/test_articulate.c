@@ -337,6 +337,68 @@ static int interferences(const jaw_model *m, const jaw_motion *mo, const char *t
 /* Raise the mesial cusp region of the left first molar (36) by 0.8 mm: a balancing
  * interference in laterotrusion to the right, a posterior one in protrusion; the unchanged
  * anatomy has neither. */
+/* Batches measured on several threads, pose by pose on one, and one query's clone give the same
+ * regions, pairs and events bit for bit; a bad pose inside a batch is named by its place. */
+static void test_threads_and_batches(void **state) {
+  (void)state;
+  jaw_kin_def k;
+  assert_int_equal(jaw_kin_def_from_model(g_model, &k, NULL), JAW_STATUS_OK);
+  jaw_articulator_def ad = jaw_articulator_def_default();
+  jaw_motion *mo = program(&ad, &k, JAW_ARTIC_LATEROTRUSION_LEFT, 4, 5000); /* 2.4 batches */
+  jaw_articulate_def d1 = jaw_articulate_def_default(), d3 = d1;
+  d1.threads = 1;
+  d3.threads = 3;
+  jaw_articulate *one = NULL, *three = NULL;
+  jaw_error err;
+  assert_int_equal(jaw_articulate_create(g_model, &d1, &one, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_articulate_create(g_model, &d3, &three, &err), JAW_STATUS_OK);
+  int batch = jaw_articulate_batch(three), contacts = 0;
+  assert_true(batch > 1);
+  for (int i0 = 0; i0 < mo->count; i0 += batch) {
+    int n = mo->count - i0 < batch ? mo->count - i0 : batch;
+    assert_int_equal(jaw_articulate_measure_start(three, &mo->pose[i0], n, &err), JAW_STATUS_OK);
+    assert_int_equal(jaw_articulate_measure_wait(three, &err), JAW_STATUS_OK);
+    for (int j = 0; j < n; ++j) {
+      int i = i0 + j;
+      assert_int_equal(jaw_articulate_pose(one, mo->time_s[i], &mo->pose[i], &err), JAW_STATUS_OK);
+      assert_int_equal(jaw_articulate_take(three, j, mo->time_s[i], &err), JAW_STATUS_OK);
+      jaw_artic_region r1[JAW_MAX_REGIONS], r3[JAW_MAX_REGIONS];
+      int nr = jaw_articulate_get_regions(one, r1, JAW_MAX_REGIONS);
+      assert_int_equal(jaw_articulate_get_regions(three, r3, JAW_MAX_REGIONS), nr);
+      assert_memory_equal(r1, r3, sizeof(jaw_artic_region) * (size_t)nr);
+      jaw_query_pair p1[JAW_MAX_CONTACTS], p3[JAW_MAX_CONTACTS];
+      int np = jaw_articulate_get_pairs(one, p1, JAW_MAX_CONTACTS);
+      assert_int_equal(jaw_articulate_get_pairs(three, p3, JAW_MAX_CONTACTS), np);
+      assert_memory_equal(p1, p3, sizeof(jaw_query_pair) * (size_t)np);
+      for (int r = 0; r < nr; ++r)
+        contacts += r1[r].in_contact;
+    }
+  }
+  assert_true(contacts > 0);
+  jaw_articulate_finish(one);
+  jaw_articulate_finish(three);
+  jaw_artic_event e1[256], e3[256];
+  int ne = jaw_articulate_get_events(one, e1, 256);
+  assert_true(ne > 0 && ne <= 256);
+  assert_int_equal(jaw_articulate_get_events(three, e3, 256), ne);
+  assert_memory_equal(e1, e3, sizeof(jaw_artic_event) * (size_t)ne);
+  /* a pose that is not a rigid motion in the middle of a batch */
+  int n = mo->count < batch ? mo->count : batch;
+  jaw_pose *bad = malloc(sizeof(jaw_pose) * (size_t)n);
+  assert_non_null(bad);
+  memcpy(bad, mo->pose, sizeof(jaw_pose) * (size_t)n);
+  bad[n / 2 + 1].R[0] = 2;
+  assert_int_equal(jaw_articulate_measure(three, bad, n, &err), JAW_STATUS_ERR_INVALID);
+  assert_int_equal(err.index, n / 2 + 1);
+  /* the batch that failed is not taken; a count beyond the batch is refused */
+  assert_int_equal(jaw_articulate_take(three, 0, 100.0, &err), JAW_STATUS_OK);
+  assert_int_equal(jaw_articulate_measure(three, bad, batch + 1, &err), JAW_STATUS_ERR_INVALID);
+  free(bad);
+  jaw_articulate_destroy(one);
+  jaw_articulate_destroy(three);
+  jaw_motion_destroy(mo);
+}
+
 static void test_raised_cusp(void **state) {
   (void)state;
   jaw_kin_def k;
@@ -516,9 +578,10 @@ static void test_cli(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_program_shapes), cmocka_unit_test(test_values_on_kinematic_motion),
-      cmocka_unit_test(test_motion_csv),     cmocka_unit_test(test_raised_cusp),
-      cmocka_unit_test(test_run_files),      cmocka_unit_test(test_cli),
+      cmocka_unit_test(test_program_shapes),      cmocka_unit_test(test_values_on_kinematic_motion),
+      cmocka_unit_test(test_motion_csv),          cmocka_unit_test(test_raised_cusp),
+      cmocka_unit_test(test_run_files),           cmocka_unit_test(test_cli),
+      cmocka_unit_test(test_threads_and_batches),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -235,9 +235,17 @@ typedef struct jaw_articulate_def {
    * (jaw_articulate_get_points); 0 (default): none, only each region's and pair's minimum,
    * which is faster */
   int points;
+  /* threads that measure a batch of poses (jaw_articulate_measure), each with its own pose
+   * query (>= 0; 0, the default: one per online processor; at most JAW_ARTIC_MAX_THREADS;
+   * 1 with points). The answers do not depend on it: a coherent query answers as a stateless
+   * one, bit for bit. */
+  int threads;
 } jaw_articulate_def;
 
-/* contact 0.1 mm, band 0.2 mm, no exact regions, no contact points. */
+/* Most threads of an articulation. */
+#define JAW_ARTIC_MAX_THREADS 8
+
+/* contact 0.1 mm, band 0.2 mm, no exact regions, no contact points, a thread per processor. */
 jaw_articulate_def jaw_articulate_def_default(void);
 
 typedef struct jaw_articulate jaw_articulate;
@@ -306,13 +314,38 @@ typedef struct jaw_artic_event {
 } jaw_artic_event;
 
 /* Check the mandible at `pose` (time t_s, which must not decrease between calls) and update
- * the contact events. JAW_STATUS_ERR_INVALID for a bad pose, JAW_STATUS_ERR_INTERNAL (FCL). */
+ * the contact events: jaw_articulate_measure of the one pose, then jaw_articulate_take.
+ * JAW_STATUS_ERR_INVALID for a bad pose, JAW_STATUS_ERR_INTERNAL (FCL). */
 jaw_status jaw_articulate_pose(jaw_articulate *a, double t_s, const jaw_pose *pose, jaw_error *err);
+
+/* Poses jaw_articulate_measure takes at once (1 with contact points). */
+int jaw_articulate_batch(const jaw_articulate *a);
+/* Measure `count` (1 .. jaw_articulate_batch) consecutive poses of a motion on the
+ * articulation's threads: the pose query at each (and the exact region distances); the events
+ * are not touched. A failing pose's error is returned with err->index its place in the batch
+ * (the earliest, whichever thread met it); JAW_STATUS_ERR_INVALID for a bad count. The
+ * measured batch becomes the one jaw_articulate_take reads. */
+jaw_status jaw_articulate_measure(jaw_articulate *a, const jaw_pose *poses, int count,
+                                  jaw_error *err);
+/* The same in two halves, so that the caller can take the last batch while the next is
+ * measured: _start copies the poses and starts the threads (with one thread it measures them
+ * at once); _wait joins them and makes the new batch the one taken from (its status is the
+ * measurement's; a call without a measurement under way returns JAW_STATUS_OK). Between the
+ * two the articulation's queries belong to its threads. */
+jaw_status jaw_articulate_measure_start(jaw_articulate *a, const jaw_pose *poses, int count,
+                                        jaw_error *err);
+jaw_status jaw_articulate_measure_wait(jaw_articulate *a, jaw_error *err);
+/* Update the regions and the contact events with pose k of the last measured batch, at time t_s
+ * (not decreasing between calls). JAW_STATUS_ERR_INVALID for a k not measured. */
+jaw_status jaw_articulate_take(jaw_articulate *a, int k, double t_s, jaw_error *err);
 /* Close the events still open (call once after the last pose). */
 void jaw_articulate_finish(jaw_articulate *a);
 
-/* The pose query of the articulation (its pairs, regions and points at the last pose). */
+/* The pose query of the articulation's first thread (at the last pose it measured). */
 const jaw_query *jaw_articulate_get_query(const jaw_articulate *a);
+/* Copy up to cap contact pairs' answers at the last taken pose (model def order); returns how
+ * many there are. */
+int jaw_articulate_get_pairs(const jaw_articulate *a, jaw_query_pair *out, int cap);
 /* The pose query's contact points at the last pose (within the band; *count gets their
  * number, at most 16384 are kept; none unless jaw_articulate_def.points); valid until the next
  * pose. */

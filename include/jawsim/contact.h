@@ -49,6 +49,11 @@ jaw_query_def jaw_query_def_default(void);
  * names the field), JAW_STATUS_ERR_NOMEM. */
 jaw_status jaw_query_create(const jaw_model *model, const jaw_query_def *def, jaw_query **out,
                             jaw_error *err);
+/* A query like `src` (its def), sharing what does not change between calls (its trees,
+ * pyramids and triangle hierarchies: faster to make and lighter), with state of its own, so
+ * that threads can each query with one. src must outlive it. JAW_STATUS_ERR_INVALID for NULL
+ * arguments, JAW_STATUS_ERR_NOMEM. */
+jaw_status jaw_query_clone(const jaw_query *src, jaw_query **out, jaw_error *err);
 /* Free a query; NULL is ignored. */
 void jaw_query_destroy(jaw_query *q);
 

@@ -57,14 +57,16 @@
 /* A node of a patch tree: a sphere holding its sample points (the dynamic body's principal
  * frame, as the samples are posed), its children, or the patch of a leaf. */
 typedef struct pnode {
+  /* what a search reads at every node first (one cache line) */
   double c[3]; /* mm */
   double r;    /* mm */
-  double u[9]; /* axes of a box about c holding the samples (rows; principal axes) */
-  double e[3]; /* its half extents, mm */
   int right;   /* second child (the first follows the node); -1: a leaf */
   int patch;   /* leaf: patch index of the pair */
   int end;     /* one past the last node of its subtree */
   int samples; /* sample points of its patches */
+  /* node_bound's box */
+  double u[9]; /* axes of a box about c holding the samples (rows; principal axes) */
+  double e[3]; /* its half extents, mm */
 } pnode;
 
 /* A node of at most this many samples has its patches taken one by one (each ruled out by
@@ -72,10 +74,10 @@ typedef struct pnode {
 #define QUERY_DIRECT_SAMPLES 128
 /* Coherent: the travel after which an inner node's own bound is taken again (until then its
  * key, from its children's, decides), mm. */
-#define QUERY_REBOUND_MM 0.2
+#define QUERY_REBOUND_MM 0.5
 /* Coherent: most active patches of a region, and how far above its minimum they may be, mm. */
-#define QUERY_ACTIVE 8
-#define QUERY_ACTIVE_MM 0.05
+#define QUERY_ACTIVE 4
+#define QUERY_ACTIVE_MM 0.02
 
 /* Over blocks of 2^l x 2^l x 2^l cells (level l = 1 .. levels): the minimum of the nodes of
  * their cells, which bounds every trilinear value in them, and the range of each partial
@@ -125,6 +127,7 @@ typedef struct query_pair {
 
 struct jaw_query {
   const jaw_model *model;
+  int shared; /* a clone: the pairs' trees, pyramids and hierarchies belong to another query */
   jaw_query_def def;
   double reach;
   double band; /* contact points below this gap, mm (-INFINITY without points) */
@@ -132,10 +135,13 @@ struct jaw_query {
   query_pair pairs[JAW_MAX_CONTACTS];
   int patch_base[JAW_MAX_CONTACTS + 1]; /* first patch of each pair in the per-patch arrays */
   /* per call */
-  int stamp;            /* call counter */
-  int *patch_stamp;     /* per patch: the call that evaluated it */
-  double *patch_min;    /* per patch: its smallest sampled value at that call, mm */
-  int *patch_contact;   /* per patch: its contact in `contact` at that call, or -1 */
+  int stamp;          /* call counter */
+  int *patch_stamp;   /* per patch: the call that evaluated it */
+  double *patch_min;  /* per patch: its smallest sampled value at that call, mm */
+  int *patch_best;    /* per patch: its deepest sample below the reach at that call, or -1 */
+  int *patch_contact; /* per patch: its contact in `contact` at that call, or -1 (none yet) */
+  int *evaluated;     /* the patches evaluated at this call (global index), in order */
+  int num_evaluated;
   jaw_contact *contact; /* deepest samples of the evaluated patches, then sorted by patch */
   int num_contacts, cap;
   jaw_contact *gather; /* scratch: one pair's contacts in patch order */
@@ -173,19 +179,22 @@ void jaw_query_destroy(jaw_query *q) {
   if (!q) return;
   for (int i = 0; i < q->num_pairs; ++i) {
     query_pair *qp = &q->pairs[i];
-    free(qp->nodes);
-    free(qp->leaf);
     free(qp->key);
     free(qp->bound_at);
-    pyramid_free(&qp->pyr);
     jaw_tri_bvh_work_free(&qp->work);
     jaw_tri_bvh_front_free(&qp->front);
+    if (q->shared) continue; /* a clone's trees, pyramid and hierarchies are its source's */
+    free(qp->nodes);
+    free(qp->leaf);
+    pyramid_free(&qp->pyr);
     jaw_tri_bvh_free(&qp->mbvh);
     jaw_tri_bvh_free(&qp->fbvh);
   }
   free(q->patch_stamp);
   free(q->patch_min);
   free(q->patch_contact);
+  free(q->patch_best);
+  free(q->evaluated);
   free(q->evald);
   free(q->contact);
   free(q->spec);
@@ -488,7 +497,8 @@ static jaw_status pair_trees(const jaw_contact_pair_data *pd, query_pair *qp) {
   return JAW_STATUS_OK;
 }
 
-/* Sphere (model frame at rest) holding the pair's sample points and its region triangles. */
+/* Sphere (model frame at rest) holding the pair's sample points and (with exact gaps) its region
+ * triangles. */
 static void pair_reference(const jaw_contact_pair_data *pd, query_pair *qp) {
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   const jaw_mesh *mm = qp->moving;
@@ -559,6 +569,8 @@ static void pair_reference(const jaw_contact_pair_data *pd, query_pair *qp) {
   }
 }
 
+static jaw_status query_buffers(jaw_query *q);
+
 static jaw_status nomem(jaw_query *q, jaw_error *err) {
   jaw_query_destroy(q);
   return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "query: out of memory");
@@ -606,17 +618,75 @@ jaw_status jaw_query_create(const jaw_model *model, const jaw_query_def *def, ja
     if (pair_trees(pd, qp) != JAW_STATUS_OK || pyramid_build(pd->sdf, &qp->pyr) != 0)
       return nomem(q, err);
     if (qp->num_nodes > max_nodes) max_nodes = qp->num_nodes;
-    unsigned char *use = region_triangles(model, c, qp->moving);
-    if (!use) return nomem(q, err);
-    jaw_status st = jaw_tri_bvh_build(qp->moving, use, &qp->mbvh, err);
-    free(use);
-    if (st == JAW_STATUS_OK) st = jaw_tri_bvh_build(qp->fixed, NULL, &qp->fbvh, err);
-    if (st == JAW_STATUS_OK) st = jaw_tri_bvh_work_init(&qp->work, &qp->mbvh, qp->fbvh.depth, err);
-    if (st == JAW_STATUS_OK && d.coherent)
-      st = jaw_tri_bvh_front_init(&qp->front, QUERY_FRONT_CAP, err);
-    if (st != JAW_STATUS_OK) return nomem(q, err);
+    if (d.exact_gap) { /* the triangle hierarchies of the exact gaps */
+      unsigned char *use = region_triangles(model, c, qp->moving);
+      if (!use) return nomem(q, err);
+      jaw_status st = jaw_tri_bvh_build(qp->moving, use, &qp->mbvh, err);
+      free(use);
+      if (st == JAW_STATUS_OK) st = jaw_tri_bvh_build(qp->fixed, NULL, &qp->fbvh, err);
+      if (st == JAW_STATUS_OK)
+        st = jaw_tri_bvh_work_init(&qp->work, &qp->mbvh, qp->fbvh.depth, err);
+      if (st == JAW_STATUS_OK && d.coherent)
+        st = jaw_tri_bvh_front_init(&qp->front, QUERY_FRONT_CAP, err);
+      if (st != JAW_STATUS_OK) return nomem(q, err);
+    }
     pair_reference(pd, qp);
   }
+  q->stack_cap = max_nodes + 8;
+  if (query_buffers(q) != JAW_STATUS_OK) return nomem(q, err);
+  *out = q;
+  return JAW_STATUS_OK;
+}
+
+jaw_status jaw_query_clone(const jaw_query *src, jaw_query **out, jaw_error *err) {
+  if (!out || !src)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "query: NULL argument");
+  *out = NULL;
+  jaw_query *q = malloc(sizeof(*q));
+  if (!q)
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "query: out of memory");
+  /* the shared parts are src's; the state of the calls starts afresh */
+  *q = *src;
+  q->shared = 1;
+  q->stamp = q->have_prev = q->num_contacts = q->num_spec = q->num_evaluated = 0;
+  q->contact = q->spec = q->gather = NULL;
+  q->patch_stamp = q->patch_contact = q->patch_best = q->evaluated = q->evald = q->stack = NULL;
+  q->patch_min = q->stack_lb = NULL;
+  int ok = 1;
+  for (int i = 0; i < q->num_pairs; ++i) {
+    query_pair *qp = &q->pairs[i];
+    qp->key = qp->bound_at = NULL;
+    memset(&qp->work, 0, sizeof(qp->work));
+    memset(&qp->front, 0, sizeof(qp->front));
+    qp->front_valid = 0;
+    qp->prev_ta = qp->prev_tb = -1;
+    qp->travel = 0;
+    memset(qp->rtravel, 0, sizeof(qp->rtravel));
+    memset(qp->num_active, 0, sizeof(qp->num_active));
+    if (!qp->active) continue;
+    size_t nn = (size_t)(qp->num_nodes > 0 ? qp->num_nodes : 1);
+    qp->key = malloc(sizeof(double) * nn);
+    qp->bound_at = malloc(sizeof(double) * nn);
+    ok = ok && qp->key && qp->bound_at;
+    for (int n = 0; ok && n < qp->num_nodes; ++n) {
+      qp->key[n] = -INFINITY;
+      qp->bound_at[n] = -INFINITY;
+    }
+    if (ok && q->def.exact_gap) {
+      ok = jaw_tri_bvh_work_init(&qp->work, &qp->mbvh, qp->fbvh.depth, err) == JAW_STATUS_OK;
+      if (ok && q->def.coherent)
+        ok = jaw_tri_bvh_front_init(&qp->front, QUERY_FRONT_CAP, err) == JAW_STATUS_OK;
+    }
+  }
+  if (!ok || query_buffers(q) != JAW_STATUS_OK) return nomem(q, err);
+  *out = q;
+  return JAW_STATUS_OK;
+}
+
+/* The per-call arrays of a query (stack_cap and the patch counts set). */
+static jaw_status query_buffers(jaw_query *q) {
+  const jaw_contact_data *cd = q->model->contact_data;
   int np = q->patch_base[cd->num_pairs] > 0 ? q->patch_base[cd->num_pairs] : 1;
   q->cap = np;
   q->contact = malloc(sizeof(jaw_contact) * (size_t)np);
@@ -625,14 +695,15 @@ jaw_status jaw_query_create(const jaw_model *model, const jaw_query_def *def, ja
   q->patch_stamp = calloc((size_t)np, sizeof(int));
   q->patch_min = malloc(sizeof(double) * (size_t)np);
   q->patch_contact = malloc(sizeof(int) * (size_t)np);
+  q->patch_best = malloc(sizeof(int) * (size_t)np);
+  q->evaluated = malloc(sizeof(int) * (size_t)np);
   q->evald = malloc(sizeof(int) * (size_t)np);
-  q->stack_cap = max_nodes + 8;
   q->stack = malloc(sizeof(int) * (size_t)q->stack_cap);
   q->stack_lb = malloc(sizeof(double) * (size_t)q->stack_cap);
   if (!q->contact || !q->spec || !q->gather || !q->patch_stamp || !q->patch_min ||
-      !q->patch_contact || !q->evald || !q->stack || !q->stack_lb)
-    return nomem(q, err);
-  *out = q;
+      !q->patch_contact || !q->patch_best || !q->evaluated || !q->evald || !q->stack ||
+      !q->stack_lb)
+    return JAW_STATUS_ERR_NOMEM;
   return JAW_STATUS_OK;
 }
 
@@ -688,7 +759,7 @@ static double node_bound(const query_pair *qp, const jaw_sdf *s, const jaw_body_
 }
 
 /* Evaluate patch b of pair pi as the detection does: every sample's value, the smallest, and
- * the deepest sample below the margin as a contact (when the grid's gradient there is not 0). */
+ * the deepest sample below the reach (its contact is made when asked, patch_contact_of). */
 static double eval_patch(jaw_query *q, int pi, int b, const jaw_body_pose *bp) {
   int g = q->patch_base[pi] + b;
   if (q->patch_stamp[g] == q->stamp) return q->patch_min[g];
@@ -696,28 +767,38 @@ static double eval_patch(jaw_query *q, int pi, int b, const jaw_body_pose *bp) {
   const jaw_sdf *sdf = pd->sdf;
   int best = -1;
   double best_d = q->reach, dmin = sdf->band;
-  jaw_v3 best_p = {0, 0, 0};
   for (int i = pd->patch_start[b]; i < pd->patch_start[b + 1]; ++i) {
-    jaw_v3 p = to_world(bp, &pd->local_mm[3 * i]);
     double pw[3], d;
-    jaw_v3_store(p, pw);
+    jaw_v3_store(to_world(bp, &pd->local_mm[3 * i]), pw);
     if (!jaw_sdf_sample(sdf, pw, &d, NULL)) d = jaw_contact_outside_value(sdf, pw);
     if (d < dmin) dmin = d;
     if (d < best_d) {
       best_d = d;
       best = i;
-      best_p = p;
     }
   }
   q->patch_stamp[g] = q->stamp;
   q->patch_min[g] = dmin;
+  q->patch_best[g] = best;
   q->patch_contact[g] = -1;
-  if (best < 0) return dmin;
-  double gr[3] = {0, 0, 0}, pw[3];
+  if (q->num_evaluated < q->cap) q->evaluated[q->num_evaluated++] = g;
+  return dmin;
+}
+
+/* The contact of patch b of pair pi (evaluated at this call): its deepest sample below the
+ * reach, where the grid's gradient is not 0; its index in `contact`, or -1 when there is none. */
+static int patch_contact_of(jaw_query *q, int pi, int b, const jaw_body_pose *bp) {
+  int g = q->patch_base[pi] + b;
+  if (q->patch_stamp[g] != q->stamp || q->patch_best[g] < 0) return -1;
+  if (q->patch_contact[g] >= 0) return q->patch_contact[g];
+  const jaw_contact_pair_data *pd = &q->model->contact_data->pairs[pi];
+  int best = q->patch_best[g];
+  jaw_v3 best_p = to_world(bp, &pd->local_mm[3 * best]);
+  double gr[3] = {0, 0, 0}, pw[3], best_d;
   jaw_v3_store(best_p, pw);
-  jaw_sdf_sample(sdf, pw, &best_d, gr);
+  jaw_sdf_sample(pd->sdf, pw, &best_d, gr);
   double gn = sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
-  if (!(gn > 1e-9) || q->num_contacts >= q->cap) return dmin;
+  if (!(gn > 1e-9) || q->num_contacts >= q->cap) return -1;
   jaw_v3 normal = {gr[0] / gn, gr[1] / gn, gr[2] / gn}; /* out of the fixed solid */
   q->patch_contact[g] = q->num_contacts;
   jaw_contact *c = &q->contact[q->num_contacts++];
@@ -731,7 +812,7 @@ static double eval_patch(jaw_query *q, int pi, int b, const jaw_body_pose *bp) {
   jaw_v3_store(jaw_v3_sub(best_p, jaw_v3_scale(normal, best_d)), c->fixed);
   c->depth = -best_d;
   c->area = pd->patch_area_mm2[b];
-  return dmin;
+  return q->patch_contact[g];
 }
 
 /* A node with lower bound lb can matter: below the reach, and not above the best so far or
@@ -860,7 +941,7 @@ static double coherent_visit(jaw_query *q, int pi, int ri, int n, const jaw_body
     if (can_matter(qp->key[c] - decay, reach, *best, band))
       coherent_visit(q, pi, ri, c, bp, best, best_patch);
   }
-  double kc = fmin(qp->key[ch[0]], qp->key[ch[1]]);
+  double kc = qp->key[ch[0]] < qp->key[ch[1]] ? qp->key[ch[0]] : qp->key[ch[1]];
   return qp->key[n] = kc > key ? kc : key;
 }
 
@@ -984,6 +1065,26 @@ static void body_pose_of(const jaw_model *m, const jaw_pose *pose, const double 
   }
 }
 
+/* The largest eigenvalue of a symmetric positive semi-definite 3 x 3 matrix (row-major), from
+ * the trigonometric solution of its characteristic cubic, capped by the trace (which bounds it:
+ * the other two are >= 0). */
+static double largest_eigenvalue(const double A[9]) {
+  double tr = A[0] + A[4] + A[8];
+  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
+  double q = tr / 3.0;
+  double d0 = A[0] - q, d1 = A[4] - q, d2 = A[8] - q;
+  double p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1;
+  if (!(p2 > 0)) return tr > 0 ? q : 0; /* a multiple of the identity */
+  double p = sqrt(p2 / 6.0);
+  /* B = (A - q I) / p; r = det(B) / 2 */
+  double b0 = d0 / p, b4 = d1 / p, b8 = d2 / p, b1 = A[1] / p, b2 = A[2] / p, b5 = A[5] / p;
+  double r = 0.5 * (b0 * (b4 * b8 - b5 * b5) - b1 * (b1 * b8 - b5 * b2) + b2 * (b1 * b5 - b4 * b2));
+  r = r < -1 ? -1 : (r > 1 ? 1 : r);
+  double l = q + 2.0 * p * cos(acos(r) / 3.0);
+  l = l * (1 + 1e-12) + 1e-15 * tr;
+  return l < tr ? (l > 0 ? l : 0) : tr;
+}
+
 /* Coherent: add to every pair's travel a bound on its points' displacement since the last
  * call, |(R - R0) c + t - t0| + |R - R0| r over its reference sphere (c, r), with |R - R0| the
  * largest singular value. */
@@ -993,14 +1094,13 @@ static void advance_travel(jaw_query *q, const jaw_pose *pose) {
     q->have_prev = 1;
     return;
   }
-  double M[9], MtM[9], w[3], V[9];
+  double M[9], MtM[9];
   for (int i = 0; i < 9; ++i)
     M[i] = pose->R[i] - q->prev.R[i];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       MtM[3 * i + j] = M[i] * M[j] + M[3 + i] * M[3 + j] + M[6 + i] * M[6 + j];
-  jaw_mat3_sym_eigen(MtM, w, V);
-  double sigma = sqrt(fmax(0.0, fmax(w[0], fmax(w[1], w[2])))) * (1 + 1e-6) + 1e-15;
+  double sigma = sqrt(largest_eigenvalue(MtM)) * (1 + 1e-6) + 1e-15;
   for (int i = 0; i < q->num_pairs; ++i) {
     query_pair *qp = &q->pairs[i];
     if (!qp->active) continue;
@@ -1047,14 +1147,14 @@ static jaw_status run(jaw_query *q, const jaw_pose *pose, const double *v, const
   }
   for (int k = 0; k < cd->num_regions; ++k)
     q->res_region[k] = (jaw_query_region){INFINITY, 0, 0, {NAN, NAN, NAN}, {NAN, NAN, NAN}};
-  q->num_contacts = 0;
+  q->num_contacts = q->num_evaluated = 0;
   for (int i = 0; i < q->num_pairs; ++i) {
     jaw_query_pair *r = &q->res_pair[i];
     memset(r, 0, sizeof(*r));
     r->min_gap_mm = INFINITY;
     query_pair *qp = &q->pairs[i];
     if (!qp->active) continue;
-    int first_contact = q->num_contacts;
+    int first_contact = q->num_contacts, first_evaluated = q->num_evaluated;
     double pmin = INFINITY;
     int pbest = -1;
     for (int ri = 0; ri < qp->num_roots; ++ri) {
@@ -1074,15 +1174,20 @@ static jaw_status run(jaw_query *q, const jaw_pose *pose, const double *v, const
         jaw_query_region *rr = &q->res_region[k];
         rr->min_gap_mm = g;
         rr->max_penetration_mm = g < 0 ? -g : 0;
-        int c = q->patch_contact[q->patch_base[i] + b];
+        int c = patch_contact_of(q, i, b, &bp);
         if (c >= 0) {
           memcpy(rr->point_mm, q->contact[c].point, sizeof(rr->point_mm));
           memcpy(rr->point_fixed_mm, q->contact[c].fixed, sizeof(rr->point_fixed_mm));
         }
       }
     }
+    /* the contacts of the patches below the band (the points) */
+    for (int e = first_evaluated; e < q->num_evaluated; ++e) {
+      int g = q->evaluated[e];
+      if (q->patch_min[g] < q->band) patch_contact_of(q, i, g - q->patch_base[i], &bp);
+    }
     if (pbest >= 0) { /* the sample and its projection */
-      int c = q->patch_contact[q->patch_base[i] + pbest];
+      int c = patch_contact_of(q, i, pbest, &bp);
       if (c >= 0) {
         memcpy(r->point_mandible_mm, q->contact[c].point, sizeof(r->point_mandible_mm));
         memcpy(r->point_fixed_mm, q->contact[c].fixed, sizeof(r->point_fixed_mm));

@@ -2,8 +2,10 @@
  * role for the movement (guiding or interfering), the first contact of a closing approach. */
 #define _XOPEN_SOURCE 700
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "collide/pose.h"
 #include "core/mat3.h"
@@ -11,6 +13,8 @@
 
 #define DEG (M_PI / 180.0)
 #define MAX_POINTS 16384
+/* Poses measured per batch (jaw_articulate_batch). */
+#define ARTIC_BATCH 2048
 
 typedef struct region_info {
   int pair;                /* the region's contact pair */
@@ -21,11 +25,44 @@ typedef struct region_info {
   jaw_collide_mesh *exact; /* its triangles (exact_regions), or NULL */
 } region_info;
 
+/* A measured batch: per pose its pairs, regions and exact region distances. */
+typedef struct artic_batch {
+  int n;
+  jaw_pose *pose;
+  jaw_query_pair *pair;               /* batch_cap * num_pairs */
+  jaw_query_region *region;           /* batch_cap * num_regions */
+  jaw_collide_distance_result *exact; /* batch_cap * num_regions (exact_regions) */
+} artic_batch;
+
+/* One thread's share of a batch: poses [first, first + count), measured with its own query. */
+typedef struct artic_worker {
+  jaw_articulate *a;
+  artic_batch *b;
+  int w; /* its query: a->wq[w] */
+  int first, count;
+  jaw_status st;
+  int failed_at; /* batch index of the pose that failed */
+  jaw_error err;
+} artic_worker;
+
 struct jaw_articulate {
   const jaw_model *m;
   jaw_articulate_def def;
   jaw_kin_def kin;
-  jaw_query *query;
+  jaw_query *query; /* = wq[0] */
+  int num_threads;
+  jaw_query *wq[JAW_ARTIC_MAX_THREADS];
+  /* two batches: the one taken from (cur) and the one being measured */
+  int batch_cap, num_pairs;
+  artic_batch batch[2];
+  int cur;
+  /* the measurement under way (jaw_articulate_measure_start .. _wait) */
+  int running, nt;
+  int first_query; /* the thread query that measures the next batch's first share */
+  artic_worker wk[JAW_ARTIC_MAX_THREADS];
+  pthread_t th[JAW_ARTIC_MAX_THREADS];
+  int started[JAW_ARTIC_MAX_THREADS];
+  jaw_query_pair pair_now[JAW_MAX_CONTACTS]; /* at the last taken pose */
   int num_regions;
   region_info info[JAW_MAX_REGIONS];
   jaw_collide_mesh *fixed[JAW_MAX_CONTACTS]; /* exact_regions: each pair's fixed mesh */
@@ -49,6 +86,7 @@ jaw_articulate_def jaw_articulate_def_default(void) {
   d.band_mm = 0.2;
   d.exact_regions = 0;
   d.points = 0;
+  d.threads = 0;
   return d;
 }
 
@@ -153,15 +191,36 @@ jaw_status jaw_articulate_create(const jaw_model *m, const jaw_articulate_def *d
   qd.coherent = 1;
   qd.exact_gap = d.exact_regions;
   qd.points = d.points != 0;
-  if (st == JAW_STATUS_OK) st = jaw_query_create(m, &qd, &a->query, err);
+  /* threads: one per processor by default; contact points are taken pose by pose */
+  long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  a->num_threads = d.threads > 0 ? d.threads : (cpus > 0 ? (int)cpus : 1);
+  if (a->num_threads > JAW_ARTIC_MAX_THREADS) a->num_threads = JAW_ARTIC_MAX_THREADS;
+  if (d.points) a->num_threads = 1;
+  a->batch_cap = d.points ? 1 : ARTIC_BATCH;
+  a->num_pairs = m->def.num_contacts;
+  a->num_regions = m->def.num_regions;
+  if (st == JAW_STATUS_OK) st = jaw_query_create(m, &qd, &a->wq[0], err);
+  for (int w = 1; w < a->num_threads && st == JAW_STATUS_OK; ++w)
+    st = jaw_query_clone(a->wq[0], &a->wq[w], err);
+  a->query = a->wq[0];
   if (st == JAW_STATUS_OK) {
+    size_t nb = (size_t)a->batch_cap, nr = (size_t)(a->num_regions > 0 ? a->num_regions : 1);
+    size_t np = (size_t)(a->num_pairs > 0 ? a->num_pairs : 1);
     a->points = malloc(sizeof(jaw_query_point) * MAX_POINTS);
     a->events = malloc(sizeof(jaw_artic_event) * JAW_ARTIC_MAX_EVENTS);
-    if (!a->points || !a->events)
+    int ok = a->points && a->events;
+    for (int b = 0; b < 2; ++b) {
+      artic_batch *bt = &a->batch[b];
+      bt->pose = malloc(sizeof(jaw_pose) * nb);
+      bt->pair = malloc(sizeof(jaw_query_pair) * nb * np);
+      bt->region = malloc(sizeof(jaw_query_region) * nb * nr);
+      bt->exact = malloc(sizeof(jaw_collide_distance_result) * nb * nr);
+      ok = ok && bt->pose && bt->pair && bt->region && bt->exact;
+    }
+    if (!ok)
       st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                          "articulate: out of memory");
   }
-  a->num_regions = m->def.num_regions;
   for (int r = 0; r < a->num_regions && st == JAW_STATUS_OK; ++r) {
     const jaw_region_def *rd = &m->def.regions[r];
     region_info *ri = &a->info[r];
@@ -201,7 +260,15 @@ jaw_status jaw_articulate_create(const jaw_model *m, const jaw_articulate_def *d
 
 void jaw_articulate_destroy(jaw_articulate *a) {
   if (!a) return;
-  jaw_query_destroy(a->query);
+  jaw_articulate_measure_wait(a, NULL);                /* threads still measuring */
+  for (int w = JAW_ARTIC_MAX_THREADS - 1; w >= 0; --w) /* the clones before their source */
+    jaw_query_destroy(a->wq[w]);
+  for (int b = 0; b < 2; ++b) {
+    free(a->batch[b].pose);
+    free(a->batch[b].pair);
+    free(a->batch[b].region);
+    free(a->batch[b].exact);
+  }
   for (int r = 0; r < JAW_MAX_REGIONS; ++r)
     jaw_collide_mesh_destroy(a->info[r].exact);
   for (int p = 0; p < JAW_MAX_CONTACTS; ++p)
@@ -271,31 +338,122 @@ static void close_event(jaw_articulate *a, int r) {
   }
 }
 
-jaw_status jaw_articulate_pose(jaw_articulate *a, double t_s, const jaw_pose *pose,
-                               jaw_error *err) {
-  if (!a || !pose)
+/* Measure one worker's share of a batch: the query at each pose, and the exact distance of
+ * each region (exact_regions). */
+static void *measure_share(void *arg) {
+  artic_worker *wk = arg;
+  jaw_articulate *a = wk->a;
+  artic_batch *b = wk->b;
+  jaw_query *q = a->wq[wk->w];
+  const int np = a->num_pairs, nr = a->num_regions;
+  jaw_error_clear(&wk->err);
+  wk->st = JAW_STATUS_OK;
+  for (int k = wk->first; k < wk->first + wk->count; ++k) {
+    const jaw_pose *pose = &b->pose[k];
+    jaw_status st = jaw_query_pose(q, pose, &wk->err);
+    for (int r = 0; r < nr && st == JAW_STATUS_OK; ++r) {
+      if (!a->info[r].exact) continue;
+      jaw_pose id = jaw_pose_identity();
+      st = jaw_collide_distance(a->info[r].exact, pose, a->fixed[a->info[r].pair], &id,
+                                &b->exact[(size_t)k * nr + r], &wk->err);
+    }
+    if (st != JAW_STATUS_OK) {
+      wk->st = st;
+      wk->failed_at = k;
+      return NULL;
+    }
+    jaw_query_get_pairs(q, &b->pair[(size_t)k * np], np);
+    jaw_query_get_regions(q, &b->region[(size_t)k * nr], nr);
+  }
+  return NULL;
+}
+
+int jaw_articulate_batch(const jaw_articulate *a) { return a ? a->batch_cap : 0; }
+
+jaw_status jaw_articulate_measure_start(jaw_articulate *a, const jaw_pose *poses, int count,
+                                        jaw_error *err) {
+  if (!a || !poses || count < 1 || count > a->batch_cap || a->running)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
-                         "articulate: no articulation or pose");
-  jaw_status st = jaw_query_pose(a->query, pose, err);
-  if (st != JAW_STATUS_OK) return st;
+                         "articulate: measure 1..%d poses, one batch at a time",
+                         a ? a->batch_cap : 0);
+  artic_batch *b = &a->batch[1 - a->cur];
+  memcpy(b->pose, poses, sizeof(jaw_pose) * (size_t)count);
+  b->n = 0;
+  a->nt = a->num_threads < count ? a->num_threads : count;
+  /* the query that measured the last share goes on from there with the first share (its
+   * keys still hold); the others start anew */
+  for (int w = 0; w < a->nt; ++w) {
+    int lo = (int)((long)count * w / a->nt), hi = (int)((long)count * (w + 1) / a->nt);
+    a->wk[w] =
+        (artic_worker){a, b, (a->first_query + w) % a->nt, lo, hi - lo, JAW_STATUS_OK, -1, {0}};
+  }
+  a->first_query = a->wk[a->nt - 1].w;
+  a->running = 1;
+  /* one share alone is measured here; a thread that cannot start is measured at the wait */
+  for (int w = 0; w < a->nt; ++w) {
+    a->started[w] = a->nt > 1 && pthread_create(&a->th[w], NULL, measure_share, &a->wk[w]) == 0;
+    if (a->nt == 1) measure_share(&a->wk[w]);
+  }
+  b->n = count;
+  return JAW_STATUS_OK;
+}
+
+jaw_status jaw_articulate_measure_wait(jaw_articulate *a, jaw_error *err) {
+  if (!a || !a->running) return JAW_STATUS_OK;
+  for (int w = 0; w < a->nt; ++w) {
+    if (a->started[w])
+      pthread_join(a->th[w], NULL);
+    else if (a->nt > 1)
+      measure_share(&a->wk[w]);
+  }
+  a->running = 0;
+  artic_batch *b = &a->batch[1 - a->cur];
+  /* the earliest failing pose, whichever thread met it */
+  int bad = -1;
+  for (int w = 0; w < a->nt; ++w)
+    if (a->wk[w].st != JAW_STATUS_OK && (bad < 0 || a->wk[w].failed_at < a->wk[bad].failed_at))
+      bad = w;
+  if (bad >= 0) {
+    b->n = 0;
+    if (err) {
+      *err = a->wk[bad].err;
+      err->index = a->wk[bad].failed_at;
+    }
+    return a->wk[bad].st;
+  }
+  if (a->def.points) {
+    int np = jaw_query_get_points(a->query, a->points, MAX_POINTS);
+    a->num_points = np > MAX_POINTS ? MAX_POINTS : np;
+  }
+  a->cur = 1 - a->cur;
+  return JAW_STATUS_OK;
+}
+
+jaw_status jaw_articulate_measure(jaw_articulate *a, const jaw_pose *poses, int count,
+                                  jaw_error *err) {
+  jaw_status st = jaw_articulate_measure_start(a, poses, count, err);
+  return st == JAW_STATUS_OK ? jaw_articulate_measure_wait(a, err) : st;
+}
+
+jaw_status jaw_articulate_take(jaw_articulate *a, int k, double t_s, jaw_error *err) {
+  const artic_batch *b = a ? &a->batch[a->cur] : NULL;
+  if (!a || k < 0 || k >= b->n)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "articulate: pose %d of the batch was not measured", k);
+  const jaw_pose *pose = &b->pose[k];
   a->phase = phase_of(a, pose);
-  jaw_query_region qr[JAW_MAX_REGIONS];
-  jaw_query_get_regions(a->query, qr, JAW_MAX_REGIONS);
-  int np = a->def.points ? jaw_query_get_points(a->query, a->points, MAX_POINTS) : 0;
-  if (np > MAX_POINTS) np = MAX_POINTS;
-  a->num_points = np;
+  const jaw_query_region *qr = &b->region[(size_t)k * a->num_regions];
+  memcpy(a->pair_now, &b->pair[(size_t)k * a->num_pairs],
+         sizeof(jaw_query_pair) * (size_t)a->num_pairs);
   int any = 0, deepest = -1;
   for (int r = 0; r < a->num_regions; ++r) {
     jaw_artic_region *g = &a->region[r];
     g->gap_mm = qr[r].min_gap_mm;
     g->penetration_mm = qr[r].max_penetration_mm;
     if (a->info[r].exact) {
-      jaw_collide_distance_result d;
-      jaw_pose id = jaw_pose_identity();
-      st = jaw_collide_distance(a->info[r].exact, pose, a->fixed[a->info[r].pair], &id, &d, err);
-      if (st != JAW_STATUS_OK) return st;
-      if (!d.intersecting)
-        g->gap_mm = d.distance_mm;
+      const jaw_collide_distance_result *d = &b->exact[(size_t)k * a->num_regions + r];
+      if (!d->intersecting)
+        g->gap_mm = d->distance_mm;
       else if (!(g->gap_mm < 0))
         g->gap_mm = 0;
     }
@@ -354,6 +512,22 @@ jaw_status jaw_articulate_pose(jaw_articulate *a, double t_s, const jaw_pose *po
     a->first_contact_region = deepest;
   }
   return JAW_STATUS_OK;
+}
+
+jaw_status jaw_articulate_pose(jaw_articulate *a, double t_s, const jaw_pose *pose,
+                               jaw_error *err) {
+  if (!a || !pose)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "articulate: no articulation or pose");
+  jaw_status st = jaw_articulate_measure(a, pose, 1, err);
+  return st == JAW_STATUS_OK ? jaw_articulate_take(a, 0, t_s, err) : st;
+}
+
+int jaw_articulate_get_pairs(const jaw_articulate *a, jaw_query_pair *out, int cap) {
+  if (!a) return 0;
+  for (int p = 0; p < a->num_pairs && p < cap; ++p)
+    out[p] = a->pair_now[p];
+  return a->num_pairs;
 }
 
 void jaw_articulate_finish(jaw_articulate *a) {

@@ -102,6 +102,25 @@ static void put_gap(csv_row *r, double g) {
     row_comma_fixed(r, g, 6);
 }
 
+/* The next batch of checked poses (every `every`-th and the last) from motion index `from`: at
+ * most `cap`, into poses and index (*n of them); returns the index after the batch's last. */
+static int gather_batch(const jaw_motion *motion, int every, int from, int cap, jaw_pose *poses,
+                        int *index, int *n) {
+  int i = from;
+  *n = 0;
+  for (; i < motion->count && *n < cap; ++i)
+    if (i % every == 0 || i == motion->count - 1) {
+      index[*n] = i;
+      poses[(*n)++] = motion->pose[i];
+    }
+  return i;
+}
+
+/* A batch's error names the motion's pose, not the batch's. */
+static void batch_error(jaw_error *err, const int *index, int n) {
+  if (err && err->index >= 0 && err->index < n) err->index = index[err->index];
+}
+
 static void write_pose_row(FILE *f, const jaw_kin_def *k, double t, const jaw_pose *p) {
   const double *pts[3] = {k->incisal_mm, k->condyle_left_mm, k->condyle_right_mm};
   csv_row r;
@@ -239,15 +258,55 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
   double tooth_min[JAW_MAX_REGIONS], tooth_at[JAW_MAX_REGIONS];
   for (int r = 0; r < JAW_MAX_REGIONS; ++r)
     tooth_min[r] = INFINITY, tooth_at[r] = NAN;
+  /* the checked poses are measured a batch at a time on the articulation's threads, the next
+   * batch while the last is taken in order and written */
+  const int batch = jaw_articulate_batch(a);
+  jaw_pose *batch_pose = st == JAW_STATUS_OK ? malloc(sizeof(jaw_pose) * (size_t)batch) : NULL;
+  int *batch_index = st == JAW_STATUS_OK ? malloc(sizeof(int) * 2 * (size_t)batch) : NULL;
+  if (st == JAW_STATUS_OK && (!batch_pose || !batch_index))
+    st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                       "articulate: out of memory");
+  /* slot s: the batch's motion indexes batch_index[s * batch ..], its count and end */
+  int slot_n[2] = {0, 0}, slot_end[2] = {0, 0}, cur = 0, pending = 0, taken = 0;
+  if (st == JAW_STATUS_OK) {
+    slot_end[0] = gather_batch(motion, def->every, 0, batch, batch_pose, batch_index, &slot_n[0]);
+    st = jaw_articulate_measure(a, batch_pose, slot_n[0], err);
+    if (st != JAW_STATUS_OK) batch_error(err, batch_index, slot_n[0]);
+  }
+  if (st == JAW_STATUS_OK && slot_end[0] < motion->count) {
+    slot_end[1] = gather_batch(motion, def->every, slot_end[0], batch, batch_pose,
+                               batch_index + batch, &slot_n[1]);
+    st = jaw_articulate_measure_start(a, batch_pose, slot_n[1], err);
+    pending = st == JAW_STATUS_OK;
+  }
   for (int i = 0; i < motion->count && st == JAW_STATUS_OK; ++i) {
     if (def->cancel && *def->cancel) {
       st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
                          "articulate: cancelled at pose %d of %d", i, motion->count);
       break;
     }
+    if (i == slot_end[cur] && pending) { /* the next batch is ready: start the one after */
+      pending = 0;
+      cur = 1 - cur;
+      taken = 0;
+      st = jaw_articulate_measure_wait(a, err);
+      if (st != JAW_STATUS_OK) {
+        batch_error(err, batch_index + cur * batch, slot_n[cur]);
+        break;
+      }
+      if (slot_end[cur] < motion->count) {
+        int o = 1 - cur;
+        slot_end[o] = gather_batch(motion, def->every, slot_end[cur], batch, batch_pose,
+                                   batch_index + o * batch, &slot_n[o]);
+        st = jaw_articulate_measure_start(a, batch_pose, slot_n[o], err);
+        if (st != JAW_STATUS_OK) break;
+        pending = 1;
+      }
+    }
+    const int *checked = batch_index + cur * batch;
     write_pose_row(fs.poses, k, motion->time_s[i], &motion->pose[i]);
-    if (i % def->every != 0 && i != motion->count - 1) continue;
-    st = jaw_articulate_pose(a, motion->time_s[i], &motion->pose[i], err);
+    if (taken >= slot_n[cur] || checked[taken] != i) continue;
+    st = jaw_articulate_take(a, taken++, motion->time_s[i], err);
     if (st != JAW_STATUS_OK) {
       if (err) err->index = i;
       break;
@@ -274,7 +333,7 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
       if (st != JAW_STATUS_OK) break;
     }
     sum.poses_checked++;
-    jaw_query_get_pairs(jaw_articulate_get_query(a), pairs, JAW_MAX_CONTACTS);
+    jaw_articulate_get_pairs(a, pairs, JAW_MAX_CONTACTS);
     int nr = jaw_articulate_get_regions(a, regs, JAW_MAX_REGIONS);
     csv_row row;
     row_begin(&row, fs.gaps);
@@ -325,6 +384,9 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
       next_report = i + 0.01 * motion->count;
     }
   }
+  jaw_articulate_measure_wait(a, NULL); /* a batch still measured after an error */
+  free(batch_pose);
+  free(batch_index);
   jaw_articulate_finish(a);
   sum.wall_s = jaw_clock_s() - t0;
   sum.duration_s = motion->time_s[motion->count - 1] - motion->time_s[0];
