@@ -75,9 +75,9 @@ typedef struct pnode {
 /* Coherent: the travel after which an inner node's own bound is taken again (until then its
  * key, from its children's, decides), mm. */
 #define QUERY_REBOUND_MM 0.5
-/* Coherent: most active patches of a region, and how far above its minimum they may be, mm. */
-#define QUERY_ACTIVE 4
-#define QUERY_ACTIVE_MM 0.02
+/* Coherent: a move of a region's points by more than this since the last call starts its
+ * search from the root again, mm. */
+#define QUERY_JUMP_MM 1.0
 
 /* Over blocks of 2^l x 2^l x 2^l cells (level l = 1 .. levels): the minimum of the nodes of
  * their cells, which bounds every trilinear value in them, and the range of each partial
@@ -90,6 +90,12 @@ typedef struct pyramid {
   float *v[QUERY_PYR_MAX + 1];
   float *g[QUERY_PYR_MAX + 1]; /* per block: low and high end of each partial derivative (6) */
 } pyramid;
+
+/* An entry of a frontier heap: a node of a region tree and its key. */
+typedef struct query_hentry {
+  double key;
+  int node;
+} query_hentry;
 
 typedef struct query_pair {
   int active; /* has patches */
@@ -108,14 +114,15 @@ typedef struct query_pair {
   /* the same per region tree, over a sphere holding its samples (keys of its nodes), mm */
   double rref_c[JAW_MAX_REGIONS + 1][3], rref_r[JAW_MAX_REGIONS + 1];
   double rtravel[JAW_MAX_REGIONS + 1];
+  double rstep[JAW_MAX_REGIONS + 1]; /* the last call's share of it */
   double *key; /* per node: lower bound on its patches' values + QUERY_LIP travel then */
   /* per inner node: the travel when its own bound was last taken (-INF: never); per leaf: the
    * travel when its patch was last evaluated, -INF when its key is a centre bound */
   double *bound_at;
-  /* per root: its active leaves (coherent_region) and a key of all its other patches */
-  int active_leaf[JAW_MAX_REGIONS + 1][QUERY_ACTIVE];
-  int num_active[JAW_MAX_REGIONS + 1];
-  double rest_key[JAW_MAX_REGIONS + 1];
+  /* per root: the frontier heap of coherent_region, in heap[root .. end of its tree) */
+  query_hentry *heap;
+  int heap_n[JAW_MAX_REGIONS + 1];
+  int heap_ready[JAW_MAX_REGIONS + 1];
   /* exact gaps */
   double eps; /* grid interpolation error sqrt(3) cell, mm */
   jaw_tri_bvh mbvh, fbvh;
@@ -147,8 +154,7 @@ struct jaw_query {
   jaw_contact *gather; /* scratch: one pair's contacts in patch order */
   jaw_contact *spec;   /* pose_moving: the speculative contacts */
   int num_spec, use_spec;
-  int *evald; /* coherent: leaves evaluated by the current region's search */
-  int num_evald;
+  int *held;  /* coherent: the frontier entries a region's search took, to go back */
   int *stack; /* patch-tree search: nodes, with their bounds */
   double *stack_lb;
   int stack_cap;
@@ -181,6 +187,7 @@ void jaw_query_destroy(jaw_query *q) {
     query_pair *qp = &q->pairs[i];
     free(qp->key);
     free(qp->bound_at);
+    free(qp->heap);
     jaw_tri_bvh_work_free(&qp->work);
     jaw_tri_bvh_front_free(&qp->front);
     if (q->shared) continue; /* a clone's trees, pyramid and hierarchies are its source's */
@@ -195,7 +202,7 @@ void jaw_query_destroy(jaw_query *q) {
   free(q->patch_contact);
   free(q->patch_best);
   free(q->evaluated);
-  free(q->evald);
+  free(q->held);
   free(q->contact);
   free(q->spec);
   free(q->gather);
@@ -468,8 +475,9 @@ static jaw_status pair_trees(const jaw_contact_pair_data *pd, query_pair *qp) {
   qp->leaf = malloc(sizeof(int) * (size_t)np);
   qp->key = malloc(sizeof(double) * (size_t)(2 * np));
   qp->bound_at = malloc(sizeof(double) * (size_t)(2 * np));
+  qp->heap = malloc(sizeof(query_hentry) * (size_t)(2 * np));
   tree_item *it = malloc(sizeof(tree_item) * (size_t)np);
-  if (!qp->nodes || !qp->leaf || !qp->key || !qp->bound_at || !it) {
+  if (!qp->nodes || !qp->leaf || !qp->key || !qp->bound_at || !qp->heap || !it) {
     free(it);
     return JAW_STATUS_ERR_NOMEM;
   }
@@ -651,24 +659,28 @@ jaw_status jaw_query_clone(const jaw_query *src, jaw_query **out, jaw_error *err
   q->shared = 1;
   q->stamp = q->have_prev = q->num_contacts = q->num_spec = q->num_evaluated = 0;
   q->contact = q->spec = q->gather = NULL;
-  q->patch_stamp = q->patch_contact = q->patch_best = q->evaluated = q->evald = q->stack = NULL;
+  q->patch_stamp = q->patch_contact = q->patch_best = q->evaluated = q->held = q->stack = NULL;
   q->patch_min = q->stack_lb = NULL;
   int ok = 1;
   for (int i = 0; i < q->num_pairs; ++i) {
     query_pair *qp = &q->pairs[i];
     qp->key = qp->bound_at = NULL;
+    qp->heap = NULL;
     memset(&qp->work, 0, sizeof(qp->work));
     memset(&qp->front, 0, sizeof(qp->front));
     qp->front_valid = 0;
     qp->prev_ta = qp->prev_tb = -1;
     qp->travel = 0;
     memset(qp->rtravel, 0, sizeof(qp->rtravel));
-    memset(qp->num_active, 0, sizeof(qp->num_active));
+    memset(qp->rstep, 0, sizeof(qp->rstep));
+    memset(qp->heap_n, 0, sizeof(qp->heap_n));
+    memset(qp->heap_ready, 0, sizeof(qp->heap_ready));
     if (!qp->active) continue;
     size_t nn = (size_t)(qp->num_nodes > 0 ? qp->num_nodes : 1);
     qp->key = malloc(sizeof(double) * nn);
     qp->bound_at = malloc(sizeof(double) * nn);
-    ok = ok && qp->key && qp->bound_at;
+    qp->heap = malloc(sizeof(query_hentry) * nn);
+    ok = ok && qp->key && qp->bound_at && qp->heap;
     for (int n = 0; ok && n < qp->num_nodes; ++n) {
       qp->key[n] = -INFINITY;
       qp->bound_at[n] = -INFINITY;
@@ -697,12 +709,11 @@ static jaw_status query_buffers(jaw_query *q) {
   q->patch_contact = malloc(sizeof(int) * (size_t)np);
   q->patch_best = malloc(sizeof(int) * (size_t)np);
   q->evaluated = malloc(sizeof(int) * (size_t)np);
-  q->evald = malloc(sizeof(int) * (size_t)np);
+  q->held = malloc(sizeof(int) * (size_t)q->stack_cap);
   q->stack = malloc(sizeof(int) * (size_t)q->stack_cap);
   q->stack_lb = malloc(sizeof(double) * (size_t)q->stack_cap);
   if (!q->contact || !q->spec || !q->gather || !q->patch_stamp || !q->patch_min ||
-      !q->patch_contact || !q->patch_best || !q->evaluated || !q->evald || !q->stack ||
-      !q->stack_lb)
+      !q->patch_contact || !q->patch_best || !q->evaluated || !q->held || !q->stack || !q->stack_lb)
     return JAW_STATUS_ERR_NOMEM;
   return JAW_STATUS_OK;
 }
@@ -888,129 +899,119 @@ static void search_region(jaw_query *q, int pi, int ri, const jaw_body_pose *bp,
   }
 }
 
-/* Coherent search of node n of pair pi, whose key does not rule it out: every patch below it
- * that can matter is evaluated. Returns the node's new key. A node's key less QUERY_LIP times
- * the pair's travel now bounds its patches' values from below: a leaf's is its patch's value
- * (or its centre bound) plus QUERY_LIP times the travel when it was taken; an inner node's the
- * largest of its last key, its own bound (node_bound, taken again after QUERY_REBOUND_MM of
- * travel) and the smaller of its children's keys. So a pose opens the tree only along the
- * paths to patches that may matter, and a node over patches that have not come nearer is
- * passed over on its key alone. */
-static double coherent_visit(jaw_query *q, int pi, int ri, int n, const jaw_body_pose *bp,
-                             double *best, int *best_patch) {
-  query_pair *qp = &q->pairs[pi];
-  const jaw_sdf *s = q->model->contact_data->pairs[pi].sdf;
-  const double travel = qp->rtravel[ri];
-  const double reach = q->reach, band = q->band, lt = QUERY_LIP * travel;
-  const double decay = lt + 1e-9 * (1 + travel);
-  const pnode *nd = &qp->nodes[n];
-  if (nd->right < 0) {
-    /* a patch whose key is its value (it was evaluated when last looked at) is near enough to
-     * be evaluated again at once; the others have their centre bound first */
-    int g = q->patch_base[pi] + nd->patch;
-    if (q->patch_stamp[g] != q->stamp && qp->bound_at[n] == -INFINITY) {
-      double lc = centre_bound(qp, s, bp, n);
-      if (!can_matter(lc, reach, *best, band)) {
-        qp->bound_at[n] = -INFINITY;
-        return qp->key[n] = lc + lt;
-      }
-    }
-    double v = eval_patch(q, pi, nd->patch, bp);
-    take_min(v, nd->patch, best, best_patch);
-    if (q->num_evald < q->cap) q->evald[q->num_evald++] = n;
-    qp->bound_at[n] = travel;
-    return qp->key[n] = v + lt;
+/* The frontier heaps of the coherent search: 4-ary min-heaps of entries by key (the order among
+ * equal keys is immaterial: every entry that can matter is taken whatever the order). */
+static void heap_push(query_hentry *h, int *n, double key, int node) {
+  int i = (*n)++;
+  while (i > 0) {
+    int p = (i - 1) / 4;
+    if (!(key < h[p].key)) break;
+    h[i] = h[p];
+    i = p;
   }
-  double key = qp->key[n];
-  /* the node holding the best patch so far is opened whatever its bound */
-  int holds_best =
-      *best_patch >= 0 && qp->leaf[*best_patch] >= n && qp->leaf[*best_patch] < nd->end;
-  if (!holds_best && !(travel - qp->bound_at[n] <= QUERY_REBOUND_MM)) {
-    /* the full bound the first time (its pyramid rules out far parts at once), then the
-     * centre's alone: the key keeps what the full one gave, and it costs one sample */
-    double lb = qp->bound_at[n] == -INFINITY ? node_bound(qp, s, bp, n, cut(reach, *best, band))
-                                             : centre_bound(qp, s, bp, n);
-    qp->bound_at[n] = travel;
-    if (lb + lt > key) key = lb + lt;
-    if (!can_matter(lb, reach, *best, band)) return qp->key[n] = key;
-  }
-  int ch[2] = {n + 1, nd->right};
-  int first = qp->key[ch[0]] <= qp->key[ch[1]] ? 0 : 1;
-  for (int k = 0; k < 2; ++k) {
-    int c = ch[k == 0 ? first : 1 - first];
-    if (can_matter(qp->key[c] - decay, reach, *best, band))
-      coherent_visit(q, pi, ri, c, bp, best, best_patch);
-  }
-  double kc = qp->key[ch[0]] < qp->key[ch[1]] ? qp->key[ch[0]] : qp->key[ch[1]];
-  return qp->key[n] = kc > key ? kc : key;
+  h[i] = (query_hentry){key, node};
 }
 
-/* The smallest key over region tree node n's patches outside the leaves s[0 .. ns). */
-static double rest_key_of(const query_pair *qp, int n, const int *s, int ns) {
-  const pnode *nd = &qp->nodes[n];
-  int holds = 0;
-  for (int k = 0; k < ns && !holds; ++k)
-    holds = s[k] >= n && s[k] < nd->end;
-  if (!holds) return qp->key[n];
-  if (nd->right < 0) return INFINITY;
-  double a = rest_key_of(qp, n + 1, s, ns), b = rest_key_of(qp, nd->right, s, ns);
-  return a < b ? a : b;
+static query_hentry heap_pop(query_hentry *h, int *n) {
+  query_hentry top = h[0], last = h[--(*n)];
+  int i = 0;
+  for (;;) {
+    int c = 4 * i + 1, m = c;
+    if (c >= *n) break;
+    int e = c + 4 < *n ? c + 4 : *n;
+    for (int j = c + 1; j < e; ++j)
+      if (h[j].key < h[m].key) m = j;
+    if (!(h[m].key < last.key)) break;
+    h[i] = h[m];
+    i = m;
+  }
+  if (*n > 0) h[i] = last;
+  return top;
 }
 
-/* Region tree ri of pair pi, coherent: the same answers as search_region, from the keys of the
- * last calls. The region's active patches (the few nearest at the last search) are evaluated
- * first; when the key of all its other patches still rules them out, they are the answer, else
- * the tree is searched and the active patches chosen again. */
+/* Region tree ri of pair pi, coherent: the same answers as search_region, from the frontier
+ * the last calls left. The frontier is a cut of the tree (subtrees and patches, each with its
+ * key: a lower bound on its patches' values plus QUERY_LIP times the region's travel when it
+ * was taken), kept in a heap. All keys fall alike with the travel, so a call takes from the
+ * heap, nearest first, only the entries whose key less QUERY_LIP times the travel now can
+ * still matter: a patch is evaluated (a patch seen for the first time has its centre bound
+ * first); a subtree has its own bound taken again after QUERY_REBOUND_MM of travel (the full
+ * node_bound the first time) and, when that does not rule it out, is replaced by its two
+ * children. Entries that cannot matter are never touched. */
 static void coherent_region(jaw_query *q, int pi, int ri, const jaw_body_pose *bp, double *best,
                             int *best_patch) {
   query_pair *qp = &q->pairs[pi];
-  const double travel = qp->rtravel[ri], decay = QUERY_LIP * travel + 1e-9 * (1 + travel);
-  *best = q->reach;
+  const jaw_sdf *s = q->model->contact_data->pairs[pi].sdf;
+  const double travel = qp->rtravel[ri], lt = QUERY_LIP * travel;
+  const double decay = lt + 1e-9 * (1 + travel), reach = q->reach, band = q->band;
+  const int root = qp->root[ri];
+  query_hentry *h = &qp->heap[root];
+  int *hn = &qp->heap_n[ri], held = 0;
+  *best = reach;
   *best_patch = -1;
-  int root = qp->root[ri], *act = qp->active_leaf[ri];
-  if (qp->num_active[ri] > 0) {
-    for (int k = 0; k < qp->num_active[ri]; ++k) {
-      int n = act[k], b = qp->nodes[n].patch;
-      double v = eval_patch(q, pi, b, bp);
-      qp->key[n] = v + QUERY_LIP * travel;
+  /* after a jump the frontier's keys have all fallen so far that a search from the root (its
+   * node bounds rule out whole parts at once) costs less than taking each entry again */
+  if (qp->rstep[ri] > QUERY_JUMP_MM) {
+    *hn = 0;
+    qp->heap_ready[ri] = 0;
+  }
+  if (!qp->heap_ready[ri]) {
+    heap_push(h, hn, qp->key[root], root);
+    qp->heap_ready[ri] = 1;
+  }
+  while (*hn > 0 && can_matter(h[0].key - decay, reach, *best, band)) {
+    int n = heap_pop(h, hn).node;
+    const pnode *nd = &qp->nodes[n];
+    if (nd->right < 0) {
+      int g = q->patch_base[pi] + nd->patch;
+      if (q->patch_stamp[g] != q->stamp && qp->bound_at[n] == -INFINITY) {
+        double lc = centre_bound(qp, s, bp, n);
+        if (!can_matter(lc, reach, *best, band)) {
+          qp->key[n] = lc + lt;
+          q->held[held++] = n;
+          continue;
+        }
+      }
+      double v = eval_patch(q, pi, nd->patch, bp);
+      take_min(v, nd->patch, best, best_patch);
       qp->bound_at[n] = travel;
-      take_min(v, b, best, best_patch);
-    }
-    if (!can_matter(qp->rest_key[ri] - decay, q->reach, *best, q->band)) return;
-  }
-  q->num_evald = 0;
-  if (can_matter(qp->key[root] - decay, q->reach, *best, q->band))
-    coherent_visit(q, pi, ri, root, bp, best, best_patch);
-  /* the active patches: the nearest evaluated now, within QUERY_ACTIVE_MM of the best */
-  int na = 0;
-  double av[QUERY_ACTIVE];
-  for (int k = 0; k < qp->num_active[ri]; ++k) /* evaluated before the search */
-    if (q->num_evald < q->cap) q->evald[q->num_evald++] = act[k];
-  for (int e = 0; e < q->num_evald; ++e) {
-    int n = q->evald[e];
-    double v = q->patch_min[q->patch_base[pi] + qp->nodes[n].patch];
-    if (!(v <= *best + QUERY_ACTIVE_MM)) continue;
-    int dup = 0;
-    for (int k = 0; k < na && !dup; ++k)
-      dup = act[k] == n;
-    if (dup) continue;
-    /* kept sorted by value (then leaf), the largest dropped when full */
-    int at;
-    if (na < QUERY_ACTIVE)
-      at = na++;
-    else if (v < av[na - 1] || (v == av[na - 1] && n < act[na - 1]))
-      at = na - 1;
-    else
+      qp->key[n] = v + lt;
+      q->held[held++] = n;
       continue;
-    for (; at > 0 && (v < av[at - 1] || (v == av[at - 1] && n < act[at - 1])); --at) {
-      av[at] = av[at - 1];
-      act[at] = act[at - 1];
     }
-    av[at] = v;
-    act[at] = n;
+    if (!(travel - qp->bound_at[n] <= QUERY_REBOUND_MM)) {
+      double lb = node_bound(qp, s, bp, n, cut(reach, *best, band));
+      qp->bound_at[n] = travel;
+      if (lb + lt > qp->key[n]) qp->key[n] = lb + lt;
+      if (!can_matter(lb, reach, *best, band)) {
+        q->held[held++] = n;
+        continue;
+      }
+    }
+    /* the children go in by fresh keys (a subtree's own bound when its last is old), so that
+     * the search goes nearest first */
+    const int ch[2] = {n + 1, nd->right};
+    for (int k = 0; k < 2; ++k) {
+      int c = ch[k];
+      if (qp->nodes[c].right >= 0 && !(travel - qp->bound_at[c] <= QUERY_REBOUND_MM)) {
+        double lb = node_bound(qp, s, bp, c, cut(reach, *best, band));
+        qp->bound_at[c] = travel;
+        if (lb + lt > qp->key[c]) qp->key[c] = lb + lt;
+      }
+      heap_push(h, hn, qp->key[c], c);
+    }
   }
-  qp->num_active[ri] = na;
-  qp->rest_key[ri] = rest_key_of(qp, root, act, na);
+  /* what was taken goes back with its new key */
+  for (int k = 0; k < held; ++k)
+    heap_push(h, hn, qp->key[q->held[k]], q->held[k]);
+  /* a region beyond the reach folds back into its root, keyed by its frontier's least key (every
+   * patch is below an entry): one entry to pass over until it comes near again */
+  if (*best_patch < 0 && *hn > 1) {
+    double k0 = h[0].key;
+    if (k0 > qp->key[root]) qp->key[root] = k0;
+    *hn = 0;
+    heap_push(h, hn, qp->key[root], root);
+  }
 }
 
 /* ---- exact gaps ---- */
@@ -1111,7 +1112,8 @@ static void advance_travel(jaw_query *q, const jaw_pose *pose) {
     for (int r = 0; r < qp->num_roots; ++r) {
       jaw_v3 dr = jaw_v3_add(jaw_mat3_apply(M, jaw_v3_load(qp->rref_c[r])),
                              jaw_v3_sub(jaw_v3_load(pose->t_mm), jaw_v3_load(q->prev.t_mm)));
-      qp->rtravel[r] += (jaw_v3_norm(dr) + sigma * qp->rref_r[r]) * (1 + 1e-9) + 1e-12;
+      qp->rstep[r] = (jaw_v3_norm(dr) + sigma * qp->rref_r[r]) * (1 + 1e-9) + 1e-12;
+      qp->rtravel[r] += qp->rstep[r];
     }
   }
   q->prev = *pose;

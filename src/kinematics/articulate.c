@@ -3,6 +3,7 @@
 #define _XOPEN_SOURCE 700
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -14,7 +15,7 @@
 #define DEG (M_PI / 180.0)
 #define MAX_POINTS 16384
 /* Poses measured per batch (jaw_articulate_batch). */
-#define ARTIC_BATCH 2048
+#define ARTIC_BATCH 4096
 
 typedef struct region_info {
   int pair;                /* the region's contact pair */
@@ -34,12 +35,21 @@ typedef struct artic_batch {
   jaw_collide_distance_result *exact; /* batch_cap * num_regions (exact_regions) */
 } artic_batch;
 
-/* One thread's share of a batch: poses [first, first + count), measured with its own query. */
+/* A stretch of a batch, poses [lo, lo + len), that two threads measure from either end, each
+ * pose claimed by counting `taken` up, until they meet: they share its work whatever its poses
+ * cost, and each goes from pose to neighbouring pose. */
+typedef struct artic_segment {
+  atomic_int taken;
+  int lo, len;
+} artic_segment;
+
+/* One thread of a measurement: its query and its end of a segment. */
 typedef struct artic_worker {
   jaw_articulate *a;
   artic_batch *b;
   int w; /* its query: a->wq[w] */
-  int first, count;
+  artic_segment *seg;
+  int backward; /* 1: from the segment's last pose down */
   jaw_status st;
   int failed_at; /* batch index of the pose that failed */
   jaw_error err;
@@ -58,7 +68,7 @@ struct jaw_articulate {
   int cur;
   /* the measurement under way (jaw_articulate_measure_start .. _wait) */
   int running, nt;
-  int first_query; /* the thread query that measures the next batch's first share */
+  artic_segment seg[JAW_ARTIC_MAX_THREADS];
   artic_worker wk[JAW_ARTIC_MAX_THREADS];
   pthread_t th[JAW_ARTIC_MAX_THREADS];
   int started[JAW_ARTIC_MAX_THREADS];
@@ -214,8 +224,8 @@ jaw_status jaw_articulate_create(const jaw_model *m, const jaw_articulate_def *d
       bt->pose = malloc(sizeof(jaw_pose) * nb);
       bt->pair = malloc(sizeof(jaw_query_pair) * nb * np);
       bt->region = malloc(sizeof(jaw_query_region) * nb * nr);
-      bt->exact = malloc(sizeof(jaw_collide_distance_result) * nb * nr);
-      ok = ok && bt->pose && bt->pair && bt->region && bt->exact;
+      bt->exact = d.exact_regions ? malloc(sizeof(jaw_collide_distance_result) * nb * nr) : NULL;
+      ok = ok && bt->pose && bt->pair && bt->region && (bt->exact || !d.exact_regions);
     }
     if (!ok)
       st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
@@ -348,7 +358,10 @@ static void *measure_share(void *arg) {
   const int np = a->num_pairs, nr = a->num_regions;
   jaw_error_clear(&wk->err);
   wk->st = JAW_STATUS_OK;
-  for (int k = wk->first; k < wk->first + wk->count; ++k) {
+  artic_segment *sg = wk->seg;
+  for (int mine = 0;; ++mine) {
+    if (atomic_fetch_add(&sg->taken, 1) >= sg->len) break;
+    int k = wk->backward ? sg->lo + sg->len - 1 - mine : sg->lo + mine;
     const jaw_pose *pose = &b->pose[k];
     jaw_status st = jaw_query_pose(q, pose, &wk->err);
     for (int r = 0; r < nr && st == JAW_STATUS_OK; ++r) {
@@ -380,14 +393,17 @@ jaw_status jaw_articulate_measure_start(jaw_articulate *a, const jaw_pose *poses
   memcpy(b->pose, poses, sizeof(jaw_pose) * (size_t)count);
   b->n = 0;
   a->nt = a->num_threads < count ? a->num_threads : count;
-  /* the query that measured the last share goes on from there with the first share (its
-   * keys still hold); the others start anew */
-  for (int w = 0; w < a->nt; ++w) {
-    int lo = (int)((long)count * w / a->nt), hi = (int)((long)count * (w + 1) / a->nt);
-    a->wk[w] =
-        (artic_worker){a, b, (a->first_query + w) % a->nt, lo, hi - lo, JAW_STATUS_OK, -1, {0}};
+  /* threads 2s and 2s + 1 share segment s; a thread that fails stops, and the one at the
+   * other end goes on, so the earliest failing pose is always met */
+  int nseg = (a->nt + 1) / 2;
+  for (int sgi = 0; sgi < nseg; ++sgi) {
+    int lo = (int)((long)count * sgi / nseg), hi = (int)((long)count * (sgi + 1) / nseg);
+    atomic_init(&a->seg[sgi].taken, 0);
+    a->seg[sgi].lo = lo;
+    a->seg[sgi].len = hi - lo;
   }
-  a->first_query = a->wk[a->nt - 1].w;
+  for (int w = 0; w < a->nt; ++w)
+    a->wk[w] = (artic_worker){a, b, w, &a->seg[w / 2], w % 2, JAW_STATUS_OK, -1, {0}};
   a->running = 1;
   /* one share alone is measured here; a thread that cannot start is measured at the wait */
   for (int w = 0; w < a->nt; ++w) {
