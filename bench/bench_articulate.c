@@ -1,11 +1,14 @@
 /* jawsim articulate's speed against real time: a 10 s motion sampled at 1 kHz (the five
  * articulator movements, 2 s each, or a motion CSV given on the command line) checked pose by
- * pose on the default anatomy, files written, as `jawsim articulate` does it.
+ * pose on the default anatomy, files written, as `jawsim articulate` does it (the checking
+ * loop's wall time, jaw_articulate_summary.wall_s: the model's compile and the queries' creation
+ * are not in it).
  * Usage: bench_articulate [MODEL.yaml] [MOTION.csv] [--reps R]
  * Output: the CPU model, the real-time factor (motion time / wall time) of the best of R runs
- * and the time per pose, the same for a stateless query per pose (the pose query without its
- * temporal culling, the same band and sampled gaps) side by side, and a GATE line: the articulation
- * at least 100x faster than real time. Exits 1 when the gate fails. */
+ * and the time per pose, on the default threads (one per processor) and on one, side by side
+ * with a stateless query per pose on one thread (the pose query without its temporal culling,
+ * the same band, sampled gaps and no contact points), and a GATE line: the articulation at least
+ * 100x faster than real time on the default threads. Exits 1 when the gate fails. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -88,7 +91,8 @@ int main(int argc, char **argv) {
   /* the same poses through a stateless query, for comparison */
   jaw_query_def qd = jaw_query_def_default();
   qd.band_mm = jaw_articulate_def_default().band_mm;
-  qd.exact_gap = 0; /* as the articulation without --exact */
+  qd.exact_gap = 0; /* as the articulation without --exact or --points */
+  qd.points = 0;
   jaw_query *q = NULL;
   double stateless = INFINITY;
   if (jaw_query_create(m, &qd, &q, &err) == JAW_STATUS_OK) {

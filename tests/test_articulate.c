@@ -574,6 +574,20 @@ static void test_cli(void **state) {
   rc = system(cmd);
   assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
   assert_false(exists(g_dir, "clibad"));
+  snprintf(cmd, sizeof(cmd),
+           "'%s' articulate '%s/examples/jaw_default.yaml' protrusion --threads 9 -o '%s/clibad' "
+           "2> /dev/null",
+           JAW_CLI_PATH, JAW_SOURCE_DIR, g_dir);
+  rc = system(cmd);
+  assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+  assert_false(exists(g_dir, "clibad"));
+  /* one thread writes the same bytes as the default */
+  snprintf(cmd, sizeof(cmd),
+           "'%s' articulate '%s/examples/jaw_default.yaml' laterotrusion_right --rate 50 "
+           "--threads 1 -o '%s/cli1' > /dev/null && cmp -s '%s/cli/gaps.csv' '%s/cli1/gaps.csv' "
+           "&& cmp -s '%s/cli/interferences.csv' '%s/cli1/interferences.csv'",
+           JAW_CLI_PATH, JAW_SOURCE_DIR, g_dir, g_dir, g_dir, g_dir, g_dir);
+  assert_int_equal(system(cmd), 0);
 }
 
 int main(void) {

@@ -30,6 +30,8 @@ static void usage(FILE *f) {
          "  --band MM                 contact points are kept below this gap (default 0.2)\n"
          "  --exact                   each tooth's gap is FCL's exact distance, at any distance\n"
          "  --every N                 check every N-th pose (default 1)\n"
+         "  --threads N               threads that check the poses (default 0: one per processor;\n"
+         "                            the results are the same bits whatever N; 1 with --points)\n"
          "  --points                  also contact_points.csv: every contact point of every pose\n"
          "  --maps                    proximity maps of both dentitions (PLY, coloured): the\n"
          "                            minimum over the motion, proximity_{lower,upper}_min.ply\n"
@@ -75,7 +77,7 @@ int jaw_cli_articulate(int argc, char **argv) {
   const char *model_path = NULL, *motion_arg = NULL, *out = NULL, *frame = "model";
   jaw_articulate_run_def rd = jaw_articulate_run_def_default();
   jaw_articulator_program prog = jaw_articulator_program_default();
-  double distance = NAN, duration = 1, every = 1, map_every = 10;
+  double distance = NAN, duration = 1, every = 1, map_every = 10, threads = 0;
   for (int i = 0; i < argc; ++i) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     double *target = NULL;
@@ -109,6 +111,8 @@ int jaw_cli_articulate(int argc, char **argv) {
       target = &rd.articulate.band_mm;
     else if (!strcmp(a, "--every"))
       target = &every;
+    else if (!strcmp(a, "--threads"))
+      target = &threads;
     else if (!strcmp(a, "--inclination"))
       target = &prog.articulator.condylar_inclination_deg;
     else if (!strcmp(a, "--bennett"))
@@ -156,6 +160,12 @@ int jaw_cli_articulate(int argc, char **argv) {
     return 2;
   }
   rd.map_every = (int)map_every;
+  if (!(threads >= 0 && threads <= JAW_ARTIC_MAX_THREADS && threads == floor(threads))) {
+    fprintf(stderr, "jawsim articulate: --threads wants a whole number 0..%d\n",
+            JAW_ARTIC_MAX_THREADS);
+    return 2;
+  }
+  rd.articulate.threads = (int)threads;
   int fr = jaw_motion_frame_from_name(frame);
   if (fr < 0) {
     fprintf(stderr, "jawsim articulate: --frame '%s': model, condylar or occlusal\n", frame);

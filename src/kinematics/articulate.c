@@ -183,6 +183,10 @@ jaw_status jaw_articulate_create(const jaw_model *m, const jaw_articulate_def *d
   if (!(d.band_mm >= 0))
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "band_mm", -1,
                          "articulate: band %g mm must be >= 0", d.band_mm);
+  if (d.threads < 0 || d.threads > JAW_ARTIC_MAX_THREADS)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "threads", -1,
+                         "articulate: threads %d must be within 0..%d", d.threads,
+                         JAW_ARTIC_MAX_THREADS);
   if (!(d.contact_mm >= 0 && d.contact_mm <= d.band_mm))
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "contact_mm", -1,
                          "articulate: contact threshold %g mm must be within 0..band (%g mm)",
