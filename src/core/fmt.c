@@ -191,8 +191,8 @@ static uint64_t fmt_scale(uint64_t m, int e, int k) {
     return n;
   }
   /* k < 0: the integer m 2^e divided by 10^j */
+  if (k < -22 || e < 0 || e + 53 > 128) return UINT64_MAX;
   const int j = -k;
-  if (j > 22 || e < 0 || e + 53 > 128) return UINT64_MAX;
   const fmt_u128 v = (fmt_u128)m << e, p = fmt_pow5[j] << j; /* 10^j = 5^j 2^j < 2^74 */
   const fmt_u128 q = v / p, r = v % p;
   if (q >> 64) return UINT64_MAX;
