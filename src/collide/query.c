@@ -22,13 +22,13 @@
  * sample's vertex is within) finds the smallest (distance, moving triangle, fixed triangle)
  * triangle pair: the same pair whatever the search order.
  *
- * Coherent sequences. Between calls every bound may only fall by what the motion allows: a
- * pair's travel sums, call by call, a bound on the displacement of every point of its moving
- * region (from the change of rotation and translation over a sphere holding the region).
- * Tree nodes keep their last bound plus sqrt(3) times the travel then, and are skipped while
- * that key less sqrt(3) times the travel now still rules them out (a node well inside the band
- * that has barely moved is opened without a new bound); the previous best patch of each
- * region is examined first. The exact search keeps its frontier of pruned subtree pairs
+ * Coherent sequences. Between calls every bound may only fall by what the motion allows: each
+ * region tree's travel sums, call by call, a bound on the displacement of every sample point
+ * of the tree (from the change of rotation and translation over a sphere holding them; the
+ * pair's travel does the same for its moving triangles). Each region tree keeps a frontier, a
+ * cut of the tree whose entries carry their last bound plus sqrt(3) times the travel then, in a
+ * heap: a call takes only the entries whose key less sqrt(3) times the travel now can still
+ * matter (coherent_region). The exact search keeps its frontier of pruned subtree pairs
  * (tri_bvh.h) and only reopens those whose bound, less the travel since, falls to the best
  * gap, seeded with the previous nearest triangle pair. All of this prunes with valid bounds
  * and breaks ties by index, so the answers are those of a stateless call. */
@@ -72,8 +72,8 @@ typedef struct pnode {
 /* A node of at most this many samples has its patches taken one by one (each ruled out by
  * its own centre's bound, or evaluated): bounding the subtrees below costs more than it saves. */
 #define QUERY_DIRECT_SAMPLES 128
-/* Coherent: the travel after which an inner node's own bound is taken again (until then its
- * key, from its children's, decides), mm. */
+/* Coherent: the travel after which a subtree's own bound is taken again when the frontier
+ * reaches it (until then its key decides), mm. */
 #define QUERY_REBOUND_MM 0.5
 /* Coherent: a move of a region's points by more than this since the last call starts its
  * search from the root again, mm. */
@@ -935,9 +935,9 @@ static query_hentry heap_pop(query_hentry *h, int *n) {
  * was taken), kept in a heap. All keys fall alike with the travel, so a call takes from the
  * heap, nearest first, only the entries whose key less QUERY_LIP times the travel now can
  * still matter: a patch is evaluated (a patch seen for the first time has its centre bound
- * first); a subtree has its own bound taken again after QUERY_REBOUND_MM of travel (the full
- * node_bound the first time) and, when that does not rule it out, is replaced by its two
- * children. Entries that cannot matter are never touched. */
+ * first); a subtree has its own bound (node_bound) taken again after QUERY_REBOUND_MM of
+ * travel and, when that does not rule it out, is replaced by its two children, which go in by
+ * fresh bounds. Entries that cannot matter are never touched. */
 static void coherent_region(jaw_query *q, int pi, int ri, const jaw_body_pose *bp, double *best,
                             int *best_patch) {
   query_pair *qp = &q->pairs[pi];
