@@ -550,43 +550,36 @@ static void test_run_files(void **state) {
 }
 
 /* The command: a program, bad input refused with no output. */
-static void test_cli(void **state) {
-  (void)state;
+/* `jawsim articulate` on the default model with `args` into g_dir/out; its exit status. */
+static int articulate_cli(const char *args, const char *out) {
   char cmd[1600];
   snprintf(cmd, sizeof(cmd),
-           "'%s' articulate '%s/examples/jaw_default.yaml' laterotrusion_right --rate 50 -o "
-           "'%s/cli' > /dev/null",
-           JAW_CLI_PATH, JAW_SOURCE_DIR, g_dir);
-  assert_int_equal(system(cmd), 0);
-  char out[400];
+           "'%s' articulate '%s/examples/jaw_default.yaml' %s -o '%s/%s' > /dev/null 2>&1",
+           JAW_CLI_PATH, JAW_SOURCE_DIR, args, g_dir, out);
+  int rc = system(cmd);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static void test_cli(void **state) {
+  (void)state;
+  assert_int_equal(articulate_cli("laterotrusion_right --rate 50", "cli"), 0);
+  char out[400], args[600];
   snprintf(out, sizeof(out), "%s/cli", g_dir);
   assert_true(exists(out, "interferences.csv"));
-  snprintf(cmd, sizeof(cmd),
-           "'%s' articulate '%s/examples/jaw_default.yaml' '%s/back.csv' -o '%s/clibad' "
-           "2> /dev/null",
-           JAW_CLI_PATH, JAW_SOURCE_DIR, g_dir, g_dir);
-  int rc = system(cmd);
-  assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 1);
+  snprintf(args, sizeof(args), "'%s/back.csv'", g_dir);
+  assert_int_equal(articulate_cli(args, "clibad"), 1);
   assert_false(exists(g_dir, "clibad"));
-  snprintf(cmd, sizeof(cmd),
-           "'%s' articulate '%s/examples/jaw_default.yaml' sideways -o '%s/clibad' 2> /dev/null",
-           JAW_CLI_PATH, JAW_SOURCE_DIR, g_dir);
-  rc = system(cmd);
-  assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+  assert_int_equal(articulate_cli("sideways", "clibad"), 2);
   assert_false(exists(g_dir, "clibad"));
-  snprintf(cmd, sizeof(cmd),
-           "'%s' articulate '%s/examples/jaw_default.yaml' protrusion --threads 9 -o '%s/clibad' "
-           "2> /dev/null",
-           JAW_CLI_PATH, JAW_SOURCE_DIR, g_dir);
-  rc = system(cmd);
-  assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 2);
+  assert_int_equal(articulate_cli("protrusion --threads 9", "clibad"), 2);
   assert_false(exists(g_dir, "clibad"));
   /* one thread writes the same bytes as the default */
+  assert_int_equal(articulate_cli("laterotrusion_right --rate 50 --threads 1", "cli1"), 0);
+  char cmd[1600];
   snprintf(cmd, sizeof(cmd),
-           "'%s' articulate '%s/examples/jaw_default.yaml' laterotrusion_right --rate 50 "
-           "--threads 1 -o '%s/cli1' > /dev/null && cmp -s '%s/cli/gaps.csv' '%s/cli1/gaps.csv' "
-           "&& cmp -s '%s/cli/interferences.csv' '%s/cli1/interferences.csv'",
-           JAW_CLI_PATH, JAW_SOURCE_DIR, g_dir, g_dir, g_dir, g_dir, g_dir);
+           "cmp -s '%s/cli/gaps.csv' '%s/cli1/gaps.csv' && "
+           "cmp -s '%s/cli/interferences.csv' '%s/cli1/interferences.csv'",
+           g_dir, g_dir, g_dir, g_dir);
   assert_int_equal(system(cmd), 0);
 }
 

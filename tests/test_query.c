@@ -11,10 +11,12 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include <cmocka.h>
 
 #include "collide_util.h"
+#include "core/mat3.h"
 #include "core/vec.h"
 #include "jawsim/jawsim.h"
 
@@ -320,6 +322,36 @@ static void test_query_without_points(void **state) {
   jaw_query_destroy(coh);
 }
 
+/* The travel bound's largest eigenvalue (closed form) against the Jacobi sweep: never below it
+ * beyond rounding, within 1e-9 of the trace above it, for the rotation changes the query sees
+ * and for rank-deficient, diagonal and zero matrices. */
+static void test_travel_eigenvalue(void **state) {
+  (void)state;
+  unsigned long long seed = 7;
+  for (int k = 0; k < 2000; ++k) {
+    double M[9], A[9], w[3], V[9];
+    for (int i = 0; i < 9; ++i) {
+      seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+      M[i] = ((double)(seed >> 11) / 9007199254740992.0 - 0.5) * (k % 3 == 0 ? 1e-4 : 1.0);
+    }
+    if (k % 5 == 1) /* rank one */
+      for (int i = 3; i < 9; ++i)
+        M[i] = M[i % 3] * (i / 3);
+    if (k % 7 == 2) /* diagonal */
+      M[1] = M[2] = M[3] = M[5] = M[6] = M[7] = 0;
+    if (k == 3) memset(M, 0, sizeof(M));
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        A[3 * i + j] = M[i] * M[j] + M[3 + i] * M[3 + j] + M[6 + i] * M[6 + j];
+    jaw_mat3_sym_eigen(A, w, V);
+    double ref = fmax(w[0], fmax(w[1], w[2])), tr = A[0] + A[4] + A[8];
+    double l = jaw_mat3_sym_psd_max_eigenvalue(A);
+    assert_true(l >= ref - 1e-12 * tr);
+    assert_true(l <= ref + 1e-9 * tr + 1e-300);
+    assert_true(l <= tr);
+  }
+}
+
 static void test_query_errors(void **state) {
   (void)state;
   jaw_error err;
@@ -358,6 +390,7 @@ int main(void) {
       cmocka_unit_test(test_query_gaps_match_fcl),
       cmocka_unit_test(test_query_regions_band_coherent),
       cmocka_unit_test(test_query_without_points),
+      cmocka_unit_test(test_travel_eigenvalue),
       cmocka_unit_test(test_query_errors),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

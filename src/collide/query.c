@@ -121,8 +121,7 @@ typedef struct query_pair {
   double *bound_at;
   /* per root: the frontier heap of coherent_region, in heap[root .. end of its tree) */
   query_hentry *heap;
-  int heap_n[JAW_MAX_REGIONS + 1];
-  int heap_ready[JAW_MAX_REGIONS + 1];
+  int heap_n[JAW_MAX_REGIONS + 1]; /* 0: not started (a started heap is never empty) */
   /* exact gaps */
   double eps; /* grid interpolation error sqrt(3) cell, mm */
   jaw_tri_bvh mbvh, fbvh;
@@ -674,7 +673,6 @@ jaw_status jaw_query_clone(const jaw_query *src, jaw_query **out, jaw_error *err
     memset(qp->rtravel, 0, sizeof(qp->rtravel));
     memset(qp->rstep, 0, sizeof(qp->rstep));
     memset(qp->heap_n, 0, sizeof(qp->heap_n));
-    memset(qp->heap_ready, 0, sizeof(qp->heap_ready));
     if (!qp->active) continue;
     size_t nn = (size_t)(qp->num_nodes > 0 ? qp->num_nodes : 1);
     qp->key = malloc(sizeof(double) * nn);
@@ -727,14 +725,21 @@ static inline jaw_v3 to_world(const jaw_body_pose *bp, const double *x) {
   return jaw_v3_add(jaw_mat3_apply(bp->R, jaw_v3_load(x)), jaw_v3_load(bp->o));
 }
 
+/* The sampled value at node n's centre (posed into c, world, mm). */
+static double centre_value(const query_pair *qp, const jaw_sdf *s, const jaw_body_pose *bp, int n,
+                           double c[3]) {
+  double v;
+  jaw_v3_store(to_world(bp, qp->nodes[n].c), c);
+  if (!jaw_sdf_sample(s, c, &v, NULL)) v = jaw_contact_outside_value(s, c);
+  return v;
+}
+
 /* Lower bound on every sampled value within node n at the pose; `stop` is the value above
  * which the node would be ruled out. */
 static double node_bound(const query_pair *qp, const jaw_sdf *s, const jaw_body_pose *bp, int n,
                          double stop) {
   const pnode *nd = &qp->nodes[n];
-  double c[3], v;
-  jaw_v3_store(to_world(bp, nd->c), c);
-  if (!jaw_sdf_sample(s, c, &v, NULL)) v = jaw_contact_outside_value(s, c);
+  double c[3], v = centre_value(qp, s, bp, n, c);
   double lb = v - QUERY_LIP * nd->r - QUERY_SLACK_MM;
   /* the finer bounds only when they can decide: the node is ruled out by this one already,
    * or its centre's own value is not above the cut (it is searched whatever they give) */
@@ -849,10 +854,8 @@ static inline void take_min(double v, int b, double *best, int *best_patch) {
 /* The sampled value at node l's centre less sqrt(3) times its radius: a bound on its
  * samples from one sample (node_bound's first). */
 static double centre_bound(const query_pair *qp, const jaw_sdf *s, const jaw_body_pose *bp, int l) {
-  double c[3], v;
-  jaw_v3_store(to_world(bp, qp->nodes[l].c), c);
-  if (!jaw_sdf_sample(s, c, &v, NULL)) v = jaw_contact_outside_value(s, c);
-  return v - QUERY_LIP * qp->nodes[l].r - QUERY_SLACK_MM;
+  double c[3];
+  return centre_value(qp, s, bp, l, c) - QUERY_LIP * qp->nodes[l].r - QUERY_SLACK_MM;
 }
 
 /* Region tree ri of pair pi, stateless: its smallest sampled value below the reach (*best =
@@ -951,14 +954,8 @@ static void coherent_region(jaw_query *q, int pi, int ri, const jaw_body_pose *b
   *best_patch = -1;
   /* after a jump the frontier's keys have all fallen so far that a search from the root (its
    * node bounds rule out whole parts at once) costs less than taking each entry again */
-  if (qp->rstep[ri] > QUERY_JUMP_MM) {
-    *hn = 0;
-    qp->heap_ready[ri] = 0;
-  }
-  if (!qp->heap_ready[ri]) {
-    heap_push(h, hn, qp->key[root], root);
-    qp->heap_ready[ri] = 1;
-  }
+  if (qp->rstep[ri] > QUERY_JUMP_MM) *hn = 0;
+  if (*hn == 0) heap_push(h, hn, qp->key[root], root);
   while (*hn > 0 && can_matter(h[0].key - decay, reach, *best, band)) {
     int n = heap_pop(h, hn).node;
     const pnode *nd = &qp->nodes[n];
@@ -1066,26 +1063,6 @@ static void body_pose_of(const jaw_model *m, const jaw_pose *pose, const double 
   }
 }
 
-/* The largest eigenvalue of a symmetric positive semi-definite 3 x 3 matrix (row-major), from
- * the trigonometric solution of its characteristic cubic, capped by the trace (which bounds it:
- * the other two are >= 0). */
-static double largest_eigenvalue(const double A[9]) {
-  double tr = A[0] + A[4] + A[8];
-  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
-  double q = tr / 3.0;
-  double d0 = A[0] - q, d1 = A[4] - q, d2 = A[8] - q;
-  double p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1;
-  if (!(p2 > 0)) return tr > 0 ? q : 0; /* a multiple of the identity */
-  double p = sqrt(p2 / 6.0);
-  /* B = (A - q I) / p; r = det(B) / 2 */
-  double b0 = d0 / p, b4 = d1 / p, b8 = d2 / p, b1 = A[1] / p, b2 = A[2] / p, b5 = A[5] / p;
-  double r = 0.5 * (b0 * (b4 * b8 - b5 * b5) - b1 * (b1 * b8 - b5 * b2) + b2 * (b1 * b5 - b4 * b2));
-  r = r < -1 ? -1 : (r > 1 ? 1 : r);
-  double l = q + 2.0 * p * cos(acos(r) / 3.0);
-  l = l * (1 + 1e-12) + 1e-15 * tr;
-  return l < tr ? (l > 0 ? l : 0) : tr;
-}
-
 /* Coherent: add to every pair's travel a bound on its points' displacement since the last
  * call, |(R - R0) c + t - t0| + |R - R0| r over its reference sphere (c, r), with |R - R0| the
  * largest singular value. */
@@ -1101,7 +1078,7 @@ static void advance_travel(jaw_query *q, const jaw_pose *pose) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       MtM[3 * i + j] = M[i] * M[j] + M[3 + i] * M[3 + j] + M[6 + i] * M[6 + j];
-  double sigma = sqrt(largest_eigenvalue(MtM)) * (1 + 1e-6) + 1e-15;
+  double sigma = sqrt(jaw_mat3_sym_psd_max_eigenvalue(MtM)) * (1 + 1e-6) + 1e-15;
   for (int i = 0; i < q->num_pairs; ++i) {
     query_pair *qp = &q->pairs[i];
     if (!qp->active) continue;

@@ -161,3 +161,21 @@ void jaw_quat_to_mat3(jaw_quat q, double R[9]) {
   R[7] = 2 * (y * z + w * x);
   R[8] = 1 - 2 * (x * x + y * y);
 }
+
+/* The trace bounds it: the other two eigenvalues are >= 0. */
+double jaw_mat3_sym_psd_max_eigenvalue(const double A[9]) {
+  double tr = A[0] + A[4] + A[8];
+  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
+  double q = tr / 3.0;
+  double d0 = A[0] - q, d1 = A[4] - q, d2 = A[8] - q;
+  double p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1;
+  if (!(p2 > 0)) return tr > 0 ? q : 0; /* a multiple of the identity */
+  double p = sqrt(p2 / 6.0);
+  /* B = (A - q I) / p; r = det(B) / 2 */
+  double b0 = d0 / p, b4 = d1 / p, b8 = d2 / p, b1 = A[1] / p, b2 = A[2] / p, b5 = A[5] / p;
+  double r = 0.5 * (b0 * (b4 * b8 - b5 * b5) - b1 * (b1 * b8 - b5 * b2) + b2 * (b1 * b5 - b4 * b2));
+  r = r < -1 ? -1 : (r > 1 ? 1 : r);
+  double l = q + 2.0 * p * cos(acos(r) / 3.0);
+  l = l * (1 + 1e-12) + 1e-15 * tr;
+  return l < tr ? (l > 0 ? l : 0) : tr;
+}

@@ -8,6 +8,10 @@
  * Jacobi. Columns of V are eigenvectors; V is a proper rotation (det +1);
  * eigenvalues sorted ascending. Deterministic. */
 void jaw_mat3_sym_eigen(const double A[9], double w[3], double V[9]);
+/* The largest eigenvalue of a symmetric positive semi-definite A (row-major), from the
+ * trigonometric solution of its characteristic cubic: a few dozen operations where
+ * jaw_mat3_sym_eigen sweeps; rounded up by 1e-12 relative, never above the trace. */
+double jaw_mat3_sym_psd_max_eigenvalue(const double A[9]);
 /* Quaternion (w,x,y,z) of a rotation matrix. */
 jaw_quat jaw_mat3_to_quat(const double R[9]);
 /* Rotation matrix of a unit quaternion. */

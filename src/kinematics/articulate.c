@@ -59,9 +59,8 @@ struct jaw_articulate {
   const jaw_model *m;
   jaw_articulate_def def;
   jaw_kin_def kin;
-  jaw_query *query; /* = wq[0] */
   int num_threads;
-  jaw_query *wq[JAW_ARTIC_MAX_THREADS];
+  jaw_query *wq[JAW_ARTIC_MAX_THREADS]; /* one per thread; the others are clones of wq[0] */
   /* two batches: the one taken from (cur) and the one being measured */
   int batch_cap, num_pairs;
   artic_batch batch[2];
@@ -216,7 +215,6 @@ jaw_status jaw_articulate_create(const jaw_model *m, const jaw_articulate_def *d
   if (st == JAW_STATUS_OK) st = jaw_query_create(m, &qd, &a->wq[0], err);
   for (int w = 1; w < a->num_threads && st == JAW_STATUS_OK; ++w)
     st = jaw_query_clone(a->wq[0], &a->wq[w], err);
-  a->query = a->wq[0];
   if (st == JAW_STATUS_OK) {
     size_t nb = (size_t)a->batch_cap, nr = (size_t)(a->num_regions > 0 ? a->num_regions : 1);
     size_t np = (size_t)(a->num_pairs > 0 ? a->num_pairs : 1);
@@ -293,7 +291,7 @@ void jaw_articulate_destroy(jaw_articulate *a) {
 }
 
 const jaw_kin_def *jaw_articulate_get_kin(const jaw_articulate *a) { return a ? &a->kin : NULL; }
-const jaw_query *jaw_articulate_get_query(const jaw_articulate *a) { return a ? a->query : NULL; }
+const jaw_query *jaw_articulate_get_query(const jaw_articulate *a) { return a ? a->wq[0] : NULL; }
 jaw_artic_phase jaw_articulate_get_phase(const jaw_articulate *a) {
   return a ? a->phase : JAW_ARTIC_PHASE_REST;
 }
@@ -395,7 +393,7 @@ jaw_status jaw_articulate_measure_start(jaw_articulate *a, const jaw_pose *poses
                          a ? a->batch_cap : 0);
   artic_batch *b = &a->batch[1 - a->cur];
   memcpy(b->pose, poses, sizeof(jaw_pose) * (size_t)count);
-  b->n = 0;
+  b->n = count;
   a->nt = a->num_threads < count ? a->num_threads : count;
   /* threads 2s and 2s + 1 share segment s; a thread that fails stops, and the one at the
    * other end goes on, so the earliest failing pose is always met */
@@ -409,12 +407,14 @@ jaw_status jaw_articulate_measure_start(jaw_articulate *a, const jaw_pose *poses
   for (int w = 0; w < a->nt; ++w)
     a->wk[w] = (artic_worker){a, b, w, &a->seg[w / 2], w % 2, JAW_STATUS_OK, -1, {0}};
   a->running = 1;
-  /* one share alone is measured here; a thread that cannot start is measured at the wait */
-  for (int w = 0; w < a->nt; ++w) {
-    a->started[w] = a->nt > 1 && pthread_create(&a->th[w], NULL, measure_share, &a->wk[w]) == 0;
-    if (a->nt == 1) measure_share(&a->wk[w]);
+  /* one thread measures here; a thread that cannot start is measured at the wait */
+  if (a->nt == 1) {
+    a->started[0] = 0;
+    measure_share(&a->wk[0]);
+    return JAW_STATUS_OK;
   }
-  b->n = count;
+  for (int w = 0; w < a->nt; ++w)
+    a->started[w] = pthread_create(&a->th[w], NULL, measure_share, &a->wk[w]) == 0;
   return JAW_STATUS_OK;
 }
 
@@ -442,7 +442,7 @@ jaw_status jaw_articulate_measure_wait(jaw_articulate *a, jaw_error *err) {
     return a->wk[bad].st;
   }
   if (a->def.points) {
-    int np = jaw_query_get_points(a->query, a->points, MAX_POINTS);
+    int np = jaw_query_get_points(a->wq[0], a->points, MAX_POINTS);
     a->num_points = np > MAX_POINTS ? MAX_POINTS : np;
   }
   a->cur = 1 - a->cur;

@@ -266,16 +266,12 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
   if (st == JAW_STATUS_OK && (!batch_pose || !batch_index))
     st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                        "articulate: out of memory");
-  /* slot s: the batch's motion indexes batch_index[s * batch ..], its count and end */
+  /* slot s: a batch's motion indexes batch_index[s * batch ..], its count and end; slot cur is
+   * taken from (none before the first pose), slot 1 - cur is being measured */
   int slot_n[2] = {0, 0}, slot_end[2] = {0, 0}, cur = 0, pending = 0, taken = 0;
   if (st == JAW_STATUS_OK) {
-    slot_end[0] = gather_batch(motion, def->every, 0, batch, batch_pose, batch_index, &slot_n[0]);
-    st = jaw_articulate_measure(a, batch_pose, slot_n[0], err);
-    if (st != JAW_STATUS_OK) batch_error(err, batch_index, slot_n[0]);
-  }
-  if (st == JAW_STATUS_OK && slot_end[0] < motion->count) {
-    slot_end[1] = gather_batch(motion, def->every, slot_end[0], batch, batch_pose,
-                               batch_index + batch, &slot_n[1]);
+    slot_end[1] =
+        gather_batch(motion, def->every, 0, batch, batch_pose, batch_index + batch, &slot_n[1]);
     st = jaw_articulate_measure_start(a, batch_pose, slot_n[1], err);
     pending = st == JAW_STATUS_OK;
   }
@@ -285,7 +281,7 @@ jaw_status jaw_articulate_run(const jaw_model *model, const jaw_motion *motion,
                          "articulate: cancelled at pose %d of %d", i, motion->count);
       break;
     }
-    if (i == slot_end[cur] && pending) { /* the next batch is ready: start the one after */
+    if (i == slot_end[cur] && pending) { /* the next batch: wait for it, start the one after */
       pending = 0;
       cur = 1 - cur;
       taken = 0;
