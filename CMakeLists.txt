@@ -78,6 +78,15 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(FCL REQUIRED fcl)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+# meshoptimizer (Debian's libmeshoptimizer-dev) simplifies meshes for display (glTF, viewer).
+find_package(meshoptimizer REQUIRED CONFIG)
+# three.js (Debian's libjs-three), inlined into the viewer page (jawsim view).
+find_file(JAW_THREE_JS three.min.js PATHS /usr/share/javascript/three/build NO_DEFAULT_PATH)
+find_file(JAW_THREE_ORBIT OrbitControls.js PATHS /usr/share/javascript/three/examples/js/controls
+  NO_DEFAULT_PATH)
+if(NOT JAW_THREE_JS OR NOT JAW_THREE_ORBIT)
+  message(FATAL_ERROR "jawsim: three.js not found (apt-get install libjs-three)")
+endif()
 
 # FCL's pkg-config carries -std=c++11 and Eigen's include dirs. The FCL
 # adapter is C++17 (FCL wants C++11 or later), so only FCL's include dirs and
@@ -119,11 +128,26 @@ else()
 endif()
 add_library(jaw_geometry_objects OBJECT ${JAW_GEOMETRY_SOURCES} ${JAW_MESH_CXX})
 target_link_libraries(jaw_geometry_objects PRIVATE PkgConfig::ASSIMP PkgConfig::YAML PkgConfig::CJSON)
-add_library(jaw_objects OBJECT ${JAW_C_SOURCES} ${JAW_PHYSICS_CXX})
+# The viewer page's template and the 3D library it inlines, embedded as byte arrays
+# (src/output/assets.h) by a build tool of our own.
+add_executable(jaw_embed cmake/embed.c)
+set(JAW_ASSETS
+  jaw_asset_view_html ${PROJECT_SOURCE_DIR}/src/output/view/view.html
+  jaw_asset_view_js ${PROJECT_SOURCE_DIR}/src/output/view/view.js
+  jaw_asset_view_css ${PROJECT_SOURCE_DIR}/src/output/view/view.css
+  jaw_asset_three_js ${JAW_THREE_JS}
+  jaw_asset_orbit_js ${JAW_THREE_ORBIT})
+set(JAW_ASSET_FILES ${JAW_ASSETS})
+list(FILTER JAW_ASSET_FILES INCLUDE REGEX "/")
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/jaw_assets.c
+  COMMAND jaw_embed ${CMAKE_CURRENT_BINARY_DIR}/jaw_assets.c ${JAW_ASSETS}
+  DEPENDS jaw_embed ${JAW_ASSET_FILES} VERBATIM)
+add_library(jaw_objects OBJECT ${JAW_C_SOURCES} ${JAW_PHYSICS_CXX}
+  ${CMAKE_CURRENT_BINARY_DIR}/jaw_assets.c)
 # Bullet's double-precision define must reach every Bullet translation unit;
 # it comes from bullet-float64.pc and is checked by a static_assert in the adapter.
 target_link_libraries(jaw_objects PRIVATE PkgConfig::BULLET PkgConfig::ASSIMP PkgConfig::YAML
-  PkgConfig::CJSON PkgConfig::NLOPT)
+  PkgConfig::CJSON PkgConfig::NLOPT meshoptimizer::meshoptimizer)
 add_library(jaw_fcl_objects OBJECT ${JAW_COLLIDE_CXX})
 target_link_libraries(jaw_fcl_objects PRIVATE jaw_fcl)
 target_compile_options(jaw_fcl_objects PRIVATE -Wno-deprecated-copy -Wno-unused-parameter)
@@ -155,7 +179,7 @@ function(jaw_add_library target kind)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   set(deps PkgConfig::BULLET PkgConfig::ASSIMP PkgConfig::YAML PkgConfig::CJSON PkgConfig::CCD
-    PkgConfig::NLOPT jaw_fcl Threads::Threads)
+    PkgConfig::NLOPT meshoptimizer::meshoptimizer jaw_fcl Threads::Threads)
   target_link_libraries(${target} PRIVATE "$<BUILD_INTERFACE:${deps}>" m)
   if(kind STREQUAL "SHARED")
     # 0.x: a minor version may change the ABI. Every symbol must resolve at
@@ -170,7 +194,8 @@ function(jaw_add_library target kind)
     # project, or one that adds jawsim with add_subdirectory): name the C++
     # runtime after the dependencies.
     target_link_libraries(${target} INTERFACE
-      "$<INSTALL_INTERFACE:$<LINK_ONLY:PkgConfig::jawsim_deps>>" "$<LINK_ONLY:${JAW_CXX_RUNTIME}>")
+      "$<INSTALL_INTERFACE:$<LINK_ONLY:PkgConfig::jawsim_deps>>"
+      "$<INSTALL_INTERFACE:$<LINK_ONLY:meshoptimizer>>" "$<LINK_ONLY:${JAW_CXX_RUNTIME}>")
   endif()
 endfunction()
 

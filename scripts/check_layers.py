@@ -49,6 +49,8 @@ PUBLIC = {
     "articulate.h": "kinematics",
     "envelope.h": "kinematics",
     "output.h": "output",
+    "gltf.h": "output",
+    "view.h": "output",
     "patient.h": "patient",
     "jawsim.h": "cli",
 }

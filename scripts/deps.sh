@@ -2,7 +2,9 @@
 # Install jawsim's build and test dependencies from Debian packages.
 # Idempotent: does nothing when everything is installed.
 set -eu
-PKGS="build-essential cmake pkg-config python3 clang-format libbullet-dev libassimp-dev libfcl-dev libccd-dev libyaml-dev libcjson-dev libnlopt-dev libcmocka-dev"
+# With an argument "test": also what only the tests use (Chromium, for the viewer's test).
+PKGS="build-essential cmake pkg-config python3 clang-format libbullet-dev libassimp-dev libfcl-dev libccd-dev libyaml-dev libcjson-dev libnlopt-dev libcmocka-dev libmeshoptimizer-dev libjs-three"
+if [ "${1:-}" = "test" ]; then PKGS="$PKGS chromium"; fi
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

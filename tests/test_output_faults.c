@@ -176,9 +176,9 @@ static void test_commit_whole_set(void **state) {
   assert_int_equal(run_into(g_short, out, &err), JAW_STATUS_OK);
   snapshot s;
   snap(out, &s);
-  static const char *const want[] = {"contact_points.csv", "contacts.csv",  "forces.svg",
-                                     "incisal_path.svg",   "ligaments.csv", "muscles.csv",
-                                     "notes.txt",          "summary.json",  "trace.csv"};
+  static const char *const want[] = {
+      "contact_points.csv", "contacts.csv", "forces.svg",  "incisal_path.svg", "ligaments.csv",
+      "muscles.csv",        "notes.txt",    "report.html", "summary.json",     "trace.csv"};
   int maps = 0, found = 0;
   for (int i = 0; i < s.n; ++i) {
     maps += strncmp(s.name[i], "pressure_", 9) == 0;

@@ -154,13 +154,16 @@ static void test_plot_small(void **state) {
   assert_non_null(strstr(path, "x, anterior (mm)"));
   assert_non_null(strstr(path, "z, superior (mm)"));
   assert_non_null(strstr(path, "y, subject\xe2\x80\x99s left (mm)"));
-  assert_non_null(strstr(path, "Sagittal view"));
-  assert_non_null(strstr(path, "Frontal view"));
+  assert_non_null(strstr(path, "Incisal point, sagittal"));
+  assert_non_null(strstr(path, "Incisal point, frontal"));
+  assert_non_null(strstr(path, "Incisal point, horizontal"));
+  assert_non_null(strstr(path, "Condyles, sagittal"));
   assert_non_null(strstr(path, ">left condyle<"));
   assert_non_null(strstr(path, ">start<"));
   long cnt[16];
-  assert_int_equal(polyline_points(path, cnt, 16), 6); /* 3 series x 2 views */
-  for (int i = 0; i < 6; ++i)
+  /* 3 views of the incisal point (1 series) and of the condyles (2 series) */
+  assert_int_equal(polyline_points(path, cnt, 16), 9);
+  for (int i = 0; i < 9; ++i)
     assert_int_equal(cnt[i], 5);
 
   char *forces = read_in(dir, "forces.svg");
@@ -311,8 +314,8 @@ static void test_plot_large(void **state) {
   char *svg = read_in(dir, "incisal_path.svg");
   check_svg_shape(svg);
   long cnt[16];
-  assert_int_equal(polyline_points(svg, cnt, 16), 6);
-  for (int i = 0; i < 6; ++i) {
+  assert_int_equal(polyline_points(svg, cnt, 16), 9);
+  for (int i = 0; i < 9; ++i) {
     assert_true(cnt[i] <= 2000);
     assert_true(cnt[i] >= 50);
   }

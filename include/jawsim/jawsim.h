@@ -10,6 +10,7 @@
 #include "envelope.h"
 #include "error.h"
 #include "export.h"
+#include "gltf.h"
 #include "kinematics.h"
 #include "mesh.h"
 #include "model.h"
@@ -19,5 +20,6 @@
 #include "proximity.h"
 #include "sim.h"
 #include "tmj.h"
+#include "view.h"
 #define JAWSIM_VERSION "0.1.0"
 #endif

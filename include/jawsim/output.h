@@ -44,16 +44,26 @@ typedef struct jaw_run_def {
   jaw_progress_fn progress; /* simulated seconds (JAW_PROGRESS_UNIT_SECONDS), may be NULL */
   void *progress_user;
   int write_files; /* 1 (default): write trace/muscles/contacts/summary */
-  /* 1: the plots of jaw_plot_results (incisal_path.svg, forces.svg) are part of the result
+  /* 1: the plots of jaw_plot_results (incisal_path.svg, forces.svg) and report.html
+   * (jaw_report_write) are part of the result
    * set (default 0). The set is committed as a whole: out_dir holds either its previous
    * content or the complete new result, plots included, never a mix (README "Output") */
   int plots;
   /* may be NULL; when *cancel becomes non-zero (a signal handler may set it) the run stops
    * after its current step with JAW_STATUS_ERR_CANCELLED and writes nothing */
   const volatile sig_atomic_t *cancel;
+  /* 1: contact_points.csv holds every contact point of every output step (time, pair,
+   * region, point in mm, normal, depth in mm, force in N; what jawsim view shows); 0
+   * (default): only at the model's contact.pressure_maps_s times */
+  int points;
+  /* 1: model.yaml, the model as run (every setting, included files merged, file paths
+   * relative to out_dir), so that the result directory says what made it and jawsim view and
+   * jawsim gltf can load it again; default 0 */
+  int write_model;
 } jaw_run_def;
 
-/* No output directory, no progress report, files written. */
+/* No output directory, no progress report, files written, no per-step contact points, no
+ * model.yaml. */
 jaw_run_def jaw_run_def_default(void);
 
 /* What a run measured (also written as summary.json). */
@@ -119,8 +129,9 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
 
 /* Run a model once per strength factor of one muscle or group (its members'
  * max_force_N multiplied by the factor), as in the TMD studies of Jehn 2021 (Sec. 4.3).
- * Each run's files go to OUT_DIR/run_<k>/ and one row per run to
- * OUT_DIR/sweep.csv: factor, the summary's key outcomes. */
+ * Each run's files go to OUT_DIR/run_<k>/, one row per run to OUT_DIR/sweep.csv (factor,
+ * the summary's key outcomes) and the outcomes against the factor to OUT_DIR/sweep.svg
+ * (jaw_plot_sweep). */
 typedef struct jaw_sweep_def {
   const char *target; /* muscle or group name */
   int num_factors;
@@ -226,6 +237,21 @@ jaw_status jaw_pressure_map_write(const jaw_model *model, const jaw_sim *sim, in
  * DIR/forces.svg (TMJ left/right and occlusal force magnitude vs time, N;
  * incisal opening vs time, mm). Written atomically (temp name + rename). */
 jaw_status jaw_plot_results(const char *dir, jaw_error *err);
+
+/* Write `svg_path`: the outcomes of a strength sweep against the swept factor (n runs,
+ * factors[k] and summaries s[k]): the opening and incisal displacement (mm), the forward
+ * condyle travel and lateral excursion (mm) and the peak TMJ, occlusal and other forces (N),
+ * a dot per run. jaw_sweep_strength writes it as OUT_DIR/sweep.svg. Atomic. */
+jaw_status jaw_plot_sweep(const char *svg_path, const char *target, int n, const double *factors,
+                          const jaw_run_summary *s, jaw_error *err);
+
+/* Write DIR/report.html, one page a person reads in a browser: the warnings, the summary
+ * (DIR/summary.json, every entry with its unit), the model's facts (bodies with their mass
+ * and meshes with their triangle counts, muscles with their largest force, counts of
+ * ligaments, contact pairs and regions), the plots of jaw_plot_results inlined, and links to
+ * the viewer (view.html, jawsim view) and the result files. jaw_run writes it with the plots.
+ * Atomic; JAW_STATUS_ERR_FORMAT naming summary.json when it cannot be read. */
+jaw_status jaw_report_write(const jaw_model *model, const char *dir, jaw_error *err);
 
 /* Read DIR/trace.csv of n (1..JAW_PLOT_MAX_COMPARE) results directories and
  * write `svg_path`: the sagittal (x-z) paths of the incisal point and of the

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "progress.h"
 
 static void usage(FILE *f) {
   fprintf(
@@ -49,17 +50,8 @@ static void usage(FILE *f) {
          "  --rate HZ                 poses per second (default 1000)\n");
 }
 
-typedef struct progress_state {
-  int tty;
-} progress_state;
-
 static void progress(void *user, double done, double total, jaw_progress_unit unit, double wall) {
-  progress_state *ps = user;
-  if (!ps->tty || unit != JAW_PROGRESS_UNIT_POSES) return;
-  fprintf(stderr, "\r  checking pose %8.0f / %.0f  %3.0f %%  wall %.1f s ", done, total,
-          total > 0 ? 100 * done / total : 100.0, wall);
-  if (done >= total) fputc('\n', stderr);
-  fflush(stderr);
+  if (unit == JAW_PROGRESS_UNIT_POSES) jaw_cli_progress_show(user, done, total, wall);
 }
 
 static int number(const char *opt, const char *v, double *out) {
@@ -214,12 +206,14 @@ int jaw_cli_articulate(int argc, char **argv) {
     jaw_model_destroy(model);
     return 1;
   }
-  progress_state ps = {isatty(fileno(stderr))};
+  jaw_cli_progress ps;
+  jaw_cli_progress_init(&ps, "checking poses", "poses", 0);
   rd.out_dir = out;
   rd.progress = progress;
   rd.progress_user = &ps;
   jaw_articulate_summary s;
   st = jaw_articulate_run(model, motion, &rd, &s, &err);
+  jaw_cli_progress_end(&ps);
   if (st != JAW_STATUS_OK) {
     jaw_cli_print_error(&err);
     fprintf(stderr, "jawsim: no results were written\n");

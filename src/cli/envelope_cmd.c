@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "progress.h"
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -46,24 +47,14 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Progress on a terminal once a trace has taken more than 2 s. */
 typedef struct progress_state {
-  int tty;
-  double t0;
-  int shown;
-  int last; /* the last percentage shown */
+  jaw_cli_progress line;
+  double t0; /* s, monotonic */
 } progress_state;
 
 static void progress(void *user, int done, int total) {
   progress_state *ps = user;
-  if (!ps->tty || (!ps->shown && now_s() - ps->t0 < 2)) return;
-  int pct = total > 0 && done < total ? (int)(100.0 * done / total) : 100;
-  if (ps->shown && pct == ps->last) return;
-  ps->shown = 1;
-  ps->last = pct;
-  fprintf(stderr, "\r  tracing the envelope: %3d %%", pct);
-  if (done >= total) fputc('\n', stderr);
-  fflush(stderr);
+  jaw_cli_progress_show(&ps->line, done, total, now_s() - ps->t0);
 }
 
 int jaw_cli_envelope(int argc, char **argv) {
@@ -137,14 +128,16 @@ int jaw_cli_envelope(int argc, char **argv) {
   }
   if (has_path) kin.path[0] = kin.path[1] = cpath;
   double t_load = now_s() - t0;
-  progress_state ps = {isatty(fileno(stderr)), now_s(), 0, -1};
+  progress_state ps;
+  jaw_cli_progress_init(&ps.line, "tracing the envelope", "steps", 0);
+  ps.t0 = now_s();
   def.progress = progress;
   def.progress_user = &ps;
   if (st == JAW_STATUS_OK) st = jaw_envelope_create(m, &kin, &def, &e, &err);
   if (st == JAW_STATUS_OK) st = jaw_envelope_trace(e, &err);
   if (st == JAW_STATUS_OK) st = jaw_envelope_write(e, out, path, &err);
+  jaw_cli_progress_end(&ps.line);
   if (st != JAW_STATUS_OK) {
-    if (ps.shown) fputc('\n', stderr);
     jaw_cli_print_error(&err);
     fprintf(stderr, "jawsim envelope: no results were written\n");
     jaw_envelope_destroy(e);

@@ -7,15 +7,27 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "gltf_cmd.h"
 #include "jawsim/jawsim.h"
+#include "progress.h"
+#include "view_cmd.h"
 
 static void usage(FILE *f) {
   fprintf(
       f,
       "jawsim %s - simulation of the human jaw\n\n"
       "usage:\n"
-      "  jawsim run MODEL.yaml -o DIR     run a model; writes DIR/trace.csv, muscles.csv,\n"
-      "                                   contacts.csv, ligaments.csv, summary.json\n"
+      "  jawsim run MODEL.yaml -o DIR [--points] [--quiet]\n"
+      "                                   run a model; writes DIR/trace.csv, muscles.csv,\n"
+      "                                   contacts.csv, ligaments.csv, summary.json, model.yaml,\n"
+      "                                   report.html and plots; --points: contact_points.csv of\n"
+      "                                   every step (for jawsim view)\n"
+      "  jawsim view DIR [--model MODEL.yaml] [-o FILE.html]\n"
+      "                                   DIR/view.html: the run in 3D in any browser (one file)\n"
+      "  jawsim gltf DIR [-o FILE.glb] [--maps T1,T2,...] [--fps F]\n"
+      "                                   DIR/animation.glb: bodies, muscles and the motion as\n"
+      "                                   glTF 2.0\n"
+      "                                   (Blender, any glTF viewer), contact maps at times T\n"
       "  jawsim validate MODEL.yaml       check a model file and its meshes; lists every problem\n"
       "  jawsim phantom -o DIR [--triangles N] [--slope RG|CG|TG] [--path SPEC]\n"
       "                                   write the default anatomy meshes (PLY); --path: fossae\n"
@@ -35,7 +47,9 @@ static void usage(FILE *f) {
       "  jawsim mesh-info FILE [--unit U] [--json]\n"
       "                                   what a mesh file holds: closed, orientation,\n"
       "                                   self-intersections, volume, size, a unit guess\n"
-      "  jawsim plot DIR                  SVG plots of a run's results\n"
+      "  jawsim sweep MODEL.yaml --strength TARGET=F1,F2,... -o DIR [--quiet]\n"
+      "                                   one run per strength factor; sweep.csv, sweep.svg\n"
+      "  jawsim plot DIR                  SVG plots and report.html of a run's results\n"
       "  jawsim plot --compare OUT.svg [--title TEXT] LABEL=DIR ...\n"
       "                                   sagittal incisal and condyle paths of up to 4 runs\n"
       "  jawsim --version | --help\n",
@@ -75,25 +89,20 @@ void jaw_cli_print_error(const jaw_error *err) {
 
 static void print_error(const jaw_error *err) { jaw_cli_print_error(err); }
 
-typedef struct progress_state {
-  int tty;
-} progress_state;
-
 static void progress(void *user, double t, double duration, jaw_progress_unit unit, double wall) {
-  progress_state *ps = user;
-  if (!ps->tty || unit != JAW_PROGRESS_UNIT_SECONDS) return;
-  double pct = duration > 0 ? 100.0 * t / duration : 100.0;
-  fprintf(stderr, "\r  simulating %6.3f / %.3f s  %3.0f %%  wall %.1f s  (%.2fx real time) ", t,
-          duration, pct, wall, wall > 0 ? t / wall : 0.0);
-  if (t >= duration - 1e-9) fputc('\n', stderr);
-  fflush(stderr);
+  if (unit == JAW_PROGRESS_UNIT_SECONDS) jaw_cli_progress_show(user, t, duration, wall);
 }
 
 static int cmd_run(int argc, char **argv) {
   const char *model_path = NULL, *out = NULL;
+  int points = 0, quiet = 0;
   for (int i = 0; i < argc; ++i) {
     if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
       out = argv[++i];
+    else if (!strcmp(argv[i], "--points"))
+      points = 1;
+    else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q"))
+      quiet = 1;
     else if (argv[i][0] == '-') {
       fprintf(stderr, "jawsim run: unknown option '%s'\n", argv[i]);
       return 2;
@@ -105,35 +114,42 @@ static int cmd_run(int argc, char **argv) {
     }
   }
   if (!model_path || !out) {
-    fprintf(stderr, "usage: jawsim run MODEL.yaml -o DIR\n");
+    fprintf(stderr, "usage: jawsim run MODEL.yaml -o DIR [--points] [--quiet]\n");
     return 2;
   }
   jaw_error err;
   jaw_error_clear(&err);
   jaw_model *model = NULL;
-  fprintf(stderr, "jawsim: loading %s\n", model_path);
+  if (!quiet) fprintf(stderr, "jawsim: loading %s\n", model_path);
   if (jaw_model_load(model_path, &model, &err) != JAW_STATUS_OK) {
     print_error(&err);
     return 1;
   }
   for (int i = 0; i < model->warnings.count; ++i)
     fprintf(stderr, "jawsim: warning: %s\n", model->warnings.msg[i]);
-  progress_state ps = {isatty(fileno(stderr))};
+  jaw_cli_progress ps;
+  jaw_cli_progress_init(&ps, "simulating", "s", quiet);
   jaw_run_def rd = jaw_run_def_default();
   rd.out_dir = out;
   rd.progress = progress;
   rd.progress_user = &ps;
   rd.cancel = &g_signal;
   rd.plots = 1;
+  rd.points = points;
+  rd.write_model = 1;
   jaw_run_summary s;
   catch_signals();
   jaw_status st = jaw_run(model, &rd, &s, &err);
+  jaw_cli_progress_end(&ps);
   if (st != JAW_STATUS_OK) {
-    if (ps.tty) fputc('\n', stderr);
     print_error(&err);
     fprintf(stderr, "jawsim: no results were written\n");
     jaw_model_destroy(model);
     return st == JAW_STATUS_ERR_CANCELLED && g_signal ? 128 + (int)g_signal : 1;
+  }
+  if (quiet) {
+    jaw_model_destroy(model);
+    return 0;
   }
   printf("jawsim: %s: %.3f s simulated in %.2f s wall (%.2fx real time, %ld substeps)\n",
          model->def.name, s.sim_time_s, s.wall_time_s, s.real_time_factor, s.substeps);
@@ -156,8 +172,11 @@ static int cmd_run(int argc, char **argv) {
   printf("  warnings                    %8d\n", s.warnings.count);
   for (int i = 0; i < s.warnings.count; ++i)
     printf("    - %s\n", s.warnings.msg[i]);
-  printf("results: %s/trace.csv, muscles.csv, contacts.csv, ligaments.csv, summary.json\n", out);
-  printf("plots:   %s/incisal_path.svg, forces.svg\n", out);
+  printf("results: %s/trace.csv, muscles.csv, contacts.csv, ligaments.csv, summary.json, "
+         "model.yaml%s\n",
+         out, points ? ", contact_points.csv" : "");
+  printf("plots:   %s/report.html (summary, model, plots), incisal_path.svg, forces.svg\n", out);
+  printf("3D view: jawsim view %s (writes %s/view.html)\n", out, out);
   jaw_model_destroy(model);
   return 0;
 }
@@ -270,22 +289,35 @@ static int cmd_plot(int argc, char **argv) {
     return 1;
   }
   printf("plots: %s/incisal_path.svg, %s/forces.svg\n", argv[0], argv[0]);
+  /* the report too, when the run recorded its model */
+  char path[4096];
+  snprintf(path, sizeof(path), "%s/model.yaml", argv[0]);
+  if (access(path, R_OK) != 0) return 0;
+  jaw_model *model = NULL;
+  if (jaw_model_load(path, &model, &err) != JAW_STATUS_OK ||
+      jaw_report_write(model, argv[0], &err) != JAW_STATUS_OK) {
+    print_error(&err);
+    jaw_model_destroy(model);
+    return 1;
+  }
+  jaw_model_destroy(model);
+  printf("report: %s/report.html\n", argv[0]);
   return 0;
 }
 
 static void sweep_progress(void *user, double k, double n, jaw_progress_unit unit, double wall) {
-  (void)user;
-  (void)wall;
-  if (unit == JAW_PROGRESS_UNIT_RUNS)
-    fprintf(stderr, "jawsim sweep: run %.0f of %.0f done\n", k, n);
+  if (unit == JAW_PROGRESS_UNIT_RUNS) jaw_cli_progress_show(user, k, n, wall);
 }
 
 /* jawsim sweep MODEL.yaml --strength TARGET=f1,f2,... -o DIR */
 static int cmd_sweep(int argc, char **argv) {
   const char *model_path = NULL, *out = NULL, *spec = NULL;
+  int quiet = 0;
   for (int i = 0; i < argc; ++i) {
     if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
       out = argv[++i];
+    else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q"))
+      quiet = 1;
     else if (!strcmp(argv[i], "--strength") && i + 1 < argc)
       spec = argv[++i];
     else if (argv[i][0] == '-') {
@@ -299,7 +331,8 @@ static int cmd_sweep(int argc, char **argv) {
     }
   }
   if (!model_path || !out || !spec) {
-    fprintf(stderr, "usage: jawsim sweep MODEL.yaml --strength TARGET=F1,F2,... -o DIR\n");
+    fprintf(stderr,
+            "usage: jawsim sweep MODEL.yaml --strength TARGET=F1,F2,... -o DIR [--quiet]\n");
     return 2;
   }
   jaw_sweep_def sw = jaw_sweep_def_default();
@@ -325,7 +358,10 @@ static int cmd_sweep(int argc, char **argv) {
     p = *end ? end + 1 : end;
   }
   sw.out_dir = out;
+  jaw_cli_progress ps;
+  jaw_cli_progress_init(&ps, "sweep:", "runs", quiet);
   sw.progress = sweep_progress;
+  sw.progress_user = &ps;
   sw.cancel = &g_signal;
   catch_signals();
   jaw_error err;
@@ -347,7 +383,7 @@ static int cmd_sweep(int argc, char **argv) {
   } else if (jaw_sweep_strength(def, &sw, sum, &err) != JAW_STATUS_OK) {
     print_error(&err);
     rc = err.status == JAW_STATUS_ERR_CANCELLED && g_signal ? 128 + (int)g_signal : 1;
-  } else {
+  } else if (!quiet) {
     printf("jawsim sweep: %s strength of '%s'\n", def->name, target);
     printf("  %8s %12s %14s %14s %12s\n", "factor", "opening_mm", "condyle_fw_mm", "occlusal_N",
            "probe_N");
@@ -355,7 +391,7 @@ static int cmd_sweep(int argc, char **argv) {
       printf("  %8.3g %12.2f %14.2f %14.1f %12.1f\n", sw.factors[k], sum[k].max_opening_mm,
              sum[k].max_condyle_forward_mm, sum[k].peak_occlusal_force_N,
              sum[k].peak_other_force_N);
-    printf("results: %s/sweep.csv and %s/run_*/\n", out, out);
+    printf("results: %s/sweep.csv, %s/sweep.svg and %s/run_*/\n", out, out, out);
   }
   jaw_model_def_destroy(def);
   free(problems);
@@ -463,6 +499,8 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "run")) return cmd_run(argc - 2, argv + 2);
+  if (!strcmp(cmd, "gltf")) return jaw_cli_gltf(argc - 2, argv + 2);
+  if (!strcmp(cmd, "view")) return jaw_cli_view(argc - 2, argv + 2);
   if (!strcmp(cmd, "validate")) return cmd_validate(argc - 2, argv + 2);
   if (!strcmp(cmd, "phantom")) return cmd_phantom(argc - 2, argv + 2);
   if (!strcmp(cmd, "plot")) return cmd_plot(argc - 2, argv + 2);

@@ -14,7 +14,7 @@
 
 /* Polylines with more points than this are decimated in pixel space. */
 #define PLOT_MAX_POINTS 2000
-#define PLOT_MAX_SERIES 4
+#define PLOT_MAX_SERIES 8
 #define PLOT_PATH_LEN 1200
 
 /* ---------------------------------------------------------------- text */
@@ -110,7 +110,8 @@ typedef struct plot_panel {
   double x0, x1, y0, y1;
   double xstep, ystep;
   const char *title, *xlabel, *ylabel;
-  int mark_start; /* mark the first (dot) and last (square) point of each series */
+  int mark_start;  /* mark the first (dot) and last (square) point of each series */
+  int mark_points; /* a dot at every point (few points: a sweep's runs) */
   int nseries;
   plot_series s[PLOT_MAX_SERIES];
 } plot_panel;
@@ -155,20 +156,23 @@ static void panel_fit_timeseries(plot_panel *p, double t0, double t1) {
 }
 
 /* Windows of equal-scale panels (mm per px the same on both axes of all
- * panels), each centred on its data with a margin. */
-static void panels_fit_equal(plot_panel *p, int np) {
+ * panels), each centred on its data with a margin of 6 % of its extent, at least
+ * min_pad (mm). */
+static void panels_fit_equal(plot_panel *p, int np, double min_pad) {
   double scale = 0, c[8][2];
   for (int i = 0; i < np; ++i) {
     double b[4];
     panel_bounds(&p[i], b);
     double pad = 0.06 * fmax(b[1] - b[0], b[3] - b[2]);
-    if (pad < 1) pad = 1;
+    if (pad < min_pad) pad = min_pad;
     c[i][0] = 0.5 * (b[0] + b[1]);
     c[i][1] = 0.5 * (b[2] + b[3]);
     scale = fmax(scale, (b[1] - b[0] + 2 * pad) / p[i].width);
     scale = fmax(scale, (b[3] - b[2] + 2 * pad) / p[i].height);
   }
-  double step = nice_step(scale * fmax(p[0].width, p[0].height), 8);
+  /* a tick about every 70 px */
+  double side = fmax(p[0].width, p[0].height);
+  double step = nice_step(scale * side, side / 70);
   for (int i = 0; i < np; ++i) {
     p[i].x0 = c[i][0] - 0.5 * scale * p[i].width;
     p[i].x1 = c[i][0] + 0.5 * scale * p[i].width;
@@ -328,6 +332,15 @@ static jaw_status panel_series(FILE *f, const plot_panel *p, int clip_id) {
     }
     fputs("\"/>\n", f);
   }
+  if (p->mark_points)
+    for (int k = 0; k < p->nseries; ++k)
+      for (long i = 0; i < p->s[k].n; ++i) {
+        fputs("<circle cx=\"", f);
+        put_px(f, panel_px(p, p->s[k].x[i]));
+        fputs("\" cy=\"", f);
+        put_px(f, panel_py(p, p->s[k].y[i]));
+        fprintf(f, "\" r=\"4\" fill=\"%s\" stroke=\"#fff\" stroke-width=\"1\"/>\n", p->s[k].color);
+      }
   if (p->mark_start)
     for (int k = 0; k < p->nseries; ++k) {
       if (p->s[k].n < 1) continue;
@@ -544,61 +557,182 @@ static void panels_side_by_side(plot_panel p[2], double H) {
   }
 }
 
-/* Panels of incisal_path.svg: sagittal (x-z) and frontal (y-z). */
+/* A grid of rows x cols panels in an SVG W x H px, cleared: 84 px left margin and column gap,
+ * 76 px above each row (title), 64 px below (axis labels). */
+static void panels_grid(plot_panel *p, int rows, int cols, double W, double H) {
+  memset(p, 0, (size_t)(rows * cols) * sizeof(*p));
+  double pw = (W - 84.0 * cols - 30) / cols, ph = (H - 20) / rows - 76 - 64;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      plot_panel *q = &p[r * cols + c];
+      q->left = 84 + c * (pw + 84);
+      q->top = 20 + r * (ph + 140) + 56;
+      q->width = pw;
+      q->height = ph;
+    }
+}
+
+/* Panels of incisal_path.svg: the incisal point's and the condyles' displacements from their
+ * start in the sagittal (x-z), frontal (y-z) and horizontal (x-y) planes, each row at its own
+ * equal scale so that a clench's tenths of a millimetre are as readable as a 40 mm opening. */
 static jaw_status plot_paths(FILE *f, const jaw_csv_table *tr) {
   enum { NCOL = 9 };
   double *col[NCOL];
   int ok = 1;
-  for (int i = 0; i < NCOL; ++i)
+  for (int i = 0; i < NCOL; ++i) {
     ok &= (col[i] = table_column(tr, TR_IX + i)) != NULL;
+    if (col[i]) /* displacement from the start */
+      for (long r = tr->num_rows - 1; r >= 0; --r)
+        col[i][r] -= col[i][0];
+  }
   jaw_status st = JAW_STATUS_ERR_NOMEM;
   if (ok) {
-    const double W = 1100, H = 560;
-    plot_panel p[2];
-    panels_side_by_side(p, H);
+    const double W = 1200, H = 900;
+    plot_panel p[6];
+    panels_grid(p, 2, 3, W, H);
     static const char *names[3] = {"incisal point", "left condyle", "right condyle"};
     static const char *colors[3] = {C_INCISAL, C_LEFT, C_RIGHT};
     static const char *dashes[3] = {NULL, NULL, "8 5"};
     /* a wide left and a narrow right condyle stay visible where they overlap */
     static const double widths[3] = {0, 4.2, 1.6};
-    for (int i = 0; i < 2; ++i) {
-      p[i].mark_start = 1;
-      p[i].nseries = 3;
-      p[i].ylabel = "z, superior (mm)";
-      for (int k = 0; k < 3; ++k) {
-        p[i].s[k].label = names[k];
-        p[i].s[k].color = colors[k];
-        p[i].s[k].dash = dashes[k];
-        p[i].s[k].width = widths[k];
-        p[i].s[k].x = col[3 * k + (i == 0 ? 0 : 1)];
-        p[i].s[k].y = col[3 * k + 2];
-        p[i].s[k].n = tr->num_rows;
+    /* per view: the axes (0 x, 1 y, 2 z) across and up, titles and labels */
+    static const int ax[3][2] = {{0, 2}, {1, 2}, {0, 1}};
+    static const char *views[3] = {"sagittal (x\xe2\x80\x93z)", "frontal (y\xe2\x80\x93z)",
+                                   "horizontal (x\xe2\x80\x93y)"};
+    static const char *labels[3] = {"\xce\x94x, anterior (mm)",
+                                    "\xce\x94y, subject\xe2\x80\x99s left (mm)",
+                                    "\xce\x94z, superior (mm)"};
+    char titles[6][96];
+    for (int row = 0; row < 2; ++row)
+      for (int v = 0; v < 3; ++v) {
+        plot_panel *q = &p[3 * row + v];
+        snprintf(titles[3 * row + v], sizeof(titles[0]), "%s, %s",
+                 row == 0 ? "Incisal point" : "Condyles", views[v]);
+        q->title = titles[3 * row + v];
+        q->xlabel = labels[ax[v][0]];
+        q->ylabel = labels[ax[v][1]];
+        q->mark_start = 1;
+        int k0 = row == 0 ? 0 : 1, k1 = row == 0 ? 1 : 3;
+        for (int k = k0; k < k1; ++k) {
+          plot_series *sr = &q->s[q->nseries++];
+          sr->label = names[k];
+          sr->color = colors[k];
+          sr->dash = dashes[k];
+          sr->width = widths[k];
+          sr->x = col[3 * k + ax[v][0]];
+          sr->y = col[3 * k + ax[v][1]];
+          sr->n = tr->num_rows;
+        }
       }
-    }
-    p[0].title = "Sagittal view (x\xe2\x80\x93z)";
-    p[0].xlabel = "x, anterior (mm)";
-    p[1].title = "Frontal view (y\xe2\x80\x93z)";
-    p[1].xlabel = "y, subject\xe2\x80\x99s left (mm)";
-    panels_fit_equal(p, 2);
-    st = svg_write(f, W, H, "Incisal point and condyle paths", p, 2);
+    /* each row at one scale, margins down to 0.01 mm */
+    panels_fit_equal(p, 3, 0.01);
+    panels_fit_equal(p + 3, 3, 0.01);
+    st = svg_write(f, W, H, "Incisal point and condyle paths (displacement from the start)", p, 6);
   }
   for (int i = 0; i < NCOL; ++i)
     free(col[i]);
   return st;
 }
 
-/* Panels of forces.svg: contact force magnitudes and incisal opening vs time. */
-static jaw_status plot_forces(FILE *f, const jaw_csv_table *tr, const jaw_csv_table *ct) {
+/* Column index of `name` in a table read with all its columns, or -1. */
+static int table_find(const jaw_csv_table *t, const char *name) {
+  for (int c = 0; c < t->num_columns; ++c)
+    if (!strcmp(t->names[c], name)) return c;
+  return -1;
+}
+
+/* Colours of ranked series (teeth, muscles): the Okabe-Ito palette, then greys. */
+static const char *const k_rank_colors[PLOT_MAX_SERIES] = {
+    "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#999999"};
+
+/* Up to `max` series of force magnitudes from a table, the largest peaks first: every column
+ * named <prefix><name><suffix>, a scalar (vec 0) or the x of a 3-vector whose y and z follow
+ * it (vec 1). Those past the `max - 1` largest are summed into one series "others" when there
+ * are more than `max`. The arrays go to `data` (freed by the caller, NULL on no memory);
+ * returns the number of series, -1 on no memory. */
+typedef struct ranked {
+  double peak;
+  int col;
+  char name[64];
+} ranked;
+
+static int cmp_ranked(const void *a, const void *b) {
+  const ranked *x = a, *y = b;
+  if (x->peak != y->peak) return x->peak < y->peak ? 1 : -1;
+  return x->col - y->col; /* ties in column order: the same plot every time */
+}
+
+static int ranked_series(const jaw_csv_table *t, const char *prefix, const char *suffix, int vec,
+                         int max, plot_panel *q, double **data, char (*labels)[96],
+                         const char *unit) {
+  int n = 0;
+  ranked *rk = calloc((size_t)t->num_columns + 1, sizeof(*rk));
+  if (!rk) return -1;
+  size_t lp = strlen(prefix), ls = strlen(suffix);
+  for (int c = 1; c < t->num_columns; ++c) {
+    const char *nm = t->names[c];
+    size_t l = strlen(nm);
+    if (l <= lp + ls || strncmp(nm, prefix, lp)) continue;
+    const char *end = nm + l - ls;
+    if (strcmp(end, suffix) || (vec && c + 2 >= t->num_columns)) continue;
+    ranked *r = &rk[n++];
+    r->col = c;
+    snprintf(r->name, sizeof(r->name), "%.*s", (int)(end - nm - lp), nm + lp);
+    for (long i = 0; i < t->num_rows; ++i) {
+      double v = vec ? jaw_v3_norm(table_v3(t, i, c)) : fabs(jaw_csv_at(t, i, c));
+      if (v > r->peak) r->peak = v;
+    }
+  }
+  qsort(rk, (size_t)n, sizeof(*rk), cmp_ranked);
+  int shown = n <= max ? n : max - 1;
+  for (int k = 0; k < shown + (n > shown ? 1 : 0); ++k) {
+    double *v = calloc((size_t)t->num_rows, sizeof(double));
+    if (!v) {
+      free(rk);
+      return -1;
+    }
+    data[k] = v;
+    double peak = 0;
+    for (int j = k; j < (k < shown ? k + 1 : n); ++j)
+      for (long i = 0; i < t->num_rows; ++i)
+        v[i] += vec ? jaw_v3_norm(table_v3(t, i, rk[j].col)) : fabs(jaw_csv_at(t, i, rk[j].col));
+    for (long i = 0; i < t->num_rows; ++i)
+      peak = fmax(peak, v[i]);
+    char num[48];
+    fmt_fixed(num, sizeof(num), peak, 1, "-");
+    if (k < shown)
+      snprintf(labels[k], 96, "%s (peak %s %s)", rk[k].name, num, unit);
+    else
+      snprintf(labels[k], 96, "%d others (peak of the sum %s %s)", n - shown, num, unit);
+    q->s[q->nseries++] = (plot_series){
+        labels[k], k_rank_colors[k % PLOT_MAX_SERIES], k % 2 ? "8 5" : NULL, NULL, v, t->num_rows,
+        0};
+  }
+  free(rk);
+  return q->nseries;
+}
+
+/* Panels of forces.svg: joint and occlusal force magnitudes, the opening, the per-tooth
+ * (contact region) forces, and the food bolus, probe and external load forces (or, in a
+ * run without them, the largest muscle forces) against time. */
+static jaw_status plot_forces(FILE *f, const jaw_csv_table *tr, const jaw_csv_table *ct,
+                              const jaw_csv_table *mu) {
   double pl, pr, po, pmax = 0;
-  double *tc = table_column(ct, CT_T), *tt = table_column(tr, TR_T);
-  double *fl = table_norm(ct, CT_LX, &pl), *fr = table_norm(ct, CT_RX, &pr);
-  double *fo = table_norm(ct, CT_OX, &po);
+  int cl = table_find(ct, "tmj_left_fx_N"), cr = table_find(ct, "tmj_right_fx_N");
+  int co = table_find(ct, "occlusal_fx_N");
+  if (cl < 0 || cr < 0 || co < 0) return JAW_STATUS_ERR_FORMAT;
+  double *tc = table_column(ct, 0), *tt = table_column(tr, TR_T);
+  double *tm = mu ? table_column(mu, 0) : NULL;
+  double *fl = table_norm(ct, cl, &pl), *fr = table_norm(ct, cr, &pr);
+  double *fo = table_norm(ct, co, &po);
   double *open = malloc((size_t)tr->num_rows * sizeof(*open));
+  double *series[2][PLOT_MAX_SERIES] = {{NULL}};
+  char slab[2][PLOT_MAX_SERIES][96];
   jaw_status st = JAW_STATUS_ERR_NOMEM;
   /* the inter-incisal opening, or without an upper incisal point the incisal point's
    * displacement from its start */
   const int inter = tr->num_columns > TR_OPEN;
-  if (tc && tt && fl && fr && fo && open) {
+  if (tc && tt && fl && fr && fo && open && (!mu || tm)) {
     for (long r = 0; r < tr->num_rows; ++r) {
       open[r] = inter ? jaw_csv_at(tr, r, TR_OPEN)
                       : jaw_v3_dist(table_v3(tr, r, TR_IX), table_v3(tr, 0, TR_IX));
@@ -616,13 +750,13 @@ static jaw_status plot_forces(FILE *f, const jaw_csv_table *tr, const jaw_csv_ta
     snprintf(lab[1], sizeof(lab[1]), "TMJ right (peak %s N)", num);
     fmt_fixed(num, sizeof(num), po, 1, "-");
     snprintf(lab[2], sizeof(lab[2]), "occlusal (peak %s N)", num);
-    fmt_fixed(num, sizeof(num), pmax, 1, "-");
+    fmt_fixed(num, sizeof(num), pmax, pmax < 1 ? 3 : 1, "-");
     snprintf(lab[3], sizeof(lab[3]), "%s (max %s mm)",
              inter ? "inter-incisal opening" : "incisal displacement", num);
-    const double W = 1100, H = 500;
-    plot_panel p[2];
-    panels_side_by_side(p, H);
-    for (int i = 0; i < 2; ++i)
+    const double W = 1200, H = 1000;
+    plot_panel p[4];
+    panels_grid(p, 2, 2, W, H);
+    for (int i = 0; i < 4; ++i)
       p[i].xlabel = "time (s)";
     p[0].title = "Contact force magnitudes";
     p[0].ylabel = "force (N)";
@@ -635,17 +769,68 @@ static jaw_status plot_forces(FILE *f, const jaw_csv_table *tr, const jaw_csv_ta
     p[1].ylabel = inter ? "opening (mm)" : "displacement (mm)";
     p[1].nseries = 1;
     p[1].s[0] = (plot_series){lab[3], C_OPEN, NULL, tt, open, tr->num_rows, 0};
-    for (int i = 0; i < 2; ++i) {
+    /* per tooth: the contact regions, the largest first */
+    p[2].title = "Per-tooth (contact region) force magnitudes";
+    p[2].ylabel = "force (N)";
+    int ok = ranked_series(ct, "region_", "_fx_N", 1, PLOT_MAX_SERIES, &p[2], series[0], slab[0],
+                           "N") >= 0;
+    for (int k = 0; k < p[2].nseries; ++k)
+      p[2].s[k].x = tc;
+    /* boluses (<name>_fx_N), probes and loads (load_<name>_fx_N): every 3-vector column
+     * group that is none of the above */
+    p[3].ylabel = "force (N)";
+    int nextra = 0;
+    for (int c = 1; ok && c + 2 < ct->num_columns; ++c) {
+      const char *nm = ct->names[c];
+      size_t l = strlen(nm);
+      if (l < 6 || strcmp(nm + l - 5, "_fx_N") || !strncmp(nm, "region_", 7) ||
+          !strncmp(nm, "tmj_", 4) || !strncmp(nm, "occlusal_", 9) || !strncmp(nm, "other_", 6) ||
+          !strncmp(nm, "residual_", 9) || nextra >= PLOT_MAX_SERIES)
+        continue;
+      double peak;
+      double *v = table_norm(ct, c, &peak);
+      if (!v) {
+        ok = 0;
+        break;
+      }
+      series[1][nextra] = v;
+      fmt_fixed(num, sizeof(num), peak, 1, "-");
+      snprintf(slab[1][nextra], 96, "%.*s (peak %s N)", (int)(l - 5), nm, num);
+      p[3].s[p[3].nseries++] = (plot_series){slab[1][nextra],
+                                             k_rank_colors[nextra],
+                                             nextra % 2 ? "8 5" : NULL,
+                                             tc,
+                                             v,
+                                             ct->num_rows,
+                                             0};
+      nextra++;
+    }
+    if (ok && nextra > 0) {
+      p[3].title = "Food bolus, probe and external load forces";
+    } else if (ok && mu) {
+      p[3].title = "Muscle forces (the largest)";
+      ok = ranked_series(mu, "", "_force_N", 0, 6, &p[3], series[1], slab[1], "N") >= 0;
+      for (int k = 0; k < p[3].nseries; ++k)
+        p[3].s[k].x = tm;
+    } else {
+      p[3].title = "No bolus, probe, load or muscle forces";
+    }
+    for (int i = 0; ok && i < 4; ++i) {
       panel_fit_timeseries(&p[i], t0, t1);
       panel_room_for_legend(&p[i]);
     }
-    st = svg_write(f, W, H,
-                   inter ? "Joint and occlusal forces, inter-incisal opening"
-                         : "Joint and occlusal forces, incisal displacement",
-                   p, 2);
+    if (ok)
+      st = svg_write(f, W, H,
+                     inter ? "Joint, occlusal, per-tooth and other forces, inter-incisal opening"
+                           : "Joint, occlusal, per-tooth and other forces, incisal displacement",
+                     p, 4);
   }
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < PLOT_MAX_SERIES; ++k)
+      free(series[j][k]);
   free(tc);
   free(tt);
+  free(tm);
   free(fl);
   free(fr);
   free(fo);
@@ -699,12 +884,26 @@ jaw_status jaw_plot_results(const char *dir, jaw_error *err) {
     jaw_csv_free(&tr);
     return st;
   }
-  st = jaw_csv_read(in_contacts, k_contact_cols, CT_N, &ct, err);
+  st = jaw_csv_read(in_contacts, k_contact_cols, CT_N, &ct, err); /* the columns needed */
+  if (st == JAW_STATUS_OK) {
+    jaw_csv_free(&ct);
+    st = jaw_csv_read(in_contacts, NULL, 0, &ct, err);
+  }
   if (st == JAW_STATUS_OK && (st = plot_check_values(in_contacts, &ct, err)) != JAW_STATUS_OK)
     jaw_csv_free(&ct);
   if (st != JAW_STATUS_OK) {
     jaw_csv_free(&tr);
     return st;
+  }
+  /* muscles.csv, when there is one: the muscle forces of a run without boluses or probes */
+  char in_muscles[PLOT_PATH_LEN];
+  snprintf(in_muscles, sizeof(in_muscles), "%s/muscles.csv", dir);
+  jaw_csv_table mt;
+  jaw_error e2;
+  int have_mu = jaw_csv_read(in_muscles, NULL, 0, &mt, &e2) == JAW_STATUS_OK;
+  if (have_mu && plot_check_values(in_muscles, &mt, &e2) != JAW_STATUS_OK) {
+    jaw_csv_free(&mt);
+    have_mu = 0;
   }
   /* both plots are written before either is renamed into place */
   jaw_atomic_file af[2];
@@ -712,7 +911,7 @@ jaw_status jaw_plot_results(const char *dir, jaw_error *err) {
   for (int i = 0; i < 2 && st == JAW_STATUS_OK; ++i) {
     snprintf(out, sizeof(out), "%s/%s", dir, names[i]);
     if ((st = jaw_atomic_open(&af[i], out, err)) != JAW_STATUS_OK) break;
-    st = i == 0 ? plot_paths(af[i].f, &tr) : plot_forces(af[i].f, &tr, &ct);
+    st = i == 0 ? plot_paths(af[i].f, &tr) : plot_forces(af[i].f, &tr, &ct, have_mu ? &mt : NULL);
     if (st != JAW_STATUS_OK) jaw_error_set(err, st, out, -1, -1, NULL, -1, "plot: out of memory");
     if (st == JAW_STATUS_OK) st = jaw_atomic_close(&af[i], err);
   }
@@ -723,6 +922,7 @@ jaw_status jaw_plot_results(const char *dir, jaw_error *err) {
       jaw_atomic_abort(&af[i]);
   jaw_csv_free(&tr);
   jaw_csv_free(&ct);
+  if (have_mu) jaw_csv_free(&mt);
   return st;
 }
 
@@ -766,7 +966,7 @@ static jaw_status plot_compare(FILE *f, int n, const jaw_csv_table *tr, const ch
     }
     p[0].title = "Incisal point, sagittal (x\xe2\x80\x93z)";
     p[1].title = "Left condyle, sagittal (x\xe2\x80\x93z)";
-    panels_fit_equal(p, 2);
+    panels_fit_equal(p, 2, 1.0);
     st = svg_write(f, W, H, title ? title : "Sagittal paths of the compared runs", p, 2);
   }
   for (int r = 0; r < n; ++r)
@@ -808,5 +1008,81 @@ jaw_status jaw_plot_compare(const char *svg_path, int n, const char *const *dirs
   }
   for (int r = 0; r < nread; ++r)
     jaw_csv_free(&tr[r]);
+  return st;
+}
+
+/* ---------------------------------------------------------------- sweeps */
+
+jaw_status jaw_plot_sweep(const char *svg_path, const char *target, int n, const double *factors,
+                          const jaw_run_summary *s, jaw_error *err) {
+  if (!svg_path || !target || !factors || !s || n < 1)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "plot sweep: a path, a target and at least one run");
+  double *v = calloc((size_t)n * 8, sizeof(double));
+  if (!v)
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, svg_path, -1, -1, NULL, -1,
+                         "plot: out of memory");
+  double *open = v, *disp = v + n, *cfw = v + 2 * n, *lat = v + 3 * n;
+  double *tl = v + 4 * n, *tr = v + 5 * n, *occ = v + 6 * n, *oth = v + 7 * n;
+  int have_open = 1;
+  for (int k = 0; k < n; ++k) {
+    have_open &= isfinite(s[k].max_opening_mm);
+    open[k] = s[k].max_opening_mm;
+    disp[k] = s[k].max_incisal_displacement_mm;
+    cfw[k] = s[k].max_condyle_forward_mm;
+    lat[k] = s[k].max_lateral_mm;
+    tl[k] = s[k].peak_tmj_force_left_N;
+    tr[k] = s[k].peak_tmj_force_right_N;
+    occ[k] = s[k].peak_occlusal_force_N;
+    oth[k] = s[k].peak_other_force_N;
+  }
+  double x0 = factors[0], x1 = factors[0];
+  for (int k = 0; k < n; ++k)
+    x0 = fmin(x0, factors[k]), x1 = fmax(x1, factors[k]);
+  char xlabel[96], title[160];
+  snprintf(xlabel, sizeof(xlabel), "strength factor of %s", target);
+  snprintf(title, sizeof(title), "Strength sweep of %s: %d runs", target, n);
+  const double W = 1300, H = 520;
+  plot_panel p[3];
+  panels_grid(p, 1, 3, W, H);
+  for (int i = 0; i < 3; ++i) {
+    p[i].xlabel = xlabel;
+    p[i].mark_points = 1;
+  }
+  p[0].title = "Opening";
+  p[0].ylabel = "mm";
+  if (have_open)
+    p[0].s[p[0].nseries++] =
+        (plot_series){"largest inter-incisal opening", C_OPEN, NULL, factors, open, n, 0};
+  p[0].s[p[0].nseries++] =
+      (plot_series){"largest incisal displacement", C_INCISAL, "8 5", factors, disp, n, 0};
+  p[1].title = "Condyles and lateral excursion";
+  p[1].ylabel = "mm";
+  p[1].s[p[1].nseries++] =
+      (plot_series){"largest forward condyle travel", C_LEFT, NULL, factors, cfw, n, 0};
+  p[1].s[p[1].nseries++] =
+      (plot_series){"largest lateral excursion", C_RIGHT, "8 5", factors, lat, n, 0};
+  p[2].title = "Peak forces";
+  p[2].ylabel = "N";
+  p[2].s[p[2].nseries++] = (plot_series){"TMJ left", C_LEFT, NULL, factors, tl, n, 3.6};
+  p[2].s[p[2].nseries++] = (plot_series){"TMJ right", C_RIGHT, "8 5", factors, tr, n, 1.5};
+  p[2].s[p[2].nseries++] = (plot_series){"occlusal", C_INCISAL, NULL, factors, occ, n, 0};
+  p[2].s[p[2].nseries++] = (plot_series){"other pairs (probes)", C_OPEN, "3 3", factors, oth, n, 0};
+  for (int i = 0; i < 3; ++i) {
+    panel_fit_timeseries(&p[i], x0, x1 > x0 ? x1 : x0 + 1);
+    panel_room_for_legend(&p[i]);
+  }
+  jaw_atomic_file af;
+  jaw_status st = jaw_atomic_open(&af, svg_path, err);
+  if (st == JAW_STATUS_OK) {
+    st = svg_write(af.f, W, H, title, p, 3);
+    if (st != JAW_STATUS_OK) {
+      jaw_error_set(err, st, svg_path, -1, -1, NULL, -1, "plot: out of memory");
+      jaw_atomic_abort(&af);
+    } else {
+      st = jaw_atomic_commit(&af, err);
+    }
+  }
+  free(v);
   return st;
 }

@@ -25,9 +25,9 @@ int (*jaw_result_dir_rename_fault)(const char *from, const char *to);
 #define PATH_CAP JAW_ATOMIC_PATH_LEN
 
 int jaw_result_name_is(const char *name) {
-  static const char *const fixed[] = {"trace.csv",        "muscles.csv",  "contacts.csv",
-                                      "ligaments.csv",    "summary.json", "contact_points.csv",
-                                      "incisal_path.svg", "forces.svg"};
+  static const char *const fixed[] = {
+      "trace.csv",          "muscles.csv",      "contacts.csv", "ligaments.csv", "summary.json",
+      "contact_points.csv", "incisal_path.svg", "forces.svg",   "model.yaml",    "report.html"};
   for (size_t i = 0; i < sizeof(fixed) / sizeof(fixed[0]); ++i)
     if (strcmp(name, fixed[i]) == 0) return 1;
   size_t n = strlen(name);

@@ -34,7 +34,7 @@ typedef struct jaw_result_dir {
 
 /* Is `name` (a file name without directory) one of the files a run writes: trace.csv,
  * muscles.csv, contacts.csv, ligaments.csv, summary.json, contact_points.csv,
- * pressure_*.ply, incisal_path.svg, forces.svg? */
+ * pressure_*.ply, incisal_path.svg, forces.svg, model.yaml, report.html? */
 int jaw_result_name_is(const char *name);
 
 /* Create D's parents, clean up after dead runs (see above), and make the staging

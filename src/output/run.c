@@ -32,7 +32,8 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   jaw_run_files rf;
   memset(&rf, 0, sizeof(rf));
   int write = d.write_files && d.out_dir;
-  jaw_status st = write ? jaw_run_files_open(&rf, model, d.out_dir, err) : JAW_STATUS_OK;
+  jaw_status st = write ? jaw_run_files_open(&rf, model, d.out_dir, d.points, d.write_model, err)
+                        : JAW_STATUS_OK;
   if (st != JAW_STATUS_OK) return st;
   jaw_sim *sim = NULL;
   double wall0 = jaw_clock_s();
@@ -66,6 +67,7 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
   if (write) {
     jaw_run_files_rows(&rf, &smp);
     st = jaw_run_files_maps(&rf, sim, smp.state.time_s, err);
+    if (st == JAW_STATUS_OK && d.points) st = jaw_run_files_points(&rf, sim, smp.state.time_s, err);
   }
   double duration = model->def.sim.duration_s;
   long nsteps = (long)floor(duration / model->def.sim.step_s + 0.5);
@@ -80,6 +82,7 @@ jaw_status jaw_run(const jaw_model *model, const jaw_run_def *def, jaw_run_summa
     if ((st = jaw_sim_step(sim, err)) != JAW_STATUS_OK) break;
     sample_read(sim, &smp);
     if (write && (st = jaw_run_files_maps(&rf, sim, smp.state.time_s, err)) != JAW_STATUS_OK) break;
+    if (write && d.points && (st = jaw_run_files_points(&rf, sim, smp.state.time_s, err))) break;
     if (write) {
       jaw_run_files_rows(&rf, &smp);
       /* a full disk stops the run now, not after it has simulated to the end */

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "model/contact_data.h"
+#include "model/model_internal.h"
 #include "output/fs.h"
 #include "output/pressure.h"
 #include "output/run_summary.h"
@@ -154,9 +155,10 @@ void jaw_run_files_rows(jaw_run_files *rf, const jaw_run_sample *s) {
 }
 
 jaw_status jaw_run_files_open(jaw_run_files *rf, const jaw_model *model, const char *dir,
-                              jaw_error *err) {
+                              int all_points, int write_model, jaw_error *err) {
   memset(rf, 0, sizeof(*rf));
   rf->model = model;
+  rf->all_points = all_points != 0;
   jaw_status bst = jaw_result_dir_begin(&rf->rd, dir, err);
   if (bst != JAW_STATUS_OK) return bst;
   rf->dir = rf->rd.stage;
@@ -173,10 +175,24 @@ jaw_status jaw_run_files_open(jaw_run_files *rf, const jaw_model *model, const c
     }
   }
   write_headers(rf);
-  if (model->def.contact.num_pressure_times > 0) {
+  if (write_model) {
+    /* the model as run: its file paths relative to the output directory, where it is read;
+     * a sibling staging directory has the same relative paths (and the output directory may
+     * not exist yet), an inner one is inside the existing output directory */
+    char path[JAW_ATOMIC_PATH_LEN];
+    snprintf(path, sizeof(path), "%s/model.yaml", dir);
+    jaw_status st =
+        jaw_model_def_write_parts(&model->def, path, rf->rd.inner ? rf->rd.target : rf->rd.stage,
+                                  NULL, JAW_WRITE_ANATOMY | JAW_WRITE_RUN, err);
+    if (st != JAW_STATUS_OK) {
+      jaw_run_files_abort(rf);
+      return st;
+    }
+  }
+  if (model->def.contact.num_pressure_times > 0 || rf->all_points) {
     rf->cap_maps = model->def.contact.num_pressure_times *
                    (model->def.num_contacts ? model->def.num_contacts : 1);
-    rf->maps = calloc((size_t)rf->cap_maps, sizeof(*rf->maps));
+    rf->maps = calloc((size_t)(rf->cap_maps ? rf->cap_maps : 1), sizeof(*rf->maps));
     for (int i = 0; i < model->contact_data->num_pairs; ++i)
       rf->cp_cap += model->contact_data->pairs[i].num_patches;
     rf->cp = calloc((size_t)(rf->cp_cap ? rf->cp_cap : 1), sizeof(jaw_contact_point));
@@ -219,9 +235,14 @@ jaw_status jaw_run_files_maps(jaw_run_files *rf, const jaw_sim *sim, double t, j
     if (st == JAW_STATUS_OK) st = jaw_atomic_close(af, err);
     if (st != JAW_STATUS_OK) return st;
   }
+  return rf->all_points ? JAW_STATUS_OK : jaw_run_files_points(rf, sim, t, err);
+}
+
+jaw_status jaw_run_files_points(jaw_run_files *rf, const jaw_sim *sim, double t, jaw_error *err) {
+  const jaw_model *model = rf->model;
   if (!rf->points.tmp[0]) {
     char path[JAW_ATOMIC_PATH_LEN];
-    snprintf(path, sizeof(path), "%s/contact_points.csv", dir);
+    snprintf(path, sizeof(path), "%s/contact_points.csv", rf->dir);
     jaw_status st = jaw_atomic_open(&rf->points, path, err);
     if (st != JAW_STATUS_OK) return st;
     fprintf(rf->points.f, "time_s,pair,region,x_mm,y_mm,z_mm,nx,ny,nz,depth_mm,force_N\n");
@@ -259,6 +280,7 @@ jaw_status jaw_run_files_commit(jaw_run_files *rf, int plots, jaw_error *err) {
   for (int i = 0; i < rf->num_maps && st == JAW_STATUS_OK; ++i)
     st = jaw_atomic_commit(&rf->maps[i], err);
   if (st == JAW_STATUS_OK && plots) st = jaw_plot_results(rf->dir, err);
+  if (st == JAW_STATUS_OK && plots) st = jaw_report_write(rf->model, rf->dir, err);
   if (st == JAW_STATUS_OK) st = jaw_result_dir_commit(&rf->rd, err);
   jaw_run_files_abort(rf);
   return st;

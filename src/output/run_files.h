@@ -25,6 +25,7 @@ typedef struct jaw_run_files {
   int num_maps, cap_maps;
   jaw_atomic_file *maps;  /* cap_maps PLY files, num_maps written */
   jaw_atomic_file points; /* contact_points.csv, opened at the first map time */
+  int all_points;         /* 1: contact_points.csv gets every output step, not the map times */
   int next_map_time;      /* index of the next contact.pressure_maps_s time */
   jaw_contact_point *cp;  /* contact point readout, cp_cap */
   int cp_cap;
@@ -32,10 +33,16 @@ typedef struct jaw_run_files {
 } jaw_run_files;
 
 /* Begin the result of `dir` (jaw_result_dir_begin: parents created, leftovers of dead runs
- * cleaned up), open the CSV files in the staging directory and write their headers. On
- * failure nothing is left behind. */
+ * cleaned up), open the CSV files in the staging directory and write their headers. With
+ * `all_points` contact_points.csv gets every output step (jaw_run_files_points); with
+ * `write_model` model.yaml is written, the model as run, its file paths relative to `dir`.
+ * On failure nothing is left behind. */
 jaw_status jaw_run_files_open(jaw_run_files *rf, const jaw_model *model, const char *dir,
-                              jaw_error *err);
+                              int all_points, int write_model, jaw_error *err);
+
+/* The contact points of the current output step (t, s) into contact_points.csv (opened and
+ * headed at its first call). */
+jaw_status jaw_run_files_points(jaw_run_files *rf, const jaw_sim *sim, double t, jaw_error *err);
 
 /* One row of every CSV file. */
 void jaw_run_files_rows(jaw_run_files *rf, const jaw_run_sample *s);

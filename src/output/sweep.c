@@ -61,9 +61,17 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
   for (int k = 0; k < def->num_probes; ++k)
     fprintf(f, ",peak_%s_N", def->probes[k].name);
   fputc('\n', f);
+  /* the summaries, for the plot: the caller's array or one of our own */
+  jaw_run_summary *own = summaries ? NULL : calloc((size_t)sw->num_factors, sizeof(*own));
+  jaw_run_summary *sums = summaries ? summaries : own;
   jaw_model_def *d = NULL;
+  if (!sums) {
+    jaw_atomic_abort(&af);
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
+  }
   if ((st = jaw_model_def_create(&d, err)) != JAW_STATUS_OK) {
     jaw_atomic_abort(&af);
+    free(own);
     return st;
   }
   double wall0 = jaw_clock_s();
@@ -91,7 +99,7 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
       if (err) snprintf(err->message, sizeof(err->message), "%s", msg);
       break;
     }
-    if (summaries) summaries[k] = s;
+    sums[k] = s;
     /* an opening that is not measured (no upper incisal point) is an empty field */
     fprintf(f, "%.6g,", sw->factors[k]);
     if (isfinite(s.max_opening_mm)) fprintf(f, "%.6f", s.max_opening_mm);
@@ -109,7 +117,15 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
   jaw_model_def_destroy(d);
   if (st != JAW_STATUS_OK) {
     jaw_atomic_abort(&af);
+    free(own);
     return st;
   }
-  return jaw_atomic_commit(&af, err);
+  st = jaw_atomic_commit(&af, err);
+  if (st == JAW_STATUS_OK) {
+    char svg[JAW_ATOMIC_PATH_LEN];
+    snprintf(svg, sizeof(svg), "%s/sweep.svg", sw->out_dir);
+    st = jaw_plot_sweep(svg, sw->target, sw->num_factors, sw->factors, sums, err);
+  }
+  free(own);
+  return st;
 }
