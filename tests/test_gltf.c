@@ -27,7 +27,7 @@
 #include "output/display_mesh.h"
 #include "sim_util.h"
 
-/* The run every test reads: the default anatomy opening for 0.2 s. */
+/* The run every test reads: the chew example (its first 0.3 s in the sanitizer build). */
 typedef struct fixture {
   char dir[64];  /* temporary directory */
   char run[600]; /* its result directory */
@@ -59,16 +59,22 @@ static double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* The chew example, run once for every test (about 3 s). */
+/* The chew example, run once for every test (about 3 s; in the sanitizer build its first
+ * 0.3 s). */
 static int setup(void **state) {
   (void)state;
-  char cmd[2048], out[8192];
+  char cmd[2048], out[8192], model[600];
+#ifdef JAW_TEST_SANITIZED
+  if (write_example_model(g_fx.dir, model, "chew.yaml", "simulation:\n  duration_s: 0.3\n") != 0)
+    return -1;
+#else
   snprintf(g_fx.dir, sizeof(g_fx.dir), "/tmp/jawsim-gltf-XXXXXX");
   if (!mkdtemp(g_fx.dir)) return -1;
+  snprintf(model, sizeof(model), "%s/examples/chew.yaml", JAW_SOURCE_DIR);
+#endif
   snprintf(g_fx.run, sizeof(g_fx.run), "%s/run", g_fx.dir);
   mkdir(g_fx.run, 0755);
-  snprintf(cmd, sizeof(cmd), "%s run %s/examples/chew.yaml -o %s", JAW_CLI_PATH, JAW_SOURCE_DIR,
-           g_fx.run);
+  snprintf(cmd, sizeof(cmd), "%s run %s -o %s", JAW_CLI_PATH, model, g_fx.run);
   if (run(cmd, out, sizeof(out)) != 0) {
     fprintf(stderr, "%s\n", out);
     return -1;

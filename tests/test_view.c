@@ -86,13 +86,21 @@ static long file_size(const char *path) {
 
 static int group_setup(void **state) {
   (void)state;
+  char model[600];
+#ifdef JAW_TEST_SANITIZED
+  /* the sanitizer build: the chew example's first 0.3 s (the Release build runs all of it
+   * and takes it to the browser) */
+  if (write_example_model(g_dir, model, "chew.yaml", "simulation:\n  duration_s: 0.3\n") != 0)
+    return -1;
+#else
   snprintf(g_dir, sizeof(g_dir), "/tmp/jawsim-view-XXXXXX");
   if (!mkdtemp(g_dir)) return -1;
+  snprintf(model, sizeof(model), "%s/examples/chew.yaml", JAW_SOURCE_DIR);
+#endif
   snprintf(g_run, sizeof(g_run), "%s/run", g_dir);
   snprintf(g_page, sizeof(g_page), "%s/view.html", g_run);
   char cmd[1024];
-  snprintf(cmd, sizeof(cmd), "%s run %s/examples/chew.yaml -o %s --points", JAW_CLI_PATH,
-           JAW_SOURCE_DIR, g_run);
+  snprintf(cmd, sizeof(cmd), "%s run %s -o %s --points", JAW_CLI_PATH, model, g_run);
   char *out = NULL;
   int rc = run(cmd, 1, &out);
   if (rc != 0) {
@@ -266,14 +274,18 @@ static void test_failures(void **state) {
   assert_int_equal(jaw_view_write(m, g_run, path, &def, NULL, &err), JAW_STATUS_ERR_INVALID);
   assert_string_equal(err.key, "max_contact_points");
   assert_false(file_exists(path));
-  /* a small budget of contact points keeps every k-th output step */
+  /* a budget of a tenth of the run's contact points keeps every k-th output step */
   def = jaw_view_def_default();
-  def.max_contact_points = 5000;
   jaw_view_summary s;
   assert_int_equal(jaw_view_write(m, g_run, path, &def, &s, &err), JAW_STATUS_OK);
-  printf("budget 5000: %ld of %ld points, stride %d, %.2f MB\n", s.contact_points_kept,
-         s.contact_points_read, s.contact_stride, s.file_bytes / 1e6);
-  assert_true(s.contact_points_kept <= 5000 && s.contact_points_kept > 2500);
+  long all = s.contact_points_read;
+  assert_true(all >= 100);
+  def.max_contact_points = all / 10;
+  assert_int_equal(jaw_view_write(m, g_run, path, &def, &s, &err), JAW_STATUS_OK);
+  printf("budget %ld: %ld of %ld points, stride %d, %.2f MB\n", def.max_contact_points,
+         s.contact_points_kept, s.contact_points_read, s.contact_stride, s.file_bytes / 1e6);
+  assert_true(s.contact_points_kept <= def.max_contact_points);
+  assert_true(s.contact_points_kept > def.max_contact_points / 3);
   assert_true(s.contact_stride > 1);
   assert_int_equal(s.file_bytes, file_size(path));
   jaw_model_destroy(m);
