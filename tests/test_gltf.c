@@ -21,6 +21,7 @@
 #include <assimp/scene.h>
 #include <cjson/cJSON.h>
 
+#include "core/clock.h"
 #include "core/csv.h"
 #include "jawsim/gltf.h"
 #include "jawsim/jawsim.h"
@@ -51,12 +52,6 @@ static int run(const char *cmd, char *buf, size_t n) {
   buf[k] = 0;
   int st = pclose(p);
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* The chew example, run once for every test (about 3 s; in the sanitizer build its first
@@ -289,9 +284,9 @@ static void test_export_run(void **state) {
   jaw_gltf_summary s;
   jaw_error err;
   jaw_error_clear(&err);
-  double t0 = now_s();
+  double t0 = jaw_clock_s();
   jaw_status st = jaw_gltf_write(m, g_fx.run, glb, &def, &s, &err);
-  double wall = now_s() - t0;
+  double wall = jaw_clock_s() - t0;
   if (st != JAW_STATUS_OK) print_message("%s: %s\n", err.file, err.message);
   assert_int_equal(st, JAW_STATUS_OK);
   print_message("%s: %ld bytes in %.3f s: %d nodes, %d meshes, %d keyframes, %d channels, "

@@ -772,11 +772,30 @@ typedef struct jaw_model {
   struct jaw_inputs *inputs;
   /* Ligaments resolved at compile time, one per def ligament. */
   jaw_ligament ligaments[JAW_MAX_LIGAMENTS];
+  /* jaw_model_compile_shared: the model whose meshes (shares_meshes) and contact data
+   * (shares_contact) this one borrows instead of owning copies; NULL otherwise */
+  const struct jaw_model *shared_from;
+  int shares_meshes, shares_contact;
+  /* What loading the meshes and building the contact data warned (also in `warnings`), kept
+   * for the models that borrow them (private). */
+  struct jaw_model_geometry *geometry;
 } jaw_model;
 
 /* Compile a def: load meshes, compute mass properties, fibres, groups; check
  * every reference. */
 jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_error *err);
+/* jaw_model_compile, borrowing from `base` what would come out the same: its meshes when
+ * `def`'s bodies have base's names and mesh references (mass and damping may differ) and its
+ * base directory, and its contact data (distance grids, sample
+ * patches, regions) when, besides, the contact pairs and settings, probes, regions, landmarks,
+ * TMJ models and the dynamic bodies' principal frames are base's. So many models that differ
+ * from one in their muscles, ligaments, program, strength, boluses, loads or simulation
+ * settings (a sweep, an optimisation) compile in a fraction of the time and share the memory
+ * of the geometry; anything else is loaded and built as by jaw_model_compile, and the model
+ * is the same either way (its simulations give the same bits). `base` NULL: jaw_model_compile.
+ * `base` must outlive the model; both stay read-only, so one base serves many threads. */
+jaw_status jaw_model_compile_shared(const jaw_model_def *def, const jaw_model *base,
+                                    jaw_model **out, jaw_error *err);
 /* Load + compile a YAML model file. */
 jaw_status jaw_model_load(const char *path, jaw_model **out, jaw_error *err);
 /* Free a compiled model and its meshes; NULL is ignored. */

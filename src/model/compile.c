@@ -60,6 +60,47 @@ static jaw_status find_dynamic(jaw_model *m, jaw_error *err) {
   return JAW_STATUS_OK;
 }
 
+/* What a compile warned while loading the meshes and building the contact data, for the
+ * models that borrow them (jaw_model_compile_shared). */
+struct jaw_model_geometry {
+  jaw_warnings mesh_warnings;
+  jaw_warnings contact_warnings;
+};
+
+/* The warnings of `now` that `before` lacks (those added since), into *out. */
+static void warnings_since(jaw_warnings *out, const jaw_warnings *before, const jaw_warnings *now) {
+  memset(out, 0, sizeof(*out));
+  for (int i = before->count; i < now->count; ++i)
+    jaw_warnings_add(out, "%s", now->msg[i]);
+  out->dropped = now->dropped - before->dropped;
+}
+
+/* Do def and base's def describe the same meshes (the bodies' names and mesh references,
+ * where they are read from)? Mass and damping may differ. */
+static int same_meshes(const jaw_model_def *d, const jaw_model *base) {
+  const jaw_model_def *b = &base->def;
+  if (d->num_bodies != b->num_bodies || strcmp(d->base_dir, b->base_dir)) return 0;
+  for (int i = 0; i < d->num_bodies; ++i) {
+    const jaw_body_def *x = &d->bodies[i], *y = &b->bodies[i];
+    if (strcmp(x->name, y->name) || x->num_meshes != y->num_meshes ||
+        memcmp(x->meshes, y->meshes, (size_t)x->num_meshes * sizeof(x->meshes[0])))
+      return 0;
+  }
+  return 1;
+}
+
+/* Borrow base's meshes (same_meshes): the same mesh objects, reports and warnings. */
+static void borrow_meshes(jaw_model *m, const jaw_model *base) {
+  for (int b = 0; b < m->def.num_bodies; ++b) {
+    m->bodies[b].def = m->def.bodies[b];
+    memcpy(m->bodies[b].mesh_index, base->bodies[b].mesh_index, sizeof(m->bodies[b].mesh_index));
+  }
+  m->num_meshes = base->num_meshes;
+  memcpy(m->meshes, base->meshes, (size_t)base->num_meshes * sizeof(m->meshes[0]));
+  jaw_warnings_merge(&m->warnings, &base->geometry->mesh_warnings);
+  m->shares_meshes = 1;
+}
+
 /* Load every mesh of every body; warnings go to the model. */
 static jaw_status load_meshes(jaw_model *m, jaw_error *err) {
   for (int b = 0; b < m->def.num_bodies; ++b) {
@@ -495,8 +536,38 @@ static jaw_status resolve_boluses(jaw_model *m, jaw_error *err) {
   return JAW_STATUS_OK;
 }
 
+/* Would base's contact data come out of m's compile (same_meshes and, besides, the same
+ * contact pairs and settings, probes, regions, landmarks, TMJ models and principal frames)? */
+static int same_contact(const jaw_model *m, const jaw_model *base) {
+  const jaw_model_def *d = &m->def, *b = &base->def;
+#define SAME_N(arr, n) (d->n == b->n && !memcmp(d->arr, b->arr, (size_t)d->n * sizeof(d->arr[0])))
+  return m->shares_meshes && SAME_N(contacts, num_contacts) && SAME_N(probes, num_probes) &&
+         SAME_N(regions, num_regions) && SAME_N(landmarks, num_landmarks) &&
+         !memcmp(&d->contact, &b->contact, sizeof(d->contact)) &&
+         !memcmp(d->tmj, b->tmj, sizeof(d->tmj)) &&
+         d->region_max_distance_mm == b->region_max_distance_mm &&
+         m->num_dynamic == base->num_dynamic &&
+         !memcmp(m->dynamic, base->dynamic, sizeof(m->dynamic)) &&
+         !memcmp(m->dynamic_slot, base->dynamic_slot, sizeof(m->dynamic_slot)) &&
+         !memcmp(m->frames, base->frames, (size_t)m->num_dynamic * sizeof(m->frames[0]));
+#undef SAME_N
+}
+
+static jaw_status compile(const jaw_model_def *def, const jaw_model *base, jaw_model **out,
+                          jaw_error *err);
+
 /* Public: compile a def. */
 jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_error *err) {
+  return compile(def, NULL, out, err);
+}
+
+jaw_status jaw_model_compile_shared(const jaw_model_def *def, const jaw_model *base,
+                                    jaw_model **out, jaw_error *err) {
+  return compile(def, base, out, err);
+}
+
+static jaw_status compile(const jaw_model_def *def, const jaw_model *base, jaw_model **out,
+                          jaw_error *err) {
   jaw_error_clear(err);
   if (!out)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1, "model: NULL output");
@@ -504,9 +575,13 @@ jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_erro
   if (!def)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1, "model: NULL def");
   jaw_model *m = calloc(1, sizeof(*m));
-  if (!m)
+  if (m) m->geometry = calloc(1, sizeof(*m->geometry));
+  if (!m || !m->geometry) {
+    free(m);
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "model: out of memory");
+  }
   m->def = *def;
+  if (base && !base->geometry) base = NULL; /* not a compiled model's */
   m->def.source_file[JAW_PATH_LEN - 1] = 0;
   m->def.base_dir[JAW_PATH_LEN - 1] = 0;
   m->dynamic_body = -1;
@@ -515,7 +590,14 @@ jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_erro
   jaw_status st = jaw_model_def_validate(&m->def, err);
   if (st == JAW_STATUS_OK) st = find_dynamic(m, err);
   m->num_bodies = st == JAW_STATUS_OK ? m->def.num_bodies : 0;
-  if (st == JAW_STATUS_OK) st = load_meshes(m, err);
+  if (st == JAW_STATUS_OK && base && same_meshes(&m->def, base)) {
+    m->shared_from = base;
+    borrow_meshes(m, base);
+  } else if (st == JAW_STATUS_OK) {
+    jaw_warnings before = m->warnings;
+    st = load_meshes(m, err);
+    warnings_since(&m->geometry->mesh_warnings, &before, &m->warnings);
+  }
   for (int k = 0; k < m->num_dynamic && st == JAW_STATUS_OK; ++k) {
     st = compute_mass(m, m->dynamic[k], err);
     if (st == JAW_STATUS_OK) st = compute_frame(m, k, err);
@@ -541,8 +623,17 @@ jaw_status jaw_model_compile(const jaw_model_def *def, jaw_model **out, jaw_erro
   if (st == JAW_STATUS_OK) st = apply_strength(m, err);
   jaw_contact_data *cd = NULL;
   jaw_model_dynamics *dy = NULL;
-  if (st == JAW_STATUS_OK) st = jaw_contact_data_build(m, &cd, &m->warnings, err);
-  m->contact_data = cd;
+  if (st == JAW_STATUS_OK && base && same_contact(m, base)) {
+    m->contact_data = base->contact_data;
+    m->shares_contact = 1;
+    m->geometry->contact_warnings = base->geometry->contact_warnings;
+    jaw_warnings_merge(&m->warnings, &base->geometry->contact_warnings);
+  } else {
+    jaw_warnings before = m->warnings;
+    if (st == JAW_STATUS_OK) st = jaw_contact_data_build(m, &cd, &m->warnings, err);
+    m->contact_data = cd;
+    warnings_since(&m->geometry->contact_warnings, &before, &m->warnings);
+  }
   if (st == JAW_STATUS_OK) st = jaw_model_dynamics_build(m, &dy, err);
   m->dynamics = dy;
   if (st != JAW_STATUS_OK) {
@@ -576,13 +667,14 @@ jaw_status jaw_model_load(const char *path, jaw_model **out, jaw_error *err) {
   return st;
 }
 
-/* Public: free a model and its meshes. */
+/* Public: free a model and its meshes (not those it borrows). */
 void jaw_model_destroy(jaw_model *m) {
   if (!m) return;
-  for (int i = 0; i < m->num_meshes; ++i)
+  for (int i = 0; i < m->num_meshes && !m->shares_meshes; ++i)
     jaw_mesh_destroy(m->meshes[i].mesh);
   free(m->fibres);
-  jaw_contact_data_destroy((jaw_contact_data *)m->contact_data);
+  if (!m->shares_contact) jaw_contact_data_destroy((jaw_contact_data *)m->contact_data);
+  free(m->geometry);
   jaw_model_dynamics_destroy((jaw_model_dynamics *)m->dynamics);
   jaw_inputs_destroy(m->inputs);
   free(m);

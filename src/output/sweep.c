@@ -75,6 +75,10 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
     return st;
   }
   double wall0 = jaw_clock_s();
+  /* the model as given, compiled once: every run borrows its meshes and contact data
+   * (jaw_model_compile_shared), a strength factor changing neither */
+  jaw_model *base = NULL;
+  st = jaw_model_compile(def, &base, err);
   for (int k = 0; k < sw->num_factors && st == JAW_STATUS_OK; ++k) {
     /* a copy of the def with one more strength entry: the target x factor */
     *d = *def;
@@ -82,7 +86,7 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
     snprintf(sd->target, sizeof(sd->target), "%s", sw->target);
     sd->factor = sw->factors[k];
     jaw_model *m = NULL;
-    st = jaw_model_compile(d, &m, err);
+    st = jaw_model_compile_shared(d, base, &m, err);
     if (st != JAW_STATUS_OK) break;
     char run_dir[1100];
     snprintf(run_dir, sizeof(run_dir), "%s/run_%d", sw->out_dir, k + 1);
@@ -115,6 +119,7 @@ jaw_status jaw_sweep_strength(const jaw_model_def *def, const jaw_sweep_def *sw,
                    jaw_clock_s() - wall0);
   }
   jaw_model_def_destroy(d);
+  jaw_model_destroy(base);
   if (st != JAW_STATUS_OK) {
     jaw_atomic_abort(&af);
     free(own);
