@@ -51,6 +51,7 @@ PUBLIC = {
     "output.h": "output",
     "gltf.h": "output",
     "view.h": "output",
+    "study.h": "output",
     "patient.h": "patient",
     "jawsim.h": "cli",
 }

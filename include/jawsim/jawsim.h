@@ -19,6 +19,7 @@
 #include "patient.h"
 #include "proximity.h"
 #include "sim.h"
+#include "study.h"
 #include "tmj.h"
 #include "view.h"
 #define JAWSIM_VERSION "0.1.0"

@@ -47,6 +47,9 @@ static void usage(FILE *f) {
       "  jawsim mesh-info FILE [--unit U] [--json]\n"
       "                                   what a mesh file holds: closed, orientation,\n"
       "                                   self-intersections, volume, size, a unit guess\n"
+      "  jawsim sweep SWEEP.yaml -o DIR [-j N] [--quiet]\n"
+      "                                   a sweep file's runs on N worker processes;\n"
+      "                                   DIR/results.csv, DIR/runs/<id>/ (resumable)\n"
       "  jawsim sweep MODEL.yaml --strength TARGET=F1,F2,... -o DIR [--quiet]\n"
       "                                   one run per strength factor; sweep.csv, sweep.svg\n"
       "  jawsim plot DIR                  SVG plots and report.html of a run's results\n"
@@ -309,16 +312,69 @@ static void sweep_progress(void *user, double k, double n, jaw_progress_unit uni
   if (unit == JAW_PROGRESS_UNIT_RUNS) jaw_cli_progress_show(user, k, n, wall);
 }
 
-/* jawsim sweep MODEL.yaml --strength TARGET=f1,f2,... -o DIR */
+/* jawsim sweep SWEEP.yaml -o DIR [-j N]: a sweep file on N worker processes. */
+static int cmd_study(const char *path, const char *out, int workers, int quiet) {
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_study_def *def = malloc(sizeof(*def));
+  if (!def) {
+    fprintf(stderr, "jawsim: out of memory\n");
+    return 1;
+  }
+  if (jaw_study_load(path, def, &err) != JAW_STATUS_OK) {
+    print_error(&err);
+    free(def);
+    return 1;
+  }
+  int n = jaw_study_count(def);
+  if (!quiet)
+    fprintf(stderr, "jawsim sweep: %s: %d runs of %s on %d worker%s\n", path, n, def->model,
+            workers, workers == 1 ? "" : "s");
+  jaw_cli_progress ps;
+  jaw_cli_progress_init(&ps, "sweep:", "runs", quiet);
+  jaw_study_run_def rd = jaw_study_run_def_default();
+  rd.out_dir = out;
+  rd.workers = workers;
+  rd.progress = sweep_progress;
+  rd.progress_user = &ps;
+  rd.cancel = &g_signal;
+  catch_signals();
+  jaw_study_summary sum;
+  jaw_status st = jaw_study_run(def, &rd, &sum, &err);
+  jaw_cli_progress_end(&ps);
+  free(def);
+  if (st != JAW_STATUS_OK) {
+    print_error(&err);
+    return st == JAW_STATUS_ERR_CANCELLED && g_signal ? 128 + (int)g_signal : 1;
+  }
+  if (!quiet) {
+    printf("jawsim sweep: %d runs: %d run now, %d found finished, %d failed; %.1f s wall, %.1f "
+           "runs per minute (local, %d worker%s)\n",
+           sum.runs, sum.done, sum.skipped, sum.failed, sum.wall_s, sum.runs_per_minute, workers,
+           workers == 1 ? "" : "s");
+    printf("results: %s/results.csv, %s/runs/<id>/\n", out, out);
+  }
+  return 0;
+}
+
+/* jawsim sweep MODEL.yaml --strength TARGET=f1,f2,... -o DIR, or a sweep file. */
 static int cmd_sweep(int argc, char **argv) {
   const char *model_path = NULL, *out = NULL, *spec = NULL;
-  int quiet = 0;
+  int quiet = 0, workers = 1;
   for (int i = 0; i < argc; ++i) {
     if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
       out = argv[++i];
     else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q"))
       quiet = 1;
-    else if (!strcmp(argv[i], "--strength") && i + 1 < argc)
+    else if (!strcmp(argv[i], "-j") && i + 1 < argc) {
+      char *end = NULL;
+      long j = strtol(argv[++i], &end, 10);
+      if (!end || *end || j < 1 || j > 256) {
+        fprintf(stderr, "jawsim sweep: -j wants a number of workers 1..256, got '%s'\n", argv[i]);
+        return 2;
+      }
+      workers = (int)j;
+    } else if (!strcmp(argv[i], "--strength") && i + 1 < argc)
       spec = argv[++i];
     else if (argv[i][0] == '-') {
       fprintf(stderr, "jawsim sweep: unknown option '%s'\n", argv[i]);
@@ -330,9 +386,11 @@ static int cmd_sweep(int argc, char **argv) {
       return 2;
     }
   }
+  if (model_path && out && !spec) return cmd_study(model_path, out, workers, quiet);
   if (!model_path || !out || !spec) {
     fprintf(stderr,
-            "usage: jawsim sweep MODEL.yaml --strength TARGET=F1,F2,... -o DIR [--quiet]\n");
+            "usage: jawsim sweep SWEEP.yaml -o DIR [-j N] [--quiet]\n"
+            "       jawsim sweep MODEL.yaml --strength TARGET=F1,F2,... -o DIR [--quiet]\n");
     return 2;
   }
   jaw_sweep_def sw = jaw_sweep_def_default();

@@ -76,17 +76,20 @@ static void warnings_since(jaw_warnings *out, const jaw_warnings *before, const 
 }
 
 /* Do def and base's def describe the same meshes (the bodies' names and mesh references,
- * where they are read from)? Mass and damping may differ. */
+ * and the base directory where a mesh path is relative)? Mass and damping may differ. */
 static int same_meshes(const jaw_model_def *d, const jaw_model *base) {
   const jaw_model_def *b = &base->def;
-  if (d->num_bodies != b->num_bodies || strcmp(d->base_dir, b->base_dir)) return 0;
+  if (d->num_bodies != b->num_bodies) return 0;
+  int relative = 0; /* a relative mesh path is read from the base directory */
   for (int i = 0; i < d->num_bodies; ++i) {
     const jaw_body_def *x = &d->bodies[i], *y = &b->bodies[i];
     if (strcmp(x->name, y->name) || x->num_meshes != y->num_meshes ||
         memcmp(x->meshes, y->meshes, (size_t)x->num_meshes * sizeof(x->meshes[0])))
       return 0;
+    for (int k = 0; k < x->num_meshes; ++k)
+      relative |= x->meshes[k].path[0] != '/';
   }
-  return 1;
+  return !relative || !strcmp(d->base_dir, b->base_dir);
 }
 
 /* Borrow base's meshes (same_meshes): the same mesh objects, reports and warnings. */

@@ -1,6 +1,7 @@
 /* Small file-system helpers for the output layer. */
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <sys/stat.h>
 
 #include "output/fs.h"
@@ -16,4 +17,26 @@ int jaw_mkdir_p(const char *dir) {
     }
   if (mkdir(buf, 0755) != 0 && errno != EEXIST) return -1;
   return 0;
+}
+
+char *jaw_read_text(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  size_t cap = 1 << 16, n = 0, k;
+  char *s = malloc(cap);
+  while (s && (k = fread(s + n, 1, cap - n - 1, f)) > 0) {
+    n += k;
+    if (cap - n < 2) {
+      char *t = realloc(s, cap *= 2);
+      if (!t) free(s);
+      s = t;
+    }
+  }
+  if (s && ferror(f)) {
+    free(s);
+    s = NULL;
+  }
+  fclose(f);
+  if (s) s[n] = '\0';
+  return s;
 }

@@ -6,4 +6,8 @@
  * -1 with errno set otherwise. */
 int jaw_mkdir_p(const char *dir);
 
+/* The whole of a file as a NUL-terminated string (free it), or NULL when it cannot be read
+ * or there is no memory. */
+char *jaw_read_text(const char *path);
+
 #endif

@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "jawsim/output.h"
+#include "output/fs.h"
 #include "output/svg.h"
 
 /* What each summary.json entry means, in the order shown; entries not listed follow. */
@@ -101,24 +102,6 @@ static void put_file(FILE *f, const char *dir, const char *name) {
   fclose(in);
 }
 
-static char *read_all(const char *path) {
-  FILE *in = fopen(path, "rb");
-  if (!in) return NULL;
-  size_t cap = 1 << 16, n = 0;
-  char *s = malloc(cap);
-  size_t k;
-  while (s && (k = fread(s + n, 1, cap - n - 1, in)) > 0) {
-    n += k;
-    if (cap - n < 2) {
-      char *t = realloc(s, cap *= 2);
-      if (!t) free(s);
-      s = t;
-    }
-  }
-  fclose(in);
-  if (s) s[n] = '\0';
-  return s;
-}
 
 static void model_facts(FILE *f, const jaw_model *m) {
   const jaw_model_def *d = &m->def;
@@ -194,7 +177,7 @@ jaw_status jaw_report_write(const jaw_model *model, const char *dir, jaw_error *
   if ((size_t)snprintf(path, sizeof(path), "%s/summary.json", dir) >= sizeof(path) - 16)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, dir, -1, -1, NULL, -1,
                          "report: directory path too long");
-  char *text = read_all(path);
+  char *text = jaw_read_text(path);
   cJSON *sum = text ? cJSON_Parse(text) : NULL;
   free(text);
   if (!sum)

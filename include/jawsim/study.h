@@ -1,0 +1,149 @@
+/* jawsim: studies of many runs of one model: parameter sweeps from a sweep file, run on local
+ * worker processes.
+ *
+ * A sweep file (YAML) names a base model, the parameters to vary, each by a dotted path into
+ * the model file, how to sample them, and the summary metrics to collect:
+ *
+ *   model: opening.yaml              # the base model, relative to the sweep file
+ *   sampling: grid                   # grid | list | lhs
+ *   samples: 20                      # lhs: how many runs
+ *   seed: 1                          # lhs: the random stream (same seed, same samples)
+ *   parameters:
+ *     - {path: strength.openers, values: [0.25, 0.5, 1.0]}
+ *     - {path: muscles.right_anterior_digastric.max_force_N, range: [20, 60], steps: 3}
+ *   metrics: [max_opening_mm, max_condyle_forward_mm]
+ *
+ * A path's first word says where the value goes in the run's model file, which includes the
+ * base model: muscles.<name>.<key...>, bodies.<name>.<key...> and ligaments.<name>.<key...>
+ * become `overrides` of that entry (any key the model file takes there, nested keys joined by
+ * dots: bodies.mandible.mass.mass_kg); any other path is a setting of that section
+ * (simulation.duration_s, contact.rigid_stiffness_N_mm3, strength.<muscle or group>: a factor
+ * multiplied onto the base's own strength entries, as the section appends). The model loader
+ * checks every path and value, and its errors name the run's model file.
+ *
+ * Sampling: grid, every combination of the parameters' values (the first parameter varying
+ * slowest); list, the k-th values of every parameter together (all the same count); lhs, a
+ * Latin hypercube of `samples` points over the parameters' ranges ([lo, hi], each range cut
+ * into `samples` equal strata and every stratum used once per parameter) from a SplitMix64
+ * stream seeded by `seed`. A parameter gives its values as `values: [...]` or as `range:
+ * [lo, hi]` with `steps: n` (n >= 2 values from lo to hi; grid and list) or alone (lhs).
+ *
+ * Metrics are keys of a run's summary.json (jaw_run_summary), nested ones joined by dots
+ * (peak_region_force_N.36, force_balance.relative); default: max_opening_mm,
+ * max_condyle_forward_mm, peak_tmj_force_left_N, peak_tmj_force_right_N,
+ * peak_occlusal_force_N.
+ *
+ * Lengths mm, forces N, times s, as in the model file. */
+#ifndef JAWSIM_STUDY_H
+#define JAWSIM_STUDY_H
+
+#include <signal.h>
+#include <stdint.h>
+
+#include "error.h"
+#include "export.h"
+#include "model.h"
+#include "output.h"
+
+JAW_API_BEGIN
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define JAW_STUDY_MAX_PARAMS 16   /* parameters of a sweep */
+#define JAW_STUDY_MAX_VALUES 1000 /* values of one parameter */
+#define JAW_STUDY_MAX_RUNS 100000 /* runs of a sweep */
+#define JAW_STUDY_MAX_METRICS 32  /* metrics collected */
+#define JAW_STUDY_PATH_LEN 128    /* a dotted path or a metric name, with its NUL */
+
+/* How the parameters are sampled. */
+typedef enum jaw_study_sampling {
+  JAW_STUDY_SAMPLING_GRID = 0, /* every combination */
+  JAW_STUDY_SAMPLING_LIST,     /* the k-th values together */
+  JAW_STUDY_SAMPLING_LHS,      /* a Latin hypercube over the ranges */
+  JAW_STUDY_SAMPLING_COUNT
+} jaw_study_sampling;
+
+/* One swept parameter. */
+typedef struct jaw_study_param {
+  char path[JAW_STUDY_PATH_LEN]; /* dotted path into the model file */
+  int num_values;                /* values given or made from range and steps (0: lhs range) */
+  double values[JAW_STUDY_MAX_VALUES]; /* in the unit of the model-file key */
+  double lo, hi;                       /* range (lhs), in that unit */
+  int line;                            /* 1-based line of the parameter in the sweep file */
+} jaw_study_param;
+
+/* A sweep as read from its file. Large (about 130 kB a parameter): allocate on the heap. */
+typedef struct jaw_study_def {
+  char source_file[JAW_PATH_LEN]; /* the sweep file */
+  char model[JAW_PATH_LEN];       /* the base model file, absolute */
+  jaw_study_sampling sampling;
+  int samples;   /* lhs: runs (1..JAW_STUDY_MAX_RUNS) */
+  uint64_t seed; /* lhs: the random stream */
+  int num_params;
+  jaw_study_param params[JAW_STUDY_MAX_PARAMS];
+  int num_metrics;
+  char metrics[JAW_STUDY_MAX_METRICS][JAW_STUDY_PATH_LEN];
+} jaw_study_def;
+
+/* No model, grid sampling, 0 samples, seed 1, no parameters, the default metrics. */
+void jaw_study_def_init(jaw_study_def *def);
+
+/* Read a sweep file. Errors name the file, line and column and the key
+ * (JAW_STATUS_ERR_FORMAT: YAML syntax, an unknown key, a bad value, a list of values of
+ * another length than the others', more runs than JAW_STUDY_MAX_RUNS; JAW_STATUS_ERR_IO). */
+jaw_status jaw_study_load(const char *path, jaw_study_def *def, jaw_error *err);
+
+/* How many runs the sweep has. */
+int jaw_study_count(const jaw_study_def *def);
+
+/* The parameter values of every run: table[k * num_params + i] is parameter i of run k
+ * (0-based; jaw_study_count rows). JAW_STATUS_ERR_NOMEM (lhs needs a permutation). */
+jaw_status jaw_study_samples(const jaw_study_def *def, double *table, jaw_error *err);
+
+/* How a sweep is run. */
+typedef struct jaw_study_run_def {
+  const char *out_dir;      /* results directory (created if missing) */
+  int workers;              /* worker processes, 1..256 (default 1) */
+  jaw_progress_fn progress; /* finished runs (JAW_PROGRESS_UNIT_RUNS), may be NULL */
+  void *progress_user;
+  /* may be NULL; when *cancel becomes non-zero the workers are stopped, their unfinished
+   * runs left to be redone, and the sweep returns JAW_STATUS_ERR_CANCELLED */
+  const volatile sig_atomic_t *cancel;
+} jaw_study_run_def;
+
+/* One worker, no output directory, no progress report. */
+jaw_study_run_def jaw_study_run_def_default(void);
+
+/* What a sweep did. */
+typedef struct jaw_study_summary {
+  int runs;               /* runs of the sweep */
+  int done;               /* run now */
+  int skipped;            /* found finished in out_dir (an earlier, interrupted sweep) */
+  int failed;             /* runs that failed (recorded with their error; the others go on) */
+  double wall_s;          /* wall time of this call, s */
+  double runs_per_minute; /* done / wall_s x 60 */
+} jaw_study_summary;
+
+/* Run every run of the sweep not yet finished in OUT_DIR, on `workers` processes forked from
+ * this one after the base model is compiled once (jaw_model_compile_shared: each run borrows
+ * its meshes and contact data). Writes:
+ *   OUT_DIR/sweep.json       the sweep: parameters, sampling, every run's values; a rerun
+ *                            into OUT_DIR must be of the same sweep
+ *   OUT_DIR/runs/<id>/       each run: model.yaml (the base plus its values), the result
+ *                            files of jaw_run and result.json (status, metrics, error, wall
+ *                            time), which marks it finished; ids 1-based, zero-padded
+ *   OUT_DIR/results.csv      one row per run in id order: id, the parameters, the metrics,
+ *                            status (ok / failed), error, wall_s; every column but wall_s the
+ *                            same bits whatever the number of workers
+ * A failed run (bad parameter, a run that blows up, a worker killed) is recorded and the
+ * sweep goes on; its status is still JAW_STATUS_OK. A run interrupted (the sweep killed or
+ * cancelled) is redone by the next call. */
+jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
+                         jaw_study_summary *summary, jaw_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+JAW_API_END
+#endif

@@ -1,0 +1,541 @@
+/* Running a sweep (jawsim/study.h): the runs' model files, worker processes, result.json per
+ * run and the merged results.csv. */
+#define _GNU_SOURCE /* kill, strdup with -std=c11 */
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "core/atomic_file.h"
+#include "core/clock.h"
+#include "jawsim/study.h"
+#include "output/fs.h"
+
+#define STUDY_PATH_LEN 1400
+
+jaw_study_run_def jaw_study_run_def_default(void) {
+  jaw_study_run_def d;
+  memset(&d, 0, sizeof(d));
+  d.workers = 1;
+  return d;
+}
+
+/* ---- the run's model file ---- */
+
+/* A tree of the keys the parameters set: a node is a key with children or a value. */
+#define TREE_MAX 256
+typedef struct tree_node {
+  char key[JAW_STUDY_PATH_LEN];
+  int parent;   /* -1: the root's children */
+  int is_value; /* 1: a leaf holding value */
+  double value;
+} tree_node;
+
+typedef struct tree {
+  int n;
+  tree_node nodes[TREE_MAX];
+} tree;
+
+/* The child `key` of `parent`, made if missing; -1 when full or when a value is in the way. */
+static int tree_child(tree *t, int parent, const char *key, size_t len) {
+  for (int i = 0; i < t->n; ++i)
+    if (t->nodes[i].parent == parent && strlen(t->nodes[i].key) == len &&
+        !strncmp(t->nodes[i].key, key, len))
+      return t->nodes[i].is_value ? -1 : i;
+  if (t->n >= TREE_MAX || len >= JAW_STUDY_PATH_LEN) return -1;
+  tree_node *nd = &t->nodes[t->n];
+  memset(nd, 0, sizeof(*nd));
+  memcpy(nd->key, key, len);
+  nd->parent = parent;
+  return t->n++;
+}
+
+/* Add path = value; muscles., bodies. and ligaments. paths go under `overrides`. -1 when a
+ * path is a prefix of another. */
+static int tree_add(tree *t, const char *path, double value) {
+  int at = -1;
+  const char *p = path;
+  size_t first = strcspn(p, ".");
+  if ((first == 7 && !strncmp(p, "muscles", 7)) || (first == 6 && !strncmp(p, "bodies", 6)) ||
+      (first == 9 && !strncmp(p, "ligaments", 9)))
+    at = tree_child(t, -1, "overrides", 9);
+  if (at < -1) return -1;
+  for (;;) {
+    size_t len = strcspn(p, ".");
+    int last = p[len] == '\0';
+    int c = tree_child(t, at, p, len);
+    if (c < 0) return -1;
+    if (last) {
+      for (int i = 0; i < t->n; ++i)
+        if (t->nodes[i].parent == c) return -1; /* it has children: a prefix of another */
+      t->nodes[c].is_value = 1;
+      t->nodes[c].value = value;
+      return 0;
+    }
+    at = c;
+    p += len + 1;
+  }
+}
+
+static void tree_write(FILE *f, const tree *t, int parent, int depth) {
+  for (int i = 0; i < t->n; ++i) {
+    if (t->nodes[i].parent != parent) continue;
+    fprintf(f, "%*s%s:", 2 * depth, "", t->nodes[i].key);
+    if (t->nodes[i].is_value) {
+      fprintf(f, " %.17g\n", t->nodes[i].value);
+    } else {
+      fputc('\n', f);
+      tree_write(f, t, i, depth + 1);
+    }
+  }
+}
+
+/* The run's model file: the base model included, the run's values set. */
+static jaw_status write_run_model(const jaw_study_def *def, const double *vals, int id,
+                                  const char *path, jaw_error *err) {
+  tree *t = calloc(1, sizeof(*t));
+  if (!t)
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, path, -1, -1, NULL, -1, "sweep: out of memory");
+  for (int i = 0; i < def->num_params; ++i)
+    if (tree_add(t, def->params[i].path, vals[i]) != 0) {
+      free(t);
+      return jaw_error_set(err, JAW_STATUS_ERR_FORMAT, def->source_file, def->params[i].line, -1,
+                           def->params[i].path, -1,
+                           "%s:%d: parameter '%s' conflicts with another parameter's path (one "
+                           "is part of the other)",
+                           def->source_file, def->params[i].line, def->params[i].path);
+    }
+  jaw_atomic_file af;
+  jaw_status st = jaw_atomic_open(&af, path, err);
+  if (st == JAW_STATUS_OK) {
+    fprintf(af.f, "# run %d of the sweep %s: the base model with the run's values\n", id,
+            def->source_file);
+    fprintf(af.f, "include: \"%s\"\n", def->model);
+    tree_write(af.f, t, -1, 0);
+    st = jaw_atomic_close(&af, err);
+    if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+    if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+  }
+  free(t);
+  return st;
+}
+
+/* ---- one run ---- */
+
+static int id_width(int n) {
+  int w = 1;
+  for (int x = n; x >= 10; x /= 10)
+    ++w;
+  return w < 4 ? 4 : w;
+}
+
+static void run_dir(char *out, size_t cap, const char *dir, int k, int n) {
+  snprintf(out, cap, "%s/runs/%0*d", dir, id_width(n), k + 1);
+}
+
+
+/* The value at a dotted path of a JSON object, or NULL. */
+static const cJSON *json_at(const cJSON *o, const char *path) {
+  char key[JAW_STUDY_PATH_LEN];
+  while (o && *path) {
+    size_t len = strcspn(path, ".");
+    if (len >= sizeof(key)) return NULL;
+    memcpy(key, path, len);
+    key[len] = 0;
+    o = cJSON_GetObjectItemCaseSensitive(o, key);
+    path += len + (path[len] == '.');
+  }
+  return o;
+}
+
+/* result.json of run k: its values, status, metrics (ok) or error (failed), wall time. */
+static jaw_status write_result(const jaw_study_def *def, const char *dir, int k, const double *vals,
+                               const cJSON *summary, const char *error, double wall,
+                               jaw_error *err) {
+  cJSON *o = cJSON_CreateObject();
+  cJSON *v = cJSON_AddArrayToObject(o, "values");
+  for (int i = 0; i < def->num_params; ++i)
+    cJSON_AddItemToArray(v, cJSON_CreateNumber(vals[i]));
+  char missing[JAW_STUDY_PATH_LEN + 64] = "";
+  cJSON *m = cJSON_CreateObject();
+  for (int i = 0; summary && i < def->num_metrics; ++i) {
+    const cJSON *x = json_at(summary, def->metrics[i]);
+    if (cJSON_IsNumber(x))
+      cJSON_AddNumberToObject(m, def->metrics[i], x->valuedouble);
+    else if (cJSON_IsNull(x)) /* not measured (e.g. no upper incisal point) */
+      cJSON_AddNullToObject(m, def->metrics[i]);
+    else if (!missing[0])
+      snprintf(missing, sizeof(missing), "summary.json has no number '%s'", def->metrics[i]);
+  }
+  if (!error && missing[0]) error = missing;
+  cJSON_AddStringToObject(o, "status", error ? "failed" : "ok");
+  cJSON_AddItemToObject(o, "metrics", m);
+  if (error)
+    cJSON_AddStringToObject(o, "error", error);
+  else
+    cJSON_AddNullToObject(o, "error");
+  cJSON_AddNumberToObject(o, "wall_s", wall);
+  char *text = cJSON_Print(o);
+  cJSON_Delete(o);
+  char path[STUDY_PATH_LEN];
+  run_dir(path, sizeof(path), dir, k, jaw_study_count(def));
+  strncat(path, "/result.json", sizeof(path) - strlen(path) - 1);
+  jaw_atomic_file af;
+  jaw_status st = text ? jaw_atomic_open(&af, path, err)
+                       : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, path, -1, -1, NULL, -1,
+                                       "sweep: out of memory");
+  if (st == JAW_STATUS_OK) {
+    fprintf(af.f, "%s\n", text);
+    st = jaw_atomic_close(&af, err);
+    if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+    if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+  }
+  free(text);
+  return st;
+}
+
+/* Run k: its model file, its compile (borrowing from base), jaw_run, result.json. A failure
+ * of the run is recorded in result.json; the return is not OK only when that cannot be
+ * written (or the run was cancelled: nothing is recorded, the run is redone later). */
+static jaw_status run_one(const jaw_study_def *def, const jaw_model *base, const char *dir, int k,
+                          const double *vals, const volatile sig_atomic_t *cancel, jaw_error *err) {
+  double t0 = jaw_clock_s();
+  char rdir[STUDY_PATH_LEN], model_path[STUDY_PATH_LEN + 16];
+  run_dir(rdir, sizeof(rdir), dir, k, jaw_study_count(def));
+  if (jaw_mkdir_p(rdir) != 0)
+    return jaw_error_set(err, JAW_STATUS_ERR_IO, rdir, -1, -1, NULL, -1,
+                         "cannot create directory: %s", strerror(errno));
+  snprintf(model_path, sizeof(model_path), "%s/run.yaml", rdir);
+  jaw_status st = write_run_model(def, vals, k + 1, model_path, err);
+  if (st != JAW_STATUS_OK) return st;
+  jaw_error e;
+  jaw_error_clear(&e);
+  jaw_model_def *d = NULL;
+  jaw_model *m = NULL;
+  cJSON *summary = NULL;
+  st = jaw_model_def_create(&d, &e);
+  if (st == JAW_STATUS_OK) st = jaw_model_def_load(model_path, d, NULL, &e);
+  if (st == JAW_STATUS_OK) st = jaw_model_compile_shared(d, base, &m, &e);
+  if (st == JAW_STATUS_OK) {
+    jaw_run_def rd = jaw_run_def_default();
+    rd.out_dir = rdir;
+    rd.write_model = 1;
+    rd.cancel = cancel;
+    jaw_run_summary s;
+    st = jaw_run(m, &rd, &s, &e);
+  }
+  jaw_model_destroy(m);
+  jaw_model_def_destroy(d);
+  if (st == JAW_STATUS_ERR_CANCELLED) {
+    if (err) *err = e;
+    return st;
+  }
+  char msg[sizeof(e.message) + 64];
+  if (st == JAW_STATUS_OK) {
+    char spath[STUDY_PATH_LEN + 16];
+    snprintf(spath, sizeof(spath), "%s/summary.json", rdir);
+    char *text = jaw_read_text(spath);
+    summary = text ? cJSON_Parse(text) : NULL;
+    free(text);
+    if (!summary) snprintf(msg, sizeof(msg), "cannot read %s", spath);
+  } else {
+    jaw_error_format(&e, msg, sizeof(msg));
+    /* paths in the message relative to the sweep's directory: the same text wherever it is */
+    size_t dl = strlen(dir);
+    for (char *p = msg; (p = strstr(p, dir)) != NULL;)
+      if (p[dl] == '/')
+        memmove(p, p + dl + 1, strlen(p + dl + 1) + 1);
+      else
+        p += dl;
+  }
+  st = write_result(def, dir, k, vals, summary, summary ? NULL : msg, jaw_clock_s() - t0, err);
+  cJSON_Delete(summary);
+  return st;
+}
+
+/* ---- the sweep ---- */
+
+static int is_file(const char *path) {
+  struct stat sb;
+  return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
+}
+
+static int finished(const jaw_study_def *def, const char *dir, int k) {
+  char path[STUDY_PATH_LEN + 16];
+  run_dir(path, sizeof(path), dir, k, jaw_study_count(def));
+  strncat(path, "/result.json", sizeof(path) - strlen(path) - 1);
+  return is_file(path);
+}
+
+/* sweep.json: what the sweep is, to check that a rerun into the directory is the same one. */
+static char *sweep_json(const jaw_study_def *def, const double *table, int n) {
+  static const char *const sampling[] = {"grid", "list", "lhs"};
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "model", def->model);
+  cJSON_AddStringToObject(o, "sampling", sampling[def->sampling]);
+  cJSON *p = cJSON_AddArrayToObject(o, "parameters");
+  for (int i = 0; i < def->num_params; ++i)
+    cJSON_AddItemToArray(p, cJSON_CreateString(def->params[i].path));
+  cJSON *mt = cJSON_AddArrayToObject(o, "metrics");
+  for (int i = 0; i < def->num_metrics; ++i)
+    cJSON_AddItemToArray(mt, cJSON_CreateString(def->metrics[i]));
+  cJSON *runs = cJSON_AddArrayToObject(o, "runs");
+  for (int k = 0; k < n; ++k) {
+    cJSON *r = cJSON_CreateArray();
+    for (int i = 0; i < def->num_params; ++i)
+      cJSON_AddItemToArray(r, cJSON_CreateNumber(table[(size_t)k * def->num_params + i]));
+    cJSON_AddItemToArray(runs, r);
+  }
+  char *s = cJSON_Print(o);
+  cJSON_Delete(o);
+  return s;
+}
+
+static jaw_status write_text(const char *path, const char *text, jaw_error *err) {
+  jaw_atomic_file af;
+  jaw_status st = jaw_atomic_open(&af, path, err);
+  if (st != JAW_STATUS_OK) return st;
+  fputs(text, af.f);
+  st = jaw_atomic_close(&af, err);
+  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+  return st;
+}
+
+/* A CSV field: quoted when it holds a comma, a quote or a line break. */
+static void put_field(FILE *f, const char *s) {
+  if (!strpbrk(s, ",\"\n\r")) {
+    fputs(s, f);
+    return;
+  }
+  fputc('"', f);
+  for (; *s; ++s) {
+    if (*s == '"') fputc('"', f);
+    fputc(*s == '\n' || *s == '\r' ? ' ' : *s, f);
+  }
+  fputc('"', f);
+}
+
+/* The shortest decimal that reads back as v (15 to 17 significant digits). */
+static void put_shortest(FILE *f, double v) {
+  char b[40];
+  for (int prec = 15; prec <= 17; ++prec) {
+    snprintf(b, sizeof(b), "%.*g", prec, v);
+    if (strtod(b, NULL) == v) break;
+  }
+  fprintf(f, ",%s", b);
+}
+
+/* results.csv from every run's result.json, in id order. */
+static jaw_status merge_results(const jaw_study_def *def, const char *dir, const double *table,
+                                int n, int *failed, jaw_error *err) {
+  char path[STUDY_PATH_LEN];
+  snprintf(path, sizeof(path), "%s/results.csv", dir);
+  jaw_atomic_file af;
+  jaw_status st = jaw_atomic_open(&af, path, err);
+  if (st != JAW_STATUS_OK) return st;
+  FILE *f = af.f;
+  fputs("id", f);
+  for (int i = 0; i < def->num_params; ++i)
+    fprintf(f, ",%s", def->params[i].path);
+  for (int i = 0; i < def->num_metrics; ++i)
+    fprintf(f, ",%s", def->metrics[i]);
+  fputs(",status,error,wall_s\n", f);
+  *failed = 0;
+  for (int k = 0; k < n; ++k) {
+    char rp[STUDY_PATH_LEN + 16];
+    run_dir(rp, sizeof(rp), dir, k, n);
+    strncat(rp, "/result.json", sizeof(rp) - strlen(rp) - 1);
+    char *text = jaw_read_text(rp);
+    cJSON *o = text ? cJSON_Parse(text) : NULL;
+    free(text);
+    fprintf(f, "%0*d", id_width(n), k + 1);
+    for (int i = 0; i < def->num_params; ++i)
+      put_shortest(f, table[(size_t)k * def->num_params + i]);
+    const cJSON *m = cJSON_GetObjectItemCaseSensitive(o, "metrics");
+    for (int i = 0; i < def->num_metrics; ++i) {
+      const cJSON *x = cJSON_GetObjectItemCaseSensitive(m, def->metrics[i]);
+      if (cJSON_IsNumber(x))
+        put_shortest(f, x->valuedouble);
+      else
+        fputc(',', f);
+    }
+    const cJSON *status = cJSON_GetObjectItemCaseSensitive(o, "status");
+    const cJSON *error = cJSON_GetObjectItemCaseSensitive(o, "error");
+    const cJSON *wall = cJSON_GetObjectItemCaseSensitive(o, "wall_s");
+    const char *ss = cJSON_IsString(status) ? status->valuestring : "missing";
+    *failed += strcmp(ss, "ok") != 0;
+    fprintf(f, ",%s,", ss);
+    put_field(f, cJSON_IsString(error) ? error->valuestring : o ? "" : "no result.json");
+    if (cJSON_IsNumber(wall))
+      fprintf(f, ",%.3f\n", wall->valuedouble);
+    else
+      fputs(",\n", f);
+    cJSON_Delete(o);
+  }
+  st = jaw_atomic_close(&af, err);
+  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+  return st;
+}
+
+/* A worker for run k, forked: it runs and exits (0: recorded, 2: cancelled, 1: could not
+ * record). */
+static pid_t start_worker(const jaw_study_def *def, const jaw_model *base, const char *dir, int k,
+                          const double *vals, const volatile sig_atomic_t *cancel) {
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid != 0) return pid;
+  jaw_error e;
+  jaw_error_clear(&e);
+  jaw_status st = run_one(def, base, dir, k, vals, cancel, &e);
+  _exit(st == JAW_STATUS_OK ? 0 : st == JAW_STATUS_ERR_CANCELLED ? 2 : 1);
+}
+
+jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
+                         jaw_study_summary *summary, jaw_error *err) {
+  jaw_study_run_def rd = run ? *run : jaw_study_run_def_default();
+  jaw_study_summary sum;
+  memset(&sum, 0, sizeof(sum));
+  double wall0 = jaw_clock_s();
+  if (!def || !rd.out_dir || rd.workers < 1 || rd.workers > 256)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "workers", -1,
+                         "sweep: a sweep, an output directory and 1..256 workers");
+  int n = jaw_study_count(def);
+  if (n < 1)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, def->source_file, -1, -1, NULL, -1,
+                         "sweep: no runs");
+  sum.runs = n;
+  double *table = malloc((size_t)n * (size_t)def->num_params * sizeof(double));
+  if (!table)
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
+  jaw_status st = jaw_study_samples(def, table, err);
+  char path[STUDY_PATH_LEN];
+  snprintf(path, sizeof(path), "%s/runs", rd.out_dir);
+  if (st == JAW_STATUS_OK && jaw_mkdir_p(path) != 0)
+    st = jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
+                       "cannot create directory: %s", strerror(errno));
+  /* the same sweep as an earlier one into the directory, or a new one */
+  char *want = st == JAW_STATUS_OK ? sweep_json(def, table, n) : NULL;
+  if (st == JAW_STATUS_OK) {
+    snprintf(path, sizeof(path), "%s/sweep.json", rd.out_dir);
+    char *have = jaw_read_text(path);
+    if (!want)
+      st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
+    else if (have && strcmp(have, want) != 0)
+      st = jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
+                         "%s holds another sweep (its sweep.json differs: model, parameters, "
+                         "metrics or samples); give another output directory",
+                         rd.out_dir);
+    else if (!have)
+      st = write_text(path, want, err);
+    free(have);
+  }
+  free(want);
+  jaw_model *base = NULL;
+  if (st == JAW_STATUS_OK) st = jaw_model_load(def->model, &base, err);
+  /* the runs to do: those without result.json */
+  int *todo = st == JAW_STATUS_OK ? malloc((size_t)n * sizeof(int)) : NULL;
+  int ntodo = 0;
+  if (st == JAW_STATUS_OK && !todo)
+    st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
+  for (int k = 0; st == JAW_STATUS_OK && k < n; ++k)
+    if (finished(def, rd.out_dir, k))
+      sum.skipped++;
+    else
+      todo[ntodo++] = k;
+  pid_t *pids = st == JAW_STATUS_OK ? calloc((size_t)rd.workers, sizeof(pid_t)) : NULL;
+  int *slot_run = st == JAW_STATUS_OK ? calloc((size_t)rd.workers, sizeof(int)) : NULL;
+  if (st == JAW_STATUS_OK && (!pids || !slot_run))
+    st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
+  int next = 0, running = 0, cancelled = 0;
+  while (st == JAW_STATUS_OK && (next < ntodo || running > 0)) {
+    if (rd.cancel && *rd.cancel) cancelled = 1;
+    /* fill the free slots */
+    for (int w = 0; w < rd.workers && next < ntodo && !cancelled; ++w) {
+      if (pids[w] > 0) continue;
+      int k = todo[next];
+      pid_t pid =
+          start_worker(def, base, rd.out_dir, k, table + (size_t)k * def->num_params, rd.cancel);
+      if (pid < 0) {
+        st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
+                           "sweep: cannot start a worker: %s", strerror(errno));
+        break;
+      }
+      pids[w] = pid;
+      slot_run[w] = k;
+      ++next;
+      ++running;
+    }
+    if (running == 0) break;
+    int wst = 0;
+    pid_t pid = waitpid(-1, &wst, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        if (rd.cancel && *rd.cancel) {
+          cancelled = 1;
+          for (int w = 0; w < rd.workers; ++w) /* they stop after their current step */
+            if (pids[w] > 0) kill(pids[w], SIGTERM);
+        }
+        continue;
+      }
+      st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
+                         "sweep: waiting for the workers: %s", strerror(errno));
+      break;
+    }
+    int w = 0;
+    while (w < rd.workers && pids[w] != pid)
+      ++w;
+    if (w == rd.workers) continue;
+    pids[w] = 0;
+    --running;
+    int k = slot_run[w];
+    const double *vals = table + (size_t)k * def->num_params;
+    if (WIFEXITED(wst) && WEXITSTATUS(wst) == 2) { /* cancelled: left to be redone */
+      cancelled = 1;
+      continue;
+    }
+    if (!(WIFEXITED(wst) && WEXITSTATUS(wst) == 0) && !(rd.cancel && *rd.cancel)) {
+      /* the worker died or could not record: the run failed, recorded here */
+      char msg[160];
+      if (WIFSIGNALED(wst))
+        snprintf(msg, sizeof(msg), "the worker of the run was killed by signal %d", WTERMSIG(wst));
+      else
+        snprintf(msg, sizeof(msg), "the worker of the run could not record its result");
+      st = write_result(def, rd.out_dir, k, vals, NULL, msg, 0.0, err);
+    }
+    if (finished(def, rd.out_dir, k)) {
+      sum.done++;
+      if (rd.progress)
+        rd.progress(rd.progress_user, sum.done, ntodo, JAW_PROGRESS_UNIT_RUNS,
+                    jaw_clock_s() - wall0);
+    }
+  }
+  for (int w = 0; pids && w < rd.workers; ++w) /* after an error: stop and reap the rest */
+    if (pids[w] > 0) {
+      kill(pids[w], SIGTERM);
+      waitpid(pids[w], NULL, 0);
+    }
+  if (st == JAW_STATUS_OK) st = merge_results(def, rd.out_dir, table, n, &sum.failed, err);
+  if (st == JAW_STATUS_OK && cancelled)
+    st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
+                       "sweep stopped on request after %d of %d runs; run it again into %s to "
+                       "finish it",
+                       sum.skipped + sum.done, n, rd.out_dir);
+  free(pids);
+  free(slot_run);
+  free(todo);
+  free(table);
+  jaw_model_destroy(base);
+  sum.wall_s = jaw_clock_s() - wall0;
+  sum.runs_per_minute = sum.wall_s > 0 ? 60.0 * sum.done / sum.wall_s : 0;
+  if (summary) *summary = sum;
+  return st;
+}
