@@ -39,6 +39,7 @@
 
 #include <signal.h>
 #include <stdint.h>
+#include <sys/types.h>
 
 #include "error.h"
 #include "export.h"
@@ -141,6 +142,49 @@ typedef struct jaw_study_summary {
  * cancelled) is redone by the next call. */
 jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
                          jaw_study_summary *summary, jaw_error *err);
+
+/* ---- the pieces of a sweep, for other schedulers (jawsim sweep under mpirun) ---- */
+
+/* A sweep ready to run into out_dir: its samples, the base model compiled once and, with
+ * `primary` 1, out_dir/sweep.json checked or written (jaw_study_run's rules); a worker
+ * process elsewhere (an MPI rank) passes 0 and only reads the sweep and the base model. */
+typedef struct jaw_study_plan jaw_study_plan;
+jaw_status jaw_study_plan_create(const jaw_study_def *def, const char *out_dir, int primary,
+                                 jaw_study_plan **out, jaw_error *err);
+void jaw_study_plan_destroy(jaw_study_plan *p);
+
+/* Runs of the sweep. */
+int jaw_study_plan_runs(const jaw_study_plan *p);
+
+/* The runs not yet finished (no result.json), 0-based, ascending, into `runs` (may be NULL;
+ * room for jaw_study_plan_runs); returns how many. */
+int jaw_study_plan_todo(const jaw_study_plan *p, int *runs);
+
+/* Run k: its model file and result files in out_dir/runs/<id>/; *result gets its
+ * result.json text (free it), a failed run's too. JAW_STATUS_ERR_CANCELLED when *cancel
+ * became non-zero (nothing to record: the run is redone later); another error when the
+ * run's files cannot be written. */
+jaw_status jaw_study_plan_run(const jaw_study_plan *p, int k, const volatile sig_atomic_t *cancel,
+                              char **result, jaw_error *err);
+
+/* Write run k's result.json (the text of jaw_study_plan_run, from this or another process),
+ * which marks it finished; or record it as failed with `why` (a worker that died). */
+jaw_status jaw_study_plan_record(const jaw_study_plan *p, int k, const char *result,
+                                 jaw_error *err);
+jaw_status jaw_study_plan_fail(const jaw_study_plan *p, int k, const char *why, jaw_error *err);
+
+/* Run k in a worker process forked from this one (it runs, records and exits: 0 recorded, 2
+ * cancelled, 1 its result could not be written); the pid, or -1 with errno. Then, with the
+ * status waitpid gave for it: a worker that died or could not record is recorded as a failed
+ * run; *finished_run is 1 when run k is finished (recorded), 0 when it was cancelled and is
+ * left to be redone. */
+pid_t jaw_study_plan_fork(const jaw_study_plan *p, int k, const volatile sig_atomic_t *cancel);
+jaw_status jaw_study_plan_reap(const jaw_study_plan *p, int k, int wait_status,
+                               const volatile sig_atomic_t *cancel, int *finished_run,
+                               jaw_error *err);
+
+/* results.csv from every run's result.json; *failed (may be NULL) gets the runs not ok. */
+jaw_status jaw_study_plan_merge(const jaw_study_plan *p, int *failed, jaw_error *err);
 
 #ifdef __cplusplus
 }

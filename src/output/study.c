@@ -140,7 +140,6 @@ static void run_dir(char *out, size_t cap, const char *dir, int k, int n) {
   snprintf(out, cap, "%s/runs/%0*d", dir, id_width(n), k + 1);
 }
 
-
 /* The value at a dotted path of a JSON object, or NULL. */
 static const cJSON *json_at(const cJSON *o, const char *path) {
   char key[JAW_STUDY_PATH_LEN];
@@ -155,10 +154,10 @@ static const cJSON *json_at(const cJSON *o, const char *path) {
   return o;
 }
 
-/* result.json of run k: its values, status, metrics (ok) or error (failed), wall time. */
-static jaw_status write_result(const jaw_study_def *def, const char *dir, int k, const double *vals,
-                               const cJSON *summary, const char *error, double wall,
-                               jaw_error *err) {
+/* The result.json text of a run: its values, status, metrics (ok) or error (failed), wall
+ * time. NULL on no memory. */
+static char *result_text(const jaw_study_def *def, const double *vals, const cJSON *summary,
+                         const char *error, double wall) {
   cJSON *o = cJSON_CreateObject();
   cJSON *v = cJSON_AddArrayToObject(o, "values");
   for (int i = 0; i < def->num_params; ++i)
@@ -184,28 +183,40 @@ static jaw_status write_result(const jaw_study_def *def, const char *dir, int k,
   cJSON_AddNumberToObject(o, "wall_s", wall);
   char *text = cJSON_Print(o);
   cJSON_Delete(o);
-  char path[STUDY_PATH_LEN];
-  run_dir(path, sizeof(path), dir, k, jaw_study_count(def));
-  strncat(path, "/result.json", sizeof(path) - strlen(path) - 1);
+  return text;
+}
+
+static jaw_status write_text(const char *path, const char *text, jaw_error *err) {
   jaw_atomic_file af;
-  jaw_status st = text ? jaw_atomic_open(&af, path, err)
-                       : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, path, -1, -1, NULL, -1,
-                                       "sweep: out of memory");
-  if (st == JAW_STATUS_OK) {
-    fprintf(af.f, "%s\n", text);
-    st = jaw_atomic_close(&af, err);
-    if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
-    if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
-  }
-  free(text);
+  jaw_status st = jaw_atomic_open(&af, path, err);
+  if (st != JAW_STATUS_OK) return st;
+  fputs(text, af.f);
+  st = jaw_atomic_close(&af, err);
+  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
   return st;
 }
 
-/* Run k: its model file, its compile (borrowing from base), jaw_run, result.json. A failure
- * of the run is recorded in result.json; the return is not OK only when that cannot be
- * written (or the run was cancelled: nothing is recorded, the run is redone later). */
+/* result.json of run k, which marks it finished. */
+static jaw_status record(const jaw_study_def *def, const char *dir, int k, const char *text,
+                         jaw_error *err) {
+  char path[STUDY_PATH_LEN];
+  run_dir(path, sizeof(path), dir, k, jaw_study_count(def));
+  if (jaw_mkdir_p(path) != 0)
+    return jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
+                         "cannot create directory: %s", strerror(errno));
+  strncat(path, "/result.json", sizeof(path) - strlen(path) - 1);
+  return write_text(path, text, err);
+}
+
+/* Run k: its model file, its compile (borrowing from base), jaw_run; *result gets its
+ * result.json text, a failed run's too (with its error). Not OK when the run's files cannot
+ * be written or it was cancelled (JAW_STATUS_ERR_CANCELLED: nothing to record, the run is
+ * redone later). */
 static jaw_status run_one(const jaw_study_def *def, const jaw_model *base, const char *dir, int k,
-                          const double *vals, const volatile sig_atomic_t *cancel, jaw_error *err) {
+                          const double *vals, const volatile sig_atomic_t *cancel, char **result,
+                          jaw_error *err) {
+  *result = NULL;
   double t0 = jaw_clock_s();
   char rdir[STUDY_PATH_LEN], model_path[STUDY_PATH_LEN + 16];
   run_dir(rdir, sizeof(rdir), dir, k, jaw_study_count(def));
@@ -255,9 +266,11 @@ static jaw_status run_one(const jaw_study_def *def, const jaw_model *base, const
       else
         p += dl;
   }
-  st = write_result(def, dir, k, vals, summary, summary ? NULL : msg, jaw_clock_s() - t0, err);
+  *result = result_text(def, vals, summary, summary ? NULL : msg, jaw_clock_s() - t0);
   cJSON_Delete(summary);
-  return st;
+  return *result ? JAW_STATUS_OK
+                 : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, rdir, -1, -1, NULL, -1,
+                                 "sweep: out of memory");
 }
 
 /* ---- the sweep ---- */
@@ -296,17 +309,6 @@ static char *sweep_json(const jaw_study_def *def, const double *table, int n) {
   char *s = cJSON_Print(o);
   cJSON_Delete(o);
   return s;
-}
-
-static jaw_status write_text(const char *path, const char *text, jaw_error *err) {
-  jaw_atomic_file af;
-  jaw_status st = jaw_atomic_open(&af, path, err);
-  if (st != JAW_STATUS_OK) return st;
-  fputs(text, af.f);
-  st = jaw_atomic_close(&af, err);
-  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
-  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
-  return st;
 }
 
 /* A CSV field: quoted when it holds a comma, a quote or a line break. */
@@ -386,16 +388,156 @@ static jaw_status merge_results(const jaw_study_def *def, const char *dir, const
   return st;
 }
 
-/* A worker for run k, forked: it runs and exits (0: recorded, 2: cancelled, 1: could not
- * record). */
-static pid_t start_worker(const jaw_study_def *def, const jaw_model *base, const char *dir, int k,
-                          const double *vals, const volatile sig_atomic_t *cancel) {
+/* ---- the plan ---- */
+
+struct jaw_study_plan {
+  const jaw_study_def *def;
+  char dir[STUDY_PATH_LEN];
+  int n;           /* runs */
+  double *table;   /* n x num_params values */
+  jaw_model *base; /* the base model, compiled once */
+};
+
+jaw_status jaw_study_plan_create(const jaw_study_def *def, const char *out_dir, int primary,
+                                 jaw_study_plan **out, jaw_error *err) {
+  *out = NULL;
+  if (!def || !out_dir || strlen(out_dir) >= STUDY_PATH_LEN - 64)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "sweep: a sweep and an output directory");
+  int n = jaw_study_count(def);
+  if (n < 1)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, def->source_file, -1, -1, NULL, -1,
+                         "sweep: no runs");
+  jaw_study_plan *p = calloc(1, sizeof(*p));
+  if (p) p->table = malloc((size_t)n * (size_t)def->num_params * sizeof(double));
+  if (!p || !p->table) {
+    free(p);
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
+  }
+  p->def = def;
+  p->n = n;
+  snprintf(p->dir, sizeof(p->dir), "%s", out_dir);
+  jaw_status st = jaw_study_samples(def, p->table, err);
+  char path[STUDY_PATH_LEN];
+  snprintf(path, sizeof(path), "%s/runs", out_dir);
+  if (st == JAW_STATUS_OK && jaw_mkdir_p(path) != 0)
+    st = jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
+                       "cannot create directory: %s", strerror(errno));
+  /* the same sweep as an earlier one into the directory, or a new one */
+  if (st == JAW_STATUS_OK && primary) {
+    char *want = sweep_json(def, p->table, n);
+    snprintf(path, sizeof(path), "%s/sweep.json", out_dir);
+    char *have = jaw_read_text(path);
+    if (!want)
+      st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
+    else if (have && strcmp(have, want) != 0)
+      st = jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
+                         "%s holds another sweep (its sweep.json differs: model, parameters, "
+                         "metrics or samples); give another output directory",
+                         out_dir);
+    else if (!have)
+      st = write_text(path, want, err);
+    free(have);
+    free(want);
+  }
+  if (st == JAW_STATUS_OK) st = jaw_model_load(def->model, &p->base, err);
+  if (st != JAW_STATUS_OK) {
+    jaw_study_plan_destroy(p);
+    return st;
+  }
+  *out = p;
+  return JAW_STATUS_OK;
+}
+
+void jaw_study_plan_destroy(jaw_study_plan *p) {
+  if (!p) return;
+  jaw_model_destroy(p->base);
+  free(p->table);
+  free(p);
+}
+
+int jaw_study_plan_runs(const jaw_study_plan *p) { return p->n; }
+
+int jaw_study_plan_todo(const jaw_study_plan *p, int *runs) {
+  int m = 0;
+  for (int k = 0; k < p->n; ++k)
+    if (!finished(p->def, p->dir, k)) {
+      if (runs) runs[m] = k;
+      ++m;
+    }
+  return m;
+}
+
+jaw_status jaw_study_plan_run(const jaw_study_plan *p, int k, const volatile sig_atomic_t *cancel,
+                              char **result, jaw_error *err) {
+  *result = NULL;
+  if (k < 0 || k >= p->n)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, k,
+                         "sweep: no run %d of %d", k + 1, p->n);
+  return run_one(p->def, p->base, p->dir, k, p->table + (size_t)k * p->def->num_params, cancel,
+                 result, err);
+}
+
+jaw_status jaw_study_plan_record(const jaw_study_plan *p, int k, const char *result,
+                                 jaw_error *err) {
+  if (k < 0 || k >= p->n || !result)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, k,
+                         "sweep: no run %d of %d, or no result", k + 1, p->n);
+  return record(p->def, p->dir, k, result, err);
+}
+
+jaw_status jaw_study_plan_fail(const jaw_study_plan *p, int k, const char *why, jaw_error *err) {
+  if (k < 0 || k >= p->n)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, k,
+                         "sweep: no run %d of %d", k + 1, p->n);
+  char *text = result_text(p->def, p->table + (size_t)k * p->def->num_params, NULL, why, 0.0);
+  jaw_status st = text ? record(p->def, p->dir, k, text, err)
+                       : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                                       "sweep: out of memory");
+  free(text);
+  return st;
+}
+
+jaw_status jaw_study_plan_merge(const jaw_study_plan *p, int *failed, jaw_error *err) {
+  int f = 0;
+  jaw_status st = merge_results(p->def, p->dir, p->table, p->n, &f, err);
+  if (failed) *failed = f;
+  return st;
+}
+
+/* ---- local workers ---- */
+
+jaw_status jaw_study_plan_reap(const jaw_study_plan *p, int k, int wait_status,
+                               const volatile sig_atomic_t *cancel, int *finished_run,
+                               jaw_error *err) {
+  *finished_run = 0;
+  if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 2) return JAW_STATUS_OK;
+  if (cancel && *cancel && !finished(p->def, p->dir, k)) return JAW_STATUS_OK;
+  jaw_status st = JAW_STATUS_OK;
+  if (!(WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0)) {
+    /* the worker died or could not record: the run failed, recorded here */
+    char msg[160];
+    if (WIFSIGNALED(wait_status))
+      snprintf(msg, sizeof(msg), "the worker of the run was killed by signal %d",
+               WTERMSIG(wait_status));
+    else
+      snprintf(msg, sizeof(msg), "the worker of the run could not record its result");
+    st = jaw_study_plan_fail(p, k, msg, err);
+  }
+  *finished_run = finished(p->def, p->dir, k);
+  return st;
+}
+
+pid_t jaw_study_plan_fork(const jaw_study_plan *p, int k, const volatile sig_atomic_t *cancel) {
   fflush(NULL);
   pid_t pid = fork();
   if (pid != 0) return pid;
   jaw_error e;
   jaw_error_clear(&e);
-  jaw_status st = run_one(def, base, dir, k, vals, cancel, &e);
+  char *text = NULL;
+  jaw_status st = jaw_study_plan_run(p, k, cancel, &text, &e);
+  if (st == JAW_STATUS_OK) st = jaw_study_plan_record(p, k, text, &e);
+  free(text);
   _exit(st == JAW_STATUS_OK ? 0 : st == JAW_STATUS_ERR_CANCELLED ? 2 : 1);
 }
 
@@ -408,70 +550,32 @@ jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
   if (!def || !rd.out_dir || rd.workers < 1 || rd.workers > 256)
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "workers", -1,
                          "sweep: a sweep, an output directory and 1..256 workers");
-  int n = jaw_study_count(def);
-  if (n < 1)
-    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, def->source_file, -1, -1, NULL, -1,
-                         "sweep: no runs");
+  jaw_study_plan *plan = NULL;
+  jaw_status st = jaw_study_plan_create(def, rd.out_dir, 1, &plan, err);
+  if (st != JAW_STATUS_OK) return st;
+  int n = plan->n;
   sum.runs = n;
-  double *table = malloc((size_t)n * (size_t)def->num_params * sizeof(double));
-  if (!table)
-    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
-  jaw_status st = jaw_study_samples(def, table, err);
-  char path[STUDY_PATH_LEN];
-  snprintf(path, sizeof(path), "%s/runs", rd.out_dir);
-  if (st == JAW_STATUS_OK && jaw_mkdir_p(path) != 0)
-    st = jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
-                       "cannot create directory: %s", strerror(errno));
-  /* the same sweep as an earlier one into the directory, or a new one */
-  char *want = st == JAW_STATUS_OK ? sweep_json(def, table, n) : NULL;
-  if (st == JAW_STATUS_OK) {
-    snprintf(path, sizeof(path), "%s/sweep.json", rd.out_dir);
-    char *have = jaw_read_text(path);
-    if (!want)
-      st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
-    else if (have && strcmp(have, want) != 0)
-      st = jaw_error_set(err, JAW_STATUS_ERR_INVALID, path, -1, -1, NULL, -1,
-                         "%s holds another sweep (its sweep.json differs: model, parameters, "
-                         "metrics or samples); give another output directory",
-                         rd.out_dir);
-    else if (!have)
-      st = write_text(path, want, err);
-    free(have);
-  }
-  free(want);
-  jaw_model *base = NULL;
-  if (st == JAW_STATUS_OK) st = jaw_model_load(def->model, &base, err);
-  /* the runs to do: those without result.json */
-  int *todo = st == JAW_STATUS_OK ? malloc((size_t)n * sizeof(int)) : NULL;
-  int ntodo = 0;
-  if (st == JAW_STATUS_OK && !todo)
+  int *todo = malloc((size_t)n * sizeof(int));
+  pid_t *pids = calloc((size_t)rd.workers, sizeof(pid_t));
+  int *slot_run = calloc((size_t)rd.workers, sizeof(int));
+  if (!todo || !pids || !slot_run)
     st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
-  for (int k = 0; st == JAW_STATUS_OK && k < n; ++k)
-    if (finished(def, rd.out_dir, k))
-      sum.skipped++;
-    else
-      todo[ntodo++] = k;
-  pid_t *pids = st == JAW_STATUS_OK ? calloc((size_t)rd.workers, sizeof(pid_t)) : NULL;
-  int *slot_run = st == JAW_STATUS_OK ? calloc((size_t)rd.workers, sizeof(int)) : NULL;
-  if (st == JAW_STATUS_OK && (!pids || !slot_run))
-    st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
+  int ntodo = st == JAW_STATUS_OK ? jaw_study_plan_todo(plan, todo) : 0;
+  sum.skipped = n - ntodo;
   int next = 0, running = 0, cancelled = 0;
   while (st == JAW_STATUS_OK && (next < ntodo || running > 0)) {
     if (rd.cancel && *rd.cancel) cancelled = 1;
     /* fill the free slots */
     for (int w = 0; w < rd.workers && next < ntodo && !cancelled; ++w) {
       if (pids[w] > 0) continue;
-      int k = todo[next];
-      pid_t pid =
-          start_worker(def, base, rd.out_dir, k, table + (size_t)k * def->num_params, rd.cancel);
+      pid_t pid = jaw_study_plan_fork(plan, todo[next], rd.cancel);
       if (pid < 0) {
         st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
                            "sweep: cannot start a worker: %s", strerror(errno));
         break;
       }
       pids[w] = pid;
-      slot_run[w] = k;
-      ++next;
+      slot_run[w] = todo[next++];
       ++running;
     }
     if (running == 0) break;
@@ -496,22 +600,13 @@ jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
     if (w == rd.workers) continue;
     pids[w] = 0;
     --running;
-    int k = slot_run[w];
-    const double *vals = table + (size_t)k * def->num_params;
-    if (WIFEXITED(wst) && WEXITSTATUS(wst) == 2) { /* cancelled: left to be redone */
+    int k = slot_run[w], fin = 0;
+    st = jaw_study_plan_reap(plan, k, wst, rd.cancel, &fin, err);
+    if (!fin) {
       cancelled = 1;
       continue;
     }
-    if (!(WIFEXITED(wst) && WEXITSTATUS(wst) == 0) && !(rd.cancel && *rd.cancel)) {
-      /* the worker died or could not record: the run failed, recorded here */
-      char msg[160];
-      if (WIFSIGNALED(wst))
-        snprintf(msg, sizeof(msg), "the worker of the run was killed by signal %d", WTERMSIG(wst));
-      else
-        snprintf(msg, sizeof(msg), "the worker of the run could not record its result");
-      st = write_result(def, rd.out_dir, k, vals, NULL, msg, 0.0, err);
-    }
-    if (finished(def, rd.out_dir, k)) {
+    {
       sum.done++;
       if (rd.progress)
         rd.progress(rd.progress_user, sum.done, ntodo, JAW_PROGRESS_UNIT_RUNS,
@@ -523,7 +618,7 @@ jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
       kill(pids[w], SIGTERM);
       waitpid(pids[w], NULL, 0);
     }
-  if (st == JAW_STATUS_OK) st = merge_results(def, rd.out_dir, table, n, &sum.failed, err);
+  if (st == JAW_STATUS_OK) st = jaw_study_plan_merge(plan, &sum.failed, err);
   if (st == JAW_STATUS_OK && cancelled)
     st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
                        "sweep stopped on request after %d of %d runs; run it again into %s to "
@@ -532,8 +627,7 @@ jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
   free(pids);
   free(slot_run);
   free(todo);
-  free(table);
-  jaw_model_destroy(base);
+  jaw_study_plan_destroy(plan);
   sum.wall_s = jaw_clock_s() - wall0;
   sum.runs_per_minute = sum.wall_s > 0 ? 60.0 * sum.done / sum.wall_s : 0;
   if (summary) *summary = sum;
