@@ -12,7 +12,8 @@ foreach(src ${JAW_TEST_SOURCES})
     JAW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     JAW_SHARED_DIR="${JAW_SHARED_DIR}"
     JAW_CLI_PATH="$<TARGET_FILE:jawsim_cli>"
-    JAW_EXPORT_PHANTOM_PATH="$<TARGET_FILE:export_phantom>")
+    JAW_EXPORT_PHANTOM_PATH="$<TARGET_FILE:export_phantom>"
+    JAW_CLI_HAS_MPI=$<BOOL:${JAW_HAVE_MPI}>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE ${JAW_STATIC_LIB} PkgConfig::CMOCKA)
   # The sanitizer build runs the same tests; a few repeat, 3-4x slower there, what the

@@ -310,12 +310,58 @@ static void test_resume(void **state) {
   free(b);
 }
 
+/* The grid of test_workers under mpirun -np 2: the same rows as the serial sweep. Skipped,
+ * with the reason, where jawsim was built without MPI, mpirun is missing, or in the
+ * sanitizer build (Open MPI's own allocations at exit would read as leaks). */
+static void test_mpi(void **state) {
+  (void)state;
+#ifdef JAW_TEST_SANITIZED
+  printf("mpi: skipped in the sanitizer build (the Release build runs it)\n");
+  skip();
+#endif
+  if (!JAW_CLI_HAS_MPI) {
+    printf("mpi: skipped: jawsim was built without MPI (apt-get install libopenmpi-dev)\n");
+    skip();
+  }
+  if (system("command -v mpirun >/dev/null 2>&1") != 0) {
+    printf("mpi: skipped: no mpirun on this machine (apt-get install openmpi-bin)\n");
+    skip();
+  }
+  base_model();
+  char path[256], cmd[1400], serial[128], mpi[128];
+  snprintf(path, sizeof(path), "%s/grid.yaml", g_dir);
+  snprintf(serial, sizeof(serial), "%s/serial", g_dir);
+  snprintf(mpi, sizeof(mpi), "%s/mpi", g_dir);
+  struct stat sb;
+  if (stat(serial, &sb) != 0) {
+    snprintf(cmd, sizeof(cmd), "%s -o %s -q", path, serial);
+    assert_int_equal(cli(cmd), 0);
+  }
+  /* Open MPI refuses root without these (containers and CI run as root) */
+  snprintf(cmd, sizeof(cmd),
+           "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 --oversubscribe "
+           "%s sweep %s -o %s",
+           JAW_CLI_PATH, path, mpi);
+  FILE *p = popen(cmd, "r");
+  assert_non_null(p);
+  char out[4096] = "";
+  size_t n = fread(out, 1, sizeof(out) - 1, p);
+  out[n] = 0;
+  int st = pclose(p);
+  print_message("%s", out);
+  assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+  assert_non_null(strstr(out, "(MPI, 2 ranks)")); /* it says which mode it ran in */
+  char *a = results_without_wall(serial), *b = results_without_wall(mpi);
+  assert_string_equal(a, b);
+  free(a);
+  free(b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_load_errors),
-      cmocka_unit_test(test_samples),
-      cmocka_unit_test(test_workers),
-      cmocka_unit_test(test_resume),
+      cmocka_unit_test(test_load_errors), cmocka_unit_test(test_samples),
+      cmocka_unit_test(test_workers),     cmocka_unit_test(test_resume),
+      cmocka_unit_test(test_mpi),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -10,6 +10,7 @@
 #include "gltf_cmd.h"
 #include "jawsim/jawsim.h"
 #include "progress.h"
+#include "sweep_mpi.h"
 #include "view_cmd.h"
 
 static void usage(FILE *f) {
@@ -314,6 +315,17 @@ static void sweep_progress(void *user, double k, double n, jaw_progress_unit uni
 
 /* jawsim sweep SWEEP.yaml -o DIR [-j N]: a sweep file on N worker processes. */
 static int cmd_study(const char *path, const char *out, int workers, int quiet) {
+  if (jaw_cli_mpi_launched()) {
+#ifdef JAW_HAVE_MPI
+    catch_signals();
+    return jaw_cli_sweep_mpi(path, out, quiet, &g_signal);
+#else
+    fprintf(stderr, "jawsim sweep: started by mpirun, but this jawsim was built without MPI "
+                    "(apt-get install libopenmpi-dev, then build again); run it without mpirun "
+                    "for local workers (-j N)\n");
+    return 1;
+#endif
+  }
   jaw_error err;
   jaw_error_clear(&err);
   jaw_study_def *def = malloc(sizeof(*def));
