@@ -17,6 +17,7 @@
 #include "core/clock.h"
 #include "jawsim/study.h"
 #include "output/fs.h"
+#include "output/study_internal.h"
 
 #define STUDY_PATH_LEN 1400
 
@@ -115,8 +116,7 @@ static jaw_status write_run_model(const jaw_study_def *def, const double *vals, 
   jaw_atomic_file af;
   jaw_status st = jaw_atomic_open(&af, path, err);
   if (st == JAW_STATUS_OK) {
-    fprintf(af.f, "# run %d of the sweep %s: the base model with the run's values\n", id,
-            def->source_file);
+    fprintf(af.f, "# run %d of %s: the base model with the run's values\n", id, def->source_file);
     fprintf(af.f, "include: \"%s\"\n", def->model);
     tree_write(af.f, t, -1, 0);
     st = jaw_atomic_close(&af, err);
@@ -141,7 +141,7 @@ static void run_dir(char *out, size_t cap, const char *dir, int k, int n) {
 }
 
 /* The value at a dotted path of a JSON object, or NULL. */
-static const cJSON *json_at(const cJSON *o, const char *path) {
+const cJSON *jaw_study_json_at(const cJSON *o, const char *path) {
   char key[JAW_STUDY_PATH_LEN];
   while (o && *path) {
     size_t len = strcspn(path, ".");
@@ -165,7 +165,7 @@ static char *result_text(const jaw_study_def *def, const double *vals, const cJS
   char missing[JAW_STUDY_PATH_LEN + 64] = "";
   cJSON *m = cJSON_CreateObject();
   for (int i = 0; summary && i < def->num_metrics; ++i) {
-    const cJSON *x = json_at(summary, def->metrics[i]);
+    const cJSON *x = jaw_study_json_at(summary, def->metrics[i]);
     if (cJSON_IsNumber(x))
       cJSON_AddNumberToObject(m, def->metrics[i], x->valuedouble);
     else if (cJSON_IsNull(x)) /* not measured (e.g. no upper incisal point) */
@@ -209,28 +209,23 @@ static jaw_status record(const jaw_study_def *def, const char *dir, int k, const
   return write_text(path, text, err);
 }
 
-/* Run k: its model file, its compile (borrowing from base), jaw_run; *result gets its
- * result.json text, a failed run's too (with its error). Not OK when the run's files cannot
- * be written or it was cancelled (JAW_STATUS_ERR_CANCELLED: nothing to record, the run is
- * redone later). */
-static jaw_status run_one(const jaw_study_def *def, const jaw_model *base, const char *dir, int k,
-                          const double *vals, const volatile sig_atomic_t *cancel, char **result,
-                          jaw_error *err) {
-  *result = NULL;
-  double t0 = jaw_clock_s();
-  char rdir[STUDY_PATH_LEN], model_path[STUDY_PATH_LEN + 16];
-  run_dir(rdir, sizeof(rdir), dir, k, jaw_study_count(def));
+jaw_status jaw_study_eval(const jaw_study_def *def, const jaw_model *base, const char *top,
+                          const char *rdir, int id, const double *vals,
+                          const volatile sig_atomic_t *cancel, cJSON **summary, char *msg,
+                          size_t msg_cap, jaw_error *err) {
+  *summary = NULL;
+  msg[0] = 0;
+  char model_path[STUDY_PATH_LEN + 16];
   if (jaw_mkdir_p(rdir) != 0)
     return jaw_error_set(err, JAW_STATUS_ERR_IO, rdir, -1, -1, NULL, -1,
                          "cannot create directory: %s", strerror(errno));
   snprintf(model_path, sizeof(model_path), "%s/run.yaml", rdir);
-  jaw_status st = write_run_model(def, vals, k + 1, model_path, err);
+  jaw_status st = write_run_model(def, vals, id, model_path, err);
   if (st != JAW_STATUS_OK) return st;
   jaw_error e;
   jaw_error_clear(&e);
   jaw_model_def *d = NULL;
   jaw_model *m = NULL;
-  cJSON *summary = NULL;
   st = jaw_model_def_create(&d, &e);
   if (st == JAW_STATUS_OK) st = jaw_model_def_load(model_path, d, NULL, &e);
   if (st == JAW_STATUS_OK) st = jaw_model_compile_shared(d, base, &m, &e);
@@ -248,24 +243,39 @@ static jaw_status run_one(const jaw_study_def *def, const jaw_model *base, const
     if (err) *err = e;
     return st;
   }
-  char msg[sizeof(e.message) + 64];
   if (st == JAW_STATUS_OK) {
     char spath[STUDY_PATH_LEN + 16];
     snprintf(spath, sizeof(spath), "%s/summary.json", rdir);
     char *text = jaw_read_text(spath);
-    summary = text ? cJSON_Parse(text) : NULL;
+    *summary = text ? cJSON_Parse(text) : NULL;
     free(text);
-    if (!summary) snprintf(msg, sizeof(msg), "cannot read %s", spath);
+    if (!*summary) snprintf(msg, msg_cap, "cannot read %s", spath);
   } else {
-    jaw_error_format(&e, msg, sizeof(msg));
-    /* paths in the message relative to the sweep's directory: the same text wherever it is */
-    size_t dl = strlen(dir);
-    for (char *p = msg; (p = strstr(p, dir)) != NULL;)
+    jaw_error_format(&e, msg, msg_cap);
+    /* paths in the message relative to the study's directory: the same text wherever it is */
+    size_t dl = strlen(top);
+    for (char *p = msg; (p = strstr(p, top)) != NULL;)
       if (p[dl] == '/')
         memmove(p, p + dl + 1, strlen(p + dl + 1) + 1);
       else
         p += dl;
   }
+  return JAW_STATUS_OK;
+}
+
+/* Run k: jaw_study_eval into its directory; *result gets its result.json text, a failed
+ * run's too (with its error). */
+static jaw_status run_one(const jaw_study_def *def, const jaw_model *base, const char *dir, int k,
+                          const double *vals, const volatile sig_atomic_t *cancel, char **result,
+                          jaw_error *err) {
+  *result = NULL;
+  double t0 = jaw_clock_s();
+  char rdir[STUDY_PATH_LEN], msg[2048];
+  run_dir(rdir, sizeof(rdir), dir, k, jaw_study_count(def));
+  cJSON *summary = NULL;
+  jaw_status st =
+      jaw_study_eval(def, base, dir, rdir, k + 1, vals, cancel, &summary, msg, sizeof(msg), err);
+  if (st != JAW_STATUS_OK) return st;
   *result = result_text(def, vals, summary, summary ? NULL : msg, jaw_clock_s() - t0);
   cJSON_Delete(summary);
   return *result ? JAW_STATUS_OK
