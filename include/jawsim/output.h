@@ -245,6 +245,12 @@ jaw_status jaw_plot_results(const char *dir, jaw_error *err);
 jaw_status jaw_plot_sweep(const char *svg_path, const char *target, int n, const double *factors,
                           const jaw_run_summary *s, jaw_error *err);
 
+/* Write `svg_path`: an optimisation's history, the objective of each of n evaluations f[i]
+ * (log10; values of 1e29 and more, failed runs, left out) and the best so far. jawsim
+ * optimize writes it as DIR/history.svg. Atomic. */
+jaw_status jaw_plot_history(const char *svg_path, const char *title, int n, const double *f,
+                            jaw_error *err);
+
 /* Write DIR/report.html, one page a person reads in a browser: the warnings, the summary
  * (DIR/summary.json, every entry with its unit), the model's facts (bodies with their mass
  * and meshes with their triangle counts, muscles with their largest force, counts of

@@ -186,6 +186,108 @@ jaw_status jaw_study_plan_reap(const jaw_study_plan *p, int k, int wait_status,
 /* results.csv from every run's result.json; *failed (may be NULL) gets the runs not ok. */
 jaw_status jaw_study_plan_merge(const jaw_study_plan *p, int *failed, jaw_error *err);
 
+/* ---- optimisation: fitting parameters to target metrics or a target trace ---- */
+
+/* An optimisation file (YAML):
+ *
+ *   model: opening.yaml              # the base model, relative to this file
+ *   algorithm: bobyqa                # bobyqa | cobyla | sbplx (local), crs2 | esch (global)
+ *   parameters:
+ *     - {path: strength.openers, start: 0.5, bounds: [0.05, 1.5]}
+ *   targets:                         # summary.json metrics: value, and weight (default 1)
+ *     - {metric: max_opening_mm, value: 28.0, weight: 1.0}
+ *   trace:                           # and/or a target trace: RMS over columns of trace.csv
+ *     file: target_trace.csv         # time_s and the columns, relative to this file
+ *     columns: [opening_mm]
+ *     weight: 1.0
+ *   max_evaluations: 40
+ *   x_tolerance: 1e-4                # relative change of the parameters that stops it
+ *   f_tolerance: 1e-6                # change of the objective that stops it (its unit)
+ *   seed: 1                          # the global algorithms' random stream
+ *   starts: 1                        # independent starts (the first at `start`, the others
+ *                                    # at Latin-hypercube points), one per worker at a time
+ *
+ * The objective is the weighted sum of squares of (metric - value) over the targets plus the
+ * trace's weight times the square of the RMS difference between the run's trace.csv columns
+ * (interpolated linearly at the target's times) and the target's; a run that fails counts
+ * as 1e30. Parameters paths are a sweep file's (above). */
+#define JAW_OPTIM_MAX_TARGETS 32
+#define JAW_OPTIM_MAX_COLUMNS 16
+#define JAW_OPTIM_MAX_STARTS 64
+
+typedef enum jaw_optim_algorithm {
+  JAW_OPTIM_BOBYQA = 0, /* NLopt LN_BOBYQA: quadratic models in a trust region (local) */
+  JAW_OPTIM_COBYLA,     /* NLopt LN_COBYLA: linear approximations (local) */
+  JAW_OPTIM_SBPLX,      /* NLopt LN_SBPLX: Nelder-Mead on subspaces (local) */
+  JAW_OPTIM_CRS2,       /* NLopt GN_CRS2_LM: controlled random search (global) */
+  JAW_OPTIM_ESCH,       /* NLopt GN_ESCH: an evolutionary strategy (global) */
+  JAW_OPTIM_ALGORITHM_COUNT
+} jaw_optim_algorithm;
+
+typedef struct jaw_optim_target {
+  char metric[JAW_STUDY_PATH_LEN]; /* a summary.json key, nested ones by dots */
+  double value;                    /* its target, in its unit */
+  double weight;                   /* 1/unit^2 (default 1) */
+} jaw_optim_target;
+
+/* An optimisation as read from its file. Large: allocate on the heap. */
+typedef struct jaw_optim_def {
+  char source_file[JAW_PATH_LEN];
+  char model[JAW_PATH_LEN]; /* absolute */
+  jaw_optim_algorithm algorithm;
+  int num_params;
+  char paths[JAW_STUDY_MAX_PARAMS][JAW_STUDY_PATH_LEN];
+  double start[JAW_STUDY_MAX_PARAMS], lo[JAW_STUDY_MAX_PARAMS], hi[JAW_STUDY_MAX_PARAMS];
+  int line[JAW_STUDY_MAX_PARAMS]; /* of each parameter in the file */
+  int num_targets;
+  jaw_optim_target targets[JAW_OPTIM_MAX_TARGETS];
+  char trace_file[JAW_PATH_LEN]; /* "" none; absolute */
+  int num_columns;
+  char columns[JAW_OPTIM_MAX_COLUMNS][JAW_STUDY_PATH_LEN];
+  double trace_weight; /* 1/mm^2 for mm columns (default 1) */
+  int max_evaluations; /* per start, 1..100000 (default 50) */
+  double x_tolerance;  /* default 1e-4 */
+  double f_tolerance;  /* default 0: off */
+  uint64_t seed;       /* default 1 */
+  int starts;          /* 1..JAW_OPTIM_MAX_STARTS (default 1) */
+} jaw_optim_def;
+
+/* Read an optimisation file; errors as jaw_study_load's. */
+jaw_status jaw_optim_load(const char *path, jaw_optim_def *def, jaw_error *err);
+
+typedef struct jaw_optim_run_def {
+  const char *out_dir;
+  int workers;              /* worker processes for the starts, 1..256 (default 1) */
+  jaw_progress_fn progress; /* evaluations done (JAW_PROGRESS_UNIT_RUNS) of the budget */
+  void *progress_user;
+  const volatile sig_atomic_t *cancel;
+} jaw_optim_run_def;
+
+jaw_optim_run_def jaw_optim_run_def_default(void);
+
+typedef struct jaw_optim_summary {
+  int evaluations;                   /* runs, over every start */
+  int failed;                        /* of them, failed runs */
+  int best_start, best_evaluation;   /* where the best was found (1-based) */
+  double best_f;                     /* the objective there */
+  double best[JAW_STUDY_MAX_PARAMS]; /* the parameters there */
+  double start_f;                    /* the objective at the first start */
+  int nlopt_result;                  /* NLopt's return code of the best start (> 0: success) */
+  double wall_s;
+} jaw_optim_summary;
+
+/* Minimise the objective from every start (on `workers` forked processes, the base model
+ * compiled once before) and write into out_dir:
+ *   evals/<start>/<n>/     every evaluation's run (its model file, results)
+ *   evaluations.csv        one row per evaluation: start, n, the parameters, the objective,
+ *                          each target metric, status, error, wall_s
+ *   best.yaml              the base model with the best parameters (jawsim run takes it)
+ *   optimize.json          the algorithm, the best parameters and objective, per start its
+ *                          best, evaluations and NLopt's result
+ *   history.svg            the objective of every evaluation and the best so far */
+jaw_status jaw_optim_run(const jaw_optim_def *def, const jaw_optim_run_def *run,
+                         jaw_optim_summary *summary, jaw_error *err);
+
 #ifdef __cplusplus
 }
 #endif

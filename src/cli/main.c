@@ -51,6 +51,9 @@ static void usage(FILE *f) {
       "  jawsim sweep SWEEP.yaml -o DIR [-j N] [--quiet]\n"
       "                                   a sweep file's runs on N worker processes;\n"
       "                                   DIR/results.csv, DIR/runs/<id>/ (resumable)\n"
+      "  jawsim optimize OPT.yaml -o DIR [-j N] [--quiet]\n"
+      "                                   fit parameters to target metrics or a trace (NLopt);\n"
+      "                                   DIR/best.yaml, evaluations.csv, history.svg\n"
       "  jawsim sweep MODEL.yaml --strength TARGET=F1,F2,... -o DIR [--quiet]\n"
       "                                   one run per strength factor; sweep.csv, sweep.svg\n"
       "  jawsim plot DIR                  SVG plots and report.html of a run's results\n"
@@ -369,6 +372,85 @@ static int cmd_study(const char *path, const char *out, int workers, int quiet) 
   return 0;
 }
 
+/* jawsim optimize OPT.yaml -o DIR [-j N] [--quiet] */
+static int cmd_optimize(int argc, char **argv) {
+  const char *path = NULL, *out = NULL;
+  int quiet = 0, workers = 1;
+  for (int i = 0; i < argc; ++i) {
+    if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
+      out = argv[++i];
+    else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q"))
+      quiet = 1;
+    else if (!strcmp(argv[i], "-j") && i + 1 < argc) {
+      char *end = NULL;
+      long j = strtol(argv[++i], &end, 10);
+      if (!end || *end || j < 1 || j > 256) {
+        fprintf(stderr, "jawsim optimize: -j wants a number of workers 1..256, got '%s'\n",
+                argv[i]);
+        return 2;
+      }
+      workers = (int)j;
+    } else if (argv[i][0] == '-') {
+      fprintf(stderr, "jawsim optimize: unknown option '%s'\n", argv[i]);
+      return 2;
+    } else if (!path)
+      path = argv[i];
+    else {
+      fprintf(stderr, "jawsim optimize: unexpected argument '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  if (!path || !out) {
+    fprintf(stderr, "usage: jawsim optimize OPT.yaml -o DIR [-j N] [--quiet]\n");
+    return 2;
+  }
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_optim_def *def = malloc(sizeof(*def));
+  if (!def) {
+    fprintf(stderr, "jawsim: out of memory\n");
+    return 1;
+  }
+  if (jaw_optim_load(path, def, &err) != JAW_STATUS_OK) {
+    print_error(&err);
+    free(def);
+    return 1;
+  }
+  if (!quiet)
+    fprintf(stderr,
+            "jawsim optimize: %s: %d parameter%s, %d start%s of at most %d evaluations, "
+            "on %d worker%s\n",
+            path, def->num_params, def->num_params == 1 ? "" : "s", def->starts,
+            def->starts == 1 ? "" : "s", def->max_evaluations, workers, workers == 1 ? "" : "s");
+  jaw_cli_progress ps;
+  jaw_cli_progress_init(&ps, "optimize:", "starts", quiet);
+  jaw_optim_run_def rd = jaw_optim_run_def_default();
+  rd.out_dir = out;
+  rd.workers = workers;
+  rd.progress = sweep_progress;
+  rd.progress_user = &ps;
+  rd.cancel = &g_signal;
+  catch_signals();
+  jaw_optim_summary s;
+  jaw_status st = jaw_optim_run(def, &rd, &s, &err);
+  jaw_cli_progress_end(&ps);
+  if (st != JAW_STATUS_OK) {
+    print_error(&err);
+    free(def);
+    return st == JAW_STATUS_ERR_CANCELLED && g_signal ? 128 + (int)g_signal : 1;
+  }
+  if (!quiet) {
+    printf("jawsim optimize: best objective %.6g (from %.6g at the start) after %d evaluations "
+           "(%d failed), %.1f s wall\n",
+           s.best_f, s.start_f, s.evaluations, s.failed, s.wall_s);
+    for (int i = 0; i < def->num_params; ++i)
+      printf("  %-40s %.9g\n", def->paths[i], s.best[i]);
+    printf("results: %s/best.yaml, optimize.json, evaluations.csv, history.svg\n", out);
+  }
+  free(def);
+  return 0;
+}
+
 /* jawsim sweep MODEL.yaml --strength TARGET=f1,f2,... -o DIR, or a sweep file. */
 static int cmd_sweep(int argc, char **argv) {
   const char *model_path = NULL, *out = NULL, *spec = NULL;
@@ -570,6 +652,7 @@ int main(int argc, char **argv) {
   }
   if (!strcmp(cmd, "run")) return cmd_run(argc - 2, argv + 2);
   if (!strcmp(cmd, "gltf")) return jaw_cli_gltf(argc - 2, argv + 2);
+  if (!strcmp(cmd, "optimize")) return cmd_optimize(argc - 2, argv + 2);
   if (!strcmp(cmd, "view")) return jaw_cli_view(argc - 2, argv + 2);
   if (!strcmp(cmd, "validate")) return cmd_validate(argc - 2, argv + 2);
   if (!strcmp(cmd, "phantom")) return cmd_phantom(argc - 2, argv + 2);

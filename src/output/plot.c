@@ -1013,6 +1013,21 @@ jaw_status jaw_plot_compare(const char *svg_path, int n, const char *const *dirs
 
 /* ---------------------------------------------------------------- sweeps */
 
+/* svg_write into `path`, atomically. */
+static jaw_status svg_file(const char *path, double W, double H, const char *title,
+                           const plot_panel *p, int np, jaw_error *err) {
+  jaw_atomic_file af;
+  jaw_status st = jaw_atomic_open(&af, path, err);
+  if (st != JAW_STATUS_OK) return st;
+  st = svg_write(af.f, W, H, title, p, np);
+  if (st != JAW_STATUS_OK) {
+    jaw_error_set(err, st, path, -1, -1, NULL, -1, "plot: out of memory");
+    jaw_atomic_abort(&af);
+    return st;
+  }
+  return jaw_atomic_commit(&af, err);
+}
+
 jaw_status jaw_plot_sweep(const char *svg_path, const char *target, int n, const double *factors,
                           const jaw_run_summary *s, jaw_error *err) {
   if (!svg_path || !target || !factors || !s || n < 1)
@@ -1072,17 +1087,52 @@ jaw_status jaw_plot_sweep(const char *svg_path, const char *target, int n, const
     panel_fit_timeseries(&p[i], x0, x1 > x0 ? x1 : x0 + 1);
     panel_room_for_legend(&p[i]);
   }
-  jaw_atomic_file af;
-  jaw_status st = jaw_atomic_open(&af, svg_path, err);
-  if (st == JAW_STATUS_OK) {
-    st = svg_write(af.f, W, H, title, p, 3);
-    if (st != JAW_STATUS_OK) {
-      jaw_error_set(err, st, svg_path, -1, -1, NULL, -1, "plot: out of memory");
-      jaw_atomic_abort(&af);
-    } else {
-      st = jaw_atomic_commit(&af, err);
-    }
+  jaw_status st = svg_file(svg_path, W, H, title, p, 3, err);
+  free(v);
+  return st;
+}
+
+/* ---------------------------------------------------------------- optimisation */
+
+jaw_status jaw_plot_history(const char *svg_path, const char *title, int n, const double *f,
+                            jaw_error *err) {
+  if (!svg_path || !f || n < 1)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "plot history: a path and at least one evaluation");
+  double *v = malloc((size_t)n * 4 * sizeof(double));
+  if (!v)
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, svg_path, -1, -1, NULL, -1,
+                         "plot: out of memory");
+  double *x = v, *y = v + n, *bx = v + 2 * n, *by = v + 3 * n;
+  long m = 0, mb = 0;
+  double best = INFINITY;
+  for (int i = 0; i < n; ++i) {
+    if (!(f[i] < 1e29) || !(f[i] >= 0)) continue; /* failed runs are not drawn */
+    /* log10 of the objective, floored at 1e-12 so that an exact fit stays on the plot */
+    double l = log10(fmax(f[i], 1e-12));
+    x[m] = i + 1;
+    y[m++] = l;
+    if (l < best) best = l;
+    bx[mb] = i + 1;
+    by[mb++] = best;
   }
+  const double W = 1000, H = 520;
+  plot_panel p[1];
+  panels_grid(p, 1, 1, W, H);
+  p[0].title = "Objective against evaluation (log10; failed runs left out)";
+  p[0].xlabel = "evaluation";
+  p[0].ylabel = "log10 objective";
+  p[0].mark_points = 1;
+  char lab[64];
+  if (mb)
+    snprintf(lab, sizeof(lab), "best so far (%.3g)", pow(10, by[mb - 1]));
+  else
+    snprintf(lab, sizeof(lab), "best so far (every run failed)");
+  p[0].s[p[0].nseries++] = (plot_series){"each evaluation", C_INCISAL, NULL, x, y, m, 1.0};
+  p[0].s[p[0].nseries++] = (plot_series){lab, C_LEFT, NULL, bx, by, mb, 3.0};
+  panel_fit_timeseries(&p[0], 1, n > 1 ? n : 2);
+  panel_room_for_legend(&p[0]);
+  jaw_status st = svg_file(svg_path, W, H, title ? title : "Optimisation history", p, 1, err);
   free(v);
   return st;
 }

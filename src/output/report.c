@@ -102,7 +102,6 @@ static void put_file(FILE *f, const char *dir, const char *name) {
   fclose(in);
 }
 
-
 static void model_facts(FILE *f, const jaw_model *m) {
   const jaw_model_def *d = &m->def;
   fputs("<h2>Model</h2>\n<table>\n", f);

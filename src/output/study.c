@@ -335,8 +335,7 @@ static void put_field(FILE *f, const char *s) {
   fputc('"', f);
 }
 
-/* The shortest decimal that reads back as v (15 to 17 significant digits). */
-static void put_shortest(FILE *f, double v) {
+void jaw_study_put_number(FILE *f, double v) {
   char b[40];
   for (int prec = 15; prec <= 17; ++prec) {
     snprintf(b, sizeof(b), "%.*g", prec, v);
@@ -370,12 +369,12 @@ static jaw_status merge_results(const jaw_study_def *def, const char *dir, const
     free(text);
     fprintf(f, "%0*d", id_width(n), k + 1);
     for (int i = 0; i < def->num_params; ++i)
-      put_shortest(f, table[(size_t)k * def->num_params + i]);
+      jaw_study_put_number(f, table[(size_t)k * def->num_params + i]);
     const cJSON *m = cJSON_GetObjectItemCaseSensitive(o, "metrics");
     for (int i = 0; i < def->num_metrics; ++i) {
       const cJSON *x = cJSON_GetObjectItemCaseSensitive(m, def->metrics[i]);
       if (cJSON_IsNumber(x))
-        put_shortest(f, x->valuedouble);
+        jaw_study_put_number(f, x->valuedouble);
       else
         fputc(',', f);
     }

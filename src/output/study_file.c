@@ -112,6 +112,21 @@ static jaw_status read_list(reader *r, const yaml_node_t *n, const char *key, do
   return JAW_STATUS_OK;
 }
 
+/* fn on every item of the list n (at most max; key and `what` name it in errors). */
+typedef jaw_status (*item_fn)(reader *r, const yaml_node_t *item, int idx, void *ctx);
+static jaw_status each_item(reader *r, const yaml_node_t *n, const char *key, const char *what,
+                            int max, item_fn fn, void *ctx) {
+  if (!n || n->type != YAML_SEQUENCE_NODE) return fail(r, n, key, "wants a list of %s", what);
+  int i = 0;
+  for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top;
+       ++it, ++i) {
+    if (i >= max) return fail(r, n, key, "more than %d %s", max, what);
+    jaw_status st = fn(r, node(r, *it), i, ctx);
+    if (st != JAW_STATUS_OK) return st;
+  }
+  return JAW_STATUS_OK;
+}
+
 static jaw_status read_param(reader *r, const yaml_node_t *n, int idx, jaw_study_param *p) {
   char key[64];
   snprintf(key, sizeof(key), "parameters[%d]", idx);
@@ -176,6 +191,17 @@ static jaw_status read_param(reader *r, const yaml_node_t *n, int idx, jaw_study
   return JAW_STATUS_OK;
 }
 
+/* Parameter idx of a sweep file, not swept twice. */
+static jaw_status sweep_param(reader *r, const yaml_node_t *item, int idx, void *ctx) {
+  jaw_study_def *def = ctx;
+  jaw_status st = read_param(r, item, idx, &def->params[idx]);
+  def->num_params = idx + 1;
+  for (int j = 0; j < idx && st == JAW_STATUS_OK; ++j)
+    if (!strcmp(def->params[j].path, def->params[idx].path))
+      st = fail(r, item, "parameters", "'%s' is swept twice", def->params[idx].path);
+  return st;
+}
+
 /* The directory of `path` joined with `rel` (absolute), into out. */
 static int resolve(const char *path, const char *rel, char *out, size_t cap) {
   char dir[PATH_MAX];
@@ -186,35 +212,42 @@ static int resolve(const char *path, const char *rel, char *out, size_t cap) {
   return snprintf(out, cap, "%s/%s", dir, rel) < (int)cap ? 0 : -1;
 }
 
-jaw_status jaw_study_load(const char *path, jaw_study_def *def, jaw_error *err) {
-  jaw_study_def_init(def);
-  if (!path)
-    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1, "sweep: no file");
-  snprintf(def->source_file, sizeof(def->source_file), "%s", path);
+/* Parse r->path into r->doc; errors name the file, line and column. */
+static jaw_status open_doc(reader *r) {
+  const char *path = r->path;
+  jaw_error *err = r->err;
   FILE *f = fopen(path, "rb");
   if (!f)
     return jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1, "%s: %s", path,
                          strerror(errno));
-  reader r;
-  memset(&r, 0, sizeof(r));
-  r.path = path;
-  r.err = err;
   yaml_parser_t parser;
   yaml_parser_initialize(&parser);
   yaml_parser_set_input_file(&parser, f);
-  if (!yaml_parser_load(&parser, &r.doc)) {
+  if (!yaml_parser_load(&parser, &r->doc)) {
+    int line = (int)parser.problem_mark.line + 1, col = (int)parser.problem_mark.column + 1;
     jaw_status st =
-        jaw_error_set(err, JAW_STATUS_ERR_FORMAT, path, (int)parser.problem_mark.line + 1,
-                      (int)parser.problem_mark.column + 1, NULL, -1, "%s:%d:%d: %s", path,
-                      (int)parser.problem_mark.line + 1, (int)parser.problem_mark.column + 1,
-                      parser.problem ? parser.problem : "YAML syntax error");
+        jaw_error_set(err, JAW_STATUS_ERR_FORMAT, path, line, col, NULL, -1, "%s:%d:%d: %s", path,
+                      line, col, parser.problem ? parser.problem : "YAML syntax error");
     yaml_parser_delete(&parser);
     fclose(f);
     return st;
   }
   yaml_parser_delete(&parser);
   fclose(f);
-  jaw_status st = JAW_STATUS_OK;
+  return JAW_STATUS_OK;
+}
+
+jaw_status jaw_study_load(const char *path, jaw_study_def *def, jaw_error *err) {
+  jaw_study_def_init(def);
+  if (!path)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1, "sweep: no file");
+  snprintf(def->source_file, sizeof(def->source_file), "%s", path);
+  reader r;
+  memset(&r, 0, sizeof(r));
+  r.path = path;
+  r.err = err;
+  jaw_status st = open_doc(&r);
+  if (st != JAW_STATUS_OK) return st;
   yaml_node_t *root = yaml_document_get_root_node(&r.doc);
   if (!root || root->type != YAML_MAPPING_NODE) {
     st = fail(&r, root, NULL, "a sweep file is a mapping: model, sampling, parameters, metrics");
@@ -253,23 +286,7 @@ jaw_status jaw_study_load(const char *path, jaw_study_def *def, jaw_error *err) 
       def->seed = (uint64_t)n;
     } else if (k && !strcmp(k, "parameters")) {
       params = v;
-      if (!v || v->type != YAML_SEQUENCE_NODE) {
-        st = fail(&r, v, "parameters", "wants a list of parameters");
-        break;
-      }
-      int i = 0;
-      for (yaml_node_item_t *it = v->data.sequence.items.start;
-           it < v->data.sequence.items.top && st == JAW_STATUS_OK; ++it, ++i) {
-        if (i >= JAW_STUDY_MAX_PARAMS) {
-          st = fail(&r, v, "parameters", "more than %d parameters", JAW_STUDY_MAX_PARAMS);
-          break;
-        }
-        st = read_param(&r, node(&r, *it), i, &def->params[i]);
-        def->num_params = i + 1;
-        for (int j = 0; j < i && st == JAW_STATUS_OK; ++j)
-          if (!strcmp(def->params[j].path, def->params[i].path))
-            st = fail(&r, node(&r, *it), "parameters", "'%s' is swept twice", def->params[i].path);
-      }
+      st = each_item(&r, v, "parameters", "parameters", JAW_STUDY_MAX_PARAMS, sweep_param, def);
     } else if (k && !strcmp(k, "metrics")) {
       if (!v || v->type != YAML_SEQUENCE_NODE) {
         st = fail(&r, v, "metrics", "wants a list of summary.json keys");
@@ -390,4 +407,227 @@ jaw_status jaw_study_samples(const jaw_study_def *def, double *table, jaw_error 
   }
   free(perm);
   return JAW_STATUS_OK;
+}
+
+/* ---- optimisation files ---- */
+
+static const char *const k_algorithms[JAW_OPTIM_ALGORITHM_COUNT] = {"bobyqa", "cobyla", "sbplx",
+                                                                    "crs2", "esch"};
+
+static jaw_status read_optim_param(reader *r, const yaml_node_t *n, int idx, jaw_optim_def *d) {
+  char key[64];
+  snprintf(key, sizeof(key), "parameters[%d]", idx);
+  if (!n || n->type != YAML_MAPPING_NODE)
+    return fail(r, n, key, "wants a mapping {path: ..., start: ..., bounds: [lo, hi]}");
+  d->line[idx] = (int)n->start_mark.line + 1;
+  int have_start = 0, have_bounds = 0;
+  for (yaml_node_pair_t *q = n->data.mapping.pairs.start; q < n->data.mapping.pairs.top; ++q) {
+    const char *k = scalar(node(r, q->key));
+    yaml_node_t *v = node(r, q->value);
+    char sub[96];
+    snprintf(sub, sizeof(sub), "%s.%s", key, k ? k : "?");
+    jaw_status st = JAW_STATUS_OK;
+    if (k && !strcmp(k, "path")) {
+      const char *s = scalar(v);
+      if (!s || strlen(s) >= JAW_STUDY_PATH_LEN || !good_path(s, 2))
+        return fail(r, v, sub, "wants a dotted path into the model file with at least two words");
+      snprintf(d->paths[idx], JAW_STUDY_PATH_LEN, "%s", s);
+    } else if (k && !strcmp(k, "start")) {
+      st = number(r, v, sub, &d->start[idx]);
+      have_start = 1;
+    } else if (k && !strcmp(k, "bounds")) {
+      double b[JAW_STUDY_MAX_VALUES];
+      int nb = 0;
+      st = read_list(r, v, sub, b, JAW_STUDY_MAX_VALUES, &nb);
+      if (st == JAW_STATUS_OK && (nb != 2 || !(b[1] > b[0])))
+        st = fail(r, v, sub, "wants [lo, hi] with lo < hi");
+      d->lo[idx] = b[0];
+      d->hi[idx] = b[1];
+      have_bounds = 1;
+    } else {
+      return fail(r, node(r, q->key), sub, "unknown key '%s'; allowed: path, start, bounds",
+                  k ? k : "?");
+    }
+    if (st != JAW_STATUS_OK) return st;
+  }
+  if (!d->paths[idx][0]) return fail(r, n, key, "has no 'path'");
+  if (!have_bounds) return fail(r, n, key, "has no 'bounds'");
+  if (!have_start) d->start[idx] = 0.5 * (d->lo[idx] + d->hi[idx]);
+  if (!(d->start[idx] >= d->lo[idx] && d->start[idx] <= d->hi[idx]))
+    return fail(r, n, key, "'start' %g is outside its bounds [%g, %g]", d->start[idx], d->lo[idx],
+                d->hi[idx]);
+  return JAW_STATUS_OK;
+}
+
+static jaw_status read_target(reader *r, const yaml_node_t *n, int idx, jaw_optim_target *t) {
+  char key[64];
+  snprintf(key, sizeof(key), "targets[%d]", idx);
+  if (!n || n->type != YAML_MAPPING_NODE)
+    return fail(r, n, key, "wants a mapping {metric: ..., value: ..., weight: ...}");
+  int have_value = 0;
+  t->weight = 1;
+  for (yaml_node_pair_t *q = n->data.mapping.pairs.start; q < n->data.mapping.pairs.top; ++q) {
+    const char *k = scalar(node(r, q->key));
+    yaml_node_t *v = node(r, q->value);
+    char sub[96];
+    snprintf(sub, sizeof(sub), "%s.%s", key, k ? k : "?");
+    jaw_status st = JAW_STATUS_OK;
+    if (k && !strcmp(k, "metric")) {
+      const char *s = scalar(v);
+      if (!s || strlen(s) >= JAW_STUDY_PATH_LEN || !good_path(s, 1))
+        return fail(r, v, sub, "wants a summary.json key (dots for nested ones)");
+      snprintf(t->metric, sizeof(t->metric), "%s", s);
+    } else if (k && !strcmp(k, "value")) {
+      st = number(r, v, sub, &t->value);
+      have_value = 1;
+    } else if (k && !strcmp(k, "weight")) {
+      st = number(r, v, sub, &t->weight);
+      if (st == JAW_STATUS_OK && !(t->weight > 0)) st = fail(r, v, sub, "wants a weight > 0");
+    } else {
+      return fail(r, node(r, q->key), sub, "unknown key '%s'; allowed: metric, value, weight",
+                  k ? k : "?");
+    }
+    if (st != JAW_STATUS_OK) return st;
+  }
+  if (!t->metric[0] || !have_value) return fail(r, n, key, "wants 'metric' and 'value'");
+  return JAW_STATUS_OK;
+}
+
+static jaw_status read_trace(reader *r, const yaml_node_t *n, const char *path, jaw_optim_def *d) {
+  if (!n || n->type != YAML_MAPPING_NODE)
+    return fail(r, n, "trace", "wants a mapping {file: ..., columns: [...], weight: ...}");
+  for (yaml_node_pair_t *q = n->data.mapping.pairs.start; q < n->data.mapping.pairs.top; ++q) {
+    const char *k = scalar(node(r, q->key));
+    yaml_node_t *v = node(r, q->value);
+    char sub[64];
+    snprintf(sub, sizeof(sub), "trace.%s", k ? k : "?");
+    jaw_status st = JAW_STATUS_OK;
+    if (k && !strcmp(k, "file")) {
+      const char *s = scalar(v);
+      if (!s || !s[0] || resolve(path, s, d->trace_file, sizeof(d->trace_file)) != 0)
+        return fail(r, v, sub, "wants the path of a CSV file with time_s and the columns");
+    } else if (k && !strcmp(k, "columns")) {
+      if (!v || v->type != YAML_SEQUENCE_NODE) return fail(r, v, sub, "wants a list of columns");
+      d->num_columns = 0;
+      for (yaml_node_item_t *it = v->data.sequence.items.start; it < v->data.sequence.items.top;
+           ++it) {
+        const char *s = scalar(node(r, *it));
+        if (d->num_columns >= JAW_OPTIM_MAX_COLUMNS)
+          return fail(r, v, sub, "more than %d columns", JAW_OPTIM_MAX_COLUMNS);
+        if (!s || strlen(s) >= JAW_STUDY_PATH_LEN || !good_path(s, 1) || !strcmp(s, "time_s"))
+          return fail(r, node(r, *it), sub, "wants trace.csv column names (not time_s)");
+        snprintf(d->columns[d->num_columns++], JAW_STUDY_PATH_LEN, "%s", s);
+      }
+    } else if (k && !strcmp(k, "weight")) {
+      st = number(r, v, sub, &d->trace_weight);
+      if (st == JAW_STATUS_OK && !(d->trace_weight > 0)) st = fail(r, v, sub, "wants a weight > 0");
+    } else {
+      return fail(r, node(r, q->key), sub, "unknown key '%s'; allowed: file, columns, weight",
+                  k ? k : "?");
+    }
+    if (st != JAW_STATUS_OK) return st;
+  }
+  if (!d->trace_file[0] || d->num_columns == 0)
+    return fail(r, n, "trace", "wants 'file' and 'columns'");
+  return JAW_STATUS_OK;
+}
+
+/* Parameter idx of an optimisation file, not given twice. */
+static jaw_status optim_param(reader *r, const yaml_node_t *item, int idx, void *ctx) {
+  jaw_optim_def *d = ctx;
+  jaw_status st = read_optim_param(r, item, idx, d);
+  d->num_params = idx + 1;
+  for (int j = 0; j < idx && st == JAW_STATUS_OK; ++j)
+    if (!strcmp(d->paths[j], d->paths[idx]))
+      st = fail(r, item, "parameters", "'%s' is given twice", d->paths[idx]);
+  return st;
+}
+
+static jaw_status optim_target(reader *r, const yaml_node_t *item, int idx, void *ctx) {
+  jaw_optim_def *d = ctx;
+  d->num_targets = idx + 1;
+  return read_target(r, item, idx, &d->targets[idx]);
+}
+
+jaw_status jaw_optim_load(const char *path, jaw_optim_def *def, jaw_error *err) {
+  memset(def, 0, sizeof(*def));
+  def->algorithm = JAW_OPTIM_BOBYQA;
+  def->trace_weight = 1;
+  def->max_evaluations = 50;
+  def->x_tolerance = 1e-4;
+  def->seed = 1;
+  def->starts = 1;
+  if (!path)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1, "optimize: no file");
+  snprintf(def->source_file, sizeof(def->source_file), "%s", path);
+  reader r;
+  memset(&r, 0, sizeof(r));
+  r.path = path;
+  r.err = err;
+  jaw_status st = open_doc(&r);
+  if (st != JAW_STATUS_OK) return st;
+  yaml_node_t *root = yaml_document_get_root_node(&r.doc);
+  int have_model = 0;
+  if (!root || root->type != YAML_MAPPING_NODE) {
+    st = fail(&r, root, NULL, "an optimisation file is a mapping: model, parameters, targets");
+    goto done;
+  }
+  for (yaml_node_pair_t *q = root->data.mapping.pairs.start;
+       q < root->data.mapping.pairs.top && st == JAW_STATUS_OK; ++q) {
+    const char *k = scalar(node(&r, q->key));
+    yaml_node_t *v = node(&r, q->value);
+    long num = 0;
+    if (k && !strcmp(k, "model")) {
+      const char *s = scalar(v);
+      if (!s || !s[0] || resolve(path, s, def->model, sizeof(def->model)) != 0)
+        st = fail(&r, v, "model", "wants the path of the base model file");
+      have_model = 1;
+    } else if (k && !strcmp(k, "algorithm")) {
+      const char *s = scalar(v);
+      int a = 0;
+      while (a < JAW_OPTIM_ALGORITHM_COUNT && (!s || strcmp(s, k_algorithms[a])))
+        ++a;
+      if (a == JAW_OPTIM_ALGORITHM_COUNT)
+        st = fail(&r, v, "algorithm", "wants bobyqa, cobyla, sbplx, crs2 or esch, got '%s'",
+                  s ? s : "?");
+      def->algorithm = (jaw_optim_algorithm)a;
+    } else if (k && !strcmp(k, "parameters")) {
+      st = each_item(&r, v, "parameters", "parameters", JAW_STUDY_MAX_PARAMS, optim_param, def);
+    } else if (k && !strcmp(k, "targets")) {
+      st = each_item(&r, v, "targets", "targets", JAW_OPTIM_MAX_TARGETS, optim_target, def);
+    } else if (k && !strcmp(k, "trace")) {
+      st = read_trace(&r, v, path, def);
+    } else if (k && !strcmp(k, "max_evaluations")) {
+      st = integer(&r, v, "max_evaluations", 1, 100000, &num);
+      def->max_evaluations = (int)num;
+    } else if (k && !strcmp(k, "starts")) {
+      st = integer(&r, v, "starts", 1, JAW_OPTIM_MAX_STARTS, &num);
+      def->starts = (int)num;
+    } else if (k && !strcmp(k, "seed")) {
+      st = integer(&r, v, "seed", 0, LONG_MAX, &num);
+      def->seed = (uint64_t)num;
+    } else if (k && !strcmp(k, "x_tolerance")) {
+      st = number(&r, v, "x_tolerance", &def->x_tolerance);
+      if (st == JAW_STATUS_OK && !(def->x_tolerance >= 0))
+        st = fail(&r, v, "x_tolerance", "wants a number >= 0");
+    } else if (k && !strcmp(k, "f_tolerance")) {
+      st = number(&r, v, "f_tolerance", &def->f_tolerance);
+      if (st == JAW_STATUS_OK && !(def->f_tolerance >= 0))
+        st = fail(&r, v, "f_tolerance", "wants a number >= 0");
+    } else {
+      st = fail(&r, node(&r, q->key), k ? k : "?",
+                "unknown key; allowed: model, algorithm, parameters, targets, trace, "
+                "max_evaluations, x_tolerance, f_tolerance, seed, starts");
+    }
+  }
+  if (st != JAW_STATUS_OK) goto done;
+  if (!have_model)
+    st = fail(&r, root, "model", "the optimisation names no base model");
+  else if (def->num_params == 0)
+    st = fail(&r, root, "parameters", "the optimisation varies no parameter");
+  else if (def->num_targets == 0 && !def->trace_file[0])
+    st = fail(&r, root, "targets", "the optimisation has no target (targets or trace)");
+done:
+  yaml_document_delete(&r.doc);
+  return st;
 }

@@ -5,6 +5,7 @@
 #include <cjson/cJSON.h>
 #include <signal.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "jawsim/study.h"
 
@@ -18,6 +19,10 @@ jaw_status jaw_study_eval(const jaw_study_def *def, const jaw_model *base, const
                           const char *run_dir, int id, const double *vals,
                           const volatile sig_atomic_t *cancel, cJSON **summary, char *msg,
                           size_t msg_cap, jaw_error *err);
+
+/* ",v" with v as the shortest decimal that reads back to the same double (15 to 17
+ * significant digits): a CSV field. */
+void jaw_study_put_number(FILE *f, double v);
 
 /* The value at a dotted path of a JSON object (summary.json), or NULL. */
 const cJSON *jaw_study_json_at(const cJSON *o, const char *path);

@@ -1,0 +1,538 @@
+/* Fitting a model's parameters to target metrics or a target trace with NLopt
+ * (jawsim/study.h): every evaluation a run of the base model (jaw_study_eval, borrowing the
+ * base's geometry), independent starts on forked worker processes. */
+#define _GNU_SOURCE /* kill */
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <nlopt.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "core/atomic_file.h"
+#include "core/clock.h"
+#include "core/csv.h"
+#include "jawsim/study.h"
+#include "output/fs.h"
+#include "output/study_internal.h"
+
+#define OPT_PATH_LEN 1400
+#define OPT_FAILED 1e30 /* the objective of a run that failed */
+
+jaw_optim_run_def jaw_optim_run_def_default(void) {
+  jaw_optim_run_def d;
+  memset(&d, 0, sizeof(d));
+  d.workers = 1;
+  return d;
+}
+
+static const nlopt_algorithm k_nlopt[JAW_OPTIM_ALGORITHM_COUNT] = {
+    NLOPT_LN_BOBYQA, NLOPT_LN_COBYLA, NLOPT_LN_SBPLX, NLOPT_GN_CRS2_LM, NLOPT_GN_ESCH};
+static const char *const k_names[JAW_OPTIM_ALGORITHM_COUNT] = {"bobyqa", "cobyla", "sbplx", "crs2",
+                                                               "esch"};
+
+/* One start's state while NLopt calls the objective. */
+typedef struct evaluator {
+  const jaw_optim_def *od;
+  const jaw_study_def *sd; /* the parameters as a sweep def, for jaw_study_eval */
+  const jaw_model *base;
+  const char *dir;
+  int start; /* 1-based */
+  int n;     /* evaluations so far */
+  FILE *log; /* this start's rows of evaluations.csv */
+  double best_f, best[JAW_STUDY_MAX_PARAMS];
+  int best_n, failed;
+  const jaw_csv_table *target; /* the target trace, or NULL */
+  const volatile sig_atomic_t *cancel;
+  int stopped; /* cancelled, or a run's files could not be written */
+  double t0;
+  nlopt_opt opt;
+} evaluator;
+
+/* The run's trace against the target: RMS over the target's rows and columns of the run's
+ * columns interpolated linearly at the target's times (held beyond the run's ends). */
+static int trace_rms(const evaluator *ev, const char *rdir, double *rms, char *msg, size_t cap) {
+  const jaw_optim_def *od = ev->od;
+  const char *cols[JAW_OPTIM_MAX_COLUMNS + 1];
+  cols[0] = "time_s";
+  for (int c = 0; c < od->num_columns; ++c)
+    cols[c + 1] = od->columns[c];
+  char path[OPT_PATH_LEN + 16];
+  snprintf(path, sizeof(path), "%s/trace.csv", rdir);
+  jaw_csv_table run;
+  jaw_error e;
+  if (jaw_csv_read(path, cols, od->num_columns + 1, &run, &e) != JAW_STATUS_OK) {
+    jaw_error_format(&e, msg, cap);
+    return -1;
+  }
+  const jaw_csv_table *tg = ev->target;
+  double sum = 0;
+  long count = 0;
+  int j = 0;
+  for (int r = 0; r < tg->num_rows; ++r) {
+    double t = jaw_csv_at(tg, r, 0);
+    while (j + 1 < run.num_rows && jaw_csv_at(&run, j + 1, 0) < t)
+      ++j;
+    int j1 = j + 1 < run.num_rows ? j + 1 : j;
+    double ta = jaw_csv_at(&run, j, 0), tb = jaw_csv_at(&run, j1, 0);
+    double w = tb > ta ? (t - ta) / (tb - ta) : 0;
+    w = w < 0 ? 0 : w > 1 ? 1 : w;
+    for (int c = 1; c <= od->num_columns; ++c) {
+      double v = (1 - w) * jaw_csv_at(&run, j, c) + w * jaw_csv_at(&run, j1, c);
+      double d = v - jaw_csv_at(tg, r, c);
+      sum += d * d;
+      ++count;
+    }
+  }
+  jaw_csv_free(&run);
+  *rms = count ? sqrt(sum / (double)count) : 0;
+  return 0;
+}
+
+static double objective(unsigned np, const double *x, double *grad, void *data) {
+  (void)grad; /* derivative-free algorithms only */
+  evaluator *ev = data;
+  const jaw_optim_def *od = ev->od;
+  double t0 = jaw_clock_s();
+  int n = ++ev->n;
+  char rdir[OPT_PATH_LEN], msg[2048];
+  snprintf(rdir, sizeof(rdir), "%s/evals/%02d/%04d", ev->dir, ev->start, n);
+  cJSON *summary = NULL;
+  jaw_error e;
+  jaw_error_clear(&e);
+  jaw_status st = jaw_study_eval(ev->sd, ev->base, ev->dir, rdir, n, x, ev->cancel, &summary, msg,
+                                 sizeof(msg), &e);
+  if (st != JAW_STATUS_OK) { /* cancelled, or the run's files cannot be written */
+    ev->stopped = st == JAW_STATUS_ERR_CANCELLED ? 2 : 1;
+    nlopt_force_stop(ev->opt);
+    return OPT_FAILED;
+  }
+  double f = 0, metric[JAW_OPTIM_MAX_TARGETS], rms = NAN;
+  for (int i = 0; summary && i < od->num_targets; ++i) {
+    const cJSON *v = jaw_study_json_at(summary, od->targets[i].metric);
+    if (!cJSON_IsNumber(v)) {
+      snprintf(msg, sizeof(msg), "summary.json has no number '%s'", od->targets[i].metric);
+      cJSON_Delete(summary);
+      summary = NULL;
+      break;
+    }
+    metric[i] = v->valuedouble;
+    double d = metric[i] - od->targets[i].value;
+    f += od->targets[i].weight * d * d;
+  }
+  if (summary && ev->target) {
+    if (trace_rms(ev, rdir, &rms, msg, sizeof(msg)) == 0) {
+      f += od->trace_weight * rms * rms;
+    } else {
+      cJSON_Delete(summary);
+      summary = NULL;
+    }
+  }
+  int ok = summary != NULL;
+  cJSON_Delete(summary);
+  if (!ok) {
+    f = OPT_FAILED;
+    ev->failed++;
+  }
+  if (f < ev->best_f) {
+    ev->best_f = f;
+    ev->best_n = n;
+    memcpy(ev->best, x, np * sizeof(double));
+  }
+  /* the row: start, n, parameters, objective, metrics, rms, status, error, wall */
+  fprintf(ev->log, "%d,%d", ev->start, n);
+  for (unsigned i = 0; i < np; ++i)
+    jaw_study_put_number(ev->log, x[i]);
+  jaw_study_put_number(ev->log, f);
+  for (int i = 0; i < od->num_targets; ++i)
+    if (ok)
+      jaw_study_put_number(ev->log, metric[i]);
+    else
+      fputc(',', ev->log);
+  if (ev->target) {
+    if (ok)
+      jaw_study_put_number(ev->log, rms);
+    else
+      fputc(',', ev->log);
+  }
+  fprintf(ev->log, ",%s,", ok ? "ok" : "failed");
+  if (!ok) {
+    fputc('"', ev->log);
+    for (const char *p = msg; *p; ++p)
+      fputc(*p == '"' ? '\'' : *p == '\n' ? ' ' : *p, ev->log);
+    fputc('"', ev->log);
+  }
+  fprintf(ev->log, ",%.3f\n", jaw_clock_s() - t0);
+  fflush(ev->log);
+  if (ev->cancel && *ev->cancel) {
+    ev->stopped = 2;
+    nlopt_force_stop(ev->opt);
+  }
+  return f;
+}
+
+/* The header of evaluations.csv. */
+static void log_header(FILE *f, const jaw_optim_def *od) {
+  fputs("start,evaluation", f);
+  for (int i = 0; i < od->num_params; ++i)
+    fprintf(f, ",%s", od->paths[i]);
+  fputs(",objective", f);
+  for (int i = 0; i < od->num_targets; ++i)
+    fprintf(f, ",%s", od->targets[i].metric);
+  if (od->trace_file[0]) fputs(",trace_rms", f);
+  fputs(",status,error,wall_s\n", f);
+}
+
+/* Start s (1-based) from x0: NLopt to the end; its rows to evals/<s>/evaluations.csv and its
+ * outcome to evals/<s>/start.json. 0, or 2 cancelled, 1 failed (message on stderr is the
+ * caller's). */
+static int run_start(const jaw_optim_def *od, const jaw_study_def *sd, const jaw_model *base,
+                     const char *dir, int s, const double *x0, const jaw_csv_table *target,
+                     const volatile sig_atomic_t *cancel) {
+  char sdir[OPT_PATH_LEN], path[OPT_PATH_LEN + 32];
+  snprintf(sdir, sizeof(sdir), "%s/evals/%02d", dir, s);
+  if (jaw_mkdir_p(sdir) != 0) return 1;
+  snprintf(path, sizeof(path), "%s/evaluations.csv", sdir);
+  jaw_atomic_file af;
+  jaw_error e;
+  if (jaw_atomic_open(&af, path, &e) != JAW_STATUS_OK) return 1;
+  evaluator ev;
+  memset(&ev, 0, sizeof(ev));
+  ev.od = od;
+  ev.sd = sd;
+  ev.base = base;
+  ev.dir = dir;
+  ev.start = s;
+  ev.log = af.f;
+  ev.best_f = INFINITY;
+  ev.target = target;
+  ev.cancel = cancel;
+  int np = od->num_params;
+  ev.opt = nlopt_create(k_nlopt[od->algorithm], (unsigned)np);
+  if (!ev.opt) {
+    jaw_atomic_abort(&af);
+    return 1;
+  }
+  nlopt_srand(od->seed + (unsigned long)s - 1); /* each start its own stream, the same each time */
+  nlopt_set_lower_bounds(ev.opt, od->lo);
+  nlopt_set_upper_bounds(ev.opt, od->hi);
+  nlopt_set_min_objective(ev.opt, objective, &ev);
+  nlopt_set_maxeval(ev.opt, od->max_evaluations);
+  if (od->x_tolerance > 0) nlopt_set_xtol_rel(ev.opt, od->x_tolerance);
+  if (od->f_tolerance > 0) nlopt_set_ftol_abs(ev.opt, od->f_tolerance);
+  if (od->algorithm == JAW_OPTIM_ESCH || od->algorithm == JAW_OPTIM_CRS2)
+    nlopt_set_population(ev.opt, 0); /* NLopt's default for the global algorithms */
+  double x[JAW_STUDY_MAX_PARAMS], f = 0;
+  memcpy(x, x0, (size_t)np * sizeof(double));
+  double f0 = NAN;
+  nlopt_result res = nlopt_optimize(ev.opt, x, &f);
+  nlopt_destroy(ev.opt);
+  if (ev.stopped) {
+    jaw_atomic_abort(&af);
+    return ev.stopped;
+  }
+  if (jaw_atomic_close(&af, &e) != JAW_STATUS_OK || jaw_atomic_commit(&af, &e) != JAW_STATUS_OK)
+    return 1;
+  (void)f0;
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "start", s);
+  cJSON *xs = cJSON_AddArrayToObject(o, "from");
+  for (int i = 0; i < np; ++i)
+    cJSON_AddItemToArray(xs, cJSON_CreateNumber(x0[i]));
+  cJSON *b = cJSON_AddArrayToObject(o, "best");
+  for (int i = 0; i < np; ++i)
+    cJSON_AddItemToArray(b, cJSON_CreateNumber(ev.best[i]));
+  cJSON_AddNumberToObject(o, "best_objective", ev.best_f);
+  cJSON_AddNumberToObject(o, "best_evaluation", ev.best_n);
+  cJSON_AddNumberToObject(o, "evaluations", ev.n);
+  cJSON_AddNumberToObject(o, "failed", ev.failed);
+  cJSON_AddNumberToObject(o, "nlopt_result", (double)res);
+  cJSON_AddStringToObject(o, "nlopt_message", nlopt_result_to_string(res));
+  char *text = cJSON_Print(o);
+  cJSON_Delete(o);
+  snprintf(path, sizeof(path), "%s/start.json", sdir);
+  int rc = 1;
+  if (text && jaw_atomic_open(&af, path, &e) == JAW_STATUS_OK) {
+    fprintf(af.f, "%s\n", text);
+    rc = jaw_atomic_close(&af, &e) == JAW_STATUS_OK && jaw_atomic_commit(&af, &e) == JAW_STATUS_OK
+             ? 0
+             : 1;
+  }
+  free(text);
+  return rc;
+}
+
+/* The sweep def jaw_study_eval wants: the optimisation's model and parameter paths. */
+static jaw_study_def *as_sweep(const jaw_optim_def *od, int lhs_samples) {
+  jaw_study_def *sd = malloc(sizeof(*sd));
+  if (!sd) return NULL;
+  jaw_study_def_init(sd);
+  snprintf(sd->source_file, sizeof(sd->source_file), "%s", od->source_file);
+  snprintf(sd->model, sizeof(sd->model), "%s", od->model);
+  sd->num_params = od->num_params;
+  sd->sampling = JAW_STUDY_SAMPLING_LHS;
+  sd->samples = lhs_samples > 0 ? lhs_samples : 1;
+  sd->seed = od->seed;
+  for (int i = 0; i < od->num_params; ++i) {
+    snprintf(sd->params[i].path, JAW_STUDY_PATH_LEN, "%s", od->paths[i]);
+    sd->params[i].lo = od->lo[i];
+    sd->params[i].hi = od->hi[i];
+    sd->params[i].line = od->line[i];
+  }
+  return sd;
+}
+
+/* best.yaml: the base model with the best parameters, as a model file. */
+static jaw_status write_best(const jaw_optim_def *od, const jaw_study_def *sd,
+                             const jaw_optim_summary *s, const char *dir, jaw_error *err) {
+  /* jaw_study_eval's model file without a run: write it through an evaluation directory's
+   * model file would run it; the same text is made here */
+  char path[OPT_PATH_LEN];
+  snprintf(path, sizeof(path), "%s/best.yaml", dir);
+  jaw_atomic_file af;
+  jaw_status st = jaw_atomic_open(&af, path, err);
+  if (st != JAW_STATUS_OK) return st;
+  fprintf(af.f, "# the best of %d evaluations of %s (start %d, evaluation %d): objective %.17g\n",
+          s->evaluations, od->source_file, s->best_start, s->best_evaluation, s->best_f);
+  fprintf(af.f, "include: \"%s\"\n", od->model);
+  char copy[OPT_PATH_LEN + 32];
+  snprintf(copy, sizeof(copy), "%s/evals/%02d/%04d/run.yaml", dir, s->best_start,
+           s->best_evaluation);
+  /* the best evaluation's model file holds exactly these values: its lines after the include */
+  char *text = jaw_read_text(copy);
+  const char *body = text ? strstr(text, "\ninclude: ") : NULL;
+  body = body ? strchr(body + 1, '\n') : NULL;
+  if (body) fputs(body + 1, af.f);
+  free(text);
+  (void)sd;
+  st = body ? jaw_atomic_close(&af, err)
+            : jaw_error_set(err, JAW_STATUS_ERR_IO, copy, -1, -1, NULL, -1,
+                            "optimize: cannot read the best evaluation's model file");
+  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+  return st;
+}
+
+jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
+                         jaw_optim_summary *summary, jaw_error *err) {
+  jaw_optim_run_def rd = run ? *run : jaw_optim_run_def_default();
+  jaw_optim_summary sum;
+  memset(&sum, 0, sizeof(sum));
+  sum.best_f = INFINITY;
+  double wall0 = jaw_clock_s();
+  if (!od || !rd.out_dir || rd.workers < 1 || rd.workers > 256 || od->num_params < 1 ||
+      strlen(rd.out_dir) >= OPT_PATH_LEN - 64)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "workers", -1,
+                         "optimize: an optimisation, an output directory and 1..256 workers");
+  int np = od->num_params, ns = od->starts;
+  jaw_study_def *sd = as_sweep(od, ns - 1);
+  double *x0 = calloc((size_t)ns * (size_t)np, sizeof(double));
+  if (!sd || !x0) {
+    free(sd);
+    free(x0);
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                         "optimize: out of memory");
+  }
+  /* the starts: the file's, then Latin-hypercube points over the bounds */
+  memcpy(x0, od->start, (size_t)np * sizeof(double));
+  jaw_status st = ns > 1 ? jaw_study_samples(sd, x0 + np, err) : JAW_STATUS_OK;
+  jaw_csv_table target;
+  memset(&target, 0, sizeof(target));
+  int have_target = 0;
+  if (st == JAW_STATUS_OK && od->trace_file[0]) {
+    const char *cols[JAW_OPTIM_MAX_COLUMNS + 1];
+    cols[0] = "time_s";
+    for (int c = 0; c < od->num_columns; ++c)
+      cols[c + 1] = od->columns[c];
+    st = jaw_csv_read(od->trace_file, cols, od->num_columns + 1, &target, err);
+    have_target = st == JAW_STATUS_OK;
+  }
+  if (st == JAW_STATUS_OK && jaw_mkdir_p(rd.out_dir) != 0)
+    st = jaw_error_set(err, JAW_STATUS_ERR_IO, rd.out_dir, -1, -1, NULL, -1,
+                       "cannot create directory: %s", strerror(errno));
+  jaw_model *base = NULL;
+  if (st == JAW_STATUS_OK) st = jaw_model_load(od->model, &base, err);
+  /* every start in a worker process, `workers` at a time */
+  pid_t *pids = calloc((size_t)rd.workers, sizeof(pid_t));
+  int *slot = calloc((size_t)rd.workers, sizeof(int));
+  int next = 0, running = 0, cancelled = 0, failed_start = 0;
+  if (st == JAW_STATUS_OK && (!pids || !slot))
+    st =
+        jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "optimize: out of memory");
+  while (st == JAW_STATUS_OK && (next < ns || running > 0)) {
+    for (int w = 0; w < rd.workers && next < ns && !cancelled; ++w) {
+      if (pids[w] > 0) continue;
+      fflush(NULL);
+      pid_t pid = fork();
+      if (pid == 0)
+        _exit(run_start(od, sd, base, rd.out_dir, next + 1, x0 + (size_t)next * np,
+                        have_target ? &target : NULL, rd.cancel));
+      if (pid < 0) {
+        st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
+                           "optimize: cannot start a worker: %s", strerror(errno));
+        break;
+      }
+      pids[w] = pid;
+      slot[w] = ++next;
+      ++running;
+    }
+    if (running == 0) break;
+    int wst = 0;
+    pid_t pid = waitpid(-1, &wst, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        if (rd.cancel && *rd.cancel) cancelled = 1;
+        continue;
+      }
+      st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
+                         "optimize: waiting for the workers: %s", strerror(errno));
+      break;
+    }
+    for (int w = 0; w < rd.workers; ++w)
+      if (pids[w] == pid) {
+        pids[w] = 0;
+        --running;
+        int code = WIFEXITED(wst) ? WEXITSTATUS(wst) : -1;
+        if (code == 2) cancelled = 1;
+        if (code != 0 && code != 2 && !failed_start) failed_start = slot[w];
+        if (rd.progress)
+          rd.progress(rd.progress_user, next - running, ns, JAW_PROGRESS_UNIT_RUNS,
+                      jaw_clock_s() - wall0);
+      }
+  }
+  for (int w = 0; pids && w < rd.workers; ++w)
+    if (pids[w] > 0) {
+      kill(pids[w], SIGTERM);
+      waitpid(pids[w], NULL, 0);
+    }
+  if (st == JAW_STATUS_OK && cancelled)
+    st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
+                       "optimisation stopped on request");
+  if (st == JAW_STATUS_OK && failed_start)
+    st = jaw_error_set(err, JAW_STATUS_ERR_IO, rd.out_dir, -1, -1, NULL, failed_start,
+                       "optimize: start %d could not write its files in %s", failed_start,
+                       rd.out_dir);
+  /* merge the starts: evaluations.csv, the best, optimize.json, history.svg */
+  double *hist = NULL;
+  int nh = 0;
+  cJSON *starts = cJSON_CreateArray();
+  jaw_atomic_file af;
+  char path[OPT_PATH_LEN];
+  snprintf(path, sizeof(path), "%s/evaluations.csv", rd.out_dir);
+  if (st == JAW_STATUS_OK) st = jaw_atomic_open(&af, path, err);
+  if (st == JAW_STATUS_OK) {
+    log_header(af.f, od);
+    for (int s = 1; s <= ns && st == JAW_STATUS_OK; ++s) {
+      char p2[OPT_PATH_LEN + 40];
+      snprintf(p2, sizeof(p2), "%s/evals/%02d/evaluations.csv", rd.out_dir, s);
+      char *rows = jaw_read_text(p2);
+      snprintf(p2, sizeof(p2), "%s/evals/%02d/start.json", rd.out_dir, s);
+      char *sj = jaw_read_text(p2);
+      cJSON *o = sj ? cJSON_Parse(sj) : NULL;
+      free(sj);
+      if (!rows || !o) {
+        st = jaw_error_set(err, JAW_STATUS_ERR_IO, p2, -1, -1, NULL, s,
+                           "optimize: start %d left no result", s);
+      } else {
+        fputs(rows, af.f);
+        /* the objective column of every row, for the history plot */
+        for (const char *line = rows; *line;) {
+          const char *p = line;
+          for (int c = 0; c < 2 + np && p; ++c) {
+            p = strchr(p, ',');
+            if (p) ++p;
+          }
+          double *t = realloc(hist, (size_t)(nh + 1) * sizeof(double));
+          if (t && p) {
+            hist = t;
+            hist[nh++] = strtod(p, NULL);
+          } else if (t) {
+            hist = t;
+          }
+          const char *nl = strchr(line, '\n');
+          line = nl ? nl + 1 : line + strlen(line);
+        }
+        const cJSON *bf = cJSON_GetObjectItemCaseSensitive(o, "best_objective");
+        const cJSON *be = cJSON_GetObjectItemCaseSensitive(o, "best_evaluation");
+        const cJSON *bx = cJSON_GetObjectItemCaseSensitive(o, "best");
+        const cJSON *ne = cJSON_GetObjectItemCaseSensitive(o, "evaluations");
+        const cJSON *nf = cJSON_GetObjectItemCaseSensitive(o, "failed");
+        const cJSON *nr = cJSON_GetObjectItemCaseSensitive(o, "nlopt_result");
+        sum.evaluations += cJSON_IsNumber(ne) ? (int)ne->valuedouble : 0;
+        sum.failed += cJSON_IsNumber(nf) ? (int)nf->valuedouble : 0;
+        if (s == 1 && hist && nh > 0) sum.start_f = hist[0];
+        if (cJSON_IsNumber(bf) && bf->valuedouble < sum.best_f) {
+          sum.best_f = bf->valuedouble;
+          sum.best_start = s;
+          sum.best_evaluation = cJSON_IsNumber(be) ? (int)be->valuedouble : 0;
+          sum.nlopt_result = cJSON_IsNumber(nr) ? (int)nr->valuedouble : 0;
+          for (int i = 0; i < np; ++i) {
+            const cJSON *xi = cJSON_GetArrayItem(bx, i);
+            sum.best[i] = cJSON_IsNumber(xi) ? xi->valuedouble : NAN;
+          }
+        }
+        cJSON_AddItemToArray(starts, o);
+        o = NULL;
+      }
+      free(rows);
+      cJSON_Delete(o);
+    }
+    if (st == JAW_STATUS_OK) st = jaw_atomic_close(&af, err);
+    if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+    if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+  }
+  if (st == JAW_STATUS_OK && !(sum.best_f < OPT_FAILED))
+    st = jaw_error_set(err, JAW_STATUS_ERR_INVALID, rd.out_dir, -1, -1, NULL, -1,
+                       "optimize: every one of the %d evaluations failed (evaluations.csv says "
+                       "why)",
+                       sum.evaluations);
+  if (st == JAW_STATUS_OK) st = write_best(od, sd, &sum, rd.out_dir, err);
+  if (st == JAW_STATUS_OK) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "model", od->model);
+    cJSON_AddStringToObject(o, "algorithm", k_names[od->algorithm]);
+    cJSON *p = cJSON_AddObjectToObject(o, "best");
+    for (int i = 0; i < np; ++i)
+      cJSON_AddNumberToObject(p, od->paths[i], sum.best[i]);
+    cJSON_AddNumberToObject(o, "best_objective", sum.best_f);
+    cJSON_AddNumberToObject(o, "best_start", sum.best_start);
+    cJSON_AddNumberToObject(o, "best_evaluation", sum.best_evaluation);
+    cJSON_AddNumberToObject(o, "first_objective", sum.start_f);
+    cJSON_AddNumberToObject(o, "evaluations", sum.evaluations);
+    cJSON_AddNumberToObject(o, "failed", sum.failed);
+    cJSON_AddItemToObject(o, "starts", starts);
+    starts = NULL;
+    char *text = cJSON_Print(o);
+    cJSON_Delete(o);
+    snprintf(path, sizeof(path), "%s/optimize.json", rd.out_dir);
+    st = text ? jaw_atomic_open(&af, path, err)
+              : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                              "optimize: out of memory");
+    if (st == JAW_STATUS_OK) {
+      fprintf(af.f, "%s\n", text);
+      st = jaw_atomic_close(&af, err);
+      if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+      if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+    }
+    free(text);
+  }
+  if (st == JAW_STATUS_OK && nh > 0) {
+    snprintf(path, sizeof(path), "%s/history.svg", rd.out_dir);
+    st = jaw_plot_history(path, "Optimisation: the objective of every evaluation", nh, hist, err);
+  }
+  cJSON_Delete(starts);
+  free(hist);
+  free(pids);
+  free(slot);
+  free(x0);
+  free(sd);
+  if (have_target) jaw_csv_free(&target);
+  jaw_model_destroy(base);
+  sum.wall_s = jaw_clock_s() - wall0;
+  if (summary) *summary = sum;
+  return st;
+}
