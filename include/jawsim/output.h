@@ -251,6 +251,14 @@ jaw_status jaw_plot_sweep(const char *svg_path, const char *target, int n, const
 jaw_status jaw_plot_history(const char *svg_path, const char *title, int n, const double *f,
                             jaw_error *err);
 
+/* Write `svg_path`: a sweep's runs as scatter plots, each metric (rows, the first 4) against
+ * each parameter (columns, the first 4), a dot per run: values[k * np + i] is parameter i of
+ * run k, results[k * nm + j] metric j (NAN: a failed run, not drawn). jawsim sweep writes it
+ * as DIR/sweep.svg. Atomic. */
+jaw_status jaw_plot_study(const char *svg_path, const char *title, int np,
+                          const char *const *params, int nm, const char *const *metrics, int n,
+                          const double *values, const double *results, jaw_error *err);
+
 /* Write DIR/report.html, one page a person reads in a browser: the warnings, the summary
  * (DIR/summary.json, every entry with its unit), the model's facts (bodies with their mass
  * and meshes with their triangle counts, muscles with their largest force, counts of

@@ -112,6 +112,7 @@ typedef struct plot_panel {
   const char *title, *xlabel, *ylabel;
   int mark_start;  /* mark the first (dot) and last (square) point of each series */
   int mark_points; /* a dot at every point (few points: a sweep's runs) */
+  int no_lines;    /* dots only (with mark_points): points in no order, a scatter plot */
   int nseries;
   plot_series s[PLOT_MAX_SERIES];
 } plot_panel;
@@ -313,7 +314,7 @@ static jaw_status panel_series(FILE *f, const plot_panel *p, int clip_id) {
           "\"/></clipPath>\n<g clip-path=\"url(#clip%d)\" fill=\"none\" stroke-width=\"1.8\" "
           "stroke-linejoin=\"round\" stroke-linecap=\"round\">\n",
           clip_id);
-  for (int k = 0; k < p->nseries; ++k) {
+  for (int k = 0; k < p->nseries && !p->no_lines; ++k) {
     const plot_series *s = &p->s[k];
     long n = series_pixels(p, s, px, py);
     fprintf(f, "<polyline stroke=\"%s\"", s->color);
@@ -1133,6 +1134,54 @@ jaw_status jaw_plot_history(const char *svg_path, const char *title, int n, cons
   panel_fit_timeseries(&p[0], 1, n > 1 ? n : 2);
   panel_room_for_legend(&p[0]);
   jaw_status st = svg_file(svg_path, W, H, title ? title : "Optimisation history", p, 1, err);
+  free(v);
+  return st;
+}
+
+/* ---------------------------------------------------------------- sweep files */
+
+jaw_status jaw_plot_study(const char *svg_path, const char *title, int np,
+                          const char *const *params, int nm, const char *const *metrics, int n,
+                          const double *values, const double *results, jaw_error *err) {
+  if (!svg_path || np < 1 || nm < 1 || n < 1 || !values || !results)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "plot sweep: a path, parameters, metrics and runs");
+  int cols = np < 4 ? np : 4, rows = nm < 4 ? nm : 4;
+  double *v = malloc((size_t)n * 2 * (size_t)(rows * cols) * sizeof(double));
+  if (!v)
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, svg_path, -1, -1, NULL, -1,
+                         "plot: out of memory");
+  const double W = 360.0 * cols + 60, H = 330.0 * rows + 40;
+  plot_panel p[16];
+  panels_grid(p, rows, cols, W, H);
+  char titles[16][96];
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      plot_panel *q = &p[r * cols + c];
+      double *x = v + (size_t)(r * cols + c) * 2 * n, *y = x + n;
+      long m = 0;
+      double x0 = INFINITY, x1 = -INFINITY;
+      for (int k = 0; k < n; ++k) {
+        double yk = results[(size_t)k * nm + r];
+        if (!isfinite(yk)) continue; /* a failed run, or a metric not measured */
+        x[m] = values[(size_t)k * np + c];
+        y[m++] = yk;
+        x0 = fmin(x0, x[m - 1]);
+        x1 = fmax(x1, x[m - 1]);
+      }
+      snprintf(titles[r * cols + c], sizeof(titles[0]), "%s", metrics[r]);
+      q->title = titles[r * cols + c];
+      q->xlabel = params[c];
+      q->ylabel = metrics[r];
+      q->mark_points = 1;
+      q->no_lines = 1;
+      q->s[q->nseries++] =
+          (plot_series){"run", k_rank_colors[r % PLOT_MAX_SERIES], NULL, x, y, m, 0};
+      if (!(x1 > x0)) x0 -= 0.5, x1 = x0 + 1;
+      double pad = 0.06 * (x1 - x0); /* dots at the ends of a range stay inside the frame */
+      panel_fit_timeseries(q, x0 - pad, x1 + pad);
+    }
+  jaw_status st = svg_file(svg_path, W, H, title ? title : "Sweep", p, rows * cols, err);
   free(v);
   return st;
 }

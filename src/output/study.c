@@ -360,6 +360,7 @@ static jaw_status merge_results(const jaw_study_def *def, const char *dir, const
     fprintf(f, ",%s", def->metrics[i]);
   fputs(",status,error,wall_s\n", f);
   *failed = 0;
+  double *res = def->num_metrics > 0 ? malloc((size_t)n * def->num_metrics * sizeof(double)) : NULL;
   for (int k = 0; k < n; ++k) {
     char rp[STUDY_PATH_LEN + 16];
     run_dir(rp, sizeof(rp), dir, k, n);
@@ -377,6 +378,7 @@ static jaw_status merge_results(const jaw_study_def *def, const char *dir, const
         jaw_study_put_number(f, x->valuedouble);
       else
         fputc(',', f);
+      if (res) res[(size_t)k * def->num_metrics + i] = cJSON_IsNumber(x) ? x->valuedouble : NAN;
     }
     const cJSON *status = cJSON_GetObjectItemCaseSensitive(o, "status");
     const cJSON *error = cJSON_GetObjectItemCaseSensitive(o, "error");
@@ -394,6 +396,19 @@ static jaw_status merge_results(const jaw_study_def *def, const char *dir, const
   st = jaw_atomic_close(&af, err);
   if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
   if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+  /* sweep.svg: every metric against every parameter */
+  if (st == JAW_STATUS_OK && res) {
+    const char *pn[JAW_STUDY_MAX_PARAMS], *mn[JAW_STUDY_MAX_METRICS];
+    for (int i = 0; i < def->num_params; ++i)
+      pn[i] = def->params[i].path;
+    for (int i = 0; i < def->num_metrics; ++i)
+      mn[i] = def->metrics[i];
+    char title[JAW_PATH_LEN + 64];
+    snprintf(title, sizeof(title), "Sweep %s: %d runs", def->source_file, n);
+    snprintf(path, sizeof(path), "%s/sweep.svg", dir);
+    st = jaw_plot_study(path, title, def->num_params, pn, def->num_metrics, mn, n, table, res, err);
+  }
+  free(res);
   return st;
 }
 
