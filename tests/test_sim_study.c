@@ -241,6 +241,12 @@ static void test_workers(void **state) {
   assert_non_null(strstr(a, "must be > 0"));
   free(a);
   free(b);
+  char svg[160];
+  snprintf(svg, sizeof(svg), "%s/sweep.svg", d2);
+  char *plot = read_text(svg);
+  assert_non_null(plot);
+  assert_non_null(strstr(plot, "strength.openers")); /* a parameter's axis */
+  free(plot);
   /* a second call finds everything finished: nothing is run again */
   snprintf(path, sizeof(path), "%s/runs/0001/result.json", d1);
   struct stat s0, s1;
