@@ -257,8 +257,10 @@ jaw_status jaw_optim_load(const char *path, jaw_optim_def *def, jaw_error *err);
 
 typedef struct jaw_optim_run_def {
   const char *out_dir;
-  int workers;              /* worker processes for the starts, 1..256 (default 1) */
-  jaw_progress_fn progress; /* evaluations done (JAW_PROGRESS_UNIT_RUNS) of the budget */
+  int workers; /* worker processes for the starts, 1..256 (default 1) */
+  /* one start: its evaluations (JAW_PROGRESS_UNIT_RUNS) of max_evaluations after each;
+   * several: the starts finished of all */
+  jaw_progress_fn progress;
   void *progress_user;
   const volatile sig_atomic_t *cancel;
 } jaw_optim_run_def;

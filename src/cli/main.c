@@ -423,7 +423,8 @@ static int cmd_optimize(int argc, char **argv) {
             path, def->num_params, def->num_params == 1 ? "" : "s", def->starts,
             def->starts == 1 ? "" : "s", def->max_evaluations, workers, workers == 1 ? "" : "s");
   jaw_cli_progress ps;
-  jaw_cli_progress_init(&ps, "optimize:", "starts", quiet);
+  jaw_cli_progress_init(&ps, "optimize:", def->starts == 1 ? "evaluations (at most)" : "starts",
+                        quiet);
   jaw_optim_run_def rd = jaw_optim_run_def_default();
   rd.out_dir = out;
   rd.workers = workers;

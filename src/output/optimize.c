@@ -51,6 +51,8 @@ typedef struct evaluator {
   int stopped; /* cancelled, or a run's files could not be written */
   double t0;
   nlopt_opt opt;
+  jaw_progress_fn progress; /* after every evaluation (a start run in this process) */
+  void *progress_user;
 } evaluator;
 
 /* The run's trace against the target: RMS over the target's rows and columns of the run's
@@ -172,6 +174,9 @@ static double objective(unsigned np, const double *x, double *grad, void *data) 
     ev->stopped = 2;
     nlopt_force_stop(ev->opt);
   }
+  if (ev->progress)
+    ev->progress(ev->progress_user, n, od->max_evaluations, JAW_PROGRESS_UNIT_RUNS,
+                 jaw_clock_s() - ev->t0);
   return f;
 }
 
@@ -192,7 +197,8 @@ static void log_header(FILE *f, const jaw_optim_def *od) {
  * caller's). */
 static int run_start(const jaw_optim_def *od, const jaw_study_def *sd, const jaw_model *base,
                      const char *dir, int s, const double *x0, const jaw_csv_table *target,
-                     const volatile sig_atomic_t *cancel) {
+                     const volatile sig_atomic_t *cancel, jaw_progress_fn progress,
+                     void *progress_user) {
   char sdir[OPT_PATH_LEN], path[OPT_PATH_LEN + 32];
   snprintf(sdir, sizeof(sdir), "%s/evals/%02d", dir, s);
   if (jaw_mkdir_p(sdir) != 0) return 1;
@@ -211,6 +217,9 @@ static int run_start(const jaw_optim_def *od, const jaw_study_def *sd, const jaw
   ev.best_f = INFINITY;
   ev.target = target;
   ev.cancel = cancel;
+  ev.progress = progress;
+  ev.progress_user = progress_user;
+  ev.t0 = jaw_clock_s();
   int np = od->num_params;
   ev.opt = nlopt_create(k_nlopt[od->algorithm], (unsigned)np);
   if (!ev.opt) {
@@ -363,6 +372,14 @@ jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
   if (st == JAW_STATUS_OK && (!pids || !slot))
     st =
         jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "optimize: out of memory");
+  if (st == JAW_STATUS_OK && ns == 1) {
+    /* one start: in this process, with a progress report after every evaluation */
+    int code = run_start(od, sd, base, rd.out_dir, 1, x0, have_target ? &target : NULL, rd.cancel,
+                         rd.progress, rd.progress_user);
+    cancelled = code == 2;
+    failed_start = code == 1;
+    next = ns;
+  }
   while (st == JAW_STATUS_OK && (next < ns || running > 0)) {
     for (int w = 0; w < rd.workers && next < ns && !cancelled; ++w) {
       if (pids[w] > 0) continue;
@@ -370,7 +387,7 @@ jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
       pid_t pid = fork();
       if (pid == 0)
         _exit(run_start(od, sd, base, rd.out_dir, next + 1, x0 + (size_t)next * np,
-                        have_target ? &target : NULL, rd.cancel));
+                        have_target ? &target : NULL, rd.cancel, NULL, NULL));
       if (pid < 0) {
         st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
                            "optimize: cannot start a worker: %s", strerror(errno));
