@@ -1106,9 +1106,10 @@ jaw_status jaw_plot_history(const char *svg_path, const char *title, int n, cons
                          "plot: out of memory");
   double *x = v, *y = v + n, *bx = v + 2 * n, *by = v + 3 * n;
   long m = 0, mb = 0;
-  double best = INFINITY;
+  double best = INFINITY, best_f = INFINITY;
   for (int i = 0; i < n; ++i) {
     if (!(f[i] < 1e29) || !(f[i] >= 0)) continue; /* failed runs are not drawn */
+    best_f = fmin(best_f, f[i]);
     /* log10 of the objective, floored at 1e-12 so that an exact fit stays on the plot */
     double l = log10(fmax(f[i], 1e-12));
     x[m] = i + 1;
@@ -1126,7 +1127,7 @@ jaw_status jaw_plot_history(const char *svg_path, const char *title, int n, cons
   p[0].mark_points = 1;
   char lab[64];
   if (mb)
-    snprintf(lab, sizeof(lab), "best so far (%.3g)", pow(10, by[mb - 1]));
+    snprintf(lab, sizeof(lab), "best so far (%.3g)", best_f);
   else
     snprintf(lab, sizeof(lab), "best so far (every run failed)");
   p[0].s[p[0].nseries++] = (plot_series){"each evaluation", C_INCISAL, NULL, x, y, m, 1.0};
