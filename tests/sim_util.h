@@ -98,4 +98,36 @@ static inline int run_leftovers(const char *dir, const char *sub) {
   return n;
 }
 
+/* The text of a CSV file without each line's last field (e.g. a wall time that differs from
+ * run to run), for comparing two results files; NULL when it cannot be read. Free it. */
+static inline char *read_csv_without_last_column(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long size = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = calloc(1, (size_t)size + 2), *out = calloc(1, (size_t)size + 2), *o = out;
+  if (!s || !out || fread(s, 1, (size_t)size, f) != (size_t)size) {
+    fclose(f);
+    free(s);
+    free(out);
+    return NULL;
+  }
+  fclose(f);
+  for (char *line = s; *line;) {
+    char *nl = strchr(line, '\n');
+    size_t len = nl ? (size_t)(nl - line) : strlen(line);
+    char *comma = NULL;
+    for (char *p = line; p < line + len; ++p)
+      if (*p == ',') comma = p;
+    size_t keep = comma ? (size_t)(comma - line) : len;
+    memcpy(o, line, keep);
+    o += keep;
+    *o++ = '\n';
+    line += len + (nl ? 1 : 0);
+  }
+  free(s);
+  return out;
+}
+
 #endif

@@ -161,6 +161,42 @@ static void test_starts(void **state) {
   free(csv);
 }
 
+/* test_starts' two starts under mpirun -np 2: the same evaluations and best as on two local
+ * workers. Skipped, with the reason, without MPI or mpirun, and in the sanitizer build. */
+static void test_mpi(void **state) {
+  (void)state;
+#ifdef JAW_TEST_SANITIZED
+  printf("mpi: skipped in the sanitizer build (the Release build runs it)\n");
+  skip();
+#endif
+  if (!JAW_CLI_HAS_MPI) {
+    printf("mpi: skipped: jawsim was built without MPI (apt-get install libopenmpi-dev)\n");
+    skip();
+  }
+  if (system("command -v mpirun >/dev/null 2>&1") != 0) {
+    printf("mpi: skipped: no mpirun on this machine (apt-get install openmpi-bin)\n");
+    skip();
+  }
+  char args[1400], a[256], b[256];
+  snprintf(args, sizeof(args),
+           "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 --oversubscribe "
+           "%s optimize %s/starts.yaml -o %s/starts_mpi -q",
+           JAW_CLI_PATH, g_dir, g_dir);
+  int st = system(args);
+  assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+  snprintf(a, sizeof(a), "%s/starts_out/evaluations.csv", g_dir);
+  snprintf(b, sizeof(b), "%s/starts_mpi/evaluations.csv", g_dir);
+  char *x = read_csv_without_last_column(a), *y = read_csv_without_last_column(b);
+  assert_non_null(x);
+  assert_non_null(y);
+  assert_string_equal(x, y);
+  free(x);
+  free(y);
+  snprintf(a, sizeof(a), "%s/starts_mpi/best.yaml", g_dir);
+  struct stat sb;
+  assert_int_equal(stat(a, &sb), 0);
+}
+
 /* Errors name the file, line and key. */
 static void test_errors(void **state) {
   (void)state;
@@ -198,10 +234,8 @@ static void test_errors(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_example),
-      cmocka_unit_test(test_trace),
-      cmocka_unit_test(test_starts),
-      cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_example), cmocka_unit_test(test_trace),  cmocka_unit_test(test_starts),
+      cmocka_unit_test(test_mpi),     cmocka_unit_test(test_errors),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -182,23 +182,9 @@ static void test_samples(void **state) {
 static char *results_without_wall(const char *dir) {
   char path[300];
   snprintf(path, sizeof(path), "%s/results.csv", dir);
-  char *s = read_text(path);
+  char *s = read_csv_without_last_column(path);
   assert_non_null(s);
-  char *out = calloc(1, strlen(s) + 1), *o = out;
-  for (char *line = s; *line;) {
-    char *nl = strchr(line, '\n');
-    size_t len = nl ? (size_t)(nl - line) : strlen(line);
-    char *comma = NULL;
-    for (char *p = line; p < line + len; ++p)
-      if (*p == ',') comma = p;
-    size_t keep = comma ? (size_t)(comma - line) : len;
-    memcpy(o, line, keep);
-    o += keep;
-    *o++ = '\n';
-    line += len + (nl ? 1 : 0);
-  }
-  free(s);
-  return out;
+  return s;
 }
 
 static int count_lines(const char *s, const char *needle) {

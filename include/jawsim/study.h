@@ -290,6 +290,26 @@ typedef struct jaw_optim_summary {
 jaw_status jaw_optim_run(const jaw_optim_def *def, const jaw_optim_run_def *run,
                          jaw_optim_summary *summary, jaw_error *err);
 
+/* The pieces of jaw_optim_run, for other schedulers (jawsim optimize under mpirun): the
+ * starts and the base model compiled once; start s (1-based) run here, its runs under
+ * out_dir/evals/<s>/ and *result its outcome (its rows of evaluations.csv and its best, a
+ * text to free); that outcome written into out_dir/evals/<s>/ from whichever process ran it;
+ * a start forked into a worker process (exit 0 recorded, 2 cancelled, 1 failed); and the
+ * merge of every start into evaluations.csv, best.yaml, optimize.json and history.svg. */
+typedef struct jaw_optim_plan jaw_optim_plan;
+jaw_status jaw_optim_plan_create(const jaw_optim_def *def, const char *out_dir,
+                                 jaw_optim_plan **out, jaw_error *err);
+void jaw_optim_plan_destroy(jaw_optim_plan *p);
+int jaw_optim_plan_starts(const jaw_optim_plan *p);
+jaw_status jaw_optim_plan_run(const jaw_optim_plan *p, int s, const volatile sig_atomic_t *cancel,
+                              jaw_progress_fn progress, void *progress_user, char **result,
+                              jaw_error *err);
+jaw_status jaw_optim_plan_record(const jaw_optim_plan *p, int s, const char *result,
+                                 jaw_error *err);
+pid_t jaw_optim_plan_fork(const jaw_optim_plan *p, int s, const volatile sig_atomic_t *cancel);
+jaw_status jaw_optim_plan_merge(const jaw_optim_plan *p, jaw_optim_summary *summary,
+                                jaw_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -316,6 +316,18 @@ static void sweep_progress(void *user, double k, double n, jaw_progress_unit uni
   if (unit == JAW_PROGRESS_UNIT_RUNS) jaw_cli_progress_show(user, k, n, wall);
 }
 
+#ifndef JAW_HAVE_MPI
+/* Under mpirun without MPI built in: refuse, rather than run everything once per rank. */
+static int refuse_mpi(const char *cmd) {
+  fprintf(stderr,
+          "jawsim %s: started by mpirun, but this jawsim was built without MPI (apt-get "
+          "install libopenmpi-dev, then build again); run it without mpirun for local workers "
+          "(-j N)\n",
+          cmd);
+  return 1;
+}
+#endif
+
 /* jawsim sweep SWEEP.yaml -o DIR [-j N]: a sweep file on N worker processes. */
 static int cmd_study(const char *path, const char *out, int workers, int quiet) {
   if (jaw_cli_mpi_launched()) {
@@ -323,10 +335,7 @@ static int cmd_study(const char *path, const char *out, int workers, int quiet) 
     catch_signals();
     return jaw_cli_sweep_mpi(path, out, quiet, &g_signal);
 #else
-    fprintf(stderr, "jawsim sweep: started by mpirun, but this jawsim was built without MPI "
-                    "(apt-get install libopenmpi-dev, then build again); run it without mpirun "
-                    "for local workers (-j N)\n");
-    return 1;
+    return refuse_mpi("sweep");
 #endif
   }
   jaw_error err;
@@ -403,6 +412,14 @@ static int cmd_optimize(int argc, char **argv) {
   if (!path || !out) {
     fprintf(stderr, "usage: jawsim optimize OPT.yaml -o DIR [-j N] [--quiet]\n");
     return 2;
+  }
+  if (jaw_cli_mpi_launched()) {
+#ifdef JAW_HAVE_MPI
+    catch_signals();
+    return jaw_cli_optimize_mpi(path, out, quiet, &g_signal);
+#else
+    return refuse_mpi("optimize");
+#endif
   }
   jaw_error err;
   jaw_error_clear(&err);

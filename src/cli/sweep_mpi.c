@@ -1,10 +1,11 @@
-/* jawsim sweep SWEEP.yaml -o DIR under mpirun: the runs spread over the ranks with dynamic
- * load balancing. Rank 0 hands out runs one at a time, records every result (result.json in
- * DIR/runs/<id>/) and merges results.csv; it also runs runs itself, in a worker process it
- * forks (which calls no MPI), so that K ranks are K workers. Every other rank asks for a run,
- * runs it (its result files under DIR/runs/<id>/ on its own file system) and sends the
- * result back. The per-run work is jaw_study_plan's, as in a local sweep, so results.csv has
- * the same bits whatever the ranks (wall_s aside). Built only where MPI is found. */
+/* jawsim sweep and jawsim optimize under mpirun: their tasks (a sweep's runs, an
+ * optimisation's starts) spread over the ranks with dynamic load balancing. Rank 0 hands
+ * out tasks one at a time, records every outcome (a run's result.json, a start's
+ * evaluations) and merges; it also works on tasks itself, in a worker process it forks
+ * (which calls no MPI), so that K ranks are K workers. Every other rank asks for a task, does
+ * it (its files under DIR on its own file system) and sends the outcome back. The tasks are
+ * jaw_study_plan's and jaw_optim_plan's, as on local workers, so the merged files have the
+ * same bits whatever the ranks (wall times aside). Built only where MPI is found. */
 #include <mpi.h>
 #include <signal.h>
 #include <stdio.h>
@@ -18,11 +19,26 @@
 #include "progress.h"
 #include "sweep_mpi.h"
 
-enum { TAG_ASK = 1, TAG_RUN = 2 };
+enum { TAG_ASK = 1, TAG_TASK = 2 };
 
-/* A worker rank: ask, run, send the result with the next ask, until told to stop (-1). The
- * message to rank 0 is the finished run's index (-1 for none yet) and its result.json text. */
-static int worker(const jaw_study_plan *plan, const volatile sig_atomic_t *cancel) {
+/* What the scheduler needs of a kind of task. */
+typedef struct tasks {
+  void *ctx;
+  /* do task k here; *text its outcome (free) */
+  jaw_status (*run)(void *ctx, int k, const volatile sig_atomic_t *cancel, char **text,
+                    jaw_error *err);
+  /* write task k's outcome (from any rank) */
+  jaw_status (*record)(void *ctx, int k, const char *text, jaw_error *err);
+  /* task k in a forked worker process: its pid; then its wait status: finished (1), left
+   * to be redone (0) */
+  pid_t (*fork)(void *ctx, int k, const volatile sig_atomic_t *cancel);
+  jaw_status (*reap)(void *ctx, int k, int wait_status, const volatile sig_atomic_t *cancel,
+                     int *finished, jaw_error *err);
+} tasks;
+
+/* A worker rank: ask, do, send the outcome with the next ask, until told to stop (-1). The
+ * message to rank 0 is the finished task (-1 for none yet) and its outcome's text. */
+static int worker(const tasks *t, const volatile sig_atomic_t *cancel) {
   int last = -1;
   char *text = NULL;
   for (;;) {
@@ -33,13 +49,14 @@ static int worker(const jaw_study_plan *plan, const volatile sig_atomic_t *cance
     free(text);
     text = NULL;
     int k = -1;
-    MPI_Recv(&k, 1, MPI_INT, 0, TAG_RUN, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    MPI_Recv(&k, 1, MPI_INT, 0, TAG_TASK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (k < 0) return 0;
     jaw_error err;
     jaw_error_clear(&err);
-    jaw_status st = jaw_study_plan_run(plan, k, cancel, &text, &err);
-    if (st != JAW_STATUS_OK) { /* cancelled, or the run's files could not be written */
+    jaw_status st = t->run(t->ctx, k, cancel, &text, &err);
+    if (st != JAW_STATUS_OK) { /* cancelled, or the task's files could not be written */
       if (st != JAW_STATUS_ERR_CANCELLED) jaw_cli_print_error(&err);
+      free(text);
       text = NULL;
       last = -1;
       continue;
@@ -48,29 +65,31 @@ static int worker(const jaw_study_plan *plan, const volatile sig_atomic_t *cance
   }
 }
 
-/* Rank 0: hand out the runs, record what comes back, run runs in a forked local worker. */
-static int master(const jaw_study_plan *plan, int size, const volatile sig_atomic_t *cancel,
-                  jaw_cli_progress *ps, jaw_study_summary *sum) {
-  int n = jaw_study_plan_runs(plan);
-  int *todo = malloc((size_t)n * sizeof(int));
-  if (!todo) return 1;
-  int ntodo = jaw_study_plan_todo(plan, todo), next = 0, rc = 0;
-  sum->runs = n;
-  sum->skipped = n - ntodo;
-  int stopped = 0; /* worker ranks told to stop */
+static double since(const struct timespec *t0) {
+  struct timespec t1;
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  return (double)(t1.tv_sec - t0->tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0->tv_nsec);
+}
+
+/* Rank 0: hand out the n tasks todo[], record what comes back, do tasks in a forked local
+ * worker. *done gets the tasks finished. */
+static int master(const tasks *t, const int *todo, int n, int size,
+                  const volatile sig_atomic_t *cancel, jaw_cli_progress *ps, int *done) {
+  int next = 0, rc = 0, stopped = 0; /* stopped: worker ranks told to stop */
   pid_t local = 0;
   int local_k = -1;
   struct timespec t0;
   clock_gettime(CLOCK_MONOTONIC, &t0);
-  while (stopped < size - 1 || local > 0 || (next < ntodo && !(cancel && *cancel))) {
+  *done = 0;
+  while (stopped < size - 1 || local > 0 || (next < n && !(cancel && *cancel))) {
     jaw_error err;
     jaw_error_clear(&err);
     /* the local worker: start one, or reap the one that finished */
-    if (local == 0 && next < ntodo && !(cancel && *cancel)) {
+    if (local == 0 && next < n && !(cancel && *cancel)) {
       local_k = todo[next++];
-      local = jaw_study_plan_fork(plan, local_k, cancel);
+      local = t->fork(t->ctx, local_k, cancel);
       if (local < 0) {
-        perror("jawsim sweep: fork");
+        perror("jawsim: fork");
         local = 0;
         rc = 1;
         break;
@@ -80,11 +99,11 @@ static int master(const jaw_study_plan *plan, int size, const volatile sig_atomi
       int wst = 0;
       if (waitpid(local, &wst, WNOHANG) == local) {
         int fin = 0;
-        if (jaw_study_plan_reap(plan, local_k, wst, cancel, &fin, &err) != JAW_STATUS_OK) {
+        if (t->reap(t->ctx, local_k, wst, cancel, &fin, &err) != JAW_STATUS_OK) {
           jaw_cli_print_error(&err);
           rc = 1;
         }
-        sum->done += fin;
+        *done += fin;
         local = 0;
       }
     }
@@ -102,38 +121,84 @@ static int master(const jaw_study_plan *plan, int size, const volatile sig_atomi
         char *text = malloc((size_t)head[1]);
         MPI_Recv(text, head[1], MPI_CHAR, ms.MPI_SOURCE, TAG_ASK, MPI_COMM_WORLD,
                  MPI_STATUS_IGNORE);
-        if (!text || jaw_study_plan_record(plan, head[0], text, &err) != JAW_STATUS_OK) {
+        if (!text || t->record(t->ctx, head[0], text, &err) != JAW_STATUS_OK) {
           jaw_cli_print_error(&err);
           rc = 1;
         } else {
-          sum->done++;
+          ++*done;
         }
         free(text);
       }
-      int k = next < ntodo && !(cancel && *cancel) ? todo[next++] : -1;
-      MPI_Send(&k, 1, MPI_INT, ms.MPI_SOURCE, TAG_RUN, MPI_COMM_WORLD);
+      int k = next < n && !(cancel && *cancel) ? todo[next++] : -1;
+      MPI_Send(&k, 1, MPI_INT, ms.MPI_SOURCE, TAG_TASK, MPI_COMM_WORLD);
       stopped += k < 0;
     }
-    struct timespec t1;
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    jaw_cli_progress_show(ps, sum->done, ntodo,
-                          (double)(t1.tv_sec - t0.tv_sec) +
-                              1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
+    jaw_cli_progress_show(ps, *done, n, since(&t0));
   }
-  free(todo);
   return rc;
 }
 
-int jaw_cli_sweep_mpi(const char *path, const char *out, int quiet,
-                      const volatile sig_atomic_t *cancel) {
+/* ---- a sweep's runs ---- */
+
+static jaw_status sweep_run(void *ctx, int k, const volatile sig_atomic_t *cancel, char **text,
+                            jaw_error *err) {
+  return jaw_study_plan_run(ctx, k, cancel, text, err);
+}
+static jaw_status sweep_record(void *ctx, int k, const char *text, jaw_error *err) {
+  return jaw_study_plan_record(ctx, k, text, err);
+}
+static pid_t sweep_fork(void *ctx, int k, const volatile sig_atomic_t *cancel) {
+  return jaw_study_plan_fork(ctx, k, cancel);
+}
+static jaw_status sweep_reap(void *ctx, int k, int wst, const volatile sig_atomic_t *cancel,
+                             int *fin, jaw_error *err) {
+  return jaw_study_plan_reap(ctx, k, wst, cancel, fin, err);
+}
+
+/* ---- an optimisation's starts (1-based) ---- */
+
+static jaw_status optim_run(void *ctx, int s, const volatile sig_atomic_t *cancel, char **text,
+                            jaw_error *err) {
+  return jaw_optim_plan_run(ctx, s, cancel, NULL, NULL, text, err);
+}
+static jaw_status optim_record(void *ctx, int s, const char *text, jaw_error *err) {
+  return jaw_optim_plan_record(ctx, s, text, err);
+}
+static pid_t optim_fork(void *ctx, int s, const volatile sig_atomic_t *cancel) {
+  return jaw_optim_plan_fork(ctx, s, cancel);
+}
+static jaw_status optim_reap(void *ctx, int s, int wst, const volatile sig_atomic_t *cancel,
+                             int *fin, jaw_error *err) {
+  (void)ctx;
+  (void)cancel;
+  *fin = WIFEXITED(wst) && WEXITSTATUS(wst) == 0;
+  if (*fin || (WIFEXITED(wst) && WEXITSTATUS(wst) == 2)) return JAW_STATUS_OK;
+  return jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, s,
+                       "optimize: start %d failed in its worker", s);
+}
+
+/* MPI up, or why not: rank and size. */
+static void mpi_begin(int *rank, int *size) {
   /* the local worker is a forked process that calls no MPI: tell Open MPI it is meant */
   setenv("OMPI_MCA_mpi_warn_on_fork", "0", 0);
   int argc = 0;
   char **argv = NULL;
   MPI_Init(&argc, &argv);
+  MPI_Comm_rank(MPI_COMM_WORLD, rank);
+  MPI_Comm_size(MPI_COMM_WORLD, size);
+}
+
+/* Every rank's ok, combined. */
+static int all_ok(int ok) {
+  int all = 0;
+  MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);
+  return all;
+}
+
+int jaw_cli_sweep_mpi(const char *path, const char *out, int quiet,
+                      const volatile sig_atomic_t *cancel) {
   int rank = 0, size = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  mpi_begin(&rank, &size);
   double t0 = MPI_Wtime();
   jaw_error err;
   jaw_error_clear(&err);
@@ -143,27 +208,30 @@ int jaw_cli_sweep_mpi(const char *path, const char *out, int quiet,
   /* every rank compiles the base model at once; rank 0 also checks or writes sweep.json */
   if (ok) ok = jaw_study_plan_create(def, out, rank == 0, &plan, &err) == JAW_STATUS_OK;
   if (!ok && (rank == 0 || err.status != JAW_STATUS_OK)) jaw_cli_print_error(&err);
-  int all = 0;
-  MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);
-  int rc = all ? 0 : 1;
+  int all = all_ok(ok), rc = all ? 0 : 1;
+  tasks t = {plan, sweep_run, sweep_record, sweep_fork, sweep_reap};
   jaw_study_summary sum;
   memset(&sum, 0, sizeof(sum));
-  if (all) {
-    if (rank == 0) {
-      if (!quiet)
-        fprintf(stderr, "jawsim sweep: %s: %d runs of %s on %d MPI ranks\n", path,
-                jaw_study_plan_runs(plan), def->model, size);
-      jaw_cli_progress ps;
-      jaw_cli_progress_init(&ps, "sweep:", "runs", quiet);
-      rc = master(plan, size, cancel, &ps, &sum);
-      jaw_cli_progress_end(&ps);
-      if (jaw_study_plan_merge(plan, &sum.failed, &err) != JAW_STATUS_OK) {
-        jaw_cli_print_error(&err);
-        rc = 1;
-      }
-    } else {
-      rc = worker(plan, cancel);
+  if (all && rank == 0) {
+    int n = jaw_study_plan_runs(plan);
+    int *todo = malloc((size_t)n * sizeof(int));
+    int ntodo = todo ? jaw_study_plan_todo(plan, todo) : 0;
+    sum.runs = n;
+    sum.skipped = n - ntodo;
+    if (!quiet)
+      fprintf(stderr, "jawsim sweep: %s: %d runs of %s on %d MPI ranks\n", path, n, def->model,
+              size);
+    jaw_cli_progress ps;
+    jaw_cli_progress_init(&ps, "sweep:", "runs", quiet);
+    rc = todo ? master(&t, todo, ntodo, size, cancel, &ps, &sum.done) : 1;
+    jaw_cli_progress_end(&ps);
+    free(todo);
+    if (jaw_study_plan_merge(plan, &sum.failed, &err) != JAW_STATUS_OK) {
+      jaw_cli_print_error(&err);
+      rc = 1;
     }
+  } else if (all) {
+    rc = worker(&t, cancel);
   }
   if (all && rank == 0 && rc == 0 && cancel && *cancel) {
     fprintf(stderr, "jawsim sweep: stopped on request; run it again into %s to finish it\n", out);
@@ -178,6 +246,57 @@ int jaw_cli_sweep_mpi(const char *path, const char *out, int quiet,
     printf("results: %s/results.csv, %s/runs/<id>/\n", out, out);
   }
   jaw_study_plan_destroy(plan);
+  free(def);
+  MPI_Finalize();
+  return rc;
+}
+
+int jaw_cli_optimize_mpi(const char *path, const char *out, int quiet,
+                         const volatile sig_atomic_t *cancel) {
+  int rank = 0, size = 1;
+  mpi_begin(&rank, &size);
+  double t0 = MPI_Wtime();
+  jaw_error err;
+  jaw_error_clear(&err);
+  jaw_optim_def *def = malloc(sizeof(*def));
+  int ok = def && jaw_optim_load(path, def, &err) == JAW_STATUS_OK;
+  jaw_optim_plan *plan = NULL;
+  if (ok) ok = jaw_optim_plan_create(def, out, &plan, &err) == JAW_STATUS_OK;
+  if (!ok && (rank == 0 || err.status != JAW_STATUS_OK)) jaw_cli_print_error(&err);
+  int all = all_ok(ok), rc = all ? 0 : 1;
+  tasks t = {plan, optim_run, optim_record, optim_fork, optim_reap};
+  if (all && rank == 0) {
+    int ns = jaw_optim_plan_starts(plan), done = 0;
+    int *todo = malloc((size_t)ns * sizeof(int));
+    for (int s = 0; todo && s < ns; ++s)
+      todo[s] = s + 1;
+    if (!quiet)
+      fprintf(stderr, "jawsim optimize: %s: %d starts of at most %d evaluations on %d MPI ranks\n",
+              path, ns, def->max_evaluations, size);
+    jaw_cli_progress ps;
+    jaw_cli_progress_init(&ps, "optimize:", "starts", quiet);
+    rc = todo ? master(&t, todo, ns, size, cancel, &ps, &done) : 1;
+    jaw_cli_progress_end(&ps);
+    free(todo);
+    jaw_optim_summary s;
+    if (rc == 0 && cancel && *cancel) {
+      fprintf(stderr, "jawsim optimize: stopped on request\n");
+      rc = 128 + (int)*cancel;
+    } else if (rc == 0 && jaw_optim_plan_merge(plan, &s, &err) != JAW_STATUS_OK) {
+      jaw_cli_print_error(&err);
+      rc = 1;
+    } else if (rc == 0 && !quiet) {
+      printf("jawsim optimize: best objective %.6g (from %.6g at the start) after %d evaluations "
+             "(%d failed), %.1f s wall (MPI, %d ranks)\n",
+             s.best_f, s.start_f, s.evaluations, s.failed, MPI_Wtime() - t0, size);
+      for (int i = 0; i < def->num_params; ++i)
+        printf("  %-40s %.9g\n", def->paths[i], s.best[i]);
+      printf("results: %s/best.yaml, optimize.json, evaluations.csv, history.svg\n", out);
+    }
+  } else if (all) {
+    rc = worker(&t, cancel);
+  }
+  jaw_optim_plan_destroy(plan);
   free(def);
   MPI_Finalize();
   return rc;

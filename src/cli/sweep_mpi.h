@@ -1,4 +1,5 @@
-/* Private: jawsim sweep's MPI mode (sweep_mpi.c, built where MPI is found: JAW_HAVE_MPI). */
+/* Private: jawsim sweep's and jawsim optimize's MPI mode (sweep_mpi.c, built where MPI is
+ * found: JAW_HAVE_MPI). */
 #ifndef JAW_CLI_SWEEP_MPI_H
 #define JAW_CLI_SWEEP_MPI_H
 
@@ -12,5 +13,9 @@ int jaw_cli_mpi_launched(void);
 /* The sweep file `path` into `out` over the MPI ranks; the exit status. */
 int jaw_cli_sweep_mpi(const char *path, const char *out, int quiet,
                       const volatile sig_atomic_t *cancel);
+
+/* The optimisation file `path` into `out`, its starts over the MPI ranks; the exit status. */
+int jaw_cli_optimize_mpi(const char *path, const char *out, int quiet,
+                         const volatile sig_atomic_t *cancel);
 
 #endif

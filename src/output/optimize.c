@@ -18,6 +18,7 @@
 #include "core/csv.h"
 #include "jawsim/study.h"
 #include "output/fs.h"
+#include "output/pool.h"
 #include "output/study_internal.h"
 
 #define OPT_PATH_LEN 1400
@@ -192,88 +193,17 @@ static void log_header(FILE *f, const jaw_optim_def *od) {
   fputs(",status,error,wall_s\n", f);
 }
 
-/* Start s (1-based) from x0: NLopt to the end; its rows to evals/<s>/evaluations.csv and its
- * outcome to evals/<s>/start.json. 0, or 2 cancelled, 1 failed (message on stderr is the
- * caller's). */
-static int run_start(const jaw_optim_def *od, const jaw_study_def *sd, const jaw_model *base,
-                     const char *dir, int s, const double *x0, const jaw_csv_table *target,
-                     const volatile sig_atomic_t *cancel, jaw_progress_fn progress,
-                     void *progress_user) {
-  char sdir[OPT_PATH_LEN], path[OPT_PATH_LEN + 32];
-  snprintf(sdir, sizeof(sdir), "%s/evals/%02d", dir, s);
-  if (jaw_mkdir_p(sdir) != 0) return 1;
-  snprintf(path, sizeof(path), "%s/evaluations.csv", sdir);
-  jaw_atomic_file af;
-  jaw_error e;
-  if (jaw_atomic_open(&af, path, &e) != JAW_STATUS_OK) return 1;
-  evaluator ev;
-  memset(&ev, 0, sizeof(ev));
-  ev.od = od;
-  ev.sd = sd;
-  ev.base = base;
-  ev.dir = dir;
-  ev.start = s;
-  ev.log = af.f;
-  ev.best_f = INFINITY;
-  ev.target = target;
-  ev.cancel = cancel;
-  ev.progress = progress;
-  ev.progress_user = progress_user;
-  ev.t0 = jaw_clock_s();
-  int np = od->num_params;
-  ev.opt = nlopt_create(k_nlopt[od->algorithm], (unsigned)np);
-  if (!ev.opt) {
-    jaw_atomic_abort(&af);
-    return 1;
-  }
-  nlopt_srand(od->seed + (unsigned long)s - 1); /* each start its own stream, the same each time */
-  nlopt_set_lower_bounds(ev.opt, od->lo);
-  nlopt_set_upper_bounds(ev.opt, od->hi);
-  nlopt_set_min_objective(ev.opt, objective, &ev);
-  nlopt_set_maxeval(ev.opt, od->max_evaluations);
-  if (od->x_tolerance > 0) nlopt_set_xtol_rel(ev.opt, od->x_tolerance);
-  if (od->f_tolerance > 0) nlopt_set_ftol_abs(ev.opt, od->f_tolerance);
-  if (od->algorithm == JAW_OPTIM_ESCH || od->algorithm == JAW_OPTIM_CRS2)
-    nlopt_set_population(ev.opt, 0); /* NLopt's default for the global algorithms */
-  double x[JAW_STUDY_MAX_PARAMS], f = 0;
-  memcpy(x, x0, (size_t)np * sizeof(double));
-  double f0 = NAN;
-  nlopt_result res = nlopt_optimize(ev.opt, x, &f);
-  nlopt_destroy(ev.opt);
-  if (ev.stopped) {
-    jaw_atomic_abort(&af);
-    return ev.stopped;
-  }
-  if (jaw_atomic_close(&af, &e) != JAW_STATUS_OK || jaw_atomic_commit(&af, &e) != JAW_STATUS_OK)
-    return 1;
-  (void)f0;
-  cJSON *o = cJSON_CreateObject();
-  cJSON_AddNumberToObject(o, "start", s);
-  cJSON *xs = cJSON_AddArrayToObject(o, "from");
-  for (int i = 0; i < np; ++i)
-    cJSON_AddItemToArray(xs, cJSON_CreateNumber(x0[i]));
-  cJSON *b = cJSON_AddArrayToObject(o, "best");
-  for (int i = 0; i < np; ++i)
-    cJSON_AddItemToArray(b, cJSON_CreateNumber(ev.best[i]));
-  cJSON_AddNumberToObject(o, "best_objective", ev.best_f);
-  cJSON_AddNumberToObject(o, "best_evaluation", ev.best_n);
-  cJSON_AddNumberToObject(o, "evaluations", ev.n);
-  cJSON_AddNumberToObject(o, "failed", ev.failed);
-  cJSON_AddNumberToObject(o, "nlopt_result", (double)res);
-  cJSON_AddStringToObject(o, "nlopt_message", nlopt_result_to_string(res));
-  char *text = cJSON_Print(o);
-  cJSON_Delete(o);
-  snprintf(path, sizeof(path), "%s/start.json", sdir);
-  int rc = 1;
-  if (text && jaw_atomic_open(&af, path, &e) == JAW_STATUS_OK) {
-    fprintf(af.f, "%s\n", text);
-    rc = jaw_atomic_close(&af, &e) == JAW_STATUS_OK && jaw_atomic_commit(&af, &e) == JAW_STATUS_OK
-             ? 0
-             : 1;
-  }
-  free(text);
-  return rc;
-}
+/* ---- the plan ---- */
+
+struct jaw_optim_plan {
+  const jaw_optim_def *def;
+  char dir[OPT_PATH_LEN];
+  jaw_study_def *sd; /* the parameters as a sweep def, for jaw_study_eval */
+  double *x0;        /* starts x parameters */
+  jaw_csv_table target;
+  int have_target;
+  jaw_model *base;
+};
 
 /* The sweep def jaw_study_eval wants: the optimisation's model and parameter paths. */
 static jaw_study_def *as_sweep(const jaw_optim_def *od, int lhs_samples) {
@@ -295,159 +225,220 @@ static jaw_study_def *as_sweep(const jaw_optim_def *od, int lhs_samples) {
   return sd;
 }
 
-/* best.yaml: the base model with the best parameters, as a model file. */
-static jaw_status write_best(const jaw_optim_def *od, const jaw_study_def *sd,
-                             const jaw_optim_summary *s, const char *dir, jaw_error *err) {
-  /* jaw_study_eval's model file without a run: write it through an evaluation directory's
-   * model file would run it; the same text is made here */
-  char path[OPT_PATH_LEN];
-  snprintf(path, sizeof(path), "%s/best.yaml", dir);
-  jaw_atomic_file af;
-  jaw_status st = jaw_atomic_open(&af, path, err);
-  if (st != JAW_STATUS_OK) return st;
-  fprintf(af.f, "# the best of %d evaluations of %s (start %d, evaluation %d): objective %.17g\n",
-          s->evaluations, od->source_file, s->best_start, s->best_evaluation, s->best_f);
-  fprintf(af.f, "include: \"%s\"\n", od->model);
-  char copy[OPT_PATH_LEN + 32];
-  snprintf(copy, sizeof(copy), "%s/evals/%02d/%04d/run.yaml", dir, s->best_start,
-           s->best_evaluation);
-  /* the best evaluation's model file holds exactly these values: its lines after the include */
-  char *text = jaw_read_text(copy);
-  const char *body = text ? strstr(text, "\ninclude: ") : NULL;
-  body = body ? strchr(body + 1, '\n') : NULL;
-  if (body) fputs(body + 1, af.f);
-  free(text);
-  (void)sd;
-  st = body ? jaw_atomic_close(&af, err)
-            : jaw_error_set(err, JAW_STATUS_ERR_IO, copy, -1, -1, NULL, -1,
-                            "optimize: cannot read the best evaluation's model file");
-  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
-  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
-  return st;
+void jaw_optim_plan_destroy(jaw_optim_plan *p) {
+  if (!p) return;
+  if (p->have_target) jaw_csv_free(&p->target);
+  jaw_model_destroy(p->base);
+  free(p->sd);
+  free(p->x0);
+  free(p);
 }
 
-jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
-                         jaw_optim_summary *summary, jaw_error *err) {
-  jaw_optim_run_def rd = run ? *run : jaw_optim_run_def_default();
-  jaw_optim_summary sum;
-  memset(&sum, 0, sizeof(sum));
-  sum.best_f = INFINITY;
-  double wall0 = jaw_clock_s();
-  if (!od || !rd.out_dir || rd.workers < 1 || rd.workers > 256 || od->num_params < 1 ||
-      strlen(rd.out_dir) >= OPT_PATH_LEN - 64)
-    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "workers", -1,
-                         "optimize: an optimisation, an output directory and 1..256 workers");
+jaw_status jaw_optim_plan_create(const jaw_optim_def *od, const char *out_dir, jaw_optim_plan **out,
+                                 jaw_error *err) {
+  *out = NULL;
+  if (!od || !out_dir || od->num_params < 1 || strlen(out_dir) >= OPT_PATH_LEN - 64)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, -1,
+                         "optimize: an optimisation and an output directory");
   int np = od->num_params, ns = od->starts;
-  jaw_study_def *sd = as_sweep(od, ns - 1);
-  double *x0 = calloc((size_t)ns * (size_t)np, sizeof(double));
-  if (!sd || !x0) {
-    free(sd);
-    free(x0);
+  jaw_optim_plan *p = calloc(1, sizeof(*p));
+  if (p) {
+    p->sd = as_sweep(od, ns - 1);
+    p->x0 = calloc((size_t)ns * (size_t)np, sizeof(double));
+  }
+  if (!p || !p->sd || !p->x0) {
+    jaw_optim_plan_destroy(p);
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                          "optimize: out of memory");
   }
+  p->def = od;
+  snprintf(p->dir, sizeof(p->dir), "%s", out_dir);
   /* the starts: the file's, then Latin-hypercube points over the bounds */
-  memcpy(x0, od->start, (size_t)np * sizeof(double));
-  jaw_status st = ns > 1 ? jaw_study_samples(sd, x0 + np, err) : JAW_STATUS_OK;
-  jaw_csv_table target;
-  memset(&target, 0, sizeof(target));
-  int have_target = 0;
+  memcpy(p->x0, od->start, (size_t)np * sizeof(double));
+  jaw_status st = ns > 1 ? jaw_study_samples(p->sd, p->x0 + np, err) : JAW_STATUS_OK;
   if (st == JAW_STATUS_OK && od->trace_file[0]) {
     const char *cols[JAW_OPTIM_MAX_COLUMNS + 1];
     cols[0] = "time_s";
     for (int c = 0; c < od->num_columns; ++c)
       cols[c + 1] = od->columns[c];
-    st = jaw_csv_read(od->trace_file, cols, od->num_columns + 1, &target, err);
-    have_target = st == JAW_STATUS_OK;
+    st = jaw_csv_read(od->trace_file, cols, od->num_columns + 1, &p->target, err);
+    p->have_target = st == JAW_STATUS_OK;
   }
-  if (st == JAW_STATUS_OK && jaw_mkdir_p(rd.out_dir) != 0)
-    st = jaw_error_set(err, JAW_STATUS_ERR_IO, rd.out_dir, -1, -1, NULL, -1,
+  if (st == JAW_STATUS_OK && jaw_mkdir_p(out_dir) != 0)
+    st = jaw_error_set(err, JAW_STATUS_ERR_IO, out_dir, -1, -1, NULL, -1,
                        "cannot create directory: %s", strerror(errno));
-  jaw_model *base = NULL;
-  if (st == JAW_STATUS_OK) st = jaw_model_load(od->model, &base, err);
-  /* every start in a worker process, `workers` at a time */
-  pid_t *pids = calloc((size_t)rd.workers, sizeof(pid_t));
-  int *slot = calloc((size_t)rd.workers, sizeof(int));
-  int next = 0, running = 0, cancelled = 0, failed_start = 0;
-  if (st == JAW_STATUS_OK && (!pids || !slot))
-    st =
-        jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "optimize: out of memory");
-  if (st == JAW_STATUS_OK && ns == 1) {
-    /* one start: in this process, with a progress report after every evaluation */
-    int code = run_start(od, sd, base, rd.out_dir, 1, x0, have_target ? &target : NULL, rd.cancel,
-                         rd.progress, rd.progress_user);
-    cancelled = code == 2;
-    failed_start = code == 1;
-    next = ns;
+  if (st == JAW_STATUS_OK) st = jaw_model_load(od->model, &p->base, err);
+  if (st != JAW_STATUS_OK) {
+    jaw_optim_plan_destroy(p);
+    return st;
   }
-  while (st == JAW_STATUS_OK && (next < ns || running > 0)) {
-    for (int w = 0; w < rd.workers && next < ns && !cancelled; ++w) {
-      if (pids[w] > 0) continue;
-      fflush(NULL);
-      pid_t pid = fork();
-      if (pid == 0)
-        _exit(run_start(od, sd, base, rd.out_dir, next + 1, x0 + (size_t)next * np,
-                        have_target ? &target : NULL, rd.cancel, NULL, NULL));
-      if (pid < 0) {
-        st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
-                           "optimize: cannot start a worker: %s", strerror(errno));
-        break;
-      }
-      pids[w] = pid;
-      slot[w] = ++next;
-      ++running;
-    }
-    if (running == 0) break;
-    int wst = 0;
-    pid_t pid = waitpid(-1, &wst, 0);
-    if (pid < 0) {
-      if (errno == EINTR) {
-        if (rd.cancel && *rd.cancel) cancelled = 1;
-        continue;
-      }
-      st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
-                         "optimize: waiting for the workers: %s", strerror(errno));
-      break;
-    }
-    for (int w = 0; w < rd.workers; ++w)
-      if (pids[w] == pid) {
-        pids[w] = 0;
-        --running;
-        int code = WIFEXITED(wst) ? WEXITSTATUS(wst) : -1;
-        if (code == 2) cancelled = 1;
-        if (code != 0 && code != 2 && !failed_start) failed_start = slot[w];
-        if (rd.progress)
-          rd.progress(rd.progress_user, next - running, ns, JAW_PROGRESS_UNIT_RUNS,
-                      jaw_clock_s() - wall0);
-      }
+  *out = p;
+  return JAW_STATUS_OK;
+}
+
+int jaw_optim_plan_starts(const jaw_optim_plan *p) { return p->def->starts; }
+
+jaw_status jaw_optim_plan_run(const jaw_optim_plan *p, int s, const volatile sig_atomic_t *cancel,
+                              jaw_progress_fn progress, void *progress_user, char **result,
+                              jaw_error *err) {
+  *result = NULL;
+  const jaw_optim_def *od = p->def;
+  if (s < 1 || s > od->starts)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, NULL, s,
+                         "optimize: no start %d of %d", s, od->starts);
+  char *rows = NULL;
+  size_t rows_len = 0;
+  FILE *log = open_memstream(&rows, &rows_len);
+  if (!log)
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                         "optimize: out of memory");
+  const double *x0 = p->x0 + (size_t)(s - 1) * od->num_params;
+  evaluator ev;
+  memset(&ev, 0, sizeof(ev));
+  ev.od = od;
+  ev.sd = p->sd;
+  ev.base = p->base;
+  ev.dir = p->dir;
+  ev.start = s;
+  ev.log = log;
+  ev.best_f = INFINITY;
+  ev.target = p->have_target ? &p->target : NULL;
+  ev.cancel = cancel;
+  ev.progress = progress;
+  ev.progress_user = progress_user;
+  ev.t0 = jaw_clock_s();
+  int np = od->num_params;
+  ev.opt = nlopt_create(k_nlopt[od->algorithm], (unsigned)np);
+  if (!ev.opt) {
+    fclose(log);
+    free(rows);
+    return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                         "optimize: NLopt could not be set up");
   }
-  for (int w = 0; pids && w < rd.workers; ++w)
-    if (pids[w] > 0) {
-      kill(pids[w], SIGTERM);
-      waitpid(pids[w], NULL, 0);
-    }
-  if (st == JAW_STATUS_OK && cancelled)
-    st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
-                       "optimisation stopped on request");
-  if (st == JAW_STATUS_OK && failed_start)
-    st = jaw_error_set(err, JAW_STATUS_ERR_IO, rd.out_dir, -1, -1, NULL, failed_start,
-                       "optimize: start %d could not write its files in %s", failed_start,
-                       rd.out_dir);
-  /* merge the starts: evaluations.csv, the best, optimize.json, history.svg */
+  nlopt_srand(od->seed + (unsigned long)s - 1); /* each start its own stream, the same each time */
+  nlopt_set_lower_bounds(ev.opt, od->lo);
+  nlopt_set_upper_bounds(ev.opt, od->hi);
+  nlopt_set_min_objective(ev.opt, objective, &ev);
+  nlopt_set_maxeval(ev.opt, od->max_evaluations);
+  if (od->x_tolerance > 0) nlopt_set_xtol_rel(ev.opt, od->x_tolerance);
+  if (od->f_tolerance > 0) nlopt_set_ftol_abs(ev.opt, od->f_tolerance);
+  if (od->algorithm == JAW_OPTIM_ESCH || od->algorithm == JAW_OPTIM_CRS2)
+    nlopt_set_population(ev.opt, 0); /* NLopt's default for the global algorithms */
+  double x[JAW_STUDY_MAX_PARAMS], f = 0;
+  memcpy(x, x0, (size_t)np * sizeof(double));
+  nlopt_result res = nlopt_optimize(ev.opt, x, &f);
+  nlopt_destroy(ev.opt);
+  fclose(log);
+  if (ev.stopped) {
+    free(rows);
+    return ev.stopped == 2 ? jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, s,
+                                           "optimisation stopped on request")
+                           : jaw_error_set(err, JAW_STATUS_ERR_IO, p->dir, -1, -1, NULL, s,
+                                           "optimize: start %d could not write its runs", s);
+  }
+  /* the outcome: the start's rows of evaluations.csv and its start.json */
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "rows", rows ? rows : "");
+  free(rows);
+  cJSON *so = cJSON_AddObjectToObject(o, "start");
+  cJSON_AddNumberToObject(so, "start", s);
+  cJSON *xs = cJSON_AddArrayToObject(so, "from");
+  for (int i = 0; i < np; ++i)
+    cJSON_AddItemToArray(xs, cJSON_CreateNumber(x0[i]));
+  cJSON *b = cJSON_AddArrayToObject(so, "best");
+  for (int i = 0; i < np; ++i)
+    cJSON_AddItemToArray(b, cJSON_CreateNumber(ev.best[i]));
+  cJSON_AddNumberToObject(so, "best_objective", ev.best_f);
+  cJSON_AddNumberToObject(so, "best_evaluation", ev.best_n);
+  cJSON_AddNumberToObject(so, "evaluations", ev.n);
+  cJSON_AddNumberToObject(so, "failed", ev.failed);
+  cJSON_AddNumberToObject(so, "nlopt_result", (double)res);
+  cJSON_AddStringToObject(so, "nlopt_message", nlopt_result_to_string(res));
+  *result = cJSON_PrintUnformatted(o);
+  cJSON_Delete(o);
+  return *result ? JAW_STATUS_OK
+                 : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                                 "optimize: out of memory");
+}
+
+static jaw_status write_file(const char *path, const char *a, const char *b, jaw_error *err) {
+  jaw_atomic_file af;
+  jaw_status st = jaw_atomic_open(&af, path, err);
+  if (st != JAW_STATUS_OK) return st;
+  if (a) fputs(a, af.f);
+  if (b) fputs(b, af.f);
+  st = jaw_atomic_close(&af, err);
+  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+  return st;
+}
+
+jaw_status jaw_optim_plan_record(const jaw_optim_plan *p, int s, const char *result,
+                                 jaw_error *err) {
+  cJSON *o = result ? cJSON_Parse(result) : NULL;
+  const cJSON *rows = cJSON_GetObjectItemCaseSensitive(o, "rows");
+  const cJSON *so = cJSON_GetObjectItemCaseSensitive(o, "start");
+  if (!cJSON_IsString(rows) || !cJSON_IsObject(so)) {
+    cJSON_Delete(o);
+    return jaw_error_set(err, JAW_STATUS_ERR_FORMAT, NULL, -1, -1, NULL, s,
+                         "optimize: start %d's outcome is not one", s);
+  }
+  char path[OPT_PATH_LEN + 40];
+  snprintf(path, sizeof(path), "%s/evals/%02d", p->dir, s);
+  jaw_status st = jaw_mkdir_p(path) == 0
+                      ? JAW_STATUS_OK
+                      : jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
+                                      "cannot create directory: %s", strerror(errno));
+  snprintf(path, sizeof(path), "%s/evals/%02d/evaluations.csv", p->dir, s);
+  if (st == JAW_STATUS_OK) st = write_file(path, rows->valuestring, NULL, err);
+  char *text = cJSON_Print(so);
+  snprintf(path, sizeof(path), "%s/evals/%02d/start.json", p->dir, s);
+  if (st == JAW_STATUS_OK) st = write_file(path, text, "\n", err);
+  free(text);
+  cJSON_Delete(o);
+  return st;
+}
+
+pid_t jaw_optim_plan_fork(const jaw_optim_plan *p, int s, const volatile sig_atomic_t *cancel) {
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid != 0) return pid;
+  jaw_error e;
+  jaw_error_clear(&e);
+  char *text = NULL;
+  jaw_status st = jaw_optim_plan_run(p, s, cancel, NULL, NULL, &text, &e);
+  if (st == JAW_STATUS_OK) st = jaw_optim_plan_record(p, s, text, &e);
+  free(text);
+  _exit(st == JAW_STATUS_OK ? 0 : st == JAW_STATUS_ERR_CANCELLED ? 2 : 1);
+}
+
+/* best.yaml: the base model with the best parameters, as a model file. */
+static jaw_status write_best(const jaw_optim_plan *p, const jaw_optim_summary *s, jaw_error *err) {
+  char path[OPT_PATH_LEN];
+  snprintf(path, sizeof(path), "%s/best.yaml", p->dir);
+  return jaw_study_write_model(p->sd, s->best, s->best_evaluation, path, err);
+}
+
+jaw_status jaw_optim_plan_merge(const jaw_optim_plan *p, jaw_optim_summary *out, jaw_error *err) {
+  const jaw_optim_def *od = p->def;
+  int np = od->num_params, ns = od->starts;
+  jaw_optim_summary sum;
+  memset(&sum, 0, sizeof(sum));
+  sum.best_f = INFINITY;
   double *hist = NULL;
   int nh = 0;
   cJSON *starts = cJSON_CreateArray();
   jaw_atomic_file af;
   char path[OPT_PATH_LEN];
-  snprintf(path, sizeof(path), "%s/evaluations.csv", rd.out_dir);
-  if (st == JAW_STATUS_OK) st = jaw_atomic_open(&af, path, err);
+  snprintf(path, sizeof(path), "%s/evaluations.csv", p->dir);
+  jaw_status st = jaw_atomic_open(&af, path, err);
   if (st == JAW_STATUS_OK) {
     log_header(af.f, od);
     for (int s = 1; s <= ns && st == JAW_STATUS_OK; ++s) {
       char p2[OPT_PATH_LEN + 40];
-      snprintf(p2, sizeof(p2), "%s/evals/%02d/evaluations.csv", rd.out_dir, s);
+      snprintf(p2, sizeof(p2), "%s/evals/%02d/evaluations.csv", p->dir, s);
       char *rows = jaw_read_text(p2);
-      snprintf(p2, sizeof(p2), "%s/evals/%02d/start.json", rd.out_dir, s);
+      snprintf(p2, sizeof(p2), "%s/evals/%02d/start.json", p->dir, s);
       char *sj = jaw_read_text(p2);
       cJSON *o = sj ? cJSON_Parse(sj) : NULL;
       free(sj);
@@ -458,17 +449,15 @@ jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
         fputs(rows, af.f);
         /* the objective column of every row, for the history plot */
         for (const char *line = rows; *line;) {
-          const char *p = line;
-          for (int c = 0; c < 2 + np && p; ++c) {
-            p = strchr(p, ',');
-            if (p) ++p;
+          const char *q = line;
+          for (int c = 0; c < 2 + np && q; ++c) {
+            q = strchr(q, ',');
+            if (q) ++q;
           }
           double *t = realloc(hist, (size_t)(nh + 1) * sizeof(double));
-          if (t && p) {
+          if (t) {
             hist = t;
-            hist[nh++] = strtod(p, NULL);
-          } else if (t) {
-            hist = t;
+            if (q) hist[nh++] = strtod(q, NULL);
           }
           const char *nl = strchr(line, '\n');
           line = nl ? nl + 1 : line + strlen(line);
@@ -503,18 +492,18 @@ jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
     if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
   }
   if (st == JAW_STATUS_OK && !(sum.best_f < OPT_FAILED))
-    st = jaw_error_set(err, JAW_STATUS_ERR_INVALID, rd.out_dir, -1, -1, NULL, -1,
+    st = jaw_error_set(err, JAW_STATUS_ERR_INVALID, p->dir, -1, -1, NULL, -1,
                        "optimize: every one of the %d evaluations failed (evaluations.csv says "
                        "why)",
                        sum.evaluations);
-  if (st == JAW_STATUS_OK) st = write_best(od, sd, &sum, rd.out_dir, err);
+  if (st == JAW_STATUS_OK) st = write_best(p, &sum, err);
   if (st == JAW_STATUS_OK) {
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "model", od->model);
     cJSON_AddStringToObject(o, "algorithm", k_names[od->algorithm]);
-    cJSON *p = cJSON_AddObjectToObject(o, "best");
+    cJSON *b = cJSON_AddObjectToObject(o, "best");
     for (int i = 0; i < np; ++i)
-      cJSON_AddNumberToObject(p, od->paths[i], sum.best[i]);
+      cJSON_AddNumberToObject(b, od->paths[i], sum.best[i]);
     cJSON_AddNumberToObject(o, "best_objective", sum.best_f);
     cJSON_AddNumberToObject(o, "best_start", sum.best_start);
     cJSON_AddNumberToObject(o, "best_evaluation", sum.best_evaluation);
@@ -525,30 +514,74 @@ jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
     starts = NULL;
     char *text = cJSON_Print(o);
     cJSON_Delete(o);
-    snprintf(path, sizeof(path), "%s/optimize.json", rd.out_dir);
-    st = text ? jaw_atomic_open(&af, path, err)
+    snprintf(path, sizeof(path), "%s/optimize.json", p->dir);
+    st = text ? write_file(path, text, "\n", err)
               : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                               "optimize: out of memory");
-    if (st == JAW_STATUS_OK) {
-      fprintf(af.f, "%s\n", text);
-      st = jaw_atomic_close(&af, err);
-      if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
-      if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
-    }
     free(text);
   }
   if (st == JAW_STATUS_OK && nh > 0) {
-    snprintf(path, sizeof(path), "%s/history.svg", rd.out_dir);
+    snprintf(path, sizeof(path), "%s/history.svg", p->dir);
     st = jaw_plot_history(path, "Optimisation: the objective of every evaluation", nh, hist, err);
   }
   cJSON_Delete(starts);
   free(hist);
-  free(pids);
-  free(slot);
-  free(x0);
-  free(sd);
-  if (have_target) jaw_csv_free(&target);
-  jaw_model_destroy(base);
+  if (out) *out = sum;
+  return st;
+}
+
+static pid_t pool_fork(void *ctx, int s, const volatile sig_atomic_t *cancel) {
+  return jaw_optim_plan_fork(ctx, s, cancel);
+}
+
+/* A start's worker: 0 recorded, 2 cancelled (left), anything else a failure of the start. */
+static jaw_status pool_reap(void *ctx, int s, int wst, const volatile sig_atomic_t *cancel,
+                            int *fin, jaw_error *err) {
+  const jaw_optim_plan *p = ctx;
+  (void)cancel;
+  *fin = WIFEXITED(wst) && WEXITSTATUS(wst) == 0;
+  if (*fin || (WIFEXITED(wst) && WEXITSTATUS(wst) == 2)) return JAW_STATUS_OK;
+  return jaw_error_set(err, JAW_STATUS_ERR_IO, p->dir, -1, -1, NULL, s,
+                       "optimize: start %d failed in its worker (its files in %s/evals)", s,
+                       p->dir);
+}
+
+jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
+                         jaw_optim_summary *summary, jaw_error *err) {
+  jaw_optim_run_def rd = run ? *run : jaw_optim_run_def_default();
+  double wall0 = jaw_clock_s();
+  if (!od || !rd.out_dir || rd.workers < 1 || rd.workers > 256)
+    return jaw_error_set(err, JAW_STATUS_ERR_INVALID, NULL, -1, -1, "workers", -1,
+                         "optimize: an optimisation, an output directory and 1..256 workers");
+  jaw_optim_plan *plan = NULL;
+  jaw_status st = jaw_optim_plan_create(od, rd.out_dir, &plan, err);
+  if (st != JAW_STATUS_OK) return st;
+  int ns = od->starts;
+  if (ns == 1) {
+    /* one start: in this process, with a progress report after every evaluation */
+    char *text = NULL;
+    st = jaw_optim_plan_run(plan, 1, rd.cancel, rd.progress, rd.progress_user, &text, err);
+    if (st == JAW_STATUS_OK) st = jaw_optim_plan_record(plan, 1, text, err);
+    free(text);
+  } else {
+    /* every start in a worker process, `workers` at a time */
+    int *ids = malloc((size_t)ns * sizeof(int)), done = 0, cancelled = 0;
+    for (int i = 0; ids && i < ns; ++i)
+      ids[i] = i + 1;
+    jaw_pool_tasks t = {plan, pool_fork, pool_reap};
+    st = ids ? jaw_pool_run(&t, ids, ns, rd.workers, rd.cancel, rd.progress, rd.progress_user,
+                            &done, &cancelled, err)
+             : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
+                             "optimize: out of memory");
+    free(ids);
+    if (st == JAW_STATUS_OK && cancelled)
+      st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
+                         "optimisation stopped on request");
+  }
+  jaw_optim_summary sum;
+  memset(&sum, 0, sizeof(sum));
+  if (st == JAW_STATUS_OK) st = jaw_optim_plan_merge(plan, &sum, err);
+  jaw_optim_plan_destroy(plan);
   sum.wall_s = jaw_clock_s() - wall0;
   if (summary) *summary = sum;
   return st;

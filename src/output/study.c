@@ -17,6 +17,7 @@
 #include "core/clock.h"
 #include "jawsim/study.h"
 #include "output/fs.h"
+#include "output/pool.h"
 #include "output/study_internal.h"
 
 #define STUDY_PATH_LEN 1400
@@ -98,9 +99,8 @@ static void tree_write(FILE *f, const tree *t, int parent, int depth) {
   }
 }
 
-/* The run's model file: the base model included, the run's values set. */
-static jaw_status write_run_model(const jaw_study_def *def, const double *vals, int id,
-                                  const char *path, jaw_error *err) {
+jaw_status jaw_study_write_model(const jaw_study_def *def, const double *vals, int id,
+                                 const char *path, jaw_error *err) {
   tree *t = calloc(1, sizeof(*t));
   if (!t)
     return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, path, -1, -1, NULL, -1, "sweep: out of memory");
@@ -220,7 +220,7 @@ jaw_status jaw_study_eval(const jaw_study_def *def, const jaw_model *base, const
     return jaw_error_set(err, JAW_STATUS_ERR_IO, rdir, -1, -1, NULL, -1,
                          "cannot create directory: %s", strerror(errno));
   snprintf(model_path, sizeof(model_path), "%s/run.yaml", rdir);
-  jaw_status st = write_run_model(def, vals, id, model_path, err);
+  jaw_status st = jaw_study_write_model(def, vals, id, model_path, err);
   if (st != JAW_STATUS_OK) return st;
   jaw_error e;
   jaw_error_clear(&e);
@@ -565,6 +565,15 @@ pid_t jaw_study_plan_fork(const jaw_study_plan *p, int k, const volatile sig_ato
   _exit(st == JAW_STATUS_OK ? 0 : st == JAW_STATUS_ERR_CANCELLED ? 2 : 1);
 }
 
+static pid_t pool_fork(void *ctx, int k, const volatile sig_atomic_t *cancel) {
+  return jaw_study_plan_fork(ctx, k, cancel);
+}
+
+static jaw_status pool_reap(void *ctx, int k, int wst, const volatile sig_atomic_t *cancel,
+                            int *fin, jaw_error *err) {
+  return jaw_study_plan_reap(ctx, k, wst, cancel, fin, err);
+}
+
 jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
                          jaw_study_summary *summary, jaw_error *err) {
   jaw_study_run_def rd = run ? *run : jaw_study_run_def_default();
@@ -580,76 +589,21 @@ jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
   int n = plan->n;
   sum.runs = n;
   int *todo = malloc((size_t)n * sizeof(int));
-  pid_t *pids = calloc((size_t)rd.workers, sizeof(pid_t));
-  int *slot_run = calloc((size_t)rd.workers, sizeof(int));
-  if (!todo || !pids || !slot_run)
+  if (!todo)
     st = jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1, "sweep: out of memory");
   int ntodo = st == JAW_STATUS_OK ? jaw_study_plan_todo(plan, todo) : 0;
   sum.skipped = n - ntodo;
-  int next = 0, running = 0, cancelled = 0;
-  while (st == JAW_STATUS_OK && (next < ntodo || running > 0)) {
-    if (rd.cancel && *rd.cancel) cancelled = 1;
-    /* fill the free slots */
-    for (int w = 0; w < rd.workers && next < ntodo && !cancelled; ++w) {
-      if (pids[w] > 0) continue;
-      pid_t pid = jaw_study_plan_fork(plan, todo[next], rd.cancel);
-      if (pid < 0) {
-        st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
-                           "sweep: cannot start a worker: %s", strerror(errno));
-        break;
-      }
-      pids[w] = pid;
-      slot_run[w] = todo[next++];
-      ++running;
-    }
-    if (running == 0) break;
-    int wst = 0;
-    pid_t pid = waitpid(-1, &wst, 0);
-    if (pid < 0) {
-      if (errno == EINTR) {
-        if (rd.cancel && *rd.cancel) {
-          cancelled = 1;
-          for (int w = 0; w < rd.workers; ++w) /* they stop after their current step */
-            if (pids[w] > 0) kill(pids[w], SIGTERM);
-        }
-        continue;
-      }
-      st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
-                         "sweep: waiting for the workers: %s", strerror(errno));
-      break;
-    }
-    int w = 0;
-    while (w < rd.workers && pids[w] != pid)
-      ++w;
-    if (w == rd.workers) continue;
-    pids[w] = 0;
-    --running;
-    int k = slot_run[w], fin = 0;
-    st = jaw_study_plan_reap(plan, k, wst, rd.cancel, &fin, err);
-    if (!fin) {
-      cancelled = 1;
-      continue;
-    }
-    {
-      sum.done++;
-      if (rd.progress)
-        rd.progress(rd.progress_user, sum.done, ntodo, JAW_PROGRESS_UNIT_RUNS,
-                    jaw_clock_s() - wall0);
-    }
-  }
-  for (int w = 0; pids && w < rd.workers; ++w) /* after an error: stop and reap the rest */
-    if (pids[w] > 0) {
-      kill(pids[w], SIGTERM);
-      waitpid(pids[w], NULL, 0);
-    }
+  int cancelled = 0;
+  jaw_pool_tasks t = {plan, pool_fork, pool_reap};
+  if (st == JAW_STATUS_OK)
+    st = jaw_pool_run(&t, todo, ntodo, rd.workers, rd.cancel, rd.progress, rd.progress_user,
+                      &sum.done, &cancelled, err);
   if (st == JAW_STATUS_OK) st = jaw_study_plan_merge(plan, &sum.failed, err);
   if (st == JAW_STATUS_OK && cancelled)
     st = jaw_error_set(err, JAW_STATUS_ERR_CANCELLED, NULL, -1, -1, NULL, -1,
                        "sweep stopped on request after %d of %d runs; run it again into %s to "
                        "finish it",
                        sum.skipped + sum.done, n, rd.out_dir);
-  free(pids);
-  free(slot_run);
   free(todo);
   jaw_study_plan_destroy(plan);
   sum.wall_s = jaw_clock_s() - wall0;

@@ -24,6 +24,12 @@ jaw_status jaw_study_eval(const jaw_study_def *def, const jaw_model *base, const
  * significant digits): a CSV field. */
 void jaw_study_put_number(FILE *f, double v);
 
+/* The model file of a run at `vals`: `include:` of def's base model and the values set at
+ * their paths (overrides for muscles., bodies., ligaments.); written atomically. `id` is
+ * named in its first comment line. */
+jaw_status jaw_study_write_model(const jaw_study_def *def, const double *vals, int id,
+                                 const char *path, jaw_error *err);
+
 /* The value at a dotted path of a JSON object (summary.json), or NULL. */
 const cJSON *jaw_study_json_at(const cJSON *o, const char *path);
 
