@@ -130,4 +130,27 @@ static inline char *read_csv_without_last_column(const char *path) {
   return out;
 }
 
+/* In a cmocka test: skip it, saying why, where jawsim was built without MPI, mpirun is
+ * missing, or in the sanitizer build (Open MPI's own allocations at exit would read as
+ * leaks; the Release build runs it). */
+#ifdef JAW_TEST_SANITIZED
+#define JAW_SKIP_WITHOUT_MPI()                                                                     \
+  do {                                                                                             \
+    printf("mpi: skipped in the sanitizer build (the Release build runs it)\n");                   \
+    skip();                                                                                        \
+  } while (0)
+#else
+#define JAW_SKIP_WITHOUT_MPI()                                                                     \
+  do {                                                                                             \
+    if (!JAW_CLI_HAS_MPI) {                                                                        \
+      printf("mpi: skipped: jawsim was built without MPI (apt-get install libopenmpi-dev)\n");     \
+      skip();                                                                                      \
+    }                                                                                              \
+    if (system("command -v mpirun >/dev/null 2>&1") != 0) {                                        \
+      printf("mpi: skipped: no mpirun on this machine (apt-get install openmpi-bin)\n");           \
+      skip();                                                                                      \
+    }                                                                                              \
+  } while (0)
+#endif
+
 #endif

@@ -165,18 +165,7 @@ static void test_starts(void **state) {
  * workers. Skipped, with the reason, without MPI or mpirun, and in the sanitizer build. */
 static void test_mpi(void **state) {
   (void)state;
-#ifdef JAW_TEST_SANITIZED
-  printf("mpi: skipped in the sanitizer build (the Release build runs it)\n");
-  skip();
-#endif
-  if (!JAW_CLI_HAS_MPI) {
-    printf("mpi: skipped: jawsim was built without MPI (apt-get install libopenmpi-dev)\n");
-    skip();
-  }
-  if (system("command -v mpirun >/dev/null 2>&1") != 0) {
-    printf("mpi: skipped: no mpirun on this machine (apt-get install openmpi-bin)\n");
-    skip();
-  }
+  JAW_SKIP_WITHOUT_MPI();
   char args[1400], a[256], b[256];
   snprintf(args, sizeof(args),
            "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 --oversubscribe "

@@ -307,18 +307,7 @@ static void test_resume(void **state) {
  * sanitizer build (Open MPI's own allocations at exit would read as leaks). */
 static void test_mpi(void **state) {
   (void)state;
-#ifdef JAW_TEST_SANITIZED
-  printf("mpi: skipped in the sanitizer build (the Release build runs it)\n");
-  skip();
-#endif
-  if (!JAW_CLI_HAS_MPI) {
-    printf("mpi: skipped: jawsim was built without MPI (apt-get install libopenmpi-dev)\n");
-    skip();
-  }
-  if (system("command -v mpirun >/dev/null 2>&1") != 0) {
-    printf("mpi: skipped: no mpirun on this machine (apt-get install openmpi-bin)\n");
-    skip();
-  }
+  JAW_SKIP_WITHOUT_MPI();
   base_model();
   char path[256], cmd[1400], serial[128], mpi[128];
   snprintf(path, sizeof(path), "%s/grid.yaml", g_dir);
