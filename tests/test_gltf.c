@@ -472,6 +472,11 @@ static void test_export_run(void **state) {
  * maps at given times; paths off. */
 static void test_options(void **state) {
   (void)state;
+#ifdef JAW_TEST_SANITIZED
+  /* another model compile; the Release build runs it */
+  printf("skipped in the sanitizer build (the Release build runs it)\n");
+  skip();
+#endif
   jaw_error err;
   jaw_model_def *d = NULL;
   char path[700];

@@ -120,6 +120,11 @@ static void test_borrows(void **state) {
  * (sample points in that frame) is built anew. A changed contact pair: the same. */
 static void test_builds_own(void **state) {
   (void)state;
+#ifdef JAW_TEST_SANITIZED
+  /* four more full compiles; the Release build runs them, the borrowing above runs here */
+  printf("skipped in the sanitizer build (the Release build runs it)\n");
+  skip();
+#endif
   jaw_model_def *d = NULL;
   jaw_error err;
   assert_int_equal(jaw_model_def_create(&d, &err), JAW_STATUS_OK);

@@ -62,6 +62,11 @@ static cJSON *read_json(const char *path) {
  * 0.5 mm of 28 mm, checked by running best.yaml again. */
 static void test_example(void **state) {
   (void)state;
+#ifdef JAW_TEST_SANITIZED
+  /* sixteen 0.8 s runs; the Release build runs it, the short fits below run here */
+  printf("skipped in the sanitizer build (the Release build runs it)\n");
+  skip();
+#endif
   char args[1200], out[128], path[256];
   snprintf(out, sizeof(out), "%s/fit", g_dir);
   snprintf(args, sizeof(args), "optimize %s/examples/sweeps/fit_opening.yaml -o %s -q",

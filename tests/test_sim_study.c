@@ -251,6 +251,11 @@ static void test_workers(void **state) {
 /* Killed halfway (SIGKILL to the sweep and its workers), then called again: every run once. */
 static void test_resume(void **state) {
   (void)state;
+#ifdef JAW_TEST_SANITIZED
+  /* the same runner as test_workers, killed and run again; the Release build runs it */
+  printf("skipped in the sanitizer build (the Release build runs it)\n");
+  skip();
+#endif
   base_model();
   char path[256], out[128], cmd[1024];
   sweep_file(path, sizeof(path), "six.yaml",
