@@ -38,12 +38,26 @@ static inline double json_number(const char *json, const char *key) {
   return strtod(p + strlen(pat), NULL);
 }
 
+/* A new temporary directory "/tmp/jawsim-<what>-XXXXXX" into dir (remove it with rm_rf); 0 on
+ * success. */
+static inline int make_temp_dir(char dir[64], const char *what) {
+  snprintf(dir, 64, "/tmp/jawsim-%s-XXXXXX", what);
+  return mkdtemp(dir) ? 0 : -1;
+}
+
+/* `text` as the whole of file `path`; 0 on success. */
+static inline int write_text_file(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  if (!f) return -1;
+  int bad = fputs(text, f) < 0;
+  return fclose(f) == 0 && !bad ? 0 : -1;
+}
+
 /* A model file that includes examples/<example> and adds `extra`, in a new temporary
  * directory: dir gets the directory (remove it with rm_rf), path the file. 0 on success. */
 static inline int write_example_model(char dir[64], char path[600], const char *example,
                                       const char *extra) {
-  snprintf(dir, 64, "/tmp/jawsim-test-XXXXXX");
-  if (!mkdtemp(dir)) return -1;
+  if (make_temp_dir(dir, "test") != 0) return -1;
   snprintf(path, 600, "%s/m.yaml", dir);
   FILE *f = fopen(path, "w");
   if (!f) return -1;
@@ -101,19 +115,12 @@ static inline int run_leftovers(const char *dir, const char *sub) {
 /* The text of a CSV file without each line's last field (e.g. a wall time that differs from
  * run to run), for comparing two results files; NULL when it cannot be read. Free it. */
 static inline char *read_csv_without_last_column(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long size = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = calloc(1, (size_t)size + 2), *out = calloc(1, (size_t)size + 2), *o = out;
-  if (!s || !out || fread(s, 1, (size_t)size, f) != (size_t)size) {
-    fclose(f);
+  long size = 0;
+  char *s = read_all(path, &size), *out = s ? calloc(1, (size_t)size + 2) : NULL, *o = out;
+  if (!out) {
     free(s);
-    free(out);
     return NULL;
   }
-  fclose(f);
   for (char *line = s; *line;) {
     char *nl = strchr(line, '\n');
     size_t len = nl ? (size_t)(nl - line) : strlen(line);

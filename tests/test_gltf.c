@@ -63,8 +63,7 @@ static int setup(void **state) {
   if (write_example_model(g_fx.dir, model, "chew.yaml", "simulation:\n  duration_s: 0.3\n") != 0)
     return -1;
 #else
-  snprintf(g_fx.dir, sizeof(g_fx.dir), "/tmp/jawsim-gltf-XXXXXX");
-  if (!mkdtemp(g_fx.dir)) return -1;
+  if (make_temp_dir(g_fx.dir, "gltf") != 0) return -1;
   snprintf(model, sizeof(model), "%s/examples/chew.yaml", JAW_SOURCE_DIR);
 #endif
   snprintf(g_fx.run, sizeof(g_fx.run), "%s/run", g_fx.dir);

@@ -21,8 +21,7 @@ static char g_dir[256];
 
 static int setup(void **state) {
   (void)state;
-  snprintf(g_dir, sizeof(g_dir), "/tmp/jaw_body_contact_XXXXXX");
-  return mkdtemp(g_dir) ? 0 : -1;
+  return make_temp_dir(g_dir, "body-contact");
 }
 
 static int teardown(void **state) {

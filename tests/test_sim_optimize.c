@@ -18,28 +18,19 @@
 #include <cmocka.h>
 
 #include "jawsim/jawsim.h"
-#include "output/fs.h"
 #include "sim_util.h"
 
 static char g_dir[64];
 
 static int setup(void **state) {
   (void)state;
-  snprintf(g_dir, sizeof(g_dir), "/tmp/jawsim-optim-XXXXXX");
-  return mkdtemp(g_dir) ? 0 : -1;
+  return make_temp_dir(g_dir, "optim");
 }
 
 static int teardown(void **state) {
   (void)state;
   rm_rf(g_dir);
   return 0;
-}
-
-static void write_text(const char *path, const char *text) {
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  assert_int_equal(fclose(f), 0);
 }
 
 static int cli(const char *args) {
@@ -50,7 +41,7 @@ static int cli(const char *args) {
 }
 
 static cJSON *read_json(const char *path) {
-  char *t = jaw_read_text(path);
+  char *t = read_all(path, NULL);
   assert_non_null(t);
   cJSON *o = cJSON_Parse(t);
   free(t);
@@ -103,10 +94,10 @@ static void test_trace(void **state) {
   snprintf(path, sizeof(path), "%s/short.yaml", g_dir);
   snprintf(text, sizeof(text),
            "include: %s/examples/opening.yaml\nsimulation:\n  duration_s: 0.15\n", JAW_SOURCE_DIR);
-  write_text(path, text);
+  assert_int_equal(write_text_file(path, text), 0);
   snprintf(path, sizeof(path), "%s/target.yaml", g_dir);
   snprintf(text, sizeof(text), "include: %s/short.yaml\nstrength:\n  openers: 0.6\n", g_dir);
-  write_text(path, text);
+  assert_int_equal(write_text_file(path, text), 0);
   snprintf(args, sizeof(args), "run %s -o %s/target -q", path, g_dir);
   assert_int_equal(cli(args), 0);
   snprintf(path, sizeof(path), "%s/trace_fit.yaml", g_dir);
@@ -114,7 +105,7 @@ static void test_trace(void **state) {
            "model: short.yaml\nparameters:\n  - {path: strength.openers, start: 0.9, bounds: "
            "[0.1, 1.2]}\ntrace:\n  file: target/trace.csv\n  columns: [opening_mm, incisal_z_mm]\n"
            "max_evaluations: 30\nx_tolerance: 1e-5\n");
-  write_text(path, text);
+  assert_int_equal(write_text_file(path, text), 0);
   snprintf(args, sizeof(args), "optimize %s -o %s/trace_out -q", path, g_dir);
   assert_int_equal(cli(args), 0);
   snprintf(path, sizeof(path), "%s/trace_out/optimize.json", g_dir);
@@ -139,7 +130,7 @@ static void test_starts(void **state) {
            "  - {path: strength.openers, bounds: [0.2, 1.0]}\n"
            "targets:\n  - {metric: max_opening_mm, value: 9.0, weight: 1.0}\n"
            "max_evaluations: 6\n");
-  write_text(path, text);
+  assert_int_equal(write_text_file(path, text), 0);
   snprintf(args, sizeof(args), "optimize %s -o %s/starts_out -j 2 -q", path, g_dir);
   assert_int_equal(cli(args), 0);
   snprintf(path, sizeof(path), "%s/starts_out/optimize.json", g_dir);
@@ -157,7 +148,7 @@ static void test_starts(void **state) {
   cJSON_Delete(o);
   /* evaluations.csv: the header and one row per evaluation */
   snprintf(path, sizeof(path), "%s/starts_out/evaluations.csv", g_dir);
-  char *csv = jaw_read_text(path);
+  char *csv = read_all(path, NULL);
   assert_non_null(csv);
   int lines = 0;
   for (const char *p = csv; *p; ++p)
@@ -214,7 +205,7 @@ static void test_errors(void **state) {
        "targets[0]", "'metric' and 'value'"},
   };
   for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); ++i) {
-    write_text(path, bad[i].body);
+    assert_int_equal(write_text_file(path, bad[i].body), 0);
     jaw_error err;
     jaw_error_clear(&err);
     assert_int_equal(jaw_optim_load(path, def, &err), JAW_STATUS_ERR_FORMAT);

@@ -27,8 +27,7 @@ static char g_dir[64]; /* temporary directory */
 
 static int setup(void **state) {
   (void)state;
-  snprintf(g_dir, sizeof(g_dir), "/tmp/jawsim-study-XXXXXX");
-  return mkdtemp(g_dir) ? 0 : -1;
+  return make_temp_dir(g_dir, "study");
 }
 
 static int teardown(void **state) {
@@ -37,29 +36,12 @@ static int teardown(void **state) {
   return 0;
 }
 
-static void write_text(const char *path, const char *text) {
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  assert_int_equal(fclose(f), 0);
-}
-
-static char *read_text(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  char *s = calloc(1, 1 << 20);
-  size_t n = fread(s, 1, (1 << 20) - 1, f);
-  s[n] = 0;
-  fclose(f);
-  return s;
-}
-
 /* A sweep file in the temporary directory: the base model line, then `body`. */
 static void sweep_file(char *path, size_t cap, const char *name, const char *body) {
   snprintf(path, cap, "%s/%s", g_dir, name);
   char text[4096];
   snprintf(text, sizeof(text), "model: %s/short.yaml\n%s", g_dir, body);
-  write_text(path, text);
+  assert_int_equal(write_text_file(path, text), 0);
 }
 
 /* The base model of the real sweeps: the opening task, 0.15 s. */
@@ -68,7 +50,7 @@ static void base_model(void) {
   snprintf(path, sizeof(path), "%s/short.yaml", g_dir);
   snprintf(text, sizeof(text),
            "include: %s/examples/opening.yaml\nsimulation:\n  duration_s: 0.15\n", JAW_SOURCE_DIR);
-  write_text(path, text);
+  assert_int_equal(write_text_file(path, text), 0);
 }
 
 static jaw_status load(const char *body, jaw_study_def *def, jaw_error *err) {
@@ -229,7 +211,7 @@ static void test_workers(void **state) {
   free(b);
   char svg[160];
   snprintf(svg, sizeof(svg), "%s/sweep.svg", d2);
-  char *plot = read_text(svg);
+  char *plot = read_all(svg, NULL);
   assert_non_null(plot);
   assert_non_null(strstr(plot, "strength.openers")); /* a parameter's axis */
   free(plot);

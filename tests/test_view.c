@@ -93,8 +93,7 @@ static int group_setup(void **state) {
   if (write_example_model(g_dir, model, "chew.yaml", "simulation:\n  duration_s: 0.3\n") != 0)
     return -1;
 #else
-  snprintf(g_dir, sizeof(g_dir), "/tmp/jawsim-view-XXXXXX");
-  if (!mkdtemp(g_dir)) return -1;
+  if (make_temp_dir(g_dir, "view") != 0) return -1;
   snprintf(model, sizeof(model), "%s/examples/chew.yaml", JAW_SOURCE_DIR);
 #endif
   snprintf(g_run, sizeof(g_run), "%s/run", g_dir);

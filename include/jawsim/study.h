@@ -294,7 +294,8 @@ jaw_status jaw_optim_run(const jaw_optim_def *def, const jaw_optim_run_def *run,
  * starts and the base model compiled once; start s (1-based) run here, its runs under
  * out_dir/evals/<s>/ and *result its outcome (its rows of evaluations.csv and its best, a
  * text to free); that outcome written into out_dir/evals/<s>/ from whichever process ran it;
- * a start forked into a worker process (exit 0 recorded, 2 cancelled, 1 failed); and the
+ * a start forked into a worker process (exit 0 recorded, 2 cancelled, 1 failed) and its
+ * worker's wait status read; and the
  * merge of every start into evaluations.csv, best.yaml, optimize.json and history.svg. */
 typedef struct jaw_optim_plan jaw_optim_plan;
 jaw_status jaw_optim_plan_create(const jaw_optim_def *def, const char *out_dir,
@@ -307,6 +308,10 @@ jaw_status jaw_optim_plan_run(const jaw_optim_plan *p, int s, const volatile sig
 jaw_status jaw_optim_plan_record(const jaw_optim_plan *p, int s, const char *result,
                                  jaw_error *err);
 pid_t jaw_optim_plan_fork(const jaw_optim_plan *p, int s, const volatile sig_atomic_t *cancel);
+/* The wait status of start s's worker: *finished 1 when it recorded the start, 0 when it was
+ * cancelled; a worker that failed is an error (JAW_STATUS_ERR_IO naming the start). */
+jaw_status jaw_optim_plan_reap(const jaw_optim_plan *p, int s, int wait_status,
+                               const volatile sig_atomic_t *cancel, int *finished, jaw_error *err);
 jaw_status jaw_optim_plan_merge(const jaw_optim_plan *p, jaw_optim_summary *summary,
                                 jaw_error *err);
 

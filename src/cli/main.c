@@ -382,34 +382,44 @@ static int cmd_study(const char *path, const char *out, int workers, int quiet) 
   return 0;
 }
 
-/* jawsim optimize OPT.yaml -o DIR [-j N] [--quiet] */
-static int cmd_optimize(int argc, char **argv) {
-  const char *path = NULL, *out = NULL;
-  int quiet = 0, workers = 1;
+/* The options of sweep and optimize: FILE -o DIR [-j N] [--quiet], and with strength not
+ * NULL --strength SPEC. 0, or the exit status of a wrong command line (2, said on stderr). */
+static int study_args(const char *cmd, int argc, char **argv, const char **file, const char **out,
+                      int *workers, int *quiet, const char **strength) {
   for (int i = 0; i < argc; ++i) {
     if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
-      out = argv[++i];
+      *out = argv[++i];
     else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q"))
-      quiet = 1;
+      *quiet = 1;
     else if (!strcmp(argv[i], "-j") && i + 1 < argc) {
       char *end = NULL;
       long j = strtol(argv[++i], &end, 10);
       if (!end || *end || j < 1 || j > 256) {
-        fprintf(stderr, "jawsim optimize: -j wants a number of workers 1..256, got '%s'\n",
-                argv[i]);
+        fprintf(stderr, "jawsim %s: -j wants a number of workers 1..256, got '%s'\n", cmd, argv[i]);
         return 2;
       }
-      workers = (int)j;
-    } else if (argv[i][0] == '-') {
-      fprintf(stderr, "jawsim optimize: unknown option '%s'\n", argv[i]);
+      *workers = (int)j;
+    } else if (strength && !strcmp(argv[i], "--strength") && i + 1 < argc)
+      *strength = argv[++i];
+    else if (argv[i][0] == '-') {
+      fprintf(stderr, "jawsim %s: unknown option '%s'\n", cmd, argv[i]);
       return 2;
-    } else if (!path)
-      path = argv[i];
+    } else if (!*file)
+      *file = argv[i];
     else {
-      fprintf(stderr, "jawsim optimize: unexpected argument '%s'\n", argv[i]);
+      fprintf(stderr, "jawsim %s: unexpected argument '%s'\n", cmd, argv[i]);
       return 2;
     }
   }
+  return 0;
+}
+
+/* jawsim optimize OPT.yaml -o DIR [-j N] [--quiet] */
+static int cmd_optimize(int argc, char **argv) {
+  const char *path = NULL, *out = NULL;
+  int quiet = 0, workers = 1;
+  int bad = study_args("optimize", argc, argv, &path, &out, &workers, &quiet, NULL);
+  if (bad) return bad;
   if (!path || !out) {
     fprintf(stderr, "usage: jawsim optimize OPT.yaml -o DIR [-j N] [--quiet]\n");
     return 2;
@@ -474,31 +484,8 @@ static int cmd_optimize(int argc, char **argv) {
 static int cmd_sweep(int argc, char **argv) {
   const char *model_path = NULL, *out = NULL, *spec = NULL;
   int quiet = 0, workers = 1;
-  for (int i = 0; i < argc; ++i) {
-    if ((!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) && i + 1 < argc)
-      out = argv[++i];
-    else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q"))
-      quiet = 1;
-    else if (!strcmp(argv[i], "-j") && i + 1 < argc) {
-      char *end = NULL;
-      long j = strtol(argv[++i], &end, 10);
-      if (!end || *end || j < 1 || j > 256) {
-        fprintf(stderr, "jawsim sweep: -j wants a number of workers 1..256, got '%s'\n", argv[i]);
-        return 2;
-      }
-      workers = (int)j;
-    } else if (!strcmp(argv[i], "--strength") && i + 1 < argc)
-      spec = argv[++i];
-    else if (argv[i][0] == '-') {
-      fprintf(stderr, "jawsim sweep: unknown option '%s'\n", argv[i]);
-      return 2;
-    } else if (!model_path)
-      model_path = argv[i];
-    else {
-      fprintf(stderr, "jawsim sweep: unexpected argument '%s'\n", argv[i]);
-      return 2;
-    }
-  }
+  int bad = study_args("sweep", argc, argv, &model_path, &out, &workers, &quiet, &spec);
+  if (bad) return bad;
   if (model_path && out && !spec) return cmd_study(model_path, out, workers, quiet);
   if (!model_path || !out || !spec) {
     fprintf(stderr,

@@ -169,12 +169,7 @@ static pid_t optim_fork(void *ctx, int s, const volatile sig_atomic_t *cancel) {
 }
 static jaw_status optim_reap(void *ctx, int s, int wst, const volatile sig_atomic_t *cancel,
                              int *fin, jaw_error *err) {
-  (void)ctx;
-  (void)cancel;
-  *fin = WIFEXITED(wst) && WEXITSTATUS(wst) == 0;
-  if (*fin || (WIFEXITED(wst) && WEXITSTATUS(wst) == 2)) return JAW_STATUS_OK;
-  return jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, s,
-                       "optimize: start %d failed in its worker", s);
+  return jaw_optim_plan_reap(ctx, s, wst, cancel, fin, err);
 }
 
 /* MPI up, or why not: rank and size. */

@@ -6,6 +6,8 @@
 
 #include "output/fs.h"
 
+#include "core/atomic_file.h"
+
 int jaw_mkdir_p(const char *dir) {
   char buf[1024];
   snprintf(buf, sizeof(buf), "%s", dir);
@@ -39,4 +41,20 @@ char *jaw_read_text(const char *path) {
   fclose(f);
   if (s) s[n] = '\0';
   return s;
+}
+
+int jaw_is_file(const char *path) {
+  struct stat sb;
+  return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
+}
+
+jaw_status jaw_write_text(const char *path, const char *text, jaw_error *err) {
+  jaw_atomic_file af;
+  jaw_status st = jaw_atomic_open(&af, path, err);
+  if (st != JAW_STATUS_OK) return st;
+  fputs(text, af.f);
+  st = jaw_atomic_close(&af, err);
+  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
+  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
+  return st;
 }

@@ -9,7 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "core/atomic_file.h"
 #include "core/csv.h"
@@ -17,6 +16,7 @@
 #include "core/vec.h"
 #include "jawsim/proximity.h"
 #include "output/display_mesh.h"
+#include "output/fs.h"
 #include "output/run_track.h"
 
 /* glTF constants */
@@ -577,11 +577,6 @@ static double srgb_to_linear(unsigned char c) {
 
 /* ---- the contact maps ---- */
 
-static int is_file(const char *p) {
-  struct stat sb;
-  return stat(p, &sb) == 0 && S_ISREG(sb.st_mode);
-}
-
 /* The largest occlusal force of dir/contacts.csv and its time (*found 0: no such file). */
 static jaw_status peak_occlusal(const char *dir, int *found, double *force_N, double *time_s,
                                 jaw_error *err) {
@@ -590,7 +585,7 @@ static jaw_status peak_occlusal(const char *dir, int *found, double *force_N, do
   if ((size_t)snprintf(p, sizeof(p), "%s/contacts.csv", dir) >= sizeof(p))
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, dir, -1, -1, NULL, -1,
                          "result directory path too long");
-  if (!is_file(p)) return JAW_STATUS_OK;
+  if (!jaw_is_file(p)) return JAW_STATUS_OK;
   static const char *const cols[4] = {"time_s", "occlusal_fx_N", "occlusal_fy_N", "occlusal_fz_N"};
   jaw_csv_table tab;
   memset(&tab, 0, sizeof(tab));

@@ -361,18 +361,6 @@ jaw_status jaw_optim_plan_run(const jaw_optim_plan *p, int s, const volatile sig
                                  "optimize: out of memory");
 }
 
-static jaw_status write_file(const char *path, const char *a, const char *b, jaw_error *err) {
-  jaw_atomic_file af;
-  jaw_status st = jaw_atomic_open(&af, path, err);
-  if (st != JAW_STATUS_OK) return st;
-  if (a) fputs(a, af.f);
-  if (b) fputs(b, af.f);
-  st = jaw_atomic_close(&af, err);
-  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
-  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
-  return st;
-}
-
 jaw_status jaw_optim_plan_record(const jaw_optim_plan *p, int s, const char *result,
                                  jaw_error *err) {
   cJSON *o = result ? cJSON_Parse(result) : NULL;
@@ -390,26 +378,13 @@ jaw_status jaw_optim_plan_record(const jaw_optim_plan *p, int s, const char *res
                       : jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
                                       "cannot create directory: %s", strerror(errno));
   snprintf(path, sizeof(path), "%s/evals/%02d/evaluations.csv", p->dir, s);
-  if (st == JAW_STATUS_OK) st = write_file(path, rows->valuestring, NULL, err);
+  if (st == JAW_STATUS_OK) st = jaw_write_text(path, rows->valuestring, err);
   char *text = cJSON_Print(so);
   snprintf(path, sizeof(path), "%s/evals/%02d/start.json", p->dir, s);
-  if (st == JAW_STATUS_OK) st = write_file(path, text, "\n", err);
+  if (st == JAW_STATUS_OK) st = jaw_write_text(path, text, err);
   free(text);
   cJSON_Delete(o);
   return st;
-}
-
-pid_t jaw_optim_plan_fork(const jaw_optim_plan *p, int s, const volatile sig_atomic_t *cancel) {
-  fflush(NULL);
-  pid_t pid = fork();
-  if (pid != 0) return pid;
-  jaw_error e;
-  jaw_error_clear(&e);
-  char *text = NULL;
-  jaw_status st = jaw_optim_plan_run(p, s, cancel, NULL, NULL, &text, &e);
-  if (st == JAW_STATUS_OK) st = jaw_optim_plan_record(p, s, text, &e);
-  free(text);
-  _exit(st == JAW_STATUS_OK ? 0 : st == JAW_STATUS_ERR_CANCELLED ? 2 : 1);
 }
 
 /* best.yaml: the base model with the best parameters, as a model file. */
@@ -515,7 +490,7 @@ jaw_status jaw_optim_plan_merge(const jaw_optim_plan *p, jaw_optim_summary *out,
     char *text = cJSON_Print(o);
     cJSON_Delete(o);
     snprintf(path, sizeof(path), "%s/optimize.json", p->dir);
-    st = text ? write_file(path, text, "\n", err)
+    st = text ? jaw_write_text(path, text, err)
               : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,
                               "optimize: out of memory");
     free(text);
@@ -530,20 +505,39 @@ jaw_status jaw_optim_plan_merge(const jaw_optim_plan *p, jaw_optim_summary *out,
   return st;
 }
 
-static pid_t pool_fork(void *ctx, int s, const volatile sig_atomic_t *cancel) {
-  return jaw_optim_plan_fork(ctx, s, cancel);
-}
-
-/* A start's worker: 0 recorded, 2 cancelled (left), anything else a failure of the start. */
-static jaw_status pool_reap(void *ctx, int s, int wst, const volatile sig_atomic_t *cancel,
-                            int *fin, jaw_error *err) {
-  const jaw_optim_plan *p = ctx;
+jaw_status jaw_optim_plan_reap(const jaw_optim_plan *p, int s, int wst,
+                               const volatile sig_atomic_t *cancel, int *fin, jaw_error *err) {
   (void)cancel;
   *fin = WIFEXITED(wst) && WEXITSTATUS(wst) == 0;
   if (*fin || (WIFEXITED(wst) && WEXITSTATUS(wst) == 2)) return JAW_STATUS_OK;
   return jaw_error_set(err, JAW_STATUS_ERR_IO, p->dir, -1, -1, NULL, s,
                        "optimize: start %d failed in its worker (its files in %s/evals)", s,
                        p->dir);
+}
+
+static jaw_status pool_reap(void *ctx, int s, int wst, const volatile sig_atomic_t *cancel,
+                            int *fin, jaw_error *err) {
+  return jaw_optim_plan_reap(ctx, s, wst, cancel, fin, err);
+}
+
+static jaw_status pool_run(void *ctx, int s, const volatile sig_atomic_t *cancel, char **text,
+                           jaw_error *err) {
+  return jaw_optim_plan_run(ctx, s, cancel, NULL, NULL, text, err);
+}
+
+static jaw_status pool_record(void *ctx, int s, const char *text, jaw_error *err) {
+  return jaw_optim_plan_record(ctx, s, text, err);
+}
+
+/* An optimisation's starts as the pool's tasks. */
+static jaw_pool_tasks pool_tasks(const jaw_optim_plan *p) {
+  jaw_pool_tasks t = {(void *)p, pool_run, pool_record, pool_reap};
+  return t;
+}
+
+pid_t jaw_optim_plan_fork(const jaw_optim_plan *p, int s, const volatile sig_atomic_t *cancel) {
+  jaw_pool_tasks t = pool_tasks(p);
+  return jaw_pool_fork(&t, s, cancel);
 }
 
 jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
@@ -568,7 +562,7 @@ jaw_status jaw_optim_run(const jaw_optim_def *od, const jaw_optim_run_def *run,
     int *ids = malloc((size_t)ns * sizeof(int)), done = 0, cancelled = 0;
     for (int i = 0; ids && i < ns; ++i)
       ids[i] = i + 1;
-    jaw_pool_tasks t = {plan, pool_fork, pool_reap};
+    jaw_pool_tasks t = pool_tasks(plan);
     st = ids ? jaw_pool_run(&t, ids, ns, rd.workers, rd.cancel, rd.progress, rd.progress_user,
                             &done, &cancelled, err)
              : jaw_error_set(err, JAW_STATUS_ERR_NOMEM, NULL, -1, -1, NULL, -1,

@@ -4,11 +4,26 @@
 
 #include <errno.h>
 #include <signal.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "core/clock.h"
+
+pid_t jaw_pool_fork(const jaw_pool_tasks *t, int id, const volatile sig_atomic_t *cancel) {
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid != 0) return pid;
+  jaw_error e;
+  jaw_error_clear(&e);
+  char *text = NULL;
+  jaw_status st = t->run(t->ctx, id, cancel, &text, &e);
+  if (st == JAW_STATUS_OK) st = t->record(t->ctx, id, text, &e);
+  free(text);
+  _exit(st == JAW_STATUS_OK ? 0 : st == JAW_STATUS_ERR_CANCELLED ? 2 : 1);
+}
 
 jaw_status jaw_pool_run(const jaw_pool_tasks *t, const int *ids, int n, int workers,
                         const volatile sig_atomic_t *cancel, jaw_progress_fn progress,
@@ -26,7 +41,7 @@ jaw_status jaw_pool_run(const jaw_pool_tasks *t, const int *ids, int n, int work
     if (cancel && *cancel) *cancelled = 1;
     for (int w = 0; w < workers && next < n && !*cancelled; ++w) { /* fill the free slots */
       if (pids[w] > 0) continue;
-      pid_t pid = t->fork(t->ctx, ids[next], cancel);
+      pid_t pid = jaw_pool_fork(t, ids[next], cancel);
       if (pid < 0) {
         st = jaw_error_set(err, JAW_STATUS_ERR_IO, NULL, -1, -1, NULL, -1,
                            "cannot start a worker process: %s", strerror(errno));

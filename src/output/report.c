@@ -44,8 +44,6 @@ static const struct {
     {"substeps", "physics substeps", ""},
 };
 
-static void put_html(FILE *f, const char *s) { jaw_svg_put_text(f, s); }
-
 /* A JSON value as text: numbers with 4 significant digits (integers whole), objects as
  * "key value" lists, null as n/a. */
 static void put_value(FILE *f, const cJSON *v, const char *unit) {
@@ -57,7 +55,7 @@ static void put_value(FILE *f, const cJSON *v, const char *unit) {
       fprintf(f, "%.4g", x);
     if (unit && unit[0]) fprintf(f, " %s", unit);
   } else if (cJSON_IsString(v)) {
-    put_html(f, v->valuestring);
+    jaw_svg_put_text(f, v->valuestring);
   } else if (cJSON_IsObject(v) || cJSON_IsArray(v)) {
     int n = 0, shown = 0, numbers = 1;
     for (const cJSON *c = v->child; c; c = c->next)
@@ -68,7 +66,7 @@ static void put_value(FILE *f, const cJSON *v, const char *unit) {
       if (!cJSON_IsNumber(c) || c->valuedouble != 0) {
         fputs(shown++ ? sep : "", f);
         if (c->string) {
-          put_html(f, c->string);
+          jaw_svg_put_text(f, c->string);
           fputs(": ", f);
         }
         put_value(f, c, unit);
@@ -106,9 +104,9 @@ static void model_facts(FILE *f, const jaw_model *m) {
   const jaw_model_def *d = &m->def;
   fputs("<h2>Model</h2>\n<table>\n", f);
   fputs("<tr><th>name</th><td>", f);
-  put_html(f, d->name);
+  jaw_svg_put_text(f, d->name);
   fputs("</td></tr>\n<tr><th>file</th><td>", f);
-  put_html(f, d->source_file[0] ? d->source_file : "(built in code)");
+  jaw_svg_put_text(f, d->source_file[0] ? d->source_file : "(built in code)");
   fprintf(f,
           "</td></tr>\n<tr><th>simulation</th><td>%.4g s, output every %.4g s, %d physics "
           "substeps per output step</td></tr>\n",
@@ -126,7 +124,7 @@ static void model_facts(FILE *f, const jaw_model *m) {
         f);
   for (int b = 0; b < m->num_bodies; ++b) {
     fputs("<tr><td>", f);
-    put_html(f, m->bodies[b].def.name);
+    jaw_svg_put_text(f, m->bodies[b].def.name);
     int slot = m->dynamic_slot[b];
     fprintf(f, "</td><td>%s</td><td>", slot >= 0 ? "dynamic" : "static");
     if (slot >= 0)
@@ -139,7 +137,7 @@ static void model_facts(FILE *f, const jaw_model *m) {
       if (m->meshes[i].body != b) continue;
       fputs(first ? "" : ", ", f);
       first = 0;
-      put_html(f, m->meshes[i].name);
+      jaw_svg_put_text(f, m->meshes[i].name);
       fprintf(f, " (%d%s)", m->meshes[i].mesh ? m->meshes[i].mesh->num_triangles : 0,
               m->meshes[i].report.closed ? "" : ", open");
     }
@@ -151,9 +149,9 @@ static void model_facts(FILE *f, const jaw_model *m) {
   for (int k = 0; k < d->num_muscles; ++k) {
     const jaw_muscle_def *mu = &d->muscles[k];
     fputs("<tr><td>", f);
-    put_html(f, mu->name);
+    jaw_svg_put_text(f, mu->name);
     fputs("</td><td>", f);
-    put_html(f, mu->group);
+    jaw_svg_put_text(f, mu->group);
     fprintf(f, "</td><td>%.4g N</td><td>%d</td></tr>\n", mu->hill.max_force_N,
             m->fibre_start[k + 1] - m->fibre_start[k]);
   }
@@ -192,9 +190,9 @@ jaw_status jaw_report_write(const jaw_model *model, const char *dir, jaw_error *
   FILE *f = af.f;
   fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>jawsim run: ",
         f);
-  put_html(f, model->def.name);
+  jaw_svg_put_text(f, model->def.name);
   fprintf(f, "</title>\n<style>%s</style></head><body>\n<h1>jawsim run: ", k_style);
-  put_html(f, model->def.name);
+  jaw_svg_put_text(f, model->def.name);
   fputs("</h1>\n<p><a href=\"view.html\">3D viewer</a> (view.html; made by <code>jawsim view "
         "DIR</code>) &middot; the numbers: <a href=\"summary.json\">summary.json</a>, "
         "<a href=\"trace.csv\">trace.csv</a>, <a href=\"contacts.csv\">contacts.csv</a>, "
@@ -208,7 +206,7 @@ jaw_status jaw_report_write(const jaw_model *model, const char *dir, jaw_error *
     fputs("<ul class=\"warn\">\n", f);
     for (const cJSON *w = warn->child; w; w = w->next) {
       fputs("<li>", f);
-      put_html(f, cJSON_IsString(w) ? w->valuestring : "?");
+      jaw_svg_put_text(f, cJSON_IsString(w) ? w->valuestring : "?");
       fputs("</li>\n", f);
     }
     fputs("</ul>\n", f);
@@ -221,7 +219,7 @@ jaw_status jaw_report_write(const jaw_model *model, const char *dir, jaw_error *
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(sum, k_rows[i].key);
     if (!v) continue;
     fputs("<tr><th>", f);
-    put_html(f, k_rows[i].label);
+    jaw_svg_put_text(f, k_rows[i].label);
     fputs("</th><td>", f);
     put_value(f, v, k_rows[i].unit);
     fputs("</td></tr>\n", f);
@@ -232,7 +230,7 @@ jaw_status jaw_report_write(const jaw_model *model, const char *dir, jaw_error *
       listed = !strcmp(v->string, k_rows[i].key);
     if (listed) continue;
     fputs("<tr><th>", f);
-    put_html(f, v->string);
+    jaw_svg_put_text(f, v->string);
     fputs("</th><td>", f);
     put_value(f, v, "");
     fputs("</td></tr>\n", f);

@@ -5,9 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "core/csv.h"
+#include "output/fs.h"
 
 /* Columns of one body's pose in trace.csv: <body>_x_mm .. <body>_qz. */
 static const char *const k_pose_suffix[7] = {"_x_mm", "_y_mm", "_z_mm", "_qw", "_qx", "_qy", "_qz"};
@@ -16,11 +16,6 @@ static const char *const k_points[9] = {
     "incisal_x_mm",       "incisal_y_mm",       "incisal_z_mm",
     "condyle_left_x_mm",  "condyle_left_y_mm",  "condyle_left_z_mm",
     "condyle_right_x_mm", "condyle_right_y_mm", "condyle_right_z_mm"};
-
-static int is_file(const char *path) {
-  struct stat sb;
-  return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
-}
 
 void jaw_run_track_free(jaw_run_track *t) {
   if (!t) return;
@@ -59,10 +54,10 @@ jaw_status jaw_run_track_read(const jaw_model *model, const char *dir, jaw_run_t
   if ((size_t)snprintf(path, sizeof(path), "%s/trace.csv", dir) >= sizeof(path))
     return jaw_error_set(err, JAW_STATUS_ERR_INVALID, dir, -1, -1, NULL, -1,
                          "result directory path too long");
-  if (!is_file(path)) {
+  if (!jaw_is_file(path)) {
     trace = 0;
     snprintf(path, sizeof(path), "%s/poses.csv", dir);
-    if (!is_file(path))
+    if (!jaw_is_file(path))
       return jaw_error_set(err, JAW_STATUS_ERR_IO, dir, -1, -1, NULL, -1,
                            "no trace.csv (jawsim run) or poses.csv (jawsim articulate) in the "
                            "result directory");

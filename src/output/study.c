@@ -8,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -186,17 +185,6 @@ static char *result_text(const jaw_study_def *def, const double *vals, const cJS
   return text;
 }
 
-static jaw_status write_text(const char *path, const char *text, jaw_error *err) {
-  jaw_atomic_file af;
-  jaw_status st = jaw_atomic_open(&af, path, err);
-  if (st != JAW_STATUS_OK) return st;
-  fputs(text, af.f);
-  st = jaw_atomic_close(&af, err);
-  if (st == JAW_STATUS_OK) st = jaw_atomic_commit(&af, err);
-  if (st != JAW_STATUS_OK) jaw_atomic_abort(&af);
-  return st;
-}
-
 /* result.json of run k, which marks it finished. */
 static jaw_status record(const jaw_study_def *def, const char *dir, int k, const char *text,
                          jaw_error *err) {
@@ -206,7 +194,7 @@ static jaw_status record(const jaw_study_def *def, const char *dir, int k, const
     return jaw_error_set(err, JAW_STATUS_ERR_IO, path, -1, -1, NULL, -1,
                          "cannot create directory: %s", strerror(errno));
   strncat(path, "/result.json", sizeof(path) - strlen(path) - 1);
-  return write_text(path, text, err);
+  return jaw_write_text(path, text, err);
 }
 
 jaw_status jaw_study_eval(const jaw_study_def *def, const jaw_model *base, const char *top,
@@ -285,16 +273,11 @@ static jaw_status run_one(const jaw_study_def *def, const jaw_model *base, const
 
 /* ---- the sweep ---- */
 
-static int is_file(const char *path) {
-  struct stat sb;
-  return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
-}
-
 static int finished(const jaw_study_def *def, const char *dir, int k) {
   char path[STUDY_PATH_LEN + 16];
   run_dir(path, sizeof(path), dir, k, jaw_study_count(def));
   strncat(path, "/result.json", sizeof(path) - strlen(path) - 1);
-  return is_file(path);
+  return jaw_is_file(path);
 }
 
 /* sweep.json: what the sweep is, to check that a rerun into the directory is the same one. */
@@ -460,7 +443,7 @@ jaw_status jaw_study_plan_create(const jaw_study_def *def, const char *out_dir, 
                          "metrics or samples); give another output directory",
                          out_dir);
     else if (!have)
-      st = write_text(path, want, err);
+      st = jaw_write_text(path, want, err);
     free(have);
     free(want);
   }
@@ -552,26 +535,29 @@ jaw_status jaw_study_plan_reap(const jaw_study_plan *p, int k, int wait_status,
   return st;
 }
 
-pid_t jaw_study_plan_fork(const jaw_study_plan *p, int k, const volatile sig_atomic_t *cancel) {
-  fflush(NULL);
-  pid_t pid = fork();
-  if (pid != 0) return pid;
-  jaw_error e;
-  jaw_error_clear(&e);
-  char *text = NULL;
-  jaw_status st = jaw_study_plan_run(p, k, cancel, &text, &e);
-  if (st == JAW_STATUS_OK) st = jaw_study_plan_record(p, k, text, &e);
-  free(text);
-  _exit(st == JAW_STATUS_OK ? 0 : st == JAW_STATUS_ERR_CANCELLED ? 2 : 1);
-}
-
-static pid_t pool_fork(void *ctx, int k, const volatile sig_atomic_t *cancel) {
-  return jaw_study_plan_fork(ctx, k, cancel);
-}
-
 static jaw_status pool_reap(void *ctx, int k, int wst, const volatile sig_atomic_t *cancel,
                             int *fin, jaw_error *err) {
   return jaw_study_plan_reap(ctx, k, wst, cancel, fin, err);
+}
+
+static jaw_status pool_run(void *ctx, int k, const volatile sig_atomic_t *cancel, char **text,
+                           jaw_error *err) {
+  return jaw_study_plan_run(ctx, k, cancel, text, err);
+}
+
+static jaw_status pool_record(void *ctx, int k, const char *text, jaw_error *err) {
+  return jaw_study_plan_record(ctx, k, text, err);
+}
+
+/* A sweep's runs as the pool's tasks. */
+static jaw_pool_tasks pool_tasks(const jaw_study_plan *p) {
+  jaw_pool_tasks t = {(void *)p, pool_run, pool_record, pool_reap};
+  return t;
+}
+
+pid_t jaw_study_plan_fork(const jaw_study_plan *p, int k, const volatile sig_atomic_t *cancel) {
+  jaw_pool_tasks t = pool_tasks(p);
+  return jaw_pool_fork(&t, k, cancel);
 }
 
 jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
@@ -594,7 +580,7 @@ jaw_status jaw_study_run(const jaw_study_def *def, const jaw_study_run_def *run,
   int ntodo = st == JAW_STATUS_OK ? jaw_study_plan_todo(plan, todo) : 0;
   sum.skipped = n - ntodo;
   int cancelled = 0;
-  jaw_pool_tasks t = {plan, pool_fork, pool_reap};
+  jaw_pool_tasks t = pool_tasks(plan);
   if (st == JAW_STATUS_OK)
     st = jaw_pool_run(&t, todo, ntodo, rd.workers, rd.cancel, rd.progress, rd.progress_user,
                       &sum.done, &cancelled, err);

@@ -10,7 +10,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <sys/types.h>
 
 #include "core/atomic_file.h"
@@ -18,7 +17,9 @@
 #include "core/fmt.h"
 #include "output/assets.h"
 #include "output/display_mesh.h"
+#include "output/fs.h"
 #include "output/run_track.h"
+#include "output/svg.h"
 
 jaw_view_def jaw_view_def_default(void) {
   jaw_view_def d;
@@ -72,11 +73,6 @@ static void view_data_free(view_data *d) {
   memset(d, 0, sizeof(*d));
 }
 
-static int is_file(const char *path) {
-  struct stat sb;
-  return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
-}
-
 static jaw_status nomem(jaw_error *err, const char *file) {
   return jaw_error_set(err, JAW_STATUS_ERR_NOMEM, file, -1, -1, NULL, -1, "out of memory");
 }
@@ -107,7 +103,7 @@ static jaw_status read_muscles(const jaw_model *model, const char *dir, view_dat
                                jaw_error *err) {
   snprintf(d->muscles_path, sizeof(d->muscles_path), "%s/muscles.csv", dir);
   int nm = model->def.num_muscles, nf = d->track.num_frames;
-  if (nm == 0 || !is_file(d->muscles_path)) return JAW_STATUS_OK;
+  if (nm == 0 || !jaw_is_file(d->muscles_path)) return JAW_STATUS_OK;
   int ncol = 2 * nm;
   char(*names)[JAW_NAME_LEN + 24] = calloc((size_t)ncol, sizeof(*names));
   if (!names) return nomem(err, d->muscles_path);
@@ -139,7 +135,7 @@ static jaw_status read_muscles(const jaw_model *model, const char *dir, view_dat
 static jaw_status read_contacts(const jaw_model *model, const char *dir, view_data *d,
                                 jaw_error *err) {
   snprintf(d->contacts_path, sizeof(d->contacts_path), "%s/contacts.csv", dir);
-  if (!is_file(d->contacts_path)) return JAW_STATUS_OK;
+  if (!jaw_is_file(d->contacts_path)) return JAW_STATUS_OK;
   int nr = model->def.num_regions, nf = d->track.num_frames;
   int nv = 3 + nr, ncol = 3 * nv;
   char(*names)[JAW_NAME_LEN + 24] = calloc((size_t)ncol, sizeof(*names));
@@ -397,19 +393,6 @@ static void put_json_string(FILE *f, const char *s) {
       fputc((int)c, f);
   }
   fputc('"', f);
-}
-
-/* Text in HTML: & < > " escaped. */
-static void put_html_text(FILE *f, const char *s) {
-  for (; *s; ++s) {
-    switch (*s) {
-    case '&': fputs("&amp;", f); break;
-    case '<': fputs("&lt;", f); break;
-    case '>': fputs("&gt;", f); break;
-    case '"': fputs("&quot;", f); break;
-    default: fputc(*s, f);
-    }
-  }
 }
 
 /* A number with `decimals` decimals (-1: 17 significant digits, enough to read back the
@@ -692,7 +675,7 @@ static jaw_status put_page(FILE *f, const jaw_model *model, const char *run_dir,
     size_t len = (size_t)(end - name);
 #define IS(s) (len == strlen(s) && !strncmp(name, s, len))
     if (IS("TITLE")) {
-      put_html_text(f, title);
+      jaw_svg_put_text(f, title);
     } else if (IS("CSS")) {
       put_inline(f, jaw_asset_view_css, jaw_asset_view_css_len);
     } else if (IS("THREE")) {
